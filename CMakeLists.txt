@@ -25,6 +25,9 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenEXR REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(TinyGLTF REQUIRED)
+find_package(tinyobjloader REQUIRED)
 
 # ---- generated tables ----------------------------------------------------------------------------
 # Directional albedos for the energy-conserving model, by quadrature at build time (~6 s). The
@@ -66,8 +69,15 @@ add_library(facet
   src/facet/plot/sphere.cpp
   src/facet/image/image.cpp
   src/facet/image/stb_image_write.cpp
-  src/facet/render/scene.cpp
+  src/facet/image/texture.cpp
+  src/facet/scene/scene.cpp
+  src/facet/scene/load_json.cpp
+  src/facet/scene/load_gltf.cpp
+  src/facet/scene/load_obj.cpp
+  src/facet/scene/load_scene.cpp
   src/facet/render/accel.cpp
+  src/facet/render/lights.cpp
+  src/facet/render/job.cpp
   src/facet/render/integrator.cpp
 )
 target_include_directories(facet PUBLIC src)
@@ -77,7 +87,7 @@ file(GLOB FACET_PLOT_SOURCES CONFIGURE_DEPENDS src/facet/plot/*.cpp)
 set_source_files_properties(${FACET_PLOT_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-conversion)
 target_compile_definitions(facet PUBLIC FACET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(facet PUBLIC fmt::fmt Threads::Threads nlohmann_json::nlohmann_json PkgConfig::CAIRO
-                      embree TBB::tbb OpenEXR::OpenEXR)
+                      embree TBB::tbb OpenEXR::OpenEXR PkgConfig::STB TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader)
 
 # ---- the command-line tool ---------------------------------------------------------------------
 add_executable(facet_cli

@@ -1,5 +1,6 @@
-// apps/facet/cmd_render.cpp — `facet render`: the path tracer on the built-in scene, writing a
-// tone-mapped PNG and a linear EXR (with metadata) next to it.
+// apps/facet/cmd_render.cpp — `facet render [SCENE]`: fills a RenderJob from the arguments,
+// installs the Ctrl-C handler and the progress meter, and calls the library (facet/render/job.h).
+#include <csignal>
 #include <iostream>
 #include <memory>
 
@@ -8,72 +9,124 @@
 
 #include "commands.h"
 #include "facet/error.h"
-#include "facet/render/integrator.h"
+#include "facet/render/job.h"
 
 namespace facet::cli {
 
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler needs a lock-free flag");
+
+extern "C" void on_sigint(int) { g_interrupted.store(true, std::memory_order_relaxed); }
+
+}  // namespace
+
 void add_render_command(CLI::App& root, std::vector<Command>& commands) {
   struct Args {
-    std::string scene, builtin = "default", out = "facet.png", model, tonemap = "neutral";
+    std::string scene, builtin = "default", out = "facet.png", model, tonemap = "neutral", filter = "box",
+                strategy = "mis", env_sampling = "importance", env;
     int width = 800, height = 450, spp = 64, max_depth = 16, threads = 0;
     uint64_t seed = 1;
-    float exposure = 0;
-    bool quiet = false;
+    float exposure = 0, env_strength = 1, env_rotation = 0;
+    double film_limit_gb = 4;
+    bool quiet = false, force = false;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* sub = root.add_subcommand("render", "Path-trace a scene (default: the built-in material grid)");
-  sub->add_option("scene", a->scene, "scene file (not supported yet: only the built-in scene renders)");
-  sub->add_option("--builtin", a->builtin, "built-in scene: default (the material grid on a floor) or grid (the benchmark's 5 x 5 spheres)")
+  CLI::App* sub = root.add_subcommand("render", "Path-trace a scene: a facet JSON scene, glTF 2.0 (.gltf/.glb) or OBJ; default: the built-in material grid");
+  sub->add_option("scene", a->scene, "scene file: .json (docs/scene-format.md), .gltf, .glb or .obj; none: the built-in scene");
+  sub->add_option("--builtin", a->builtin, "built-in scene when no file is given: default (the material grid on a floor) or grid (the benchmark's 5 x 5 spheres)")
       ->capture_default_str();
-  sub->add_option("-o,--out", a->out, "output PNG; a linear EXR with the same stem is written beside it")->capture_default_str();
-  sub->add_option("--width", a->width, "image width")->capture_default_str()->check(CLI::Range(1, 16384));
-  sub->add_option("--height", a->height, "image height")->capture_default_str()->check(CLI::Range(1, 16384));
-  sub->add_option("--spp", a->spp, "samples per pixel")->capture_default_str()->check(CLI::Range(1, 1 << 20));
-  sub->add_option("--max-depth", a->max_depth, "maximum path depth")->capture_default_str()->check(CLI::Range(0, 1024));
+  sub->add_option("-o,--out", a->out, "output: .png (a linear .exr with metadata is written beside it), .exr or .pfm")->capture_default_str();
+  CLI::Option* o_width = sub->add_option("--width", a->width, "image width (default: the scene's, else 800)")->check(CLI::Range(1, 65536));
+  CLI::Option* o_height = sub->add_option("--height", a->height, "image height (default: the scene's, else 450)")->check(CLI::Range(1, 65536));
+  CLI::Option* o_spp = sub->add_option("--spp", a->spp, "samples per pixel (default: the scene's, else 64)")->check(CLI::Range(1, 1 << 24));
+  CLI::Option* o_depth = sub->add_option("--max-depth", a->max_depth, "maximum path depth (default: the scene's, else 16)")->check(CLI::Range(0, 1024));
+  CLI::Option* o_filter = sub->add_option("--filter", a->filter, "pixel filter: box or gaussian (sigma 0.5 px, radius 1.5 px)");
   sub->add_option("-s,--seed", a->seed, "random seed")->capture_default_str();
   sub->add_option("-j,--threads", a->threads, "threads (0: all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
-  sub->add_option("-m,--model", a->model, "override every material's model: disney2012 or principled");
+  sub->add_option("-m,--model", a->model, "override every Disney material's model: disney2012 or principled");
+  sub->add_option("--light-sampling", a->strategy, "mis (light and BRDF sampling, power heuristic), light (next-event only) or brdf (BRDF only)")
+      ->capture_default_str();
+  sub->add_option("--env-sampling", a->env_sampling, "environment light sampling: importance (by luminance) or uniform")->capture_default_str();
+  sub->add_option("--env", a->env, "replace the environment with this equirectangular map (.hdr, .exr, .pfm)");
+  CLI::Option* o_envs = sub->add_option("--env-strength", a->env_strength, "environment radiance scale");
+  CLI::Option* o_envr = sub->add_option("--env-rotation", a->env_rotation, "environment rotation about +y, degrees");
   sub->add_option("--exposure", a->exposure, "PNG exposure in stops")->capture_default_str()->check(CLI::Range(-20.0, 20.0));
   sub->add_option("--tonemap", a->tonemap, "PNG tone mapping: none, clamp or neutral (Khronos PBR Neutral)")->capture_default_str();
-  sub->add_flag("-q,--quiet", a->quiet, "print nothing");
-  sub->footer("Examples:\n  facet render\n  facet render --spp 256 --width 1600 --height 900 --out grid.png\n"
+  sub->add_option("--film-limit-gb", a->film_limit_gb, "refuse films needing more memory than this (GiB)")->capture_default_str()->check(CLI::Range(0.0, 1e6));
+  sub->add_flag("--force", a->force, "render even past --film-limit-gb");
+  sub->add_flag("-q,--quiet", a->quiet, "print nothing (no progress, no statistics)");
+  sub->footer("Ctrl-C stops the render at the end of the current pass and writes the image so far (its true spp in the\n"
+              "EXR metadata); the exit status is then 130.\n\n"
+              "Examples:\n  facet render\n  facet render scenes/cornell.json --spp 256 --out cornell.png\n"
+              "  facet render ../shared/data/gltf/DamagedHelmet.glb --env ../shared/data/env/museum.exr --out helmet.png\n"
               "  facet render --model disney2012 --out disney.png\n"
               "  facet render --builtin grid --width 256 --height 256 --max-depth 64 --out grid.png");
-  commands.push_back({sub, [a] {
-    if (!a->scene.empty())
-      throw InputError(fmt::format("{}: scene files are not supported yet; `facet render` without a scene renders the built-in one", a->scene));
-    RenderSettings st;
-    st.width = a->width, st.height = a->height, st.spp = a->spp, st.max_depth = a->max_depth;
+  commands.push_back({sub, [=] {
+    RenderJob job;
+    job.scene_path = a->scene;
+    job.builtin = a->builtin;
+    job.out = a->out;
+    if (o_width->count()) job.width = a->width;
+    if (o_height->count()) job.height = a->height;
+    if (o_spp->count()) job.spp = a->spp;
+    if (o_depth->count()) job.max_depth = a->max_depth;
+    if (o_filter->count()) {
+      if (a->filter == "box") job.filter = PixelFilter::box;
+      else if (a->filter == "gaussian") job.filter = PixelFilter::gaussian;
+      else throw InputError(fmt::format("--filter: '{}' is not box or gaussian", a->filter));
+    }
+    RenderSettings& st = job.settings;
     st.seed = a->seed, st.threads = a->threads;
     if (!a->model.empty()) {
       st.model = parse_model(a->model);
       if (!st.model) throw InputError(fmt::format("--model: unknown model '{}' (disney2012 or principled)", a->model));
     }
-    ToneMap tm;
-    if (a->tonemap == "none") tm = ToneMap::none;
-    else if (a->tonemap == "clamp") tm = ToneMap::clamp;
-    else if (a->tonemap == "neutral") tm = ToneMap::neutral;
+    if (a->strategy == "mis") st.strategy = LightStrategy::mis;
+    else if (a->strategy == "light") st.strategy = LightStrategy::light;
+    else if (a->strategy == "brdf") st.strategy = LightStrategy::brdf;
+    else throw InputError(fmt::format("--light-sampling: '{}' is not mis, light or brdf", a->strategy));
+    if (a->env_sampling == "importance") st.env_importance = true;
+    else if (a->env_sampling == "uniform") st.env_importance = false;
+    else throw InputError(fmt::format("--env-sampling: '{}' is not importance or uniform", a->env_sampling));
+    job.env_path = a->env;
+    if (o_envs->count()) job.env_strength = a->env_strength;
+    if (o_envr->count()) job.env_rotation = a->env_rotation;
+    job.exposure = a->exposure;
+    if (a->tonemap == "none") job.tonemap = ToneMap::none;
+    else if (a->tonemap == "clamp") job.tonemap = ToneMap::clamp;
+    else if (a->tonemap == "neutral") job.tonemap = ToneMap::neutral;
     else throw InputError(fmt::format("--tonemap: '{}' is not none, clamp or neutral", a->tonemap));
-    const size_t dot = a->out.find_last_of('.');
-    if (dot == std::string::npos || a->out.substr(dot) != ".png")
-      throw InputError(fmt::format("{}: the output must be a .png file (the .exr is written beside it)", a->out));
-    const double bytes = double(a->width) * a->height * sizeof(Rgb);
-    if (bytes > 4e9) throw InputError(fmt::format("--width/--height: a {}x{} film needs {:.1f} GB (limit 4 GB)", a->width, a->height, bytes / 1e9));
-    const std::string exr = a->out.substr(0, dot) + ".exr";
+    job.film_limit_bytes = a->film_limit_gb * 1024.0 * 1024.0 * 1024.0;
+    job.force = a->force;
 
-    if (a->builtin != "default" && a->builtin != "grid")
-      throw InputError(fmt::format("--builtin: '{}' is not default or grid", a->builtin));
-    RenderStats stats;
-    const Image img = render(a->builtin == "grid" ? grid_scene() : default_scene(), st, &stats);
-    write_exr(exr, img, {{"facet:spp", std::to_string(st.spp)}, {"facet:seed", std::to_string(st.seed)},
-                         {"facet:renderTimeSeconds", fmt::format("{:.3f}", stats.seconds)},
-                         {"facet:version", FACET_VERSION}, {"facet:scene", "built-in " + a->builtin}});
-    write_png(a->out, img, a->exposure, tm);
-    if (!a->quiet)
-      fmt::print(std::cout, "facet render: {}x{}, {} spp in {:.2f} s: {:.3g} camera samples/s, {:.3g} rays/s -> {}, {}\n",
-                 st.width, st.height, st.spp, stats.seconds, double(stats.camera_samples) / stats.seconds,
-                 double(stats.rays) / stats.seconds, a->out, exr);
-    return 0;
+    PreparedRender p = prepare(job);
+    std::atomic<int64_t> done{0};
+    p.settings.cancel = &g_interrupted;
+    p.settings.progress = &done;
+    g_interrupted = false;
+    auto* previous = std::signal(SIGINT, on_sigint);
+    RenderJobResult r;
+    {
+      std::unique_ptr<ProgressMeter> meter;
+      if (!a->quiet) meter = std::make_unique<ProgressMeter>(stderr, done, int64_t(p.settings.width) * p.settings.height * p.settings.spp);
+      r = run_render_job(job, p);
+    }
+    std::signal(SIGINT, previous);
+    const RenderStats& s = r.stats;
+    if (s.spp == 0) {
+      fmt::print(stderr, "facet render: interrupted before the first pass completed; nothing written\n");
+      return 130;
+    }
+    if (!a->quiet) {
+      std::string files;
+      for (const auto& f : r.written) files += (files.empty() ? "" : ", ") + f;
+      fmt::print(std::cout, "facet render: {}x{}, {} spp{} in {:.2f} s: {:.3g} camera samples/s, {:.3g} rays/s -> {}\n",
+                 p.settings.width, p.settings.height, s.spp, s.cancelled ? fmt::format(" (interrupted; {} requested)", p.settings.spp) : "",
+                 s.seconds, double(s.camera_samples) / s.seconds, double(s.rays) / s.seconds, files);
+    }
+    return s.cancelled ? 130 : 0;
   }});
 }
 

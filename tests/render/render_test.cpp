@@ -28,8 +28,9 @@ Scene furnace_scene(Model model) {
     m.base_color = Rgb(1.0f);
     m.metallic = i < 5 ? 1.0f : 0.0f;
     m.roughness = i < 5 ? 0.25f * float(i) : 0.5f;
-    s.materials.push_back({"white", m, {model, false}});
-    s.spheres.push_back({{(float(i) - 2.5f) * 0.42f, 0, 0}, 0.2f, i});
+    const int id = s.add_material("white", m);
+    s.materials[size_t(id)].spec.options = {model, false};
+    s.spheres.push_back({{(float(i) - 2.5f) * 0.42f, 0, 0}, 0.2f, id});
   }
   return s;
 }

@@ -13,6 +13,9 @@ namespace facet {
 struct Vec2 {
   float x = 0, y = 0;
 };
+constexpr Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+constexpr Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+constexpr Vec2 operator*(Vec2 a, float s) { return {a.x * s, a.y * s}; }
 
 struct Vec3 {
   float x = 0, y = 0, z = 0;

@@ -3,19 +3,25 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "facet/math/frame.h"
+#include "facet/math/numeric.h"
 
 namespace facet {
 
 struct Accel::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  std::vector<RTCScene> mesh_scenes;
   const Scene* source = nullptr;
   unsigned sphere_geom = RTC_INVALID_GEOMETRY_ID;
-  std::vector<int> mesh_of_geom;  // geomID → mesh index (−1 for the spheres)
+  std::vector<int> instance_of_geom;  // top-level geomID → Scene::instances index
+  std::vector<Affine> normal_to_world;  // per instance, for normals: cofactor form in Affine::normal
 };
 
 Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
@@ -24,6 +30,13 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   m.device = rtcNewDevice(nullptr);
   if (!m.device) throw std::runtime_error(fmt::format("Embree: cannot create a device (error {})", int(rtcGetDeviceError(nullptr))));
   m.scene = rtcNewScene(m.device);
+  const float inf = std::numeric_limits<float>::infinity();
+  Vec3 lo{inf, inf, inf}, hi{-inf, -inf, -inf};
+  const auto grow = [&](Vec3 p, float r) {
+    lo = {std::min(lo.x, p.x - r), std::min(lo.y, p.y - r), std::min(lo.z, p.z - r)};
+    hi = {std::max(hi.x, p.x + r), std::max(hi.y, p.y + r), std::max(hi.z, p.z + r)};
+  };
+
   if (!scene.spheres.empty()) {
     RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
@@ -31,33 +44,52 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     for (size_t i = 0; i < scene.spheres.size(); ++i) {
       const Sphere& s = scene.spheres[i];
       v[4 * i] = s.center.x, v[4 * i + 1] = s.center.y, v[4 * i + 2] = s.center.z, v[4 * i + 3] = s.radius;
+      grow(s.center, s.radius);
     }
     rtcCommitGeometry(g);
     m.sphere_geom = rtcAttachGeometry(m.scene, g);
     rtcReleaseGeometry(g);
-    if (m.mesh_of_geom.size() <= m.sphere_geom) m.mesh_of_geom.resize(m.sphere_geom + 1, -1);
   }
-  for (size_t i = 0; i < scene.meshes.size(); ++i) {
-    const Mesh& mesh = scene.meshes[i];
-    RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                          3 * sizeof(float), mesh.vertices.size()));
-    for (size_t k = 0; k < mesh.vertices.size(); ++k)
-      v[3 * k] = mesh.vertices[k].x, v[3 * k + 1] = mesh.vertices[k].y, v[3 * k + 2] = mesh.vertices[k].z;
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                               3 * sizeof(unsigned), mesh.indices.size() / 3));
-    for (size_t k = 0; k < mesh.indices.size(); ++k) idx[k] = mesh.indices[k];
+  for (const Mesh& mesh : scene.meshes) {
+    RTCScene ms = rtcNewScene(m.device);
+    if (mesh.triangle_count() > 0) {
+      RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+      auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                            3 * sizeof(float), mesh.positions.size()));
+      for (size_t k = 0; k < mesh.positions.size(); ++k)
+        v[3 * k] = mesh.positions[k].x, v[3 * k + 1] = mesh.positions[k].y, v[3 * k + 2] = mesh.positions[k].z;
+      auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(unsigned), mesh.triangle_count()));
+      std::copy(mesh.indices.begin(), mesh.indices.end(), idx);
+      rtcCommitGeometry(g);
+      rtcAttachGeometry(ms, g);
+      rtcReleaseGeometry(g);
+    }
+    rtcCommitScene(ms);
+    m.mesh_scenes.push_back(ms);
+  }
+  for (size_t i = 0; i < scene.instances.size(); ++i) {
+    const Instance& in = scene.instances[i];
+    RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(g, m.mesh_scenes[size_t(in.mesh)]);
+    rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, &in.to_world.m[0][0]);
     rtcCommitGeometry(g);
     const unsigned id = rtcAttachGeometry(m.scene, g);
     rtcReleaseGeometry(g);
-    if (m.mesh_of_geom.size() <= id) m.mesh_of_geom.resize(id + 1, -1);
-    m.mesh_of_geom[id] = static_cast<int>(i);
+    if (m.instance_of_geom.size() <= id) m.instance_of_geom.resize(id + 1, -1);
+    m.instance_of_geom[id] = static_cast<int>(i);
+    for (const Vec3& p : scene.meshes[size_t(in.mesh)].positions) grow(in.to_world.point(p), 0);
   }
   rtcCommitScene(m.scene);
+  if (lo.x <= hi.x) {
+    center_ = (lo + hi) * 0.5f;
+    radius_ = std::max(1e-3f, 0.5f * length(hi - lo));
+  }
 }
 
 Accel::~Accel() {
   if (impl_->scene) rtcReleaseScene(impl_->scene);
+  for (RTCScene s : impl_->mesh_scenes) rtcReleaseScene(s);
   if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
@@ -71,25 +103,54 @@ Hit Accel::intersect(const Ray& ray, float tmin) const {
   rh.ray.tfar = std::numeric_limits<float>::infinity();
   rh.ray.mask = 0xffffffffu;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &ctx, &rh);
   Hit h;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
   h.t = rh.ray.tfar;
-  h.p = ray.origin + ray.dir * h.t;
   const Scene& s = *impl_->source;
-  if (rh.hit.geomID == impl_->sphere_geom) {
+  h.prim = int(rh.hit.primID);
+  if (rh.hit.instID[0] == RTC_INVALID_GEOMETRY_ID) {
     const Sphere& sp = s.spheres[rh.hit.primID];
-    h.n = normalize(h.p - sp.center);  // exact, rather than Embree's single-precision Ng
-    h.p = sp.center + h.n * sp.radius;
-    const Vec3 t = cross(Vec3{0, 1, 0}, h.n);  // along the parallels
+    h.p = ray.origin + ray.dir * h.t;
+    h.ng = h.ns = normalize(h.p - sp.center);  // exact, rather than Embree's single-precision Ng
+    h.p = sp.center + h.ng * sp.radius;
+    const Vec3 t = cross(Vec3{0, 1, 0}, h.ng);  // along the parallels
     h.tangent = length_squared(t) > 1e-12f ? normalize(t) : Vec3{1, 0, 0};
+    h.uv = {0.5f + std::atan2(h.ng.x, h.ng.z) * 0.5f * kInvPi, std::acos(std::clamp(h.ng.y, -1.0f, 1.0f)) * kInvPi};
     h.material = sp.material;
-  } else {
-    const Mesh& mesh = s.meshes[impl_->mesh_of_geom[rh.hit.geomID]];
-    h.n = normalize(Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
-    h.tangent = mesh.tangent;
-    h.material = mesh.material;
+    return h;
   }
+  h.instance = impl_->instance_of_geom[rh.hit.instID[0]];
+  const Instance& in = s.instances[size_t(h.instance)];
+  const Mesh& mesh = s.meshes[size_t(in.mesh)];
+  const uint32_t i0 = mesh.indices[3 * size_t(h.prim)], i1 = mesh.indices[3 * size_t(h.prim) + 1], i2 = mesh.indices[3 * size_t(h.prim) + 2];
+  const float b1 = rh.hit.u, b2 = rh.hit.v, b0 = 1.0f - b1 - b2;
+  const Vec3 p0 = mesh.positions[i0], p1 = mesh.positions[i1], p2 = mesh.positions[i2];
+  h.p = in.to_world.point(p0 * b0 + p1 * b1 + p2 * b2);
+  const Vec3 ng_obj = cross(p1 - p0, p2 - p0);
+  h.ng = normalize(in.to_world.normal(ng_obj));
+  h.ns = h.ng;
+  if (!mesh.normals.empty()) {
+    const Vec3 n = mesh.normals[i0] * b0 + mesh.normals[i1] * b1 + mesh.normals[i2] * b2;
+    const Vec3 nw = in.to_world.normal(n);
+    if (length_squared(nw) > 1e-20f) h.ns = normalize(nw);
+  }
+  if (!mesh.uvs.empty()) h.uv = mesh.uvs[i0] * b0 + mesh.uvs[i1] * b1 + mesh.uvs[i2] * b2;
+  Vec3 t;
+  if (!mesh.tangents.empty()) {
+    const auto& a = mesh.tangents[i0];
+    const auto& b = mesh.tangents[i1];
+    const auto& c = mesh.tangents[i2];
+    t = in.to_world.vector(Vec3{a[0], a[1], a[2]} * b0 + Vec3{b[0], b[1], b[2]} * b1 + Vec3{c[0], c[1], c[2]} * b2);
+    h.tangent_sign = a[3] < 0 ? -1.0f : 1.0f;
+    if (in.to_world.determinant() < 0) h.tangent_sign = -h.tangent_sign;
+  } else {
+    t = in.to_world.vector(p1 - p0);  // a fixed direction in the triangle
+  }
+  t = t - h.ns * dot(t, h.ns);
+  h.tangent = length_squared(t) > 1e-20f ? normalize(t) : Frame::from_normal(h.ns).s;
+  h.material = mesh.material;
   return h;
 }
 

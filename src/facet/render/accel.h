@@ -1,22 +1,31 @@
-// facet/render/accel.h — ray intersection with Embree 3: all spheres in one sphere-point geometry
-// and one triangle geometry per mesh. The only place facet talks to Embree.
+// facet/render/accel.h — ray intersection with Embree 3, the only place facet talks to Embree.
+// Every mesh is its own Embree scene, placed in the top-level scene by one instance per
+// Scene::instances entry (so repeated meshes share their BVH); all spheres are one sphere-point
+// geometry at the top level.
 //
-//   Accel(scene)              builds the BVH
-//   intersect(ray, tmin)      nearest Hit, or a Hit with valid() false
+//   Accel(scene)                    builds the BVHs
+//   intersect(ray, tmin)            the nearest Hit, with its surface attributes in world space
 //   occluded(origin, dir, tmin, tmax)
+//   bounds_radius(), bounds_center()  a sphere around everything (for infinite lights)
 #pragma once
 
 #include <memory>
 
-#include "facet/render/scene.h"
+#include "facet/scene/scene.h"
 
 namespace facet {
 
 struct Hit {
   float t = -1;
-  Vec3 p, n;        // position, unit geometric normal (as Embree orients it)
-  Vec3 tangent;     // shading tangent
+  Vec3 p;             // position
+  Vec3 ng;            // unit geometric normal (the triangle's winding; outward for spheres)
+  Vec3 ns;            // unit interpolated shading normal (= ng without vertex normals)
+  Vec3 tangent;       // unit, in the surface; bitangent = cross(ns, tangent) · tangent_sign
+  float tangent_sign = 1;
+  Vec2 uv;
   int material = -1;
+  int instance = -1;  // −1: a sphere
+  int prim = -1;      // triangle or sphere index
   bool valid() const { return t >= 0; }
 };
 
@@ -29,10 +38,14 @@ class Accel {
 
   Hit intersect(const Ray& ray, float tmin) const;
   bool occluded(Vec3 origin, Vec3 dir, float tmin, float tmax) const;
+  float bounds_radius() const { return radius_; }
+  Vec3 bounds_center() const { return center_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  Vec3 center_;
+  float radius_ = 1;
 };
 
 }  // namespace facet

@@ -1,15 +1,18 @@
 // facet/render/integrator.cpp — see integrator.h.
 #include "facet/render/integrator.h"
 
-#include <atomic>
 #include <chrono>
+#include <cmath>
+#include <limits>
 
 #include <tbb/blocked_range2d.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include "facet/math/frame.h"
+#include "facet/math/numeric.h"
 #include "facet/render/accel.h"
+#include "facet/render/lights.h"
 #include "facet/sampling/pcg32.h"
 #include "facet/sampling/warp.h"
 
@@ -25,54 +28,168 @@ float power_heuristic(float a, float b) {
 // Ray offsets: proportional to the magnitude of the hit position (float's relative precision).
 float ray_epsilon(Vec3 p) { return 1e-4f * (1.0f + std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)})); }
 
+// The BRDF at one shading point: a Disney BRDF (shared per material, or built for this point when
+// textures change its parameters), or a Lambertian reflector.
+struct SurfaceBrdf {
+  const DisneyBrdf* disney = nullptr;
+  std::optional<DisneyBrdf> local;
+  bool lambert = false;
+  Rgb albedo;
+
+  Rgb eval(Vec3 wo, Vec3 wi) const {
+    if (lambert) return wo.z > 0 && wi.z > 0 ? albedo * kInvPi : Rgb();
+    return disney->eval(wo, wi);
+  }
+  float pdf(Vec3 wo, Vec3 wi) const {
+    if (lambert) return wo.z > 0 && wi.z > 0 ? wi.z * kInvPi : 0.0f;
+    return disney->pdf(wo, wi);
+  }
+  BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const {
+    if (!lambert) return disney->sample(wo, u, u_lobe);
+    BrdfSample s;
+    if (!(wo.z > 0)) return s;
+    s.wi = square_to_cosine_hemisphere(u);
+    if (!(s.wi.z > 0)) return s;
+    s.pdf = s.wi.z * kInvPi;
+    s.f = albedo * kInvPi;
+    s.weight = albedo;
+    s.lobe = Lobe::diffuse;
+    return s;
+  }
+};
+
 struct Context {
   const Scene& scene;
   const Accel& accel;
+  const LightSampler& lights;
   const std::vector<DisneyBrdf>& brdfs;
   const RenderSettings& settings;
+  std::optional<Model> model;
 };
 
-// One camera path: L = Σ β (Le weighted by MIS), with β the product of f cos / pdf.
+// Shading frame, geometric normal and BRDF at a hit seen from direction wo_world.
+struct Shading {
+  Frame frame;
+  Vec3 ng;  // geometric normal on the side of wo
+  SurfaceBrdf brdf;
+};
+
+void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
+  const Material& mat = c.scene.materials[size_t(hit.material)];
+  // Two-sided surfaces: both normals turn to the side the ray comes from.
+  const bool flip = dot(hit.ng, wo_world) < 0;
+  sh->ng = flip ? -hit.ng : hit.ng;
+  Vec3 ns = flip ? -hit.ns : hit.ns;
+  Vec3 tangent = hit.tangent;
+  float tangent_sign = flip ? -hit.tangent_sign : hit.tangent_sign;
+  if (mat.normal_texture.valid()) {
+    const auto t = c.scene.textures[size_t(mat.normal_texture.index)].lookup(hit.uv);
+    const float x = (2 * t[0] - 1) * mat.normal_scale, y = (2 * t[1] - 1) * mat.normal_scale, z = 2 * t[2] - 1;
+    const Vec3 b = cross(ns, tangent) * tangent_sign;
+    const Vec3 n = tangent * x + b * y + ns * z;
+    if (length_squared(n) > 1e-12f && is_finite(n)) ns = normalize(n);
+  }
+  // A shading normal that puts the viewer below its horizon (interpolation, normal maps) would
+  // make the BRDF zero or reflect into the surface: fall back to the geometric normal there.
+  if (!(dot(ns, wo_world) > 1e-4f)) ns = sh->ng;
+  sh->frame = Frame::from_normal_tangent(ns, tangent);
+
+  SurfaceBrdf& b = sh->brdf;
+  Rgb base = mat.spec.material.base_color;
+  if (mat.base_color_texture.valid()) {
+    const auto t = c.scene.textures[size_t(mat.base_color_texture.index)].lookup(hit.uv);
+    base = base * Rgb(t[0], t[1], t[2]);
+  }
+  if (mat.lambert) {
+    b.lambert = true;
+    b.albedo = base;
+    return;
+  }
+  if (!mat.base_color_texture.valid() && !mat.metallic_roughness_texture.valid()) {
+    b.disney = &c.brdfs[size_t(hit.material)];
+    return;
+  }
+  DisneyMaterial m = mat.spec.material;
+  m.base_color = base;
+  if (mat.metallic_roughness_texture.valid()) {
+    const auto t = c.scene.textures[size_t(mat.metallic_roughness_texture.index)].lookup(hit.uv);
+    m.roughness = std::clamp(m.roughness * t[1], 0.0f, 1.0f);
+    m.metallic = std::clamp(m.metallic * t[2], 0.0f, 1.0f);
+  }
+  BrdfOptions o = mat.spec.options;
+  if (c.model) o.model = *c.model;
+  b.local.emplace(m, o);
+  b.disney = &*b.local;
+}
+
+// One camera path: L = Σ β Le w, with β the product of f cos / pdf and w the MIS weight.
 Rgb radiance(const Context& c, Ray ray, Pcg32& rng, int64_t* rays) {
-  const float env_pdf = 0.25f * kInvPi;  // uniform sphere light sampling
+  const LightStrategy strategy = c.settings.strategy;
+  const bool use_lights = strategy != LightStrategy::brdf && !c.lights.empty();
   Rgb L, beta(1.0f);
-  float brdf_pdf = 0;  // of the direction that produced `ray`; 0 for camera rays (no MIS)
+  float brdf_pdf = 0;  // density of the direction that produced `ray`; 0 for the camera ray
+  Vec3 prev_p;
   for (int depth = 0; depth <= c.settings.max_depth; ++depth) {
     ++*rays;
     const Hit hit = c.accel.intersect(ray, 0.0f);  // origins are already offset off the surface
     if (!hit.valid()) {
-      const float w = brdf_pdf > 0 ? power_heuristic(brdf_pdf, env_pdf) : 1.0f;
-      L += beta * c.scene.environment.eval(ray.dir) * w;
+      float w = 1;
+      if (brdf_pdf > 0 && use_lights) {
+        w = strategy == LightStrategy::light ? 0.0f : power_heuristic(brdf_pdf, c.lights.pdf_environment(ray.dir));
+      }
+      if (w > 0) L += beta * c.scene.environment.eval(ray.dir) * w;
       break;
     }
-    // Two-sided shading: the normal faces the side the ray comes from.
-    const Vec3 n = dot(hit.n, ray.dir) > 0 ? -hit.n : hit.n;
-    const Frame frame = Frame::from_normal_tangent(n, hit.tangent);
-    const DisneyBrdf& brdf = c.brdfs[hit.material];
-    const Vec3 wo = frame.to_local(-ray.dir);
-    const Vec3 origin = hit.p + n * ray_epsilon(hit.p);
+    const Material& mat = c.scene.materials[size_t(hit.material)];
+    if (mat.emissive()) {
+      float w = 1;
+      const int k = c.lights.triangle_light(hit.instance, hit.prim);
+      if (brdf_pdf > 0 && use_lights && k >= 0) {
+        w = strategy == LightStrategy::light ? 0.0f : power_heuristic(brdf_pdf, c.lights.pdf_triangle(k, prev_p, hit.p, hit.ng));
+      }
+      if (w > 0) L += beta * surface_emission(c.scene, mat, hit.uv) * w;
+    }
+    if (depth == c.settings.max_depth) break;
 
-    // Next-event estimation: a direction towards the environment.
-    const Vec3 wl = square_to_uniform_sphere({rng.next_float(), rng.next_float()});
-    const Vec3 wl_local = frame.to_local(wl);
-    if (wl_local.z > 0 && wo.z > 0) {
-      const Rgb f = brdf.eval(wo, wl_local);
-      if (max_component(f) > 0) {
-        ++*rays;
-        if (!c.accel.occluded(origin, wl, 0.0f, std::numeric_limits<float>::infinity())) {
-          const float w = power_heuristic(env_pdf, brdf.pdf(wo, wl_local));
-          L += beta * f * c.scene.environment.eval(wl) * (wl_local.z * w / env_pdf);
+    const Vec3 wo_world = -ray.dir;
+    Shading sh;
+    shade(c, hit, wo_world, &sh);
+    const Vec3 wo = sh.frame.to_local(wo_world);
+    const Vec3 origin = hit.p + sh.ng * ray_epsilon(hit.p);
+
+    // Next-event estimation: one light, one point or direction on it.
+    if (use_lights) {
+      LightSample ls;
+      const float u_sel = rng.next_float();
+      const Vec2 u_l{rng.next_float(), rng.next_float()};
+      if (c.lights.sample(origin, u_sel, u_l, &ls) && dot(ls.wi, sh.ng) > 0) {
+        const Vec3 wi = sh.frame.to_local(ls.wi);
+        const Rgb f = sh.brdf.eval(wo, wi);
+        if (wi.z > 0 && max_component(f) > 0 && max_component(ls.L) > 0) {
+          ++*rays;
+          const float tmax = std::isinf(ls.distance) ? ls.distance : ls.distance * (1.0f - 1e-4f);
+          if (!c.accel.occluded(origin, ls.wi, 0.0f, tmax)) {
+            if (ls.delta()) {
+              L += beta * f * ls.L * wi.z;
+            } else {
+              const float w = strategy == LightStrategy::light ? 1.0f : power_heuristic(ls.pdf, sh.brdf.pdf(wo, wi));
+              L += beta * f * ls.L * (wi.z * w / ls.pdf);
+            }
+          }
         }
       }
     }
 
     // Continue the path by sampling the BRDF.
     const Vec2 u{rng.next_float(), rng.next_float()};
-    const BrdfSample s = brdf.sample(wo, u, rng.next_float());
+    const BrdfSample s = sh.brdf.sample(wo, u, rng.next_float());
     if (!s.valid()) break;
+    const Vec3 wi_world = normalize(sh.frame.to_world(s.wi));
+    if (!(dot(wi_world, sh.ng) > 0)) break;  // below the geometric surface: no light leaks
     beta = beta * s.weight;
     brdf_pdf = s.pdf;
-    ray = {origin, normalize(frame.to_world(s.wi))};
+    prev_p = origin;
+    ray = {origin, wi_world};
     if (depth + 1 >= c.settings.rr_depth) {
       const float survive = std::min(0.95f, max_component(beta));
       if (!(rng.next_float() < survive)) break;
@@ -82,46 +199,105 @@ Rgb radiance(const Context& c, Ray ray, Pcg32& rng, int64_t* rays) {
   return L;
 }
 
+// A point of the truncated Gaussian (σ = 0.5, |x| ≤ 1.5 pixels) per axis, by the polar
+// Box–Muller method with rejection of the tails: the filter is sampled exactly, so each sample
+// has weight 1.
+Vec2 gaussian_offset(Pcg32& rng) {
+  for (int attempt = 0; attempt < 64; ++attempt) {
+    const float u1 = 1.0f - rng.next_float(), u2 = rng.next_float();
+    const float r = 0.5f * std::sqrt(-2.0f * std::log(u1));
+    const float x = r * std::cos(kTwoPi * u2), y = r * std::sin(kTwoPi * u2);
+    if (std::abs(x) <= 1.5f && std::abs(y) <= 1.5f) return {x, y};
+  }
+  return {0, 0};
+}
+
+uint64_t mix_seed(uint64_t seed, uint64_t sample) {
+  // SplitMix64 finaliser of (seed, sample): decorrelated PCG32 seeds per sample index.
+  uint64_t z = seed * 0x9e3779b97f4a7c15ULL + sample + 0x632be59bd9b4e019ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
 }  // namespace
 
 Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<DisneyBrdf> brdfs;
   brdfs.reserve(scene.materials.size());
-  for (const MaterialSpec& m : scene.materials) {
-    BrdfOptions o = m.options;
+  for (const Material& m : scene.materials) {
+    BrdfOptions o = m.spec.options;
     if (st.model) o.model = *st.model;
-    brdfs.emplace_back(m.material, o);
+    brdfs.emplace_back(m.spec.material, o);
   }
   const Accel accel(scene);
-  const Context ctx{scene, accel, brdfs, st};
-  Image img(st.width, st.height);
+  const LightSampler lights(scene, accel, st.env_importance);
+  const Context ctx{scene, accel, lights, brdfs, st, st.model};
+  const size_t pixels = size_t(st.width) * size_t(st.height);
+  std::vector<double> accum(pixels * 3, 0.0);
+  std::vector<float> pass(pixels * 3, 0.0f);
   const float aspect = float(st.width) / float(st.height);
   std::atomic<int64_t> total_rays{0};
+  // Passes of whole samples per pixel, at least 2^18 camera samples each so that small images
+  // are not dominated by scheduling.
+  const int pass_spp = std::clamp(int((262144 + pixels - 1) / pixels), 1, std::max(1, st.spp));
 
   std::optional<tbb::global_control> limit;
   if (st.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(st.threads));
-  tbb::parallel_for(tbb::blocked_range2d<int>(0, st.height, 16, 0, st.width, 16), [&](const tbb::blocked_range2d<int>& r) {
-    int64_t rays = 0;
-    for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
-      for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
-        Pcg32 rng(st.seed, uint64_t(y) * uint64_t(st.width) + uint64_t(x));
-        Rgb sum;
-        for (int i = 0; i < st.spp; ++i) {
-          const float fx = (float(x) + rng.next_float()) / float(st.width);
-          const float fy = (float(y) + rng.next_float()) / float(st.height);
-          sum += radiance(ctx, scene.camera.generate(fx, fy, aspect), rng, &rays);
-        }
-        img.at(x, y) = sum / float(st.spp);
+  const auto cancelled = [&] { return st.cancel && st.cancel->load(std::memory_order_relaxed); };
+  int done = 0;
+  bool stopped = false;
+  while (done < st.spp && !stopped) {
+    const int s0 = done, s1 = std::min(st.spp, done + pass_spp);
+    std::atomic<bool> aborted{false};
+    tbb::parallel_for(tbb::blocked_range2d<int>(0, st.height, 16, 0, st.width, 16), [&](const tbb::blocked_range2d<int>& r) {
+      if (cancelled()) {
+        aborted = true;
+        return;
       }
+      int64_t rays = 0;
+      for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
+        for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
+          const size_t px = size_t(y) * size_t(st.width) + size_t(x);
+          Rgb sum;
+          for (int i = s0; i < s1; ++i) {
+            Pcg32 rng(mix_seed(st.seed, uint64_t(i)), px);
+            Vec2 off{rng.next_float(), rng.next_float()};
+            if (st.filter == PixelFilter::gaussian) {
+              const Vec2 g = gaussian_offset(rng);
+              off = {0.5f + g.x, 0.5f + g.y};
+            }
+            const float fx = (float(x) + off.x) / float(st.width), fy = (float(y) + off.y) / float(st.height);
+            Rgb v = radiance(ctx, scene.camera.generate(fx, fy, aspect), rng, &rays);
+            if (!is_finite(v)) v = Rgb();  // never let one bad sample poison a pixel
+            sum += v;
+          }
+          pass[3 * px] = sum.r, pass[3 * px + 1] = sum.g, pass[3 * px + 2] = sum.b;
+        }
+      }
+      total_rays += rays;
+      if (st.progress) *st.progress += int64_t(r.rows().size()) * int64_t(r.cols().size()) * (s1 - s0);
+    });
+    if (aborted) {
+      stopped = true;
+      break;
     }
-    total_rays += rays;
-  });
+    for (size_t k = 0; k < pixels * 3; ++k) accum[k] += double(pass[k]);
+    done = s1;
+    if (cancelled()) stopped = true;
+  }
 
+  Image img(st.width, st.height);
+  if (done > 0)
+    for (size_t px = 0; px < pixels; ++px)
+      img.pixels[px] = Rgb(float(accum[3 * px] / done), float(accum[3 * px + 1] / done), float(accum[3 * px + 2] / done));
   if (stats) {
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    stats->camera_samples = int64_t(st.width) * st.height * st.spp;
+    stats->spp = done;
+    stats->camera_samples = int64_t(pixels) * done;
     stats->rays = total_rays;
+    stats->cancelled = done < st.spp;
   }
   return img;
 }

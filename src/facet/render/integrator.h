@@ -1,21 +1,33 @@
 // facet/render/integrator.h — unidirectional path tracing of the rendering equation (seed eq. 1)
-// with next-event estimation of the environment, multiple importance sampling (power heuristic)
-// between light and BRDF sampling, Russian roulette after a few bounces, and no clamping.
+// with next-event estimation of every light (environment, emissive triangles, point, spot and
+// directional lights), multiple importance sampling (power heuristic) between light and BRDF
+// sampling, Russian roulette after a few bounces, and no clamping.
 //
-//   RenderSettings     size, samples per pixel, depth, seed, threads, model override
-//   render(scene, s)   the image (linear radiance, box filter) and statistics
-// Every pixel owns a PCG32 stream keyed by its index, so the image is bit-identical for any
-// thread count.
+//   RenderSettings     size, samples per pixel, depth, seed, threads, model override, pixel
+//                      filter, light strategy, environment sampling, cancel flag, progress counter
+//   render(scene, s)   the image (linear radiance) and statistics
+//
+// Determinism: sample i of pixel (x, y) draws from a PCG32 stream seeded by (seed, i) with stream
+// index y·width + x, and every pixel sums its samples in order. The image is bit-identical for any
+// thread count. Rendering proceeds in passes of whole samples per pixel; a cancelled render stops
+// at the end of the last complete pass and reports it in RenderStats::spp.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 
 #include "facet/bsdf/disney.h"
 #include "facet/image/image.h"
-#include "facet/render/scene.h"
+#include "facet/scene/scene.h"
 
 namespace facet {
+
+enum class PixelFilter { box, gaussian };
+// mis: light and BRDF sampling combined with the power heuristic (the default); light: next-event
+// estimation only (BRDF-sampled rays that hit a light count nothing); brdf: BRDF sampling only
+// (delta lights then contribute nothing). All three converge to the same image.
+enum class LightStrategy { mis, light, brdf };
 
 struct RenderSettings {
   int width = 800, height = 450;
@@ -24,14 +36,25 @@ struct RenderSettings {
   int rr_depth = 3;  // Russian roulette from this bounce on
   uint64_t seed = 1;
   int threads = 0;   // 0: all cores
-  std::optional<Model> model;  // overrides every material's model
+  std::optional<Model> model;  // overrides every Disney material's model
+  PixelFilter filter = PixelFilter::box;
+  // Gaussian: σ = 0.5 px, truncated at 1.5 px, sampled exactly (filter importance sampling).
+  LightStrategy strategy = LightStrategy::mis;
+  bool env_importance = true;  // false: uniform directions for the environment
+  const std::atomic<bool>* cancel = nullptr;   // set it to stop after the current pass
+  std::atomic<int64_t>* progress = nullptr;    // camera samples done, for progress displays
 };
 
 struct RenderStats {
   double seconds = 0;
+  int spp = 0;                 // samples per pixel actually rendered
   int64_t camera_samples = 0;
-  int64_t rays = 0;  // intersection and shadow rays
+  int64_t rays = 0;            // intersection and shadow rays
+  bool cancelled = false;
 };
+
+// Film memory: the bytes render() holds per pixel (accumulator, pass buffer, output).
+inline constexpr double kFilmBytesPerPixel = 3 * sizeof(double) + 3 * sizeof(float) + sizeof(Rgb);
 
 Image render(const Scene& scene, const RenderSettings& settings, RenderStats* stats = nullptr);
 

@@ -1,0 +1,145 @@
+// facet/render/job.cpp — see job.h.
+#include "facet/render/job.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "facet/error.h"
+
+namespace facet {
+
+namespace {
+
+std::string extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+}  // namespace
+
+PreparedRender prepare(const RenderJob& job) {
+  PreparedRender p;
+  const std::string ext = extension(job.out);
+  if (ext != ".png" && ext != ".exr" && ext != ".pfm")
+    throw InputError(fmt::format("{}: the output must be .png (a .exr is written beside it), .exr or .pfm", job.out));
+  RenderHints hints;
+  if (!job.scene_path.empty()) {
+    LoadedScene ls = load_scene(job.scene_path);
+    p.scene = std::move(ls.scene);
+    hints = ls.hints;
+    p.scene_name = job.scene_path;
+  } else if (job.builtin == "default") {
+    p.scene = default_scene();
+    p.scene_name = "built-in default";
+  } else if (job.builtin == "grid") {
+    p.scene = grid_scene();
+    p.scene_name = "built-in grid";
+  } else {
+    throw InputError(fmt::format("--builtin: '{}' is not default or grid", job.builtin));
+  }
+  Environment& env = p.scene.environment;
+  if (!job.env_path.empty()) {
+    env.kind = Environment::Kind::map;
+    env.map = std::make_shared<Texture>(read_image(job.env_path, false));
+    env.map_path = job.env_path;
+  }
+  if (job.env_strength) {
+    if (!std::isfinite(*job.env_strength) || *job.env_strength < 0) throw InputError("--env-strength: must be a finite number ≥ 0");
+    env.strength = *job.env_strength;
+  }
+  if (job.env_rotation) {
+    if (!std::isfinite(*job.env_rotation)) throw InputError("--env-rotation: must be finite");
+    env.rotation_deg = *job.env_rotation;
+  }
+
+  RenderSettings& st = p.settings;
+  st = job.settings;
+  st.width = job.width.value_or(hints.width > 0 ? hints.width : 800);
+  st.height = job.height.value_or(hints.height > 0 ? hints.height : 450);
+  st.spp = job.spp.value_or(hints.spp > 0 ? hints.spp : 64);
+  st.max_depth = job.max_depth.value_or(hints.max_depth >= 0 ? hints.max_depth : 16);
+  if (job.filter) st.filter = *job.filter;
+  else if (hints.filter == "gaussian") st.filter = PixelFilter::gaussian;
+  if (st.width < 1 || st.height < 1 || st.width > 65536 || st.height > 65536)
+    throw InputError(fmt::format("--width/--height: {}x{} is not a valid image size", st.width, st.height));
+  if (st.spp < 1) throw InputError(fmt::format("--spp: {} is not a positive sample count", st.spp));
+  const double bytes = double(st.width) * double(st.height) * kFilmBytesPerPixel;
+  if (bytes > job.film_limit_bytes && !job.force)
+    throw InputError(fmt::format("--width/--height: a {}x{} film needs {:.2f} GiB, over the {:.2f} GiB limit (--film-limit-gb, or --force)",
+                                 st.width, st.height, bytes / (1024.0 * 1024 * 1024), job.film_limit_bytes / (1024.0 * 1024 * 1024)));
+  return p;
+}
+
+RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
+  RenderJobResult r;
+  const Image img = render(p.scene, p.settings, &r.stats);
+  if (r.stats.spp == 0) return r;  // cancelled before the first pass: nothing to write
+  const RenderSettings& st = p.settings;
+  const Metadata meta = {{"facet:spp", std::to_string(r.stats.spp)},
+                         {"facet:sppRequested", std::to_string(st.spp)},
+                         {"facet:seed", std::to_string(st.seed)},
+                         {"facet:maxDepth", std::to_string(st.max_depth)},
+                         {"facet:filter", st.filter == PixelFilter::gaussian ? "gaussian" : "box"},
+                         {"facet:renderTimeSeconds", fmt::format("{:.3f}", r.stats.seconds)},
+                         {"facet:interrupted", r.stats.cancelled ? "true" : "false"},
+                         {"facet:version", FACET_VERSION},
+                         {"facet:scene", p.scene_name}};
+  const std::string ext = extension(job.out);
+  if (ext == ".png") {
+    const std::string exr = job.out.substr(0, job.out.size() - 4) + ".exr";
+    write_exr(exr, img, meta);
+    write_png(job.out, img, job.exposure, job.tonemap);
+    r.written = {job.out, exr};
+  } else if (ext == ".exr") {
+    write_exr(job.out, img, meta);
+    r.written = {job.out};
+  } else {
+    write_pfm(job.out, img);
+    r.written = {job.out};
+  }
+  return r;
+}
+
+ProgressMeter::ProgressMeter(std::FILE* out, const std::atomic<int64_t>& done, int64_t total)
+    : out_(out), done_(done), total_(std::max<int64_t>(1, total)) {
+  const bool tty = isatty(fileno(out)) != 0;
+  thread_ = std::thread([this, tty] {
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    auto last_line = t0;
+    bool printed = false;
+    while (!stop_.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(tty ? 200 : 100));
+      const double f = std::min(1.0, double(done_.load()) / double(total_));
+      const double t = std::chrono::duration<double>(clock::now() - t0).count();
+      const std::string eta = f > 0 ? fmt::format("{:.1f} s", t * (1 - f) / f) : "?";
+      if (tty) {
+        const int width = 30, fill = int(f * width);
+        fmt::print(out_, "\r  {:3.0f}% [{}{}] {:.1f} s, ETA {}   ", 100 * f, std::string(size_t(fill), '#'),
+                   std::string(size_t(width - fill), ' '), t, eta);
+        std::fflush(out_);
+        printed = true;
+      } else if (std::chrono::duration<double>(clock::now() - last_line).count() >= 5.0) {
+        fmt::print(out_, "facet render: {:.0f}% after {:.1f} s, ETA {}\n", 100 * f, t, eta);
+        std::fflush(out_);
+        last_line = clock::now();
+      }
+    }
+    if (tty && printed) fmt::print(out_, "\r{}\r", std::string(60, ' '));
+  });
+}
+
+void ProgressMeter::stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+ProgressMeter::~ProgressMeter() { stop(); }
+
+}  // namespace facet

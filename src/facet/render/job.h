@@ -1,0 +1,71 @@
+// facet/render/job.h — one `facet render` run as a library call: choose the scene (a file or a
+// built-in), apply the overrides, check the film's memory, render, and write the outputs
+// atomically with their metadata. The CLI only fills a RenderJob from its arguments.
+//
+//   RenderJob                what to render and where to write it
+//   prepare(job)             the scene and the settings, after every check (InputError on bad
+//                            input, before anything is written)
+//   run_render_job(job, c)   renders and writes; a cancelled render writes what it has, with the
+//                            true spp in the metadata; nothing is written if no pass completed
+//   ProgressMeter            prints progress with an ETA: a bar on a terminal, a plain line every
+//                            few seconds otherwise
+#pragma once
+
+#include <atomic>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "facet/image/image.h"
+#include "facet/render/integrator.h"
+#include "facet/scene/load.h"
+
+namespace facet {
+
+struct RenderJob {
+  std::string scene_path;            // empty: the built-in scene
+  std::string builtin = "default";   // default | grid
+  std::string out = "facet.png";     // .png (with a .exr beside it), .exr or .pfm
+  std::optional<int> width, height, spp, max_depth;
+  std::optional<PixelFilter> filter;
+  RenderSettings settings;           // seed, threads, model, strategy, environment sampling
+  std::string env_path;              // replaces the scene's environment with this map
+  std::optional<float> env_strength, env_rotation;
+  float exposure = 0;
+  ToneMap tonemap = ToneMap::neutral;
+  double film_limit_bytes = 4.0 * 1024 * 1024 * 1024;
+  bool force = false;                // render films larger than the limit
+};
+
+struct PreparedRender {
+  Scene scene;
+  RenderSettings settings;
+  std::string scene_name;
+};
+
+struct RenderJobResult {
+  RenderStats stats;
+  std::vector<std::string> written;
+};
+
+PreparedRender prepare(const RenderJob& job);
+RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p);
+
+class ProgressMeter {
+ public:
+  // Starts a thread that reads `done` (of `total`) and prints to `out` until stop().
+  ProgressMeter(std::FILE* out, const std::atomic<int64_t>& done, int64_t total);
+  ~ProgressMeter();
+  void stop();
+
+ private:
+  std::FILE* out_;
+  const std::atomic<int64_t>& done_;
+  int64_t total_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace facet

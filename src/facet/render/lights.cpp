@@ -1,0 +1,228 @@
+// facet/render/lights.cpp — see lights.h.
+#include "facet/render/lights.h"
+
+#include <cmath>
+#include <limits>
+
+#include "facet/math/numeric.h"
+#include "facet/sampling/warp.h"
+
+namespace facet {
+
+namespace {
+
+float luminance(Rgb c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+
+}  // namespace
+
+EnvironmentSampler::EnvironmentSampler(const Environment& env, bool importance) : env_(&env) {
+  uniform_ = !importance || env.kind == Environment::Kind::uniform;
+  if (uniform_) return;
+  // The map's own resolution; the procedural sky is tabulated at 256 × 128, enough for a
+  // function that varies this slowly.
+  const int nx = env.kind == Environment::Kind::map ? env.map->width : 256;
+  const int ny = env.kind == Environment::Kind::map ? env.map->height : 128;
+  std::vector<float> w(size_t(nx) * size_t(ny));
+  for (int y = 0; y < ny; ++y) {
+    const float v = (float(y) + 0.5f) / float(ny);
+    const float sin_theta = std::sin(kPi * v);
+    for (int x = 0; x < nx; ++x) {
+      Rgb L;
+      if (env.kind == Environment::Kind::map) {
+        const auto t = env.map->texel(x, y);
+        L = Rgb(std::max(0.0f, t[0]), std::max(0.0f, t[1]), std::max(0.0f, t[2]));
+      } else {
+        // The texel's direction in the unrotated map parameterisation.
+        L = env.eval(env.from_uv({(float(x) + 0.5f) / float(nx), v}));
+      }
+      w[size_t(y) * size_t(nx) + size_t(x)] = luminance(L) * sin_theta;
+    }
+  }
+  dist_ = Distribution2D(w, nx, ny);
+  if (dist_.empty()) uniform_ = true;
+}
+
+// For a map, the distribution's cells are the map's texels, in the map's (u, v) — the rotation is
+// applied by to_uv / from_uv.
+Vec3 EnvironmentSampler::sample(Vec2 u, float* pdf) const {
+  if (uniform_) {
+    *pdf = 0.25f * kInvPi;
+    return square_to_uniform_sphere(u);
+  }
+  float p_uv = 0;
+  const Vec2 uv = dist_.sample(u, &p_uv);
+  const float theta = uv.y * kPi;
+  const float s = std::sin(theta);
+  if (!(s > 0) || !(p_uv > 0)) {
+    *pdf = 0;
+    return {0, 1, 0};
+  }
+  *pdf = p_uv / (2.0f * kPi * kPi * s);
+  return env_->kind == Environment::Kind::map ? env_->from_uv(uv) : env_->from_uv(uv);
+}
+
+float EnvironmentSampler::pdf(Vec3 dir) const {
+  if (uniform_) return 0.25f * kInvPi;
+  const Vec2 uv = env_->to_uv(dir);
+  const float s = std::sqrt(std::max(0.0f, 1.0f - dir.y * dir.y));
+  if (!(s > 0)) return 0;
+  return dist_.density(uv) / (2.0f * kPi * kPi * s);
+}
+
+Rgb surface_emission(const Scene& scene, const Material& m, Vec2 uv) {
+  if (!m.emissive()) return {};
+  if (!m.emission_texture.valid()) return m.emission;
+  const auto t = scene.textures[size_t(m.emission_texture.index)].lookup(uv);
+  return m.emission * Rgb(t[0], t[1], t[2]);
+}
+
+LightSampler::LightSampler(const Scene& scene, const Accel& accel, bool env_importance) : scene_(scene) {
+  scene_radius_ = accel.bounds_radius();
+  std::vector<float> power;
+  const float disk = kPi * scene_radius_ * scene_radius_;
+  if (!scene.environment.black()) {
+    has_env_ = true;
+    env_ = EnvironmentSampler(scene.environment, env_importance);
+    env_slot_ = 0;
+    // Power through a disk the size of the scene: π r² · ∫ L dω, with the mean radiance.
+    float mean = 0;
+    if (scene.environment.kind == Environment::Kind::map) {
+      const auto a = scene.environment.map->average();
+      mean = luminance(Rgb(a[0], a[1], a[2])) * scene.environment.strength;
+    } else {
+      const int n = 64;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          mean += luminance(scene.environment.eval(square_to_uniform_sphere({(float(i) + 0.5f) / n, (float(j) + 0.5f) / n})));
+      mean /= float(n * n);
+    }
+    power.push_back(disk * 4.0f * kPi * mean);
+  }
+  tri_begin_ = int(power.size());
+  instance_offset_.assign(scene.instances.size(), -1);
+  for (size_t i = 0; i < scene.instances.size(); ++i) {
+    const Instance& in = scene.instances[i];
+    const Mesh& mesh = scene.meshes[size_t(in.mesh)];
+    const Material& mat = scene.materials[size_t(mesh.material)];
+    if (!mat.emissive()) continue;
+    float tex_mean = 1;
+    if (mat.emission_texture.valid()) {
+      const auto a = scene.textures[size_t(mat.emission_texture.index)].average();
+      tex_mean = luminance(Rgb(a[0], a[1], a[2]));
+    }
+    const float radiance = luminance(mat.emission) * tex_mean;
+    instance_offset_[i] = int(triangles_.size());
+    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+      const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
+      EmissiveTriangle tri;
+      tri.p0 = in.to_world.point(mesh.positions[i0]);
+      tri.e1 = in.to_world.point(mesh.positions[i1]) - tri.p0;
+      tri.e2 = in.to_world.point(mesh.positions[i2]) - tri.p0;
+      const Vec3 c = cross(tri.e1, tri.e2);
+      tri.area = 0.5f * length(c);
+      tri.n = tri.area > 0 ? normalize(c) : Vec3{0, 0, 1};
+      if (!mesh.uvs.empty()) tri.uv0 = mesh.uvs[i0], tri.uv1 = mesh.uvs[i1], tri.uv2 = mesh.uvs[i2];
+      tri.material = mesh.material;
+      triangles_.push_back(tri);
+      // Two-sided emitters: π L A per side.
+      power.push_back(tri.area > 0 ? 2.0f * kPi * tri.area * radiance : 0.0f);
+    }
+  }
+  punctual_begin_ = int(power.size());
+  for (const Light& l : scene.lights) {
+    const float I = luminance(l.intensity);
+    switch (l.kind) {
+      case Light::Kind::point: power.push_back(4.0f * kPi * I); break;
+      case Light::Kind::spot: power.push_back(2.0f * kPi * (1.0f - 0.5f * (l.cos_inner + l.cos_outer)) * I); break;
+      case Light::Kind::directional: power.push_back(disk * I); break;
+    }
+  }
+  // Powers of infinite lights (environment, directional) scale with the scene's bounding disk, so a
+  // large floor would starve the local lights of samples. Each group gets half of the samples when
+  // both exist; power decides within a group.
+  double infinite = 0, local = 0;
+  std::vector<bool> is_infinite(power.size(), false);
+  if (env_slot_ >= 0) is_infinite[size_t(env_slot_)] = true;
+  for (size_t i = 0; i < scene.lights.size(); ++i)
+    if (scene.lights[i].kind == Light::Kind::directional) is_infinite[size_t(punctual_begin_) + i] = true;
+  for (size_t i = 0; i < power.size(); ++i) (is_infinite[i] ? infinite : local) += double(power[i]);
+  if (infinite > 0 && local > 0)
+    for (size_t i = 0; i < power.size(); ++i) power[i] = float(double(power[i]) * 0.5 / (is_infinite[i] ? infinite : local));
+  select_ = Distribution1D(std::move(power));
+  if (select_.empty()) select_ = Distribution1D();
+}
+
+bool LightSampler::sample(Vec3 p, float u_select, Vec2 u, LightSample* out) const {
+  if (select_.size() == 0 || select_.empty()) return false;
+  const int k = int(select_.sample_discrete(u_select));
+  const float sel = select_.probability(size_t(k));
+  if (!(sel > 0)) return false;
+  out->selection = sel;
+  if (k == env_slot_) {
+    float pdf = 0;
+    out->wi = env_.sample(u, &pdf);
+    if (!(pdf > 0)) return false;
+    out->pdf = pdf * sel;
+    out->distance = std::numeric_limits<float>::infinity();
+    out->L = scene_.environment.eval(out->wi);
+    return true;
+  }
+  if (k < punctual_begin_) {
+    const EmissiveTriangle& t = triangles_[size_t(k - tri_begin_)];
+    // Uniform on the triangle: the square-root parameterisation.
+    const float su = std::sqrt(u.x);
+    const float b1 = 1.0f - su, b2 = u.y * su, b0 = 1.0f - b1 - b2;
+    const Vec3 q = t.p0 + t.e1 * b1 + t.e2 * b2;
+    const Vec3 d = q - p;
+    const float d2 = length_squared(d);
+    if (!(d2 > 0)) return false;
+    const float dist = std::sqrt(d2);
+    out->wi = d / dist;
+    const float cos_l = std::abs(dot(t.n, out->wi));
+    if (!(cos_l > 0) || !(t.area > 0)) return false;
+    out->distance = dist;
+    out->pdf = sel * d2 / (cos_l * t.area);
+    out->L = surface_emission(scene_, scene_.materials[size_t(t.material)], t.uv0 * b0 + t.uv1 * b1 + t.uv2 * b2);
+    return std::isfinite(out->pdf);
+  }
+  const Light& l = scene_.lights[size_t(k - punctual_begin_)];
+  out->pdf = 0;
+  if (l.kind == Light::Kind::directional) {
+    out->wi = -normalize(l.direction);
+    out->distance = std::numeric_limits<float>::infinity();
+    out->L = l.intensity / sel;
+    return true;
+  }
+  const Vec3 d = l.position - p;
+  const float d2 = length_squared(d);
+  if (!(d2 > 0)) return false;
+  out->distance = std::sqrt(d2);
+  out->wi = d / out->distance;
+  float falloff = 1;
+  if (l.kind == Light::Kind::spot) {
+    // KHR_lights_punctual: a smooth ramp in cos between the outer and inner cone, squared.
+    const float cd = dot(normalize(l.direction), -out->wi);
+    const float scale = 1.0f / std::max(0.001f, l.cos_inner - l.cos_outer);
+    const float a = std::clamp((cd - l.cos_outer) * scale, 0.0f, 1.0f);
+    falloff = a * a;
+    if (!(falloff > 0)) return false;
+  }
+  out->L = l.intensity * (falloff / (d2 * sel));
+  return true;
+}
+
+float LightSampler::pdf_environment(Vec3 dir) const {
+  if (!has_env_) return 0;
+  return select_.probability(size_t(env_slot_)) * env_.pdf(dir);
+}
+
+float LightSampler::pdf_triangle(int k, Vec3 p, Vec3 q, Vec3 n_q) const {
+  const EmissiveTriangle& t = triangles_[size_t(k)];
+  const Vec3 d = q - p;
+  const float d2 = length_squared(d);
+  const float cos_l = std::abs(dot(n_q, d)) / std::sqrt(d2);
+  if (!(cos_l > 0) || !(t.area > 0)) return 0;
+  return select_.probability(size_t(tri_begin_ + k)) * d2 / (cos_l * t.area);
+}
+
+}  // namespace facet

@@ -1,0 +1,86 @@
+// facet/render/lights.h — the lights that next-event estimation samples, and their densities for
+// multiple importance sampling.
+//
+//   EnvironmentSampler   directions from the environment: a 2D piecewise-constant distribution
+//                        over the equirectangular (u, v) of luminance × sin θ (the Jacobian of the
+//                        map), pdf_ω = p(u, v) / (2π² sin θ); or uniform on the sphere
+//   EmissiveTriangle     one world-space triangle of an emissive mesh (an area light)
+//   LightSampler         picks one light in proportion to an estimate of its power (pbrt's power
+//                        light sampler), then a point or direction on it
+//     sample(p, u)       a LightSample: direction, distance, incident radiance (or the delta
+//                        light's I/d² or E), density in solid angle (0 for delta lights)
+//     pdf_environment(ω), pdf_triangle(k, p, q, n_q)   the densities that sample() would have had
+//   surface_emission(scene, material, uv)   emitted radiance of a material at a point
+#pragma once
+
+#include <vector>
+
+#include "facet/render/accel.h"
+#include "facet/sampling/distribution.h"
+#include "facet/scene/scene.h"
+
+namespace facet {
+
+class EnvironmentSampler {
+ public:
+  EnvironmentSampler() = default;
+  // `importance` false: uniform directions (for tests and comparisons).
+  EnvironmentSampler(const Environment& env, bool importance);
+  Vec3 sample(Vec2 u, float* pdf) const;
+  float pdf(Vec3 dir) const;
+  bool uniform() const { return uniform_; }
+
+ private:
+  const Environment* env_ = nullptr;
+  bool uniform_ = true;
+  Distribution2D dist_;
+};
+
+struct EmissiveTriangle {
+  Vec3 p0, e1, e2;      // p0 and the two edges, world space
+  Vec3 n;               // unit normal
+  float area = 0;
+  Vec2 uv0, uv1, uv2;
+  int material = 0;
+};
+
+struct LightSample {
+  Vec3 wi;               // unit, towards the light
+  float distance = 0;    // to the light point; infinity for the environment and directional lights
+  Rgb L;                 // radiance arriving along −wi (delta lights: I/d², or E)
+  float pdf = 0;         // solid-angle density, selection included; 0 for a delta light
+  float selection = 0;   // the probability of the chosen light
+  bool delta() const { return pdf == 0; }
+};
+
+Rgb surface_emission(const Scene& scene, const Material& m, Vec2 uv);
+
+class LightSampler {
+ public:
+  LightSampler(const Scene& scene, const Accel& accel, bool env_importance);
+  bool empty() const { return select_.size() == 0; }
+  // Point p sees the light; u in [0, 1)³ (select, then two for the point). False: no sample.
+  bool sample(Vec3 p, float u_select, Vec2 u, LightSample* out) const;
+  float pdf_environment(Vec3 dir) const;
+  float pdf_triangle(int k, Vec3 p, Vec3 q, Vec3 n_q) const;
+  // The area-light index of a mesh triangle, or −1 if it is not sampled as a light.
+  int triangle_light(int instance, int prim) const {
+    if (instance < 0 || instance_offset_[size_t(instance)] < 0) return -1;
+    return instance_offset_[size_t(instance)] + prim;
+  }
+  const EnvironmentSampler& environment() const { return env_; }
+  size_t triangle_count() const { return triangles_.size(); }
+
+ private:
+  const Scene& scene_;
+  EnvironmentSampler env_;
+  bool has_env_ = false;
+  std::vector<EmissiveTriangle> triangles_;
+  std::vector<int> instance_offset_;  // first triangle light of each instance, −1 if none
+  // Light order in the selection distribution: [environment], triangles, punctual lights.
+  Distribution1D select_;
+  int env_slot_ = -1, tri_begin_ = 0, punctual_begin_ = 0;
+  float scene_radius_ = 1;
+};
+
+}  // namespace facet

@@ -1,0 +1,41 @@
+// facet/scene/load.h — scene files: facet's JSON scenes (docs/scene-format.md), glTF 2.0
+// (.gltf, .glb) and Wavefront OBJ (+ MTL).
+//
+//   load_scene(path)          by extension; the camera is framed automatically where the file
+//                             has none; every error is one InputError line naming the file and
+//                             the place (JSON pointer, glTF object, OBJ line)
+//   load_json_scene(path)     a facet scene, with its "render" defaults
+//   append_gltf(path, T, s)   a glTF's default scene, placed by T, into s (meshes, instances,
+//                             materials, textures; its first camera and KHR_lights_punctual
+//                             lights when `take_camera_and_lights`)
+//   append_obj(path, T, s)    an OBJ's triangles and MTL materials, placed by T, into s
+//   frame_camera(s)           a perspective camera looking at the bounds from +z
+#pragma once
+
+#include <string>
+
+#include "facet/math/transform.h"
+#include "facet/scene/scene.h"
+
+namespace facet {
+
+// A scene file's suggestions for the render; zero or empty where the file says nothing.
+struct RenderHints {
+  int width = 0, height = 0, spp = 0, max_depth = -1;
+  std::string filter;
+};
+
+struct LoadedScene {
+  Scene scene;
+  RenderHints hints;
+  bool has_camera = false;
+};
+
+LoadedScene load_scene(const std::string& path);
+LoadedScene load_json_scene(const std::string& path);
+// Returns whether the glTF supplied a camera.
+bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, bool take_camera_and_lights);
+void append_obj(const std::string& path, const Affine& to_world, Scene& scene);
+void frame_camera(Scene& scene);
+
+}  // namespace facet

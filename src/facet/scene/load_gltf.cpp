@@ -1,0 +1,385 @@
+// facet/scene/load_gltf.cpp — glTF 2.0 (.gltf and .glb) through tinygltf. The mapping of glTF
+// materials onto the Disney parameters is documented in docs/scene-format.md ("glTF"): what is
+// exact, what is approximate, what is ignored.
+#include <cmath>
+#include <map>
+
+#include <fmt/format.h>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wshadow"
+#include <tiny_gltf.h>
+#pragma GCC diagnostic pop
+
+#include "facet/error.h"
+#include "facet/math/numeric.h"
+#include "facet/scene/load.h"
+
+namespace facet {
+
+namespace {
+
+struct GltfLoader {
+  const std::string& path;
+  const tinygltf::Model& model;
+  Scene& scene;
+  int material_base = 0;
+  std::map<std::tuple<int, bool>, int> textures;       // (glTF texture, sRGB) → Scene::textures
+  std::map<std::pair<int, int>, int> primitive_meshes;  // (mesh, primitive) → Scene::meshes
+  bool camera_found = false;
+  bool take_camera_and_lights = false;
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw InputError(fmt::format("{}: {}: {}", path, where, what));
+  }
+
+  // An accessor's elements as floats (components 1–4), normalised integers converted as glTF says.
+  std::vector<std::array<float, 4>> read_floats(int index, int components, const std::string& where) const {
+    if (index < 0 || index >= int(model.accessors.size())) fail(where, fmt::format("accessor {} does not exist", index));
+    const tinygltf::Accessor& a = model.accessors[size_t(index)];
+    const std::string at = fmt::format("{} (accessor {})", where, index);
+    if (a.sparse.isSparse) fail(at, "sparse accessors are not supported");
+    const int n = tinygltf::GetNumComponentsInType(uint32_t(a.type));
+    if (n != components) fail(at, fmt::format("expected {} components, found {}", components, n));
+    std::vector<std::array<float, 4>> out(a.count, std::array<float, 4>{0, 0, 0, 0});
+    if (a.bufferView < 0) return out;  // all zeros, as the spec says
+    const auto [base, stride] = view(a, at);
+    for (size_t i = 0; i < a.count; ++i) {
+      const unsigned char* p = base + i * stride;
+      for (int c = 0; c < n; ++c) {
+        float v = 0;
+        switch (a.componentType) {
+          case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p + 4 * c, 4); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = float(p[c]) / 255.0f; break;
+          case TINYGLTF_COMPONENT_TYPE_BYTE: v = std::max(float(int8_t(p[c])) / 127.0f, -1.0f); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            uint16_t s;
+            std::memcpy(&s, p + 2 * c, 2);
+            v = float(s) / 65535.0f;
+            break;
+          }
+          case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            int16_t s;
+            std::memcpy(&s, p + 2 * c, 2);
+            v = std::max(float(s) / 32767.0f, -1.0f);
+            break;
+          }
+          default: fail(at, fmt::format("component type {} is not a float or normalised integer", a.componentType));
+        }
+        if (!std::isfinite(v)) fail(at, fmt::format("element {} is NaN or infinite", i));
+        out[i][size_t(c)] = v;
+      }
+    }
+    return out;
+  }
+
+  // Base pointer and stride of an accessor, with every byte it reads checked against its buffer.
+  std::pair<const unsigned char*, size_t> view(const tinygltf::Accessor& a, const std::string& at) const {
+    if (a.bufferView >= int(model.bufferViews.size())) fail(at, "buffer view does not exist");
+    const tinygltf::BufferView& bv = model.bufferViews[size_t(a.bufferView)];
+    if (bv.buffer < 0 || bv.buffer >= int(model.buffers.size())) fail(at, "buffer does not exist");
+    const tinygltf::Buffer& buf = model.buffers[size_t(bv.buffer)];
+    const int stride_i = a.ByteStride(bv);
+    if (stride_i <= 0) fail(at, "invalid byte stride");
+    const size_t stride = size_t(stride_i);
+    const size_t elem = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType))) *
+                        size_t(tinygltf::GetNumComponentsInType(uint32_t(a.type)));
+    const size_t start = bv.byteOffset + a.byteOffset;
+    if (a.count > 0) {
+      const size_t last = start + (a.count - 1) * stride + elem;
+      if (bv.byteOffset + bv.byteLength > buf.data.size() || last > bv.byteOffset + bv.byteLength || last < start)
+        fail(at, fmt::format("reads past the end of its buffer ({} bytes)", buf.data.size()));
+    }
+    return {buf.data.data() + start, stride};
+  }
+
+  std::vector<uint32_t> read_indices(int index, size_t vertex_count, const std::string& where) const {
+    const tinygltf::Accessor& a = model.accessors.at(size_t(index));
+    const std::string at = fmt::format("{} (accessor {})", where, index);
+    if (a.sparse.isSparse) fail(at, "sparse accessors are not supported");
+    if (a.type != TINYGLTF_TYPE_SCALAR || a.bufferView < 0) fail(at, "indices must be a scalar accessor with a buffer view");
+    const auto [base, stride] = view(a, at);
+    std::vector<uint32_t> out(a.count);
+    for (size_t i = 0; i < a.count; ++i) {
+      const unsigned char* p = base + i * stride;
+      uint32_t v = 0;
+      switch (a.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = p[0]; break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          uint16_t s;
+          std::memcpy(&s, p, 2);
+          v = s;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&v, p, 4); break;
+        default: fail(at, "indices must be unsigned byte, short or int");
+      }
+      if (v >= vertex_count) fail(at, fmt::format("index {} is past the {} vertices", v, vertex_count));
+      out[i] = v;
+    }
+    return out;
+  }
+
+  int texture(int index, bool srgb, const std::string& where) {
+    if (index < 0) return -1;
+    if (index >= int(model.textures.size())) fail(where, fmt::format("texture {} does not exist", index));
+    const auto key = std::make_tuple(index, srgb);
+    if (const auto it = textures.find(key); it != textures.end()) return it->second;
+    const tinygltf::Texture& t = model.textures[size_t(index)];
+    if (t.source < 0 || t.source >= int(model.images.size())) fail(where, fmt::format("texture {} has no image", index));
+    const tinygltf::Image& img = model.images[size_t(t.source)];
+    const std::string at = fmt::format("images[{}] ('{}')", t.source, img.name.empty() ? img.uri : img.name);
+    if (img.width <= 0 || img.height <= 0 || img.image.empty()) fail(at, "the image could not be decoded");
+    if (img.bits != 8 && img.bits != 16) fail(at, fmt::format("{} bits per channel is not supported", img.bits));
+    if (img.image.size() < size_t(img.width) * size_t(img.height) * size_t(img.component) * size_t(img.bits / 8))
+      fail(at, "the decoded image is shorter than its size");
+    Texture tex = texture_from_pixels(img.image.data(), img.width, img.height, img.component, img.bits, srgb);
+    if (t.sampler >= 0 && t.sampler < int(model.samplers.size())) {
+      const tinygltf::Sampler& s = model.samplers[size_t(t.sampler)];
+      const auto wrap = [](int w) {
+        return w == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE ? Wrap::clamp_to_edge
+               : w == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? Wrap::mirrored_repeat : Wrap::repeat;
+      };
+      tex.wrap_s = wrap(s.wrapS), tex.wrap_t = wrap(s.wrapT);
+      tex.nearest = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    }
+    scene.textures.push_back(std::move(tex));
+    const int id = int(scene.textures.size()) - 1;
+    textures[key] = id;
+    return id;
+  }
+
+  static double number(const tinygltf::Value& obj, const char* key, double fallback) {
+    if (!obj.IsObject() || !obj.Has(key)) return fallback;
+    const tinygltf::Value& v = obj.Get(key);
+    return v.IsNumber() || v.IsInt() ? v.GetNumberAsDouble() : fallback;
+  }
+  static std::vector<double> numbers(const tinygltf::Value& obj, const char* key) {
+    std::vector<double> out;
+    if (!obj.IsObject() || !obj.Has(key) || !obj.Get(key).IsArray()) return out;
+    const tinygltf::Value& a = obj.Get(key);
+    for (size_t i = 0; i < a.ArrayLen(); ++i) out.push_back(a.Get(int(i)).GetNumberAsDouble());
+    return out;
+  }
+
+  void materials() {
+    material_base = int(scene.materials.size());
+    for (size_t i = 0; i < model.materials.size(); ++i) {
+      const tinygltf::Material& g = model.materials[i];
+      const std::string at = fmt::format("materials[{}] ('{}')", i, g.name);
+      const auto& pbr = g.pbrMetallicRoughness;
+      Material m;
+      m.spec.name = g.name.empty() ? fmt::format("gltf material {}", i) : g.name;
+      DisneyMaterial& d = m.spec.material;
+      const auto unit = [&](double v, const char* what) {
+        if (!std::isfinite(v) || v < 0 || v > 1) fail(at, fmt::format("{} {} is not in [0, 1]", what, v));
+        return float(v);
+      };
+      if (pbr.baseColorFactor.size() >= 3)
+        d.base_color = {unit(pbr.baseColorFactor[0], "baseColorFactor"), unit(pbr.baseColorFactor[1], "baseColorFactor"),
+                        unit(pbr.baseColorFactor[2], "baseColorFactor")};
+      d.metallic = unit(pbr.metallicFactor, "metallicFactor");
+      d.roughness = unit(pbr.roughnessFactor, "roughnessFactor");  // α = r² in both
+      m.base_color_texture.index = texture(pbr.baseColorTexture.index, true, at);
+      m.metallic_roughness_texture.index = texture(pbr.metallicRoughnessTexture.index, false, at);
+      m.normal_texture.index = texture(g.normalTexture.index, false, at);
+      m.normal_scale = float(g.normalTexture.scale);
+      m.emission_texture.index = texture(g.emissiveTexture.index, true, at);
+      if (g.emissiveFactor.size() == 3) m.emission = Rgb(float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2]));
+      const auto ext = [&](const char* name) -> const tinygltf::Value* {
+        const auto it = g.extensions.find(name);
+        return it == g.extensions.end() ? nullptr : &it->second;
+      };
+      if (const auto* e = ext("KHR_materials_emissive_strength")) m.emission = m.emission * float(number(*e, "emissiveStrength", 1.0));
+      // Dielectric F0 = ((ior − 1)/(ior + 1))² · specularFactor · specularColorFactor; Disney's is
+      // 0.08 · specular, tinted by specularTint towards the base colour.
+      double f0 = 0.04;
+      if (const auto* e = ext("KHR_materials_ior")) {
+        const double ior = number(*e, "ior", 1.5);
+        f0 = ior >= 1 ? std::pow((ior - 1) / (ior + 1), 2.0) : 0.04;
+      }
+      if (const auto* e = ext("KHR_materials_specular")) {
+        const auto c = numbers(*e, "specularColorFactor");
+        const double lum = c.size() == 3 ? 0.3 * c[0] + 0.6 * c[1] + 0.1 * c[2] : 1.0;
+        f0 *= number(*e, "specularFactor", 1.0) * lum;
+      }
+      d.specular = float(std::clamp(f0 / 0.08, 0.0, 1.0));
+      if (const auto* e = ext("KHR_materials_clearcoat")) {
+        // glTF's coat is a full GGX layer of coverage clearcoatFactor; Disney's is GTR1 scaled
+        // by 0.25 with α = mix(0.1, 0.001, gloss). Gloss is set so the two α agree.
+        d.clearcoat = std::clamp(float(number(*e, "clearcoatFactor", 0.0)), 0.0f, 1.0f);
+        const double r = number(*e, "clearcoatRoughnessFactor", 0.0);
+        d.clearcoat_gloss = float(std::clamp((0.1 - r * r) / 0.099, 0.0, 1.0));
+      }
+      if (const auto* e = ext("KHR_materials_sheen")) {
+        const auto c = numbers(*e, "sheenColorFactor");
+        if (c.size() == 3) {
+          const double mx = std::max({c[0], c[1], c[2]}), mn = std::min({c[0], c[1], c[2]});
+          d.sheen = float(std::clamp(mx, 0.0, 1.0));
+          d.sheen_tint = mx > 0 ? float(std::clamp((mx - mn) / mx, 0.0, 1.0)) : 0.0f;  // chroma → tint
+        }
+      }
+      if (const auto* e = ext("KHR_materials_anisotropy"))
+        d.anisotropic = std::clamp(float(number(*e, "anisotropyStrength", 0.0)), 0.0f, 1.0f);
+      if (!is_finite(m.emission) || min_component(m.emission) < 0) fail(at, "emission is negative or NaN");
+      scene.materials.push_back(std::move(m));
+    }
+  }
+
+  int primitive_mesh(int mesh_index, int prim_index) {
+    const auto key = std::make_pair(mesh_index, prim_index);
+    if (const auto it = primitive_meshes.find(key); it != primitive_meshes.end()) return it->second;
+    const tinygltf::Primitive& p = model.meshes[size_t(mesh_index)].primitives[size_t(prim_index)];
+    const std::string at = fmt::format("meshes[{}].primitives[{}]", mesh_index, prim_index);
+    if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) return primitive_meshes[key] = -1;  // points, lines, strips: not surfaces facet renders
+    const auto attr = [&](const char* name) {
+      const auto it = p.attributes.find(name);
+      return it == p.attributes.end() ? -1 : it->second;
+    };
+    if (attr("POSITION") < 0) fail(at, "has no POSITION");
+    Mesh m;
+    m.name = model.meshes[size_t(mesh_index)].name;
+    for (const auto& v : read_floats(attr("POSITION"), 3, at + ".POSITION")) m.positions.push_back({v[0], v[1], v[2]});
+    const auto same_count = [&](size_t n, const char* what) {
+      if (n != m.positions.size()) fail(at, fmt::format("{} has {} elements for {} positions", what, n, m.positions.size()));
+    };
+    if (attr("NORMAL") >= 0) {
+      for (const auto& v : read_floats(attr("NORMAL"), 3, at + ".NORMAL")) m.normals.push_back({v[0], v[1], v[2]});
+      same_count(m.normals.size(), "NORMAL");
+    }
+    if (attr("TEXCOORD_0") >= 0) {
+      for (const auto& v : read_floats(attr("TEXCOORD_0"), 2, at + ".TEXCOORD_0")) m.uvs.push_back({v[0], v[1]});
+      same_count(m.uvs.size(), "TEXCOORD_0");
+    }
+    if (attr("TANGENT") >= 0 && !m.normals.empty()) {
+      m.tangents = read_floats(attr("TANGENT"), 4, at + ".TANGENT");
+      same_count(m.tangents.size(), "TANGENT");
+    }
+    if (p.indices >= 0) {
+      m.indices = read_indices(p.indices, m.positions.size(), at + ".indices");
+    } else {
+      for (uint32_t i = 0; i < m.positions.size(); ++i) m.indices.push_back(i);
+    }
+    if (m.indices.size() % 3 != 0) fail(at, fmt::format("{} indices is not a whole number of triangles", m.indices.size()));
+    if (p.material >= int(model.materials.size())) fail(at, fmt::format("material {} does not exist", p.material));
+    if (p.material >= 0) {
+      m.material = material_base + p.material;
+    } else {
+      m.material = int(scene.materials.size());
+      scene.add_material("gltf default", DisneyMaterial{Rgb(1.0f), 1, 0, 0.5f, 1.0f});  // the spec's default: metallic 1, roughness 1
+    }
+    // glTF's flat shading where normals are missing is what Mesh does without normals.
+    scene.meshes.push_back(std::move(m));
+    return primitive_meshes[key] = int(scene.meshes.size()) - 1;
+  }
+
+  static Affine local_transform(const tinygltf::Node& n) {
+    if (n.matrix.size() == 16) {
+      Affine a;  // glTF matrices are column-major
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) a.m[size_t(r)][size_t(c)] = float(n.matrix[size_t(4 * c + r)]);
+      return a;
+    }
+    Affine t;
+    if (n.scale.size() == 3) t = Affine::scale({float(n.scale[0]), float(n.scale[1]), float(n.scale[2])});
+    if (n.rotation.size() == 4) {
+      const double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
+      const double len = std::sqrt(x * x + y * y + z * z + w * w);
+      if (len > 0) t = Affine::from_quaternion(float(x / len), float(y / len), float(z / len), float(w / len)) * t;
+    }
+    if (n.translation.size() == 3) t = Affine::translate({float(n.translation[0]), float(n.translation[1]), float(n.translation[2])}) * t;
+    return t;
+  }
+
+  void node(int index, const Affine& parent, int depth) {
+    if (index < 0 || index >= int(model.nodes.size())) fail("nodes", fmt::format("node {} does not exist", index));
+    if (depth > 256) fail(fmt::format("nodes[{}]", index), "the node hierarchy is deeper than 256 (a cycle?)");
+    const tinygltf::Node& n = model.nodes[size_t(index)];
+    const Affine world = parent * local_transform(n);
+    if (n.mesh >= 0) {
+      if (n.mesh >= int(model.meshes.size())) fail(fmt::format("nodes[{}]", index), fmt::format("mesh {} does not exist", n.mesh));
+      for (size_t p = 0; p < model.meshes[size_t(n.mesh)].primitives.size(); ++p) {
+        const int m = primitive_mesh(n.mesh, int(p));
+        if (m >= 0) scene.instances.push_back({m, world});
+      }
+    }
+    if (take_camera_and_lights && n.camera >= 0 && !camera_found && n.camera < int(model.cameras.size())) {
+      const tinygltf::Camera& c = model.cameras[size_t(n.camera)];
+      Camera& cam = scene.camera;
+      cam.position = world.point({0, 0, 0});
+      cam.look_at = cam.position + normalize(world.vector({0, 0, -1}));
+      cam.up = normalize(world.vector({0, 1, 0}));
+      if (c.type == "orthographic") {
+        cam.kind = Camera::Kind::orthographic;
+        cam.ortho_height = float(2 * c.orthographic.ymag);
+      } else {
+        cam.kind = Camera::Kind::perspective;
+        cam.fov_deg = float(c.perspective.yfov * 180.0 / kPi);
+      }
+      camera_found = true;
+    }
+    if (take_camera_and_lights) {
+      const auto it = n.extensions.find("KHR_lights_punctual");
+      if (it != n.extensions.end() && it->second.Has("light")) {
+        const int li = it->second.Get("light").GetNumberAsInt();
+        if (li < 0 || li >= int(model.lights.size())) fail(fmt::format("nodes[{}]", index), fmt::format("light {} does not exist", li));
+        const tinygltf::Light& g = model.lights[size_t(li)];
+        Light l;
+        const Rgb color = g.color.size() == 3 ? Rgb(float(g.color[0]), float(g.color[1]), float(g.color[2])) : Rgb(1.0f);
+        l.intensity = color * float(g.intensity);
+        l.position = world.point({0, 0, 0});
+        l.direction = normalize(world.vector({0, 0, -1}));
+        if (g.type == "directional") l.kind = Light::Kind::directional;
+        else if (g.type == "spot") {
+          l.kind = Light::Kind::spot;
+          l.cos_inner = float(std::cos(g.spot.innerConeAngle));
+          l.cos_outer = float(std::cos(g.spot.outerConeAngle));
+        } else l.kind = Light::Kind::point;
+        scene.lights.push_back(l);
+      }
+    }
+    for (int child : n.children) node(child, world, depth + 1);
+  }
+};
+
+}  // namespace
+
+bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, bool take_camera_and_lights) {
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  const bool binary = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 || path.compare(path.size() - 4, 4, ".GLB") == 0);
+  bool ok = false;
+  try {
+    ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  } catch (const std::exception& e) {
+    err = e.what();
+  }
+  if (!ok) {
+    std::string msg = err.empty() ? "cannot be read as glTF 2.0" : err;
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    while (!msg.empty() && msg.back() == ' ') msg.pop_back();
+    throw InputError(fmt::format("{}: {}", path, msg));
+  }
+  GltfLoader g{path, model, scene, 0, {}, {}};
+  g.take_camera_and_lights = take_camera_and_lights;
+  g.materials();
+  const int scene_index = model.defaultScene >= 0 ? model.defaultScene : 0;
+  if (model.scenes.empty()) {
+    // No scene: every root node (a node that is nobody's child).
+    std::vector<bool> child(model.nodes.size(), false);
+    for (const auto& n : model.nodes)
+      for (int c : n.children)
+        if (c >= 0 && c < int(child.size())) child[size_t(c)] = true;
+    for (size_t i = 0; i < model.nodes.size(); ++i)
+      if (!child[i]) g.node(int(i), to_world, 0);
+  } else {
+    if (scene_index >= int(model.scenes.size())) throw InputError(fmt::format("{}: scene {} does not exist", path, scene_index));
+    for (int n : model.scenes[size_t(scene_index)].nodes) g.node(n, to_world, 0);
+  }
+  return g.camera_found;
+}
+
+}  // namespace facet

@@ -1,0 +1,252 @@
+// facet/scene/scene.cpp — see scene.h.
+#include "facet/scene/scene.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "facet/error.h"
+#include "facet/math/numeric.h"
+
+namespace facet {
+
+Ray Camera::generate(float fx, float fy, float image_aspect) const {
+  const float a = aspect > 0 ? aspect : image_aspect;
+  const Vec3 forward = normalize(look_at - position);
+  const Vec3 right = normalize(cross(forward, up));
+  const Vec3 true_up = cross(right, forward);
+  const float sx = 2.0f * fx - 1.0f, sy = 1.0f - 2.0f * fy;
+  if (kind == Kind::orthographic) {
+    const float h = 0.5f * ortho_height;
+    return {position + right * (sx * h * a) + true_up * (sy * h), forward};
+  }
+  const float h = std::tan(0.5f * fov_deg * kPi / 180.0f);
+  return {position, normalize(forward + right * (sx * h * a) + true_up * (sy * h))};
+}
+
+void Mesh::compute_tangents() {
+  if (!tangents.empty() || uvs.empty() || normals.empty()) return;
+  std::vector<Vec3> tan(positions.size()), bit(positions.size());
+  for (size_t t = 0; t + 2 < indices.size(); t += 3) {
+    const uint32_t i0 = indices[t], i1 = indices[t + 1], i2 = indices[t + 2];
+    const Vec3 e1 = positions[i1] - positions[i0], e2 = positions[i2] - positions[i0];
+    const float du1 = uvs[i1].x - uvs[i0].x, dv1 = uvs[i1].y - uvs[i0].y;
+    const float du2 = uvs[i2].x - uvs[i0].x, dv2 = uvs[i2].y - uvs[i0].y;
+    const float det = du1 * dv2 - du2 * dv1;
+    if (!(std::abs(det) > 1e-20f)) continue;
+    const float r = 1.0f / det;
+    const Vec3 sdir = (e1 * dv2 - e2 * dv1) * r, tdir = (e2 * du1 - e1 * du2) * r;
+    if (!is_finite(sdir) || !is_finite(tdir)) continue;
+    for (uint32_t i : {i0, i1, i2}) tan[i] = tan[i] + sdir, bit[i] = bit[i] + tdir;
+  }
+  tangents.resize(positions.size());
+  for (size_t i = 0; i < positions.size(); ++i) {
+    const Vec3 n = normals[i];
+    Vec3 t = tan[i] - n * dot(n, tan[i]);
+    if (!(length_squared(t) > 1e-20f)) {
+      // No UV gradient here: any tangent orthogonal to n.
+      t = std::abs(n.x) < 0.9f ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0});
+    }
+    t = normalize(t);
+    // glTF: bitangent = cross(normal, tangent.xyz) * w.
+    const float w = dot(cross(n, t), bit[i]) < 0 ? -1.0f : 1.0f;
+    tangents[i] = {t.x, t.y, t.z, w};
+  }
+}
+
+Vec2 Environment::to_uv(Vec3 d) const {
+  float u = 0.5f + std::atan2(d.x, -d.z) * (0.5f * kInvPi) - rotation_deg / 360.0f;
+  u -= std::floor(u);
+  const float v = std::acos(std::clamp(d.y, -1.0f, 1.0f)) * kInvPi;
+  return {u, v};
+}
+
+Vec3 Environment::from_uv(Vec2 uv) const {
+  const float phi = (uv.x + rotation_deg / 360.0f - 0.5f) * 2.0f * kPi, theta = uv.y * kPi;
+  const float s = std::sin(theta);
+  return {s * std::sin(phi), std::cos(theta), -s * std::cos(phi)};
+}
+
+// A smooth sky: horizon colour blending to the zenith colour with √(elevation), a darker ground
+// below the horizon, continuous everywhere so that light sampling has low variance.
+Rgb Environment::eval(Vec3 d) const {
+  switch (kind) {
+    case Kind::uniform:
+      return color * strength;
+    case Kind::sky:
+      if (d.y >= 0) return mix(horizon, zenith, std::sqrt(d.y)) * strength;
+      return mix(horizon, ground, std::min(1.0f, -8.0f * d.y)) * strength;
+    case Kind::map:
+    default: {
+      const auto t = map->lookup(to_uv(d));
+      return Rgb(std::max(0.0f, t[0]), std::max(0.0f, t[1]), std::max(0.0f, t[2])) * strength;
+    }
+  }
+}
+
+bool Environment::black() const {
+  if (!(strength > 0)) return true;
+  if (kind == Kind::uniform) return !(max_component(color) > 0);
+  if (kind == Kind::sky) return !(max_component(zenith) > 0 || max_component(horizon) > 0 || max_component(ground) > 0);
+  const auto a = map->average();
+  return !(std::max({a[0], a[1], a[2]}) > 0);
+}
+
+int Scene::add_material(const std::string& name, const DisneyMaterial& m, Rgb emission) {
+  Material mat;
+  mat.spec = {name, m, {}};
+  mat.emission = emission;
+  materials.push_back(std::move(mat));
+  return static_cast<int>(materials.size()) - 1;
+}
+
+void Scene::add_mesh(Mesh mesh, const Affine& to_world) {
+  meshes.push_back(std::move(mesh));
+  instances.push_back({static_cast<int>(meshes.size()) - 1, to_world});
+}
+
+void Scene::finalize(const std::string& source) {
+  if (materials.empty()) add_material("default", DisneyMaterial{});
+  const auto check_material = [&](int m, const std::string& what) {
+    if (m < 0 || m >= int(materials.size()))
+      throw InputError(fmt::format("{}: {} refers to material {} of {}", source, what, m, materials.size()));
+  };
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    Mesh& m = meshes[i];
+    const std::string what = fmt::format("mesh {} ('{}')", i, m.name);
+    check_material(m.material, what);
+    if (m.indices.size() % 3 != 0) throw InputError(fmt::format("{}: {} has {} indices, not a multiple of 3", source, what, m.indices.size()));
+    for (uint32_t k : m.indices)
+      if (k >= m.positions.size()) throw InputError(fmt::format("{}: {} has index {} past its {} vertices", source, what, k, m.positions.size()));
+    for (const Vec3& p : m.positions)
+      if (!is_finite(p)) throw InputError(fmt::format("{}: {} has a NaN or infinite vertex position", source, what));
+    if (!m.normals.empty() && m.normals.size() != m.positions.size()) throw InputError(fmt::format("{}: {} has {} normals for {} vertices", source, what, m.normals.size(), m.positions.size()));
+    if (!m.uvs.empty() && m.uvs.size() != m.positions.size()) throw InputError(fmt::format("{}: {} has {} UVs for {} vertices", source, what, m.uvs.size(), m.positions.size()));
+    if (!m.tangents.empty() && m.tangents.size() != m.positions.size()) throw InputError(fmt::format("{}: {} has {} tangents for {} vertices", source, what, m.tangents.size(), m.positions.size()));
+    for (Vec3& n : m.normals) {
+      const float l = length(n);
+      n = l > 0 && std::isfinite(l) ? n / l : Vec3{0, 0, 0};  // zero: use the geometric normal there
+    }
+    m.compute_tangents();
+  }
+  for (size_t i = 0; i < instances.size(); ++i) {
+    const Instance& in = instances[i];
+    if (in.mesh < 0 || in.mesh >= int(meshes.size())) throw InputError(fmt::format("{}: instance {} refers to mesh {} of {}", source, i, in.mesh, meshes.size()));
+    for (const auto& row : in.to_world.m)
+      for (float v : row)
+        if (!std::isfinite(v)) throw InputError(fmt::format("{}: instance {} has a NaN or infinite transform", source, i));
+    if (!(std::abs(in.to_world.determinant()) > 0)) throw InputError(fmt::format("{}: instance {} has a singular transform", source, i));
+  }
+  for (size_t i = 0; i < spheres.size(); ++i) {
+    check_material(spheres[i].material, fmt::format("sphere {}", i));
+    if (!is_finite(spheres[i].center) || !(spheres[i].radius > 0) || !std::isfinite(spheres[i].radius))
+      throw InputError(fmt::format("{}: sphere {} needs a finite centre and a positive radius", source, i));
+  }
+  for (size_t i = 0; i < materials.size(); ++i) {
+    const Material& m = materials[i];
+    for (const TextureSlot* t : {&m.base_color_texture, &m.metallic_roughness_texture, &m.normal_texture, &m.emission_texture})
+      if (t->index >= int(textures.size())) throw InputError(fmt::format("{}: material {} ('{}') refers to texture {} of {}", source, i, m.spec.name, t->index, textures.size()));
+    if (!is_finite(m.emission) || min_component(m.emission) < 0) throw InputError(fmt::format("{}: material {} ('{}') has a negative or NaN emission", source, i, m.spec.name));
+  }
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const Light& l = lights[i];
+    if (!is_finite(l.intensity) || min_component(l.intensity) < 0 || !is_finite(l.position) || !is_finite(l.direction) ||
+        !(length_squared(l.direction) > 0))
+      throw InputError(fmt::format("{}: light {} needs a finite position, a non-zero direction and a non-negative intensity", source, i));
+  }
+  const Camera& c = camera;
+  if (!is_finite(c.position) || !is_finite(c.look_at) || !is_finite(c.up) || !(length_squared(c.look_at - c.position) > 0) ||
+      !(length_squared(cross(c.look_at - c.position, c.up)) > 0))
+    throw InputError(fmt::format("{}: the camera needs distinct position and look_at and an up vector not along the view", source));
+  if (c.kind == Camera::Kind::perspective && !(c.fov_deg > 0 && c.fov_deg < 180)) throw InputError(fmt::format("{}: camera fov {} is not in (0, 180) degrees", source, c.fov_deg));
+  if (c.kind == Camera::Kind::orthographic && !(c.ortho_height > 0 && std::isfinite(c.ortho_height))) throw InputError(fmt::format("{}: orthographic camera height {} is not positive", source, c.ortho_height));
+  const Environment& e = environment;
+  if (!std::isfinite(e.strength) || e.strength < 0 || !std::isfinite(e.rotation_deg)) throw InputError(fmt::format("{}: environment strength must be finite and ≥ 0, rotation finite", source));
+  if (e.kind == Environment::Kind::map && (!e.map || e.map->width <= 0)) throw InputError(fmt::format("{}: environment map is missing", source));
+}
+
+Scene default_scene() {
+  Scene s;
+  s.camera.position = {0.0f, 2.2f, 10.5f};
+  s.camera.look_at = {0.0f, 1.25f, 0.0f};
+  s.camera.fov_deg = 30;
+  s.environment.kind = Environment::Kind::sky;
+
+  auto add = [&](const char* name, DisneyMaterial m) { return s.add_material(name, m); };
+  // Row 0 (top): gold, metallic 1; row 1: red dielectric; roughness 0 … 1 across.
+  const int columns = 6;
+  for (int row = 0; row < 2; ++row) {
+    for (int c = 0; c < columns; ++c) {
+      DisneyMaterial m;
+      m.roughness = float(c) / float(columns - 1);
+      m.metallic = row == 0 ? 1.0f : 0.0f;
+      m.base_color = row == 0 ? Rgb(1.0f, 0.71f, 0.29f) : Rgb(0.65f, 0.05f, 0.04f);
+      const int id = add(row == 0 ? "gold" : "red plastic", m);
+      s.spheres.push_back({{(float(c) - 2.5f) * 1.05f, 2.55f - 1.05f * float(row), 0.0f}, 0.45f, id});
+    }
+  }
+  // Row 2: the other lobes.
+  DisneyMaterial cc;
+  cc.base_color = {0.05f, 0.15f, 0.6f}, cc.roughness = 0.6f, cc.clearcoat = 1.0f;
+  DisneyMaterial sheen;
+  sheen.base_color = {0.35f, 0.08f, 0.3f}, sheen.roughness = 1.0f, sheen.sheen = 1.0f;
+  DisneyMaterial ss;
+  ss.base_color = {0.9f, 0.6f, 0.45f}, ss.roughness = 0.5f, ss.subsurface = 1.0f;
+  DisneyMaterial aniso;
+  aniso.base_color = {0.9f, 0.9f, 0.9f}, aniso.metallic = 1.0f, aniso.roughness = 0.35f, aniso.anisotropic = 1.0f;
+  DisneyMaterial tint;
+  tint.base_color = {0.2f, 0.6f, 0.2f}, tint.roughness = 0.3f, tint.specular = 1.0f, tint.specular_tint = 1.0f;
+  DisneyMaterial white;
+  white.base_color = Rgb(0.8f), white.roughness = 1.0f;
+  const std::pair<const char*, DisneyMaterial> row2[] = {{"clearcoat", cc}, {"sheen", sheen}, {"subsurface", ss},
+                                                         {"anisotropic", aniso}, {"specular tint", tint}, {"white rough", white}};
+  for (int c = 0; c < columns; ++c)
+    s.spheres.push_back({{(float(c) - 2.5f) * 1.05f, 0.45f, 0.0f}, 0.45f, add(row2[c].first, row2[c].second)});
+
+  // The ground: a large grey quad at y = 0.
+  DisneyMaterial floor;
+  floor.base_color = Rgb(0.35f), floor.roughness = 0.7f;
+  Mesh ground;
+  ground.name = "floor";
+  const float g = 40.0f;
+  ground.positions = {{-g, 0, -g}, {g, 0, -g}, {g, 0, g}, {-g, 0, g}};
+  ground.indices = {0, 2, 1, 0, 3, 2};
+  ground.material = add("floor", floor);
+  s.add_mesh(std::move(ground));
+
+  // The area light: a warm 3 × 1.5 rectangle above and in front of the grid, facing down.
+  Mesh panel;
+  panel.name = "area light";
+  panel.positions = {{-1.5f, 6.0f, 2.25f}, {1.5f, 6.0f, 2.25f}, {1.5f, 6.0f, 3.75f}, {-1.5f, 6.0f, 3.75f}};
+  panel.indices = {0, 1, 2, 0, 2, 3};
+  DisneyMaterial black;
+  black.base_color = Rgb(0.0f), black.specular = 0;
+  panel.material = s.add_material("area light", black, Rgb(16.0f, 14.4f, 12.3f));
+  s.add_mesh(std::move(panel));
+  s.finalize("built-in default scene");
+  return s;
+}
+
+// Spheres of radius 0.4 at x = col − 2, y = 2 − row, z = 0; rows metallic 0, .25, .5, .75, 1;
+// columns roughness .1, .3, .5, .7, .9; base colour 0.8; a uniform white environment of strength
+// 1 and nothing else; the camera at (0, 0, 10) looking down −z with a 30° field of view.
+Scene grid_scene() {
+  Scene s;
+  s.camera.position = {0, 0, 10};
+  s.camera.look_at = {0, 0, 0};
+  s.camera.fov_deg = 30;
+  s.environment.kind = Environment::Kind::uniform;
+  s.environment.color = Rgb(1.0f);
+  for (int row = 0; row < 5; ++row)
+    for (int col = 0; col < 5; ++col) {
+      DisneyMaterial m;
+      m.base_color = Rgb(0.8f);
+      m.metallic = 0.25f * float(row);
+      m.roughness = 0.1f + 0.2f * float(col);
+      s.spheres.push_back({{float(col) - 2.0f, 2.0f - float(row), 0.0f}, 0.4f, s.add_material("grid", m)});
+    }
+  s.finalize("built-in grid scene");
+  return s;
+}
+
+}  // namespace facet

@@ -1,0 +1,138 @@
+// facet/scene/scene.h — what the path tracer renders. World space is right-handed with +y up;
+// lengths have no unit, except that punctual lights follow glTF (candela, lux) with 1 unit = 1 m.
+//
+//   Camera        perspective (vertical field of view) or orthographic (film height), look-at
+//   Mesh          triangles in object space: positions, normals, UVs, tangents (xyz + handedness)
+//   Instance      a mesh placed by an affine transform; repeated meshes share one BVH (instancing)
+//   Sphere        analytic, in world space
+//   Material      Disney parameters + model, or Lambertian; textures; emission
+//   Light         point, spot, directional (KHR_lights_punctual semantics)
+//   Environment   uniform colour, procedural sky, or an equirectangular map with rotation
+//   Scene         all of the above; materials[0] exists after finalize()
+//   default_scene(), grid_scene()   the built-in scenes (docs/renderer.md)
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "facet/image/texture.h"
+#include "facet/math/color.h"
+#include "facet/math/transform.h"
+#include "facet/math/vec.h"
+#include "facet/scene/material_spec.h"
+
+namespace facet {
+
+struct Ray {
+  Vec3 origin, dir;
+};
+
+struct Camera {
+  enum class Kind { perspective, orthographic } kind = Kind::perspective;
+  Vec3 position{0, 0, 5}, look_at{0, 0, 0}, up{0, 1, 0};
+  float fov_deg = 40;        // vertical, perspective
+  float ortho_height = 2;    // film height in world units, orthographic
+  float aspect = 0;          // width / height; 0: the image's
+
+  // A ray through film position (fx, fy) ∈ [0, 1]², (0, 0) the top-left corner.
+  Ray generate(float fx, float fy, float image_aspect) const;
+};
+
+struct Mesh {
+  std::string name;
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;                   // empty: flat (geometric) normals
+  std::vector<Vec2> uvs;                       // empty: no textures apply
+  std::vector<std::array<float, 4>> tangents;  // empty: computed from UVs, or a fixed frame
+  std::vector<uint32_t> indices;               // three per triangle
+  int material = 0;
+
+  size_t triangle_count() const { return indices.size() / 3; }
+  // Per-vertex tangents from UV gradients (Lengyel's method, accumulated per vertex and made
+  // orthogonal to the normal), where there are UVs and normals but no tangents.
+  void compute_tangents();
+};
+
+struct Instance {
+  int mesh = 0;
+  Affine to_world;
+};
+
+struct Sphere {
+  Vec3 center;
+  float radius = 1;
+  int material = 0;
+};
+
+struct TextureSlot {
+  int index = -1;  // into Scene::textures; −1: none
+  bool valid() const { return index >= 0; }
+};
+
+struct Material {
+  MaterialSpec spec;      // name, Disney parameters, model options
+  bool lambert = false;   // a Lambertian reflector of albedo base_color (analytic tests)
+  Rgb emission{0.0f};     // emitted radiance (glTF emissiveFactor × emissive_strength)
+  TextureSlot base_color_texture;          // RGB multiplies base_color (sRGB-decoded)
+  TextureSlot metallic_roughness_texture;  // glTF packing: G × roughness, B × metallic
+  TextureSlot normal_texture;              // tangent space, glTF convention (+y up in the image)
+  float normal_scale = 1;
+  TextureSlot emission_texture;            // RGB multiplies emission (sRGB-decoded)
+
+  bool emissive() const { return max_component(emission) > 0; }
+  bool textured() const {
+    return base_color_texture.valid() || metallic_roughness_texture.valid() || normal_texture.valid() ||
+           emission_texture.valid();
+  }
+};
+
+struct Light {
+  enum class Kind { point, spot, directional } kind = Kind::point;
+  Vec3 position{0, 0, 0};
+  Vec3 direction{0, -1, 0};  // where a spot or directional light shines towards
+  Rgb intensity{1.0f};       // point, spot: W/sr (radiant intensity); directional: irradiance
+  float cos_inner = 1, cos_outer = 0;  // spot cone (glTF inner/outer cone angles)
+};
+
+struct Environment {
+  enum class Kind { uniform, sky, map } kind = Kind::uniform;
+  Rgb color{1.0f};  // uniform
+  Rgb zenith{0.30f, 0.50f, 1.00f}, horizon{1.00f, 0.95f, 0.88f}, ground{0.22f, 0.20f, 0.18f};
+  std::shared_ptr<const Texture> map;  // equirectangular, linear
+  std::string map_path;
+  float rotation_deg = 0;  // about +y
+  float strength = 1.0f;
+
+  Rgb eval(Vec3 dir) const;  // radiance arriving from direction dir (unit)
+  // The equirectangular parameterisation: u = ½ + atan2(x, −z)/(2π) (rotated), v = acos(y)/π;
+  // u = ½ looks down −z, the default camera direction.
+  Vec2 to_uv(Vec3 dir) const;
+  Vec3 from_uv(Vec2 uv) const;
+  bool black() const;
+};
+
+struct Scene {
+  Camera camera;
+  std::vector<Mesh> meshes;
+  std::vector<Instance> instances;
+  std::vector<Sphere> spheres;
+  std::vector<Material> materials;
+  std::vector<Texture> textures;
+  std::vector<Light> lights;
+  Environment environment;
+
+  int add_material(const std::string& name, const DisneyMaterial& m, Rgb emission = Rgb(0.0f));
+  // Adds a mesh and one identity instance of it.
+  void add_mesh(Mesh mesh, const Affine& to_world = Affine::identity());
+  // Checks every index and parameter, computes missing tangents, and adds a default material
+  // when there is none; throws InputError naming `source` and the offending item.
+  void finalize(const std::string& source);
+};
+
+Scene default_scene();
+Scene grid_scene();
+
+}  // namespace facet
