@@ -28,6 +28,13 @@ facet_test(rusinkiewicz_test bsdf/rusinkiewicz_test.cpp)
 facet_test(material_spec_test scene/material_spec_test.cpp)
 facet_test(plot_test plot/plot_test.cpp)
 facet_test(render_test render/render_test.cpp)
+facet_test(transform_test math/transform_test.cpp)
+facet_test(distribution_test sampling/distribution_test.cpp)
+facet_test(texture_test image/texture_test.cpp)
+facet_test(lights_test render/lights_test.cpp)
+facet_test(integrator_test render/integrator_test.cpp)
+facet_test(load_test scene/load_test.cpp)
+facet_test(gltf_test scene/gltf_test.cpp)
 
 # The command-line tool, end to end, and the comparison with the independent Python
 # implementation of the Disney notes (tests/reference/disney_reference.py).

@@ -140,14 +140,14 @@ check("plot --width 5 is refused", run("plot", "polar", "--width", "5").returnco
 for f in ("polar.csv", "polar.svg"):
     os.remove(os.path.join(tmp, f))
 
-# render: a small image and its EXR; scene files are refused for now; bad options exit 2.
+# render: a small image and its EXR; bad options exit 2 (tests/cli/test_render.py has the rest).
 png_out = os.path.join(tmp, "r.png")
 r = run("render", "--width", "32", "--height", "18", "--spp", "2", "--out", png_out)
 check("render writes a PNG and an EXR", r.returncode == 0 and os.path.exists(png_out) and os.path.exists(os.path.join(tmp, "r.exr")), r.stderr)
 data = open(png_out, "rb").read()
 check("render PNG is 32x18", int.from_bytes(data[16:20], "big") == 32 and int.from_bytes(data[20:24], "big") == 18)
 check("render --quiet prints nothing", run("render", "--width", "8", "--height", "8", "--spp", "1", "--quiet", "--out", png_out).stdout == "")
-for args, what in [(["render", os.path.join(tmp, "scene.json")], "not supported yet"),
+for args, what in [(["render", os.path.join(tmp, "scene.json")], "no such scene file"),
                    (["render", "--tonemap", "aces", "--out", png_out], "--tonemap"),
                    (["render", "--out", os.path.join(tmp, "x.jpg")], ".png"),
                    (["render", "--model", "phong", "--out", png_out], "phong")]:

@@ -5,7 +5,7 @@
 //   look_at(...)
 //   a * b                        composition (b first)
 //   point(p), vector(v)          A p + t, A v
-//   normal(n)                    (A⁻¹)ᵀ n, unnormalised
+//   normal(n)                    cof(A) n = det · (A⁻¹)ᵀ n, unnormalised
 //   inverse()                    the inverse; determinant() tells whether there is one
 #pragma once
 
@@ -56,8 +56,8 @@ struct Affine {
     return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
            m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
   }
-  // The cofactor matrix is det · (A⁻¹)ᵀ: normals transform by it up to a positive factor when
-  // det > 0; the sign of det is applied so that orientation survives mirroring.
+  // The cofactor matrix, det · (A⁻¹)ᵀ: (A a) × (A b) = cof(A) (a × b), so a normal transformed by
+  // it stays on the side of the transformed triangle's winding, mirrors included.
   Vec3 normal(Vec3 n) const {
     const float c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1], c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2],
                 c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
@@ -65,8 +65,7 @@ struct Affine {
                 c12 = m[0][1] * m[2][0] - m[0][0] * m[2][1];
     const float c20 = m[0][1] * m[1][2] - m[0][2] * m[1][1], c21 = m[0][2] * m[1][0] - m[0][0] * m[1][2],
                 c22 = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    const float sign = determinant() < 0 ? -1.0f : 1.0f;
-    return Vec3{c00 * n.x + c10 * n.y + c20 * n.z, c01 * n.x + c11 * n.y + c21 * n.z, c02 * n.x + c12 * n.y + c22 * n.z} * sign;
+    return {c00 * n.x + c01 * n.y + c02 * n.z, c10 * n.x + c11 * n.y + c12 * n.z, c20 * n.x + c21 * n.y + c22 * n.z};
   }
   Affine inverse() const {
     const float det = determinant();

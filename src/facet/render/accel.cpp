@@ -144,7 +144,6 @@ Hit Accel::intersect(const Ray& ray, float tmin) const {
     const auto& c = mesh.tangents[i2];
     t = in.to_world.vector(Vec3{a[0], a[1], a[2]} * b0 + Vec3{b[0], b[1], b[2]} * b1 + Vec3{c[0], c[1], c[2]} * b2);
     h.tangent_sign = a[3] < 0 ? -1.0f : 1.0f;
-    if (in.to_world.determinant() < 0) h.tangent_sign = -h.tangent_sign;
   } else {
     t = in.to_world.vector(p1 - p0);  // a fixed direction in the triangle
   }

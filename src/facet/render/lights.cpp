@@ -22,20 +22,32 @@ EnvironmentSampler::EnvironmentSampler(const Environment& env, bool importance) 
   // function that varies this slowly.
   const int nx = env.kind == Environment::Kind::map ? env.map->width : 256;
   const int ny = env.kind == Environment::Kind::map ? env.map->height : 128;
-  std::vector<float> w(size_t(nx) * size_t(ny));
+  std::vector<float> lum(size_t(nx) * size_t(ny));
   for (int y = 0; y < ny; ++y) {
     const float v = (float(y) + 0.5f) / float(ny);
-    const float sin_theta = std::sin(kPi * v);
     for (int x = 0; x < nx; ++x) {
       Rgb L;
       if (env.kind == Environment::Kind::map) {
         const auto t = env.map->texel(x, y);
         L = Rgb(std::max(0.0f, t[0]), std::max(0.0f, t[1]), std::max(0.0f, t[2]));
       } else {
-        // The texel's direction in the unrotated map parameterisation.
         L = env.eval(env.from_uv({(float(x) + 0.5f) / float(nx), v}));
       }
-      w[size_t(y) * size_t(nx) + size_t(x)] = luminance(L) * sin_theta;
+      lum[size_t(y) * size_t(nx) + size_t(x)] = luminance(L);
+    }
+  }
+  // The map is looked up bilinearly, so over texel (x, y) radiance is not the texel's value: its
+  // mean over the cell is the [1 6 1]/8 ⊗ [1 6 1]/8 filter of the texels (u wraps, v clamps).
+  // Sampling by that mean keeps the estimator's weights bounded next to bright, small sources.
+  const auto L = [&](int x, int y) { return lum[size_t(std::clamp(y, 0, ny - 1)) * size_t(nx) + size_t((x + nx) % nx)]; };
+  std::vector<float> w(size_t(nx) * size_t(ny));
+  for (int y = 0; y < ny; ++y) {
+    const float sin_theta = std::sin(kPi * (float(y) + 0.5f) / float(ny));
+    for (int x = 0; x < nx; ++x) {
+      float m = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) m += (dx == 0 ? 6.0f : 1.0f) * (dy == 0 ? 6.0f : 1.0f) * L(x + dx, y + dy);
+      w[size_t(y) * size_t(nx) + size_t(x)] = m / 64.0f * sin_theta;
     }
   }
   dist_ = Distribution2D(w, nx, ny);

@@ -1,0 +1,344 @@
+// The path tracer against closed forms and against itself: the white furnace, a diffuse plane
+// under a uniform sky (ρ·L), punctual lights over a Lambertian plane (I ρ cos / (π d²)), a square
+// area light (the differential-area form factor) under all three light strategies, environment
+// importance vs uniform sampling, normal maps without light leaks, instancing, cancellation.
+// Tolerances are stated per test and derived from the pixels' own spread where noise enters.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "facet/math/numeric.h"
+#include "facet/render/accel.h"
+#include "facet/render/integrator.h"
+
+namespace facet {
+namespace {
+
+struct Stat {
+  double mean = 0, se = 0;
+};
+// Mean of channel c over a pixel rectangle, and its standard error from the pixels' spread
+// (pixels are independent: each has its own random streams).
+Stat region(const Image& img, int x0, int y0, int x1, int y1, int c = 1) {
+  double s = 0, s2 = 0;
+  int n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const double v = img.at(x, y)[c];
+      s += v, s2 += v * v, ++n;
+    }
+  const double m = s / n;
+  return {m, std::sqrt(std::max(0.0, s2 / n - m * m) / n)};
+}
+Stat whole(const Image& img, int c = 1) { return region(img, 0, 0, img.width, img.height, c); }
+
+int lambert(Scene& s, Rgb albedo) {
+  DisneyMaterial m;
+  m.base_color = albedo;
+  const int id = s.add_material("lambert", m);
+  s.materials[size_t(id)].lambert = true;
+  return id;
+}
+
+void add_plane(Scene& s, int material, float half = 100.0f) {
+  Mesh m;
+  m.positions = {{-half, 0, -half}, {half, 0, -half}, {half, 0, half}, {-half, 0, half}};
+  m.indices = {0, 2, 1, 0, 3, 2};
+  m.material = material;
+  s.add_mesh(std::move(m));
+}
+
+// An orthographic camera above the origin looking down at a square of side `size`.
+void top_camera(Scene& s, float size) {
+  s.camera.kind = Camera::Kind::orthographic;
+  s.camera.position = {0, 10, 0};
+  s.camera.look_at = {0, 0, 0};
+  s.camera.up = {0, 0, -1};
+  s.camera.ortho_height = size;
+}
+
+TEST(Integrator, WhiteLambertianSphereVanishesInAWhiteFurnace) {
+  Scene s;
+  s.environment.color = Rgb(1.0f);
+  s.spheres.push_back({{0, 0, 0}, 1.0f, lambert(s, Rgb(1.0f))});
+  s.camera.position = {0, 0, 4};
+  s.camera.fov_deg = 20;  // the sphere fills the view
+  s.finalize("test");
+  RenderSettings st;
+  st.width = st.height = 48, st.spp = 32, st.max_depth = 64;
+  const Image img = render(s, st);
+  const Stat m = whole(img);
+  // The estimator is unbiased with per-pixel noise; 4 standard errors plus float rounding.
+  EXPECT_LT(m.se, 0.002);
+  EXPECT_NEAR(m.mean, 1.0, 4 * m.se + 1e-4);
+}
+
+TEST(Integrator, DiffusePlaneUnderAUniformSkyReadsAlbedoTimesRadiance) {
+  for (LightStrategy strategy : {LightStrategy::mis, LightStrategy::light, LightStrategy::brdf}) {
+    Scene s;
+    s.environment.color = Rgb(2.0f);
+    add_plane(s, lambert(s, {0.6f, 0.3f, 0.1f}));
+    top_camera(s, 2);
+    s.finalize("test");
+    RenderSettings st;
+    st.width = st.height = 32, st.spp = 16, st.strategy = strategy;
+    const Image img = render(s, st);
+    const double expected[3] = {1.2, 0.6, 0.2};
+    for (int c = 0; c < 3; ++c) {
+      const Stat m = whole(img, c);
+      EXPECT_NEAR(m.mean, expected[c], 4 * m.se + 1e-5) << "strategy " << int(strategy) << " channel " << c;
+    }
+  }
+}
+
+TEST(Integrator, PointLightOverALambertianPlaneFollowsTheInverseSquareLaw) {
+  Scene s;
+  s.environment.color = Rgb(0.0f);
+  const float rho = 0.5f, I = 10.0f, h = 2.0f;
+  add_plane(s, lambert(s, Rgb(rho)));
+  s.lights.push_back({Light::Kind::point, {0, h, 0}, {0, -1, 0}, Rgb(I)});
+  top_camera(s, 4);
+  s.finalize("test");
+  RenderSettings st;
+  st.width = st.height = 64, st.spp = 64;
+  const Image img = render(s, st);
+  double worst = 0, mean_err = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      // The pixel's footprint on the plane (up = −z, so image rows run towards +z), integrated
+      // by an 8 × 8 midpoint rule: the box filter's expectation.
+      double expected = 0;
+      for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j) {
+          const double px = -2 + 4 * (x + (i + 0.5) / 8) / 64, pz = -2 + 4 * (y + (j + 0.5) / 8) / 64;
+          const double d2 = px * px + pz * pz + h * h;
+          expected += rho / kPi * I * (h / std::sqrt(d2)) / d2 / 64;
+        }
+      const double err = std::abs(img.at(x, y).g - expected) / expected;
+      worst = std::max(worst, err), mean_err += err / (64 * 64);
+    }
+  // The only randomness is the position within the pixel (the light is sampled exactly): about
+  // 0.1 % per pixel at 64 spp, 0.7 % at worst over 4096 pixels. A half-pixel offset of the camera
+  // would read 0.7 % on average, a wrong cosine power tens of percent.
+  EXPECT_LT(worst, 0.012);
+  EXPECT_LT(mean_err, 0.002);
+  st.strategy = LightStrategy::brdf;  // BRDF sampling cannot find a delta light
+  EXPECT_EQ(whole(render(s, st)).mean, 0.0);
+}
+
+TEST(Integrator, SpotAndDirectionalLights) {
+  Scene s;
+  s.environment.color = Rgb(0.0f);
+  const float rho = 0.8f, h = 1.0f;
+  add_plane(s, lambert(s, Rgb(rho)));
+  Light spot{Light::Kind::spot, {0, h, 0}, {0, -1, 0}, Rgb(4.0f)};
+  spot.cos_inner = std::cos(20 * kPi / 180), spot.cos_outer = std::cos(30 * kPi / 180);
+  s.lights.push_back(spot);
+  top_camera(s, 4);
+  s.finalize("test");
+  RenderSettings st;
+  st.width = st.height = 101, st.spp = 4;
+  const Image img = render(s, st);
+  const auto value_at = [&](double px) { return img.at(int((px + 2) / 4 * 101), 50).g; };
+  const auto full = [&](double px) {
+    const double d2 = px * px + h * h;
+    return rho / kPi * 4 * (h / std::sqrt(d2)) / d2;
+  };
+  EXPECT_NEAR(value_at(0.0), full(0.0), 0.01 * full(0.0));
+  EXPECT_NEAR(value_at(0.25), full(0.25), 0.02 * full(0.25));  // 14°: inside the inner cone
+  EXPECT_EQ(value_at(0.8), 0.0f);                               // 39°: outside the outer cone
+  const float mid = value_at(std::tan(25 * kPi / 180));
+  EXPECT_GT(mid, 0.05f * full(0.47));
+  EXPECT_LT(mid, 0.5f * full(0.47));
+
+  s.lights = {{Light::Kind::directional, {}, normalize(Vec3{0, -1, -1}), Rgb(3.0f)}};
+  const Stat d = whole(render(s, st));
+  EXPECT_NEAR(d.mean, rho / kPi * 3 * std::cos(kPi / 4), 1e-5);
+}
+
+double square_irradiance(double a, double h, double L) {
+  const double X = a / h, s = std::sqrt(1 + X * X);
+  return kPi * L * 4 * (1 / (2 * kPi)) * 2 * (X / s) * std::atan(X / s);
+}
+
+TEST(Integrator, SquareAreaLightMatchesTheFormFactorWithEveryStrategy) {
+  Scene s;
+  s.environment.color = Rgb(0.0f);
+  const float rho = 0.5f;
+  add_plane(s, lambert(s, Rgb(rho)));
+  Mesh light;
+  light.positions = {{-0.5f, 1, -0.5f}, {0.5f, 1, -0.5f}, {0.5f, 1, 0.5f}, {-0.5f, 1, 0.5f}};
+  light.indices = {0, 1, 2, 0, 2, 3};
+  light.material = s.add_material("light", DisneyMaterial{Rgb(0.0f), 0, 0, 0, 1}, Rgb(3.0f));
+  s.add_mesh(std::move(light));
+  // A narrow camera between the plane and the light, looking straight down at the origin.
+  s.camera.position = {0, 0.5f, 0};
+  s.camera.look_at = {0, 0, 0};
+  s.camera.up = {0, 0, -1};
+  s.camera.fov_deg = 1;
+  s.finalize("test");
+  const double expected = rho / kPi * square_irradiance(0.5, 1.0, 3.0);
+  for (LightStrategy strategy : {LightStrategy::mis, LightStrategy::light, LightStrategy::brdf}) {
+    RenderSettings st;
+    st.width = st.height = 32, st.spp = strategy == LightStrategy::brdf ? 256 : 64, st.strategy = strategy;
+    const Stat m = whole(render(s, st));
+    EXPECT_NEAR(m.mean, expected, 4 * m.se + 0.003 * expected) << "strategy " << int(strategy);
+    EXPECT_LT(m.se, 0.01 * expected);
+  }
+}
+
+Environment bright_spot_map() {
+  auto t = std::make_shared<Texture>();
+  t->width = 64, t->height = 32;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const bool sun = x >= 30 && x <= 33 && y >= 8 && y <= 10;
+      const float v = sun ? 60.0f : 0.3f + 0.01f * float(y);
+      for (float c : {v, v, 0.9f * v, 1.0f}) t->texels.push_back(c);
+    }
+  Environment e;
+  e.kind = Environment::Kind::map;
+  e.map = t;
+  e.rotation_deg = 15;
+  return e;
+}
+
+TEST(Integrator, EnvironmentImportanceAndUniformSamplingAndAllStrategiesAgree) {
+  Scene s;
+  s.environment = bright_spot_map();
+  DisneyMaterial m;
+  m.base_color = {0.7f, 0.5f, 0.3f}, m.roughness = 0.4f, m.metallic = 0.3f;
+  s.spheres.push_back({{0, 0, 0}, 1, s.add_material("sphere", m)});
+  s.camera.position = {0, 0, 3.2f};
+  s.camera.fov_deg = 40;
+  s.finalize("test");
+  RenderSettings st;
+  st.width = st.height = 24, st.spp = 256;
+  const Image ref = render(s, st);
+  const Stat r = whole(ref);
+  struct Variant {
+    bool importance;
+    LightStrategy strategy;
+  };
+  for (const Variant v : {Variant{false, LightStrategy::mis}, Variant{true, LightStrategy::light}, Variant{true, LightStrategy::brdf}}) {
+    st.env_importance = v.importance, st.strategy = v.strategy, st.seed = 9;
+    const Image img = render(s, st);
+    // The difference image: the same pixels, independent noise; its mean is 0 if both agree.
+    Image diff(st.width, st.height);
+    for (size_t i = 0; i < img.pixels.size(); ++i) diff.pixels[i] = img.pixels[i] - ref.pixels[i];
+    const Stat d = whole(diff);
+    EXPECT_NEAR(d.mean, 0.0, 4 * d.se + 1e-3 * r.mean) << "importance " << v.importance << " strategy " << int(v.strategy);
+    EXPECT_LT(d.se, 0.02 * r.mean);  // the comparison is tight enough to mean something
+  }
+}
+
+// A plane whose normal map tilts the shading normal by 30° towards +x, lit by a directional light.
+Scene normal_mapped_plane(Vec3 light_dir) {
+  Scene s;
+  s.environment.color = Rgb(0.0f);
+  const int mat = lambert(s, Rgb(1.0f));
+  Texture t;
+  t.width = t.height = 1;
+  const float a = 30 * kPi / 180;
+  t.texels = {0.5f + 0.5f * std::sin(a), 0.5f, 0.5f + 0.5f * std::cos(a), 1.0f};
+  s.textures.push_back(t);
+  s.materials[size_t(mat)].normal_texture.index = 0;
+  Mesh m;
+  m.positions = {{-50, 0, -50}, {50, 0, -50}, {50, 0, 50}, {-50, 0, 50}};
+  m.normals = {{0, 1, 0}, {0, 1, 0}, {0, 1, 0}, {0, 1, 0}};
+  m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};  // u along +x: the tangent is +x
+  m.indices = {0, 2, 1, 0, 3, 2};
+  m.material = mat;
+  s.add_mesh(std::move(m));
+  s.lights.push_back({Light::Kind::directional, {}, light_dir, Rgb(1.0f)});
+  top_camera(s, 2);
+  s.finalize("test");
+  return s;
+}
+
+TEST(Integrator, NormalMapsTiltShadingWithoutLightLeaks) {
+  RenderSettings st;
+  st.width = st.height = 8, st.spp = 1;
+  // Light from 30° towards +x: along the tilted normal, cos = 1.
+  const Vec3 towards{std::sin(30 * kPi / 180), std::cos(30 * kPi / 180), 0};
+  EXPECT_NEAR(whole(render(normal_mapped_plane(-towards), st)).mean, 1.0 / kPi, 1e-5);
+  // From 30° towards −x: 60° from the shading normal, cos = 0.5.
+  EXPECT_NEAR(whole(render(normal_mapped_plane({towards.x, -towards.y, 0}), st)).mean, 0.5 / kPi, 1e-5);
+  // From below the geometric surface, 10° under the horizon on the +x side, where the shading
+  // normal would still see it (cos 50°): nothing, no light leaks.
+  const Vec3 below{std::cos(10 * kPi / 180), -std::sin(10 * kPi / 180), 0};
+  EXPECT_EQ(whole(render(normal_mapped_plane(-below), st)).mean, 0.0);
+}
+
+TEST(Accel, InstancesShareAMeshAndReportWorldSpaceAttributes) {
+  Scene s;
+  Mesh m;
+  m.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  m.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+  m.indices = {0, 1, 2, 0, 2, 3};
+  s.add_mesh(std::move(m), Affine::translate({-3, 0, 0}));
+  s.instances.push_back({0, Affine::translate({3, 0, -2}) * Affine::rotate({0, 1, 0}, kPi / 2) * Affine::scale({2, 2, 2})});
+  s.finalize("test");
+  const Accel accel(s);
+  const Hit a = accel.intersect({{-3, 0.5f, 5}, {0, 0, -1}}, 0);
+  ASSERT_TRUE(a.valid());
+  EXPECT_EQ(a.instance, 0);
+  EXPECT_NEAR(a.t, 5, 1e-5f);
+  EXPECT_NEAR(a.ns.z, 1, 1e-6f);
+  EXPECT_NEAR(a.uv.x, 0.5f, 1e-5f);
+  EXPECT_NEAR(a.uv.y, 0.25f, 1e-5f);
+  // The second instance: rotated a quarter turn about +y (its normal +z becomes +x), scaled 2.
+  const Hit b = accel.intersect({{10, 1.0f, -2.5f}, {-1, 0, 0}}, 0);
+  ASSERT_TRUE(b.valid());
+  EXPECT_EQ(b.instance, 1);
+  EXPECT_NEAR(b.t, 7, 1e-4f);
+  EXPECT_NEAR(b.ng.x, 1, 1e-5f);
+  EXPECT_NEAR(b.ns.x, 1, 1e-5f);
+  EXPECT_NEAR(b.p.y, 1.0f, 1e-5f);
+  EXPECT_NEAR(b.uv.y, 0.25f, 1e-5f);  // y = 1 on a mesh of half-size 2 is v = 0.25
+  EXPECT_FALSE(accel.intersect({{0, 0, 5}, {0, 0, -1}}, 0).valid());
+}
+
+TEST(Integrator, GaussianFilterKeepsAUniformImageUniform) {
+  Scene s;
+  s.environment.color = Rgb(0.7f);
+  s.spheres.push_back({{0, 0, -100}, 1, 0});
+  s.camera.look_at = {0, 0, 10};  // looking away from the sphere: only the background shows
+  s.finalize("test");
+  RenderSettings st;
+  st.width = st.height = 8, st.spp = 8, st.filter = PixelFilter::gaussian;
+  for (const Rgb& p : render(s, st).pixels) EXPECT_FLOAT_EQ(p.g, 0.7f);
+}
+
+TEST(Integrator, CancellationStopsAtAPassBoundaryAndReportsTheTrueSpp) {
+  const Scene s = default_scene();
+  RenderSettings st;
+  st.width = 512, st.height = 512, st.spp = 64;  // one sample per pixel per pass
+  std::atomic<bool> cancel{false};
+  std::atomic<int64_t> progress{0};
+  st.cancel = &cancel, st.progress = &progress;
+  std::thread watcher([&] {
+    while (progress.load() < 2 * 512 * 512) std::this_thread::yield();
+    cancel = true;
+  });
+  RenderStats stats;
+  const Image img = render(s, st, &stats);
+  watcher.join();
+  EXPECT_TRUE(stats.cancelled);
+  EXPECT_GE(stats.spp, 2);
+  EXPECT_LT(stats.spp, 64);
+  EXPECT_EQ(stats.camera_samples, int64_t(stats.spp) * 512 * 512);
+  // The partial image is the same as a render asked for exactly that many samples.
+  RenderSettings full = st;
+  full.spp = stats.spp, full.cancel = nullptr, full.progress = nullptr;
+  EXPECT_EQ(render(s, full).pixels, img.pixels);
+  // Cancelled before anything: no samples at all.
+  cancel = true;
+  const Image none = render(s, st, &stats);
+  EXPECT_EQ(stats.spp, 0);
+}
+
+}  // namespace
+}  // namespace facet
