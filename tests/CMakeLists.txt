@@ -6,6 +6,8 @@ function(facet_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE facet GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # Tests that use ../shared/data find it from the source tree, and skip where it is absent.
+  target_compile_definitions(${name} PRIVATE FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

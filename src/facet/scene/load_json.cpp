@@ -84,11 +84,12 @@ json parse_file(const std::string& path) {
   buffer << in.rdbuf();
   try {
     return json::parse(buffer.str());
-  } catch (const json::parse_error& e) {
-    // "[json.exception.parse_error.101] parse error at line L, column C: ..."
+  } catch (const json::exception& e) {
+    // "[json.exception.parse_error.101] parse error at line L, column C: ..."; number overflow
+    // is an out_of_range exception of the same form.
     std::string msg = e.what();
-    const size_t at = msg.find("parse error");
-    throw InputError(fmt::format("{}: {}", path, at == std::string::npos ? msg : msg.substr(at)));
+    const size_t close = msg.find("] ");
+    throw InputError(fmt::format("{}: {}", path, close == std::string::npos ? msg : msg.substr(close + 2)));
   }
 }
 
@@ -120,6 +121,17 @@ Affine parse_transform(const Node& n) {
   }
   if (n.has("translate")) a = Affine::translate(n.at("translate").vec3()) * a;
   return a;
+}
+
+// Runs f; an InputError from a file it reads is prefixed with this scene file and the key that
+// named that file.
+template <class F>
+auto nested(const Node& at, F f) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}: {}", at.file, at.ptr, e.what()));
+  }
 }
 
 struct Loader {
@@ -161,7 +173,7 @@ struct Loader {
     const std::string full = resolve(path);
     const auto key = std::make_pair(full + (nearest ? "#n" : "") + std::to_string(int(wrap)), srgb);
     if (const auto it = texture_ids.find(key); it != texture_ids.end()) return it->second;
-    Texture t = read_image(full, srgb);
+    Texture t = nested(n.j.is_string() ? n : n.at("file"), [&] { return read_image(full, srgb); });
     t.wrap_s = t.wrap_t = wrap;
     t.nearest = nearest;
     scene.textures.push_back(std::move(t));
@@ -267,26 +279,23 @@ struct Loader {
       const Affine t = n.has("transform") ? parse_transform(n.at("transform")) : Affine::identity();
       if (type == "gltf") {
         if (n.has("material")) n.at("material").fail("a glTF file brings its own materials");
-        append_gltf(path, t, scene, false);
+        nested(n.at("file"), [&] { return append_gltf(path, t, scene, false); });
         return;
       }
-      // The same OBJ twice is one set of meshes with more instances (instancing).
-      const auto it = mesh_files.find(path);
-      size_t begin = scene.meshes.size(), end = begin;
-      if (it != mesh_files.end()) {
-        std::tie(begin, end) = it->second;
-        for (size_t k = begin; k < end; ++k) scene.instances.push_back({int(k), t});
-      } else {
-        const size_t inst0 = scene.instances.size();
-        append_obj(path, Affine::identity(), scene);
-        end = scene.meshes.size();
-        mesh_files[path] = {begin, end};
-        for (size_t k = inst0; k < scene.instances.size(); ++k) scene.instances[k].to_world = t;
+      // The same OBJ (with the same material override) twice is one set of meshes with more
+      // instances: instancing.
+      const int override_id = n.has("material") ? material_ref(n.at("material")) : -1;
+      const std::string key = path + "#" + std::to_string(override_id);
+      if (const auto it = mesh_files.find(key); it != mesh_files.end()) {
+        for (size_t k = it->second.first; k < it->second.second; ++k) scene.instances.push_back({int(k), t});
+        return;
       }
-      if (n.has("material")) {
-        const int id = material_ref(n.at("material"));
-        for (size_t k = begin; k < end; ++k) scene.meshes[k].material = id;
-      }
+      const size_t begin = scene.meshes.size(), inst0 = scene.instances.size();
+      nested(n.at("file"), [&] { append_obj(path, Affine::identity(), scene); });
+      mesh_files[key] = {begin, scene.meshes.size()};
+      for (size_t k = inst0; k < scene.instances.size(); ++k) scene.instances[k].to_world = t;
+      if (override_id >= 0)
+        for (size_t k = begin; k < scene.meshes.size(); ++k) scene.meshes[k].material = override_id;
     } else {
       n.at("type").fail(fmt::format("unknown shape type \"{}\" (sphere, rectangle, mesh, obj, gltf)", type));
     }
@@ -348,7 +357,7 @@ struct Loader {
       if (!n.has("file")) n.fail("a map environment needs \"file\"");
       e.kind = Environment::Kind::map;
       e.map_path = resolve(n.at("file").string());
-      e.map = std::make_shared<Texture>(read_image(e.map_path, false));
+      e.map = std::make_shared<Texture>(nested(n.at("file"), [&] { return read_image(e.map_path, false); }));
       if (n.has("rotation")) e.rotation_deg = n.at("rotation").number(-36000, 36000);
     } else if (type == "none") {
       n.object({"type"});
