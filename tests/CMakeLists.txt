@@ -43,5 +43,7 @@ facet_test(gltf_test scene/gltf_test.cpp)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli.end_to_end
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:facet_cli>)
+add_test(NAME cli.render
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_render.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.disney2012_matches_independent_reference
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reference/compare_eval.py $<TARGET_FILE:facet_cli>)

@@ -109,5 +109,41 @@ TEST(Texture, ReadsImageFilesAndRefusesBadOnes) {
   for (const char* f : {"tex.pfm", "tex.exr", "tex.png", "broken.png", "broken.exr", "huge.hdr"}) std::remove((dir + f).c_str());
 }
 
+// A Radiance file written here, flat and run-length encoded: both decode to the same values, and
+// every truncation is an error.
+TEST(Texture, RadianceHdrFlatAndRunLengthAndTruncated) {
+  const std::string dir = testing::TempDir();
+  const int w = 10, h = 2;
+  std::string flat = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 10\n", rle = flat;
+  for (int y = 0; y < h; ++y) {
+    std::string ch[4];
+    for (int x = 0; x < w; ++x) {
+      const uint8_t px[4] = {uint8_t(128 + x), uint8_t(64), uint8_t(y * 100), uint8_t(129 + y)};  // 2^(e−136)
+      flat.append(reinterpret_cast<const char*>(px), 4);
+      for (int c = 0; c < 4; ++c) ch[c] += char(px[c]);
+    }
+    rle += std::string{2, 2, 0, char(w)};
+    for (int c = 0; c < 4; ++c) {
+      if (c == 0) {
+        rle += char(w), rle += ch[0];  // a literal run
+      } else {
+        rle += char(128 + w), rle += ch[c][0];  // a repeat run
+      }
+    }
+  }
+  for (const auto& [name, bytes] : {std::pair{"flat.hdr", flat}, std::pair{"rle.hdr", rle}}) {
+    std::ofstream(dir + name, std::ios::binary) << bytes;
+    const Texture t = read_image(dir + name, false);
+    ASSERT_EQ(t.width, w) << name;
+    EXPECT_FLOAT_EQ(t.texel(3, 0)[0], 131.0f / 128.0f) << name;
+    EXPECT_FLOAT_EQ(t.texel(3, 1)[2], 100.0f / 64.0f) << name;
+    EXPECT_FLOAT_EQ(t.texel(9, 1)[1], 64.0f / 64.0f) << name;
+    for (size_t cut : {bytes.size() - 1, bytes.size() - 25, size_t(30)}) {
+      std::ofstream(dir + "cut.hdr", std::ios::binary) << bytes.substr(0, cut);
+      EXPECT_THROW(read_image(dir + "cut.hdr", false), InputError) << name << " cut at " << cut;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace facet

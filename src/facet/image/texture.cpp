@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
+#include <iterator>
 
 #include <ImfArray.h>
 #include <ImfRgbaFile.h>
@@ -149,6 +151,82 @@ Texture read_exr(const std::string& path) {
   }
 }
 
+// Radiance RGBE (.hdr), read here rather than by stb_image so that truncated or malformed files
+// are errors instead of silently black rows. Header lines up to an empty line, a resolution line
+// "-Y H +X W", then H scanlines, each flat or in the new run-length encoding (Ward, "Real
+// Pixels", Graphics Gems II; the Radiance file format notes).
+Texture read_hdr(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open for reading", path));
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  size_t pos = 0;
+  int line_no = 0;
+  const auto line = [&]() -> std::string {
+    const size_t end = bytes.find('\n', pos);
+    if (end == std::string::npos || end - pos > 4096) throw InputError(fmt::format("{}: line {}: truncated Radiance header", path, line_no + 1));
+    std::string l = bytes.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    return l;
+  };
+  const std::string magic = line();
+  if (magic.rfind("#?", 0) != 0) throw InputError(fmt::format("{}: line 1: not a Radiance HDR file (no #? signature)", path));
+  for (std::string l = line(); !l.empty(); l = line())
+    if (l.rfind("FORMAT=", 0) == 0 && l != "FORMAT=32-bit_rle_rgbe")
+      throw InputError(fmt::format("{}: line {}: unsupported {}", path, line_no, l));
+  const std::string res = line();
+  int h = 0, w = 0;
+  char extra = 0;
+  if (std::sscanf(res.c_str(), "-Y %d +X %d%c", &h, &w, &extra) != 2)
+    throw InputError(fmt::format("{}: line {}: unsupported resolution line '{}' (expected -Y H +X W)", path, line_no, res));
+  check_size(path, w, h);
+  Texture t;
+  t.width = w, t.height = h;
+  t.texels.resize(size_t(w) * size_t(h) * 4);
+  std::vector<uint8_t> scan(size_t(w) * 4);
+  const auto need = [&](size_t n, int y) {
+    if (pos + n > bytes.size()) throw InputError(fmt::format("{}: truncated at scanline {} of {}", path, y, h));
+  };
+  const auto byte = [&](int y) {
+    need(1, y);
+    return uint8_t(bytes[pos++]);
+  };
+  for (int y = 0; y < h; ++y) {
+    need(4, y);
+    const uint8_t b0 = uint8_t(bytes[pos]), b1 = uint8_t(bytes[pos + 1]), b2 = uint8_t(bytes[pos + 2]), b3 = uint8_t(bytes[pos + 3]);
+    if (w >= 8 && w < 32768 && b0 == 2 && b1 == 2 && ((b2 << 8) | b3) == w) {
+      pos += 4;
+      for (int c = 0; c < 4; ++c) {
+        int x = 0;
+        while (x < w) {
+          int count = byte(y);
+          if (count > 128) {
+            count -= 128;
+            if (x + count > w) throw InputError(fmt::format("{}: scanline {}: run past the end of the line", path, y));
+            const uint8_t v = byte(y);
+            for (int k = 0; k < count; ++k) scan[size_t(4 * (x++) + c)] = v;
+          } else {
+            if (count == 0 || x + count > w) throw InputError(fmt::format("{}: scanline {}: bad run length", path, y));
+            need(size_t(count), y);
+            for (int k = 0; k < count; ++k) scan[size_t(4 * (x++) + c)] = uint8_t(bytes[pos++]);
+          }
+        }
+      }
+    } else {
+      need(size_t(w) * 4, y);  // flat scanline
+      std::copy(bytes.begin() + ptrdiff_t(pos), bytes.begin() + ptrdiff_t(pos + size_t(w) * 4), scan.begin());
+      pos += size_t(w) * 4;
+    }
+    for (int x = 0; x < w; ++x) {
+      const uint8_t* p = &scan[size_t(4 * x)];
+      const float f = p[3] ? std::ldexp(1.0f, int(p[3]) - 136) : 0.0f;
+      float* o = &t.texels[(size_t(y) * size_t(w) + size_t(x)) * 4];
+      o[0] = float(p[0]) * f, o[1] = float(p[1]) * f, o[2] = float(p[2]) * f, o[3] = 1.0f;
+    }
+  }
+  return t;
+}
+
 }  // namespace
 
 Texture read_image(const std::string& path, bool srgb) {
@@ -158,6 +236,8 @@ Texture read_image(const std::string& path, bool srgb) {
   Texture t;
   if (ext == ".exr") {
     t = read_exr(path);
+  } else if (ext == ".hdr") {
+    t = read_hdr(path);
   } else if (ext == ".pfm") {
     const Image img = read_pfm(path);
     t.width = img.width, t.height = img.height;
@@ -170,13 +250,7 @@ Texture read_image(const std::string& path, bool srgb) {
     if (!stbi_info(path.c_str(), &w, &h, &comp))
       throw InputError(fmt::format("{}: not a readable image ({})", path, stbi_failure_reason()));
     check_size(path, w, h);
-    if (stbi_is_hdr(path.c_str())) {
-      float* data = stbi_loadf(path.c_str(), &w, &h, &comp, 4);
-      if (!data) throw InputError(fmt::format("{}: cannot decode the HDR image ({})", path, stbi_failure_reason()));
-      t.width = w, t.height = h;
-      t.texels.assign(data, data + size_t(w) * size_t(h) * 4);
-      stbi_image_free(data);
-    } else {
+    {
       unsigned char* data = stbi_load(path.c_str(), &w, &h, &comp, 0);
       if (!data) throw InputError(fmt::format("{}: cannot decode the image ({})", path, stbi_failure_reason()));
       t = texture_from_pixels(data, w, h, comp, 8, srgb);

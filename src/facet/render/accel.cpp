@@ -14,6 +14,25 @@
 
 namespace facet {
 
+namespace {
+
+// Single-sided meshes (glTF doubleSided false): hits on the back of a triangle are rejected, for
+// camera, bounce and shadow rays alike. Inside an instance, Embree hands the filter the ray in the
+// mesh's object space, where the winding normal is computed.
+void back_face_filter(const RTCFilterFunctionNArguments* args) {
+  const Mesh& mesh = *static_cast<const Mesh*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    const Vec3 p0 = mesh.positions[mesh.indices[3 * size_t(prim)]], p1 = mesh.positions[mesh.indices[3 * size_t(prim) + 1]],
+               p2 = mesh.positions[mesh.indices[3 * size_t(prim) + 2]];
+    const Vec3 d{RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i)};
+    if (dot(cross(p1 - p0, p2 - p0), d) > 0) args->valid[i] = 0;
+  }
+}
+
+}  // namespace
+
 struct Accel::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
@@ -61,6 +80,11 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
       auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                                  3 * sizeof(unsigned), mesh.triangle_count()));
       std::copy(mesh.indices.begin(), mesh.indices.end(), idx);
+      if (!scene.materials[size_t(mesh.material)].double_sided) {
+        rtcSetGeometryUserData(g, const_cast<Mesh*>(&mesh));
+        rtcSetGeometryIntersectFilterFunction(g, back_face_filter);
+        rtcSetGeometryOccludedFilterFunction(g, back_face_filter);
+      }
       rtcCommitGeometry(g);
       rtcAttachGeometry(ms, g);
       rtcReleaseGeometry(g);

@@ -113,6 +113,7 @@ ProgressMeter::ProgressMeter(std::FILE* out, const std::atomic<int64_t>& done, i
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     auto last_line = t0;
+    int last_decile = 0;
     bool printed = false;
     while (!stop_.load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(tty ? 200 : 100));
@@ -125,8 +126,10 @@ ProgressMeter::ProgressMeter(std::FILE* out, const std::atomic<int64_t>& done, i
                    std::string(size_t(width - fill), ' '), t, eta);
         std::fflush(out_);
         printed = true;
-      } else if (std::chrono::duration<double>(clock::now() - last_line).count() >= 5.0) {
-        fmt::print(out_, "facet render: {:.0f}% after {:.1f} s, ETA {}\n", 100 * f, t, eta);
+      } else if (int(f * 10) > last_decile || std::chrono::duration<double>(clock::now() - last_line).count() >= 10.0) {
+        // Not a terminal (a log, CI): a line at each tenth of the work, or every 10 s.
+        last_decile = int(f * 10);
+        if (f < 1) fmt::print(out_, "facet render: {:.0f}% after {:.1f} s, ETA {}\n", 100 * f, t, eta);
         std::fflush(out_);
         last_line = clock::now();
       }

@@ -7,8 +7,8 @@
 //                            input, before anything is written)
 //   run_render_job(job, c)   renders and writes; a cancelled render writes what it has, with the
 //                            true spp in the metadata; nothing is written if no pass completed
-//   ProgressMeter            prints progress with an ETA: a bar on a terminal, a plain line every
-//                            few seconds otherwise
+//   ProgressMeter            prints progress with an ETA: a bar on a terminal, otherwise a plain
+//                            line at each tenth of the work (or every 10 s)
 #pragma once
 
 #include <atomic>

@@ -185,6 +185,7 @@ struct GltfLoader {
       m.metallic_roughness_texture.index = texture(pbr.metallicRoughnessTexture.index, false, at);
       m.normal_texture.index = texture(g.normalTexture.index, false, at);
       m.normal_scale = float(g.normalTexture.scale);
+      m.double_sided = g.doubleSided;
       m.emission_texture.index = texture(g.emissiveTexture.index, true, at);
       if (g.emissiveFactor.size() == 3) m.emission = Rgb(float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2]));
       const auto ext = [&](const char* name) -> const tinygltf::Value* {

@@ -75,6 +75,7 @@ struct TextureSlot {
 struct Material {
   MaterialSpec spec;      // name, Disney parameters, model options
   bool lambert = false;   // a Lambertian reflector of albedo base_color (analytic tests)
+  bool double_sided = true;  // false (glTF doubleSided false): rays pass through the back face
   Rgb emission{0.0f};     // emitted radiance (glTF emissiveFactor × emissive_strength)
   TextureSlot base_color_texture;          // RGB multiplies base_color (sRGB-decoded)
   TextureSlot metallic_roughness_texture;  // glTF packing: G × roughness, B × metallic

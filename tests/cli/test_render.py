@@ -1,0 +1,159 @@
+#!/usr/bin/env python3
+"""End-to-end tests of `facet render`: scene files of every kind, outputs and their metadata,
+Ctrl-C (SIGINT) partial output, the film memory limit, progress output, and bad input (exit 2,
+one line naming the file, no output file).
+
+usage: test_render.py FACET_BINARY SOURCE_DIR
+"""
+import os
+import signal
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+
+FACET = os.path.abspath(sys.argv[1])
+SOURCE = os.path.abspath(sys.argv[2])
+SHARED = os.path.join(SOURCE, "..", "shared", "data")
+failures = []
+
+
+def run(*args, timeout=300):
+    return subprocess.run([FACET, *args], capture_output=True, text=True, timeout=timeout)
+
+
+def check(name, cond, detail=""):
+    print(("ok   " if cond else "FAIL ") + name + ("" if cond else ": " + detail))
+    if not cond:
+        failures.append(name)
+
+
+def one_line_error(r):
+    lines = r.stderr.strip().split("\n")
+    return len(lines) == 1 and lines[0].startswith("facet: error: ")
+
+
+def exr_attributes(path):
+    """The string attributes of an OpenEXR header (name → value)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    assert data[:4] == b"\x76\x2f\x31\x01", "not an EXR"
+    pos, attrs = 8, {}
+    while data[pos] != 0:
+        name_end = data.index(b"\0", pos)
+        type_end = data.index(b"\0", name_end + 1)
+        name, typ = data[pos:name_end].decode(), data[name_end + 1:type_end].decode()
+        size = struct.unpack("<i", data[type_end + 1:type_end + 5])[0]
+        value = data[type_end + 5:type_end + 5 + size]
+        if typ == "string":
+            attrs[name] = value.decode()
+        pos = type_end + 5 + size
+    return attrs
+
+
+def read_pfm(path):
+    with open(path, "rb") as f:
+        assert f.readline().strip() == b"PF"
+        w, h = map(int, f.readline().split())
+        scale = float(f.readline())
+        n = w * h * 3
+        return w, h, struct.unpack(("<" if scale < 0 else ">") + "f" * n, f.read(4 * n))
+
+
+tmp = tempfile.mkdtemp(prefix="facet-render-")
+out = lambda name: os.path.join(tmp, name)
+
+# The example scenes render (small), with the scene's own settings overridden.
+for scene in ("cornell.json", "lights.json"):
+    png = out(scene.replace(".json", ".png"))
+    r = run("render", os.path.join(SOURCE, "scenes", scene), "--width", "48", "--height", "32", "--spp", "4", "--out", png)
+    check("scenes/%s renders" % scene, r.returncode == 0 and os.path.exists(png) and os.path.exists(png[:-4] + ".exr"), r.stderr)
+
+# EXR metadata; PFM output; the same seed gives the same image for any thread count.
+r = run("render", "--width", "24", "--height", "16", "--spp", "3", "--seed", "5", "--out", out("meta.png"))
+attrs = exr_attributes(out("meta.exr")) if r.returncode == 0 else {}
+check("EXR metadata: spp, seed, time, version", attrs.get("facet:spp") == "3" and attrs.get("facet:seed") == "5"
+      and "facet:renderTimeSeconds" in attrs and attrs.get("facet:version", "") != "" and attrs.get("facet:interrupted") == "false", str(attrs))
+a = run("render", "--width", "40", "--height", "24", "--spp", "2", "--threads", "1", "--out", out("t1.pfm"), "-q")
+b = run("render", "--width", "40", "--height", "24", "--spp", "2", "--threads", "2", "--out", out("t2.pfm"), "-q")
+check("PFM output is bit-identical for 1 and 2 threads", a.returncode == 0 and b.returncode == 0
+      and open(out("t1.pfm"), "rb").read() == open(out("t2.pfm"), "rb").read())
+w, h, px = read_pfm(out("t1.pfm"))
+check("PFM has the asked size and finite values", w == 40 and h == 24 and all(v == v and abs(v) < 1e30 for v in px))
+r = run("render", "--width", "16", "--height", "16", "--spp", "1", "--filter", "gaussian", "--out", out("g.exr"))
+check("--filter gaussian and .exr output", r.returncode == 0 and exr_attributes(out("g.exr")).get("facet:filter") == "gaussian", r.stderr)
+for strategy in ("mis", "light", "brdf"):
+    r = run("render", "--width", "8", "--height", "8", "--spp", "1", "--light-sampling", strategy, "--env-sampling", "uniform", "--out", out("s.png"), "-q")
+    check("--light-sampling %s" % strategy, r.returncode == 0, r.stderr)
+
+# Progress: plain lines when stderr is not a terminal; nothing with --quiet.
+r = run("render", "--width", "320", "--height", "180", "--spp", "48", "--out", out("p.png"))
+check("progress lines when not a terminal", "% after" in r.stderr and "ETA" in r.stderr and "camera samples/s" in r.stdout, r.stderr)
+r = run("render", "--width", "160", "--height", "90", "--spp", "16", "--out", out("p.png"), "--quiet")
+check("--quiet prints nothing", r.stdout == "" and r.stderr == "", r.stdout + r.stderr)
+
+# Ctrl-C: the image so far, with its true spp.
+png = out("interrupted.png")
+p = subprocess.Popen([FACET, "render", "--width", "320", "--height", "180", "--spp", "100000", "--out", png],
+                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+time.sleep(2.0)
+p.send_signal(signal.SIGINT)
+stdout, stderr = p.communicate(timeout=120)
+attrs = exr_attributes(out("interrupted.exr")) if os.path.exists(out("interrupted.exr")) else {}
+spp = int(attrs.get("facet:spp", "0"))
+check("SIGINT: exit 130, PNG and EXR written", p.returncode == 130 and os.path.exists(png), "rc %s %s" % (p.returncode, stderr))
+check("SIGINT: the EXR says how many samples it holds", 0 < spp < 100000 and attrs.get("facet:interrupted") == "true"
+      and attrs.get("facet:sppRequested") == "100000", str(attrs))
+check("SIGINT: the statistics say so", "interrupted" in stdout, stdout)
+check("SIGINT: no temporary files left", not [f for f in os.listdir(tmp) if ".tmp-" in f], str(os.listdir(tmp)))
+
+# The film memory limit.
+r = run("render", "--width", "60000", "--height", "60000", "--out", out("huge.png"))
+check("a 60000x60000 film is refused", r.returncode == 2 and one_line_error(r) and "GiB" in r.stderr and not os.path.exists(out("huge.png")), r.stderr)
+r = run("render", "--width", "64", "--height", "64", "--spp", "1", "--film-limit-gb", "0.0001", "--out", out("lim.png"))
+check("--film-limit-gb is enforced", r.returncode == 2 and "limit" in r.stderr, r.stderr)
+r = run("render", "--width", "64", "--height", "64", "--spp", "1", "--film-limit-gb", "0.0001", "--force", "--out", out("lim.png"), "-q")
+check("--force renders past the limit", r.returncode == 0 and os.path.exists(out("lim.png")), r.stderr)
+
+# Bad input: exit 2, one line that names the file, and no output file.
+bad = {
+    "truncated.json": '{"shapes": [{"type": "sphere", "radius": 1',
+    "unknown.json": '{"shapes": [], "lihgts": []}',
+    "nan.json": '{"shapes": [{"type": "sphere", "radius": NaN}]}',
+    "negative.json": '{"shapes": [{"type": "sphere", "radius": -2}]}',
+    "huge.json": '{"render": {"width": 99999999}, "shapes": [{"type": "sphere"}]}',
+    "missing_env.json": '{"environment": {"type": "map", "file": "nowhere.hdr"}, "shapes": [{"type": "sphere"}]}',
+    "truncated.gltf": '{"asset": {"version": "2.0"}, "meshes": [',
+    "garbage.glb": "glTF\x02\x00\x00\x00\xff\xff\xff\xff",
+    "bad.obj": "v 0 0 0\nv 1 0 0\nf 1 2 5\n",
+    "broken_env.hdr": "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 4\n\x01\x02",
+}
+for name, text in bad.items():
+    path = out(name)
+    with open(path, "w", encoding="latin-1") as f:
+        f.write(text)
+    dest = out("bad-" + name + ".png")
+    args = ["render", "--env", path, "--out", dest] if name.endswith(".hdr") else ["render", path, "--out", dest]
+    r = run(*args)
+    check("bad input %s: exit 2, one line naming it, no output" % name,
+          r.returncode == 2 and one_line_error(r) and name in r.stderr and not os.path.exists(dest) and not os.path.exists(dest[:-4] + ".exr"),
+          "rc %d: %s" % (r.returncode, r.stderr))
+for args, what in [(["render", out("nothing.json")], "no such scene file"), (["render", out("x.txt")], "no such scene file"),
+                   (["render", "--env", out("nowhere.exr")], "nowhere.exr"), (["render", "--filter", "tent"], "--filter"),
+                   (["render", "--light-sampling", "none"], "--light-sampling"), (["render", "--env-strength", "nan"], "")]:
+    r = run(*args, "--out", out("never.png"))
+    check("bad option %s" % " ".join(args[1:]), r.returncode == 2 and what in r.stderr and not os.path.exists(out("never.png")), r.stderr)
+
+# The real glTF models and HDR environments, where ../shared/data is present.
+if os.path.isdir(SHARED):
+    for model, env in (("DamagedHelmet.glb", "museum.exr"), ("MetalRoughSpheresNoTextures.glb", "hall_1024x512.hdr")):
+        png = out(model + ".png")
+        r = run("render", os.path.join(SHARED, "gltf", model), "--env", os.path.join(SHARED, "env", env),
+                "--width", "64", "--height", "64", "--spp", "4", "--out", png)
+        check("shared %s under %s renders" % (model, env), r.returncode == 0 and os.path.exists(png), r.stderr)
+else:
+    print("skip shared glTF models: ../shared/data is absent")
+
+print("render cli: %d checks failed" % len(failures))
+sys.exit(1 if failures else 0)
