@@ -55,11 +55,11 @@ TEST(EnvironmentSampler, MapSamplesCarryTheirDensityWhichIntegratesToOne) {
     Pcg32 rng(11);
     for (int i = 0; i < 2000; ++i) {
       float pdf = 0;
-      const Vec3 d = es.sample({rng.next_float(), rng.next_float()}, &pdf);
+      const Vec3 d = es.sample({rng.next_float(), rng.next_float()}, {0, 0, 1}, &pdf);
       ASSERT_NEAR(length(d), 1.0f, 1e-5f);
-      if (pdf > 0) ASSERT_NEAR(es.pdf(d), pdf, 2e-3f * pdf) << i;
+      if (pdf > 0) ASSERT_NEAR(es.pdf(d, {0, 0, 1}), pdf, 2e-3f * pdf) << i;
     }
-    EXPECT_NEAR(sphere_quadrature([&](Vec3 d) { return es.pdf(d); }), 1.0, 3e-3) << rotation;
+    EXPECT_NEAR(sphere_quadrature([&](Vec3 d) { return es.pdf(d, {0, 0, 1}); }), 1.0, 3e-3) << rotation;
   }
 }
 
@@ -74,7 +74,7 @@ TEST(EnvironmentSampler, ImportanceAndUniformEstimatesOfTheIntegralAgreeWithQuad
     double sum = 0, sum2 = 0;
     for (int i = 0; i < n; ++i) {
       float pdf = 0;
-      const Vec3 d = es.sample({rng.next_float(), rng.next_float()}, &pdf);
+      const Vec3 d = es.sample({rng.next_float(), rng.next_float()}, {0, 0, 1}, &pdf);
       const double v = pdf > 0 ? luminance(env.eval(d)) / pdf : 0.0;
       sum += v, sum2 += v * v;
     }
@@ -90,8 +90,8 @@ TEST(EnvironmentSampler, SkyIsSampledByItsTabulatedLuminance) {
   sky.kind = Environment::Kind::sky;
   const EnvironmentSampler es(sky, true);
   ASSERT_FALSE(es.uniform());
-  EXPECT_NEAR(sphere_quadrature([&](Vec3 d) { return es.pdf(d); }), 1.0, 3e-3);
-  EXPECT_GT(es.pdf({0, 1, 0}) + es.pdf({0.1f, 0.995f, 0}), es.pdf({0, -0.9f, 0.43589f}));  // brighter above
+  EXPECT_NEAR(sphere_quadrature([&](Vec3 d) { return es.pdf(d, {0, 0, 1}); }), 1.0, 3e-3);
+  EXPECT_GT(es.pdf({0, 1, 0}, {}) + es.pdf({0.1f, 0.995f, 0}, {}), es.pdf({0, -0.9f, 0.43589f}, {}));  // brighter above
 }
 
 Scene square_light_scene(float half, float height, float radiance) {
@@ -126,7 +126,7 @@ TEST(LightSampler, TriangleSamplesCarryTheirDensityAndEstimateTheIrradiance) {
   double sum = 0;
   for (int i = 0; i < n; ++i) {
     LightSample smp;
-    ASSERT_TRUE(ls.sample(p, rng.next_float(), {rng.next_float(), rng.next_float()}, &smp));
+    ASSERT_TRUE(ls.sample(p, {0, 1, 0}, rng.next_float(), {rng.next_float(), rng.next_float()}, &smp));
     const Vec3 q = p + smp.wi * smp.distance;
     const Hit h = accel.intersect({p, smp.wi}, 0);
     ASSERT_TRUE(h.valid());
@@ -139,13 +139,24 @@ TEST(LightSampler, TriangleSamplesCarryTheirDensityAndEstimateTheIrradiance) {
   EXPECT_NEAR(sum / n, square_irradiance(0.5, 1.0, 3.0), 0.005 * square_irradiance(0.5, 1.0, 3.0));
 }
 
-TEST(LightSampler, InfiniteAndLocalLightsShareSamplesEqually) {
+TEST(LightSampler, InfiniteAndLocalLightsShareSamplesEquallyAndAUniformSkyIsCosineSampled) {
   Scene s = square_light_scene(0.5f, 1.0f, 3.0f);
   s.environment.color = Rgb(1.0f);
   s.environment.kind = Environment::Kind::uniform;
   const Accel accel(s);
   const LightSampler ls(s, accel, true);
-  EXPECT_NEAR(ls.pdf_environment({0, 1, 0}), 0.5f / (4 * kPi), 1e-6f);
+  const Vec3 n = normalize(Vec3{0.3f, 1, 0.2f});
+  EXPECT_NEAR(ls.pdf_environment(n, n), 0.5f / kPi, 1e-6f);
+  EXPECT_EQ(ls.pdf_environment(-n, n), 0.0f);
+  Pcg32 rng(4);
+  for (int i = 0; i < 1000; ++i) {
+    float pdf = 0;
+    const Vec3 d = ls.environment().sample({rng.next_float(), rng.next_float()}, n, &pdf);
+    ASSERT_GE(dot(d, n), -1e-6f);
+    ASSERT_NEAR(pdf, ls.environment().pdf(d, n), 1e-4f);
+  }
+  const LightSampler uniform(s, accel, false);  // --env-sampling uniform: the whole sphere
+  EXPECT_NEAR(uniform.pdf_environment(-n, n), 0.5f / (4 * kPi), 1e-6f);
 }
 
 }  // namespace

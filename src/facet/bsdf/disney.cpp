@@ -296,13 +296,19 @@ LobeProbabilities DisneyBrdf::lobe_probabilities(Vec3 wo) const {
   const float spec = disney_luminance(mix(specular_.f0, Rgb(1.0f), s));
   const float cc = clearcoat_.weight * mix(0.04f, 1.0f, s);
   float cosine = diffuse_estimate_;
+  float spec_p = spec;
   if (options_.model == Model::principled) {
     // The multiple-scattering terms are cosine-distributed: they are sampled with the diffuse lobe.
+    const float e_ss = energy_.spec_e.at(wo.z);
     const Rgb ms = mix(energy_.ms_dielectric, energy_.ms_metal, material_.metallic);
-    cosine += disney_luminance(ms) * (1.0f - energy_.spec_e.at(wo.z));
+    cosine += disney_luminance(ms) * (1.0f - e_ss);
+    // The single-scattering lobe reflects E(μo) of what reaches it; the diffuse layer sits under
+    // the dielectric coat and receives what that coat transmits.
+    spec_p = spec * e_ss;
+    cosine -= diffuse_estimate_ * std::min(1.0f, disney_luminance(mix(energy_.f0_dielectric, Rgb(1.0f), s)) * e_ss);
   }
-  const float total = cosine + spec + cc;
-  return {cosine / total, spec / total, cc / total};
+  const float total = cosine + spec_p + cc;
+  return {cosine / total, spec_p / total, cc / total};
 }
 
 float DisneyBrdf::pdf_mixture(Vec3 wo, Vec3 wi, const LobeProbabilities& p) const {

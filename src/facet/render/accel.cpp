@@ -141,8 +141,9 @@ Hit Accel::intersect(const Ray& ray, float tmin) const {
     h.p = sp.center + h.ng * sp.radius;
     const Vec3 t = cross(Vec3{0, 1, 0}, h.ng);  // along the parallels
     h.tangent = length_squared(t) > 1e-12f ? normalize(t) : Vec3{1, 0, 0};
-    h.uv = {0.5f + std::atan2(h.ng.x, h.ng.z) * 0.5f * kInvPi, std::acos(std::clamp(h.ng.y, -1.0f, 1.0f)) * kInvPi};
     h.material = sp.material;
+    if (s.materials[size_t(sp.material)].textured())  // the inverse trigonometry only where needed
+      h.uv = {0.5f + std::atan2(h.ng.x, h.ng.z) * 0.5f * kInvPi, std::acos(std::clamp(h.ng.y, -1.0f, 1.0f)) * kInvPi};
     return h;
   }
   h.instance = impl_->instance_of_geom[rh.hit.instID[0]];

@@ -14,6 +14,7 @@
 #include "facet/render/accel.h"
 #include "facet/render/lights.h"
 #include "facet/sampling/pcg32.h"
+#include "facet/sampling/sobol.h"
 #include "facet/sampling/warp.h"
 
 namespace facet {
@@ -123,19 +124,19 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
 }
 
 // One camera path: L = Σ β Le w, with β the product of f cos / pdf and w the MIS weight.
-Rgb radiance(const Context& c, Ray ray, Pcg32& rng, int64_t* rays) {
+Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays) {
   const LightStrategy strategy = c.settings.strategy;
   const bool use_lights = strategy != LightStrategy::brdf && !c.lights.empty();
   Rgb L, beta(1.0f);
   float brdf_pdf = 0;  // density of the direction that produced `ray`; 0 for the camera ray
-  Vec3 prev_p;
+  Vec3 prev_p, prev_n;  // the vertex that produced `ray`, and its shading normal
   for (int depth = 0; depth <= c.settings.max_depth; ++depth) {
     ++*rays;
     const Hit hit = c.accel.intersect(ray, 0.0f);  // origins are already offset off the surface
     if (!hit.valid()) {
       float w = 1;
       if (brdf_pdf > 0 && use_lights) {
-        w = strategy == LightStrategy::light ? 0.0f : power_heuristic(brdf_pdf, c.lights.pdf_environment(ray.dir));
+        w = strategy == LightStrategy::light ? 0.0f : power_heuristic(brdf_pdf, c.lights.pdf_environment(ray.dir, prev_n));
       }
       if (w > 0) L += beta * c.scene.environment.eval(ray.dir) * w;
       break;
@@ -160,9 +161,9 @@ Rgb radiance(const Context& c, Ray ray, Pcg32& rng, int64_t* rays) {
     // Next-event estimation: one light, one point or direction on it.
     if (use_lights) {
       LightSample ls;
-      const float u_sel = rng.next_float();
-      const Vec2 u_l{rng.next_float(), rng.next_float()};
-      if (c.lights.sample(origin, u_sel, u_l, &ls) && dot(ls.wi, sh.ng) > 0) {
+      const float u_sel = rng.next_1d();
+      const Vec2 u_l = rng.next_2d();
+      if (c.lights.sample(origin, sh.frame.n, u_sel, u_l, &ls) && dot(ls.wi, sh.ng) > 0) {
         const Vec3 wi = sh.frame.to_local(ls.wi);
         const Rgb f = sh.brdf.eval(wo, wi);
         if (wi.z > 0 && max_component(f) > 0 && max_component(ls.L) > 0) {
@@ -181,30 +182,32 @@ Rgb radiance(const Context& c, Ray ray, Pcg32& rng, int64_t* rays) {
     }
 
     // Continue the path by sampling the BRDF.
-    const Vec2 u{rng.next_float(), rng.next_float()};
-    const BrdfSample s = sh.brdf.sample(wo, u, rng.next_float());
+    const Vec2 u = rng.next_2d();
+    const BrdfSample s = sh.brdf.sample(wo, u, rng.next_1d());
     if (!s.valid()) break;
     const Vec3 wi_world = normalize(sh.frame.to_world(s.wi));
     if (!(dot(wi_world, sh.ng) > 0)) break;  // below the geometric surface: no light leaks
     beta = beta * s.weight;
     brdf_pdf = s.pdf;
     prev_p = origin;
+    prev_n = sh.frame.n;
     ray = {origin, wi_world};
     if (depth + 1 >= c.settings.rr_depth) {
       const float survive = std::min(0.95f, max_component(beta));
-      if (!(rng.next_float() < survive)) break;
+      if (!(rng.next_1d() < survive)) break;
       beta = beta / survive;
     }
   }
   return L;
 }
 
-// A point of the truncated Gaussian (σ = 0.5, |x| ≤ 1.5 pixels) per axis, by the polar
-// Box–Muller method with rejection of the tails: the filter is sampled exactly, so each sample
-// has weight 1.
-Vec2 gaussian_offset(Pcg32& rng) {
+// A point of the truncated Gaussian (σ = 0.5, |x| ≤ 1.5 pixels) per axis, by the Box–Muller
+// method with rejection of the tails: the filter is sampled exactly, so each sample has weight 1.
+// The first try uses the stratified pair u; the rare retries (0.5 %) a PCG32 stream.
+Vec2 gaussian_offset(Vec2 first, Pcg32& rng) {
   for (int attempt = 0; attempt < 64; ++attempt) {
-    const float u1 = 1.0f - rng.next_float(), u2 = rng.next_float();
+    const Vec2 u = attempt == 0 ? first : Vec2{rng.next_float(), rng.next_float()};
+    const float u1 = 1.0f - u.x, u2 = u.y;
     const float r = 0.5f * std::sqrt(-2.0f * std::log(u1));
     const float x = r * std::cos(kTwoPi * u2), y = r * std::sin(kTwoPi * u2);
     if (std::abs(x) <= 1.5f && std::abs(y) <= 1.5f) return {x, y};
@@ -212,12 +215,12 @@ Vec2 gaussian_offset(Pcg32& rng) {
   return {0, 0};
 }
 
-uint64_t mix_seed(uint64_t seed, uint64_t sample) {
-  // SplitMix64 finaliser of (seed, sample): decorrelated PCG32 seeds per sample index.
-  uint64_t z = seed * 0x9e3779b97f4a7c15ULL + sample + 0x632be59bd9b4e019ULL;
+// The pixel's scrambling key from the seed and the pixel index (SplitMix64 finaliser).
+uint32_t pixel_key(uint64_t seed, uint64_t pixel) {
+  uint64_t z = seed * 0x9e3779b97f4a7c15ULL + pixel + 0x632be59bd9b4e019ULL;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
+  return uint32_t((z ^ (z >> 31)) >> 32);
 }
 
 }  // namespace
@@ -237,7 +240,7 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
   const size_t pixels = size_t(st.width) * size_t(st.height);
   std::vector<double> accum(pixels * 3, 0.0);
   std::vector<float> pass(pixels * 3, 0.0f);
-  const float aspect = float(st.width) / float(st.height);
+  const Camera::Basis camera = scene.camera.basis(float(st.width) / float(st.height));
   std::atomic<int64_t> total_rays{0};
   // Passes of whole samples per pixel, at least 2^18 camera samples each so that small images
   // are not dominated by scheduling.
@@ -260,16 +263,18 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
       for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
         for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
           const size_t px = size_t(y) * size_t(st.width) + size_t(x);
+          const uint32_t key = pixel_key(st.seed, px);
           Rgb sum;
           for (int i = s0; i < s1; ++i) {
-            Pcg32 rng(mix_seed(st.seed, uint64_t(i)), px);
-            Vec2 off{rng.next_float(), rng.next_float()};
+            SobolSampler rng(key, uint32_t(i));
+            Vec2 off = rng.next_2d();
             if (st.filter == PixelFilter::gaussian) {
-              const Vec2 g = gaussian_offset(rng);
+              Pcg32 retry(key, uint64_t(i));
+              const Vec2 g = gaussian_offset(off, retry);
               off = {0.5f + g.x, 0.5f + g.y};
             }
             const float fx = (float(x) + off.x) / float(st.width), fy = (float(y) + off.y) / float(st.height);
-            Rgb v = radiance(ctx, scene.camera.generate(fx, fy, aspect), rng, &rays);
+            Rgb v = radiance(ctx, Camera::generate(camera, fx, fy), rng, &rays);
             if (!is_finite(v)) v = Rgb();  // never let one bad sample poison a pixel
             sum += v;
           }

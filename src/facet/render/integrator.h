@@ -7,8 +7,11 @@
 //                      filter, light strategy, environment sampling, cancel flag, progress counter
 //   render(scene, s)   the image (linear radiance) and statistics
 //
-// Determinism: sample i of pixel (x, y) draws from a PCG32 stream seeded by (seed, i) with stream
-// index y·width + x, and every pixel sums its samples in order. The image is bit-identical for any
+// Samples: sample i of pixel (x, y) takes its random numbers from Owen-scrambled Sobol points
+// (sampling/sobol.h) keyed by (seed, y·width + x) and indexed by i, one dimension per decision:
+// pixel position, then per bounce the light choice, the light point, the BRDF lobe, direction and
+// Russian roulette. Stratification lowers the error at equal samples well below independent
+// random numbers. Determinism: every pixel sums its samples in order i = 0, 1, ... The image is bit-identical for any
 // thread count. Rendering proceeds in passes of whole samples per pixel; a cancelled render stops
 // at the end of the last complete pass and reports it in RenderStats::spp.
 #pragma once
@@ -33,7 +36,7 @@ struct RenderSettings {
   int width = 800, height = 450;
   int spp = 64;
   int max_depth = 16;
-  int rr_depth = 3;  // Russian roulette from this bounce on
+  int rr_depth = 8;  // Russian roulette from this bounce on
   uint64_t seed = 1;
   int threads = 0;   // 0: all cores
   std::optional<Model> model;  // overrides every Disney material's model

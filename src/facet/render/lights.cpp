@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "facet/math/frame.h"
 #include "facet/math/numeric.h"
 #include "facet/sampling/warp.h"
 
@@ -16,6 +17,7 @@ float luminance(Rgb c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
 }  // namespace
 
 EnvironmentSampler::EnvironmentSampler(const Environment& env, bool importance) : env_(&env) {
+  cosine_ = importance && env.kind == Environment::Kind::uniform;
   uniform_ = !importance || env.kind == Environment::Kind::uniform;
   if (uniform_) return;
   // The map's own resolution; the procedural sky is tabulated at 256 × 128, enough for a
@@ -56,7 +58,12 @@ EnvironmentSampler::EnvironmentSampler(const Environment& env, bool importance) 
 
 // For a map, the distribution's cells are the map's texels, in the map's (u, v) — the rotation is
 // applied by to_uv / from_uv.
-Vec3 EnvironmentSampler::sample(Vec2 u, float* pdf) const {
+Vec3 EnvironmentSampler::sample(Vec2 u, Vec3 n, float* pdf) const {
+  if (cosine_) {
+    const Vec3 local = square_to_cosine_hemisphere(u);
+    *pdf = local.z * kInvPi;
+    return Frame::from_normal(n).to_world(local);
+  }
   if (uniform_) {
     *pdf = 0.25f * kInvPi;
     return square_to_uniform_sphere(u);
@@ -73,7 +80,8 @@ Vec3 EnvironmentSampler::sample(Vec2 u, float* pdf) const {
   return env_->kind == Environment::Kind::map ? env_->from_uv(uv) : env_->from_uv(uv);
 }
 
-float EnvironmentSampler::pdf(Vec3 dir) const {
+float EnvironmentSampler::pdf(Vec3 dir, Vec3 n) const {
+  if (cosine_) return std::max(0.0f, dot(dir, n)) * kInvPi;
   if (uniform_) return 0.25f * kInvPi;
   const Vec2 uv = env_->to_uv(dir);
   const float s = std::sqrt(std::max(0.0f, 1.0f - dir.y * dir.y));
@@ -164,7 +172,7 @@ LightSampler::LightSampler(const Scene& scene, const Accel& accel, bool env_impo
   if (select_.empty()) select_ = Distribution1D();
 }
 
-bool LightSampler::sample(Vec3 p, float u_select, Vec2 u, LightSample* out) const {
+bool LightSampler::sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* out) const {
   if (select_.size() == 0 || select_.empty()) return false;
   const int k = int(select_.sample_discrete(u_select));
   const float sel = select_.probability(size_t(k));
@@ -172,7 +180,7 @@ bool LightSampler::sample(Vec3 p, float u_select, Vec2 u, LightSample* out) cons
   out->selection = sel;
   if (k == env_slot_) {
     float pdf = 0;
-    out->wi = env_.sample(u, &pdf);
+    out->wi = env_.sample(u, n, &pdf);
     if (!(pdf > 0)) return false;
     out->pdf = pdf * sel;
     out->distance = std::numeric_limits<float>::infinity();
@@ -223,9 +231,9 @@ bool LightSampler::sample(Vec3 p, float u_select, Vec2 u, LightSample* out) cons
   return true;
 }
 
-float LightSampler::pdf_environment(Vec3 dir) const {
+float LightSampler::pdf_environment(Vec3 dir, Vec3 n) const {
   if (!has_env_) return 0;
-  return select_.probability(size_t(env_slot_)) * env_.pdf(dir);
+  return select_.probability(size_t(env_slot_)) * env_.pdf(dir, n);
 }
 
 float LightSampler::pdf_triangle(int k, Vec3 p, Vec3 q, Vec3 n_q) const {

@@ -3,13 +3,18 @@
 //
 //   EnvironmentSampler   directions from the environment: a 2D piecewise-constant distribution
 //                        over the equirectangular (u, v) of luminance × sin θ (the Jacobian of the
-//                        map), pdf_ω = p(u, v) / (2π² sin θ); or uniform on the sphere
+//                        map), pdf_ω = p(u, v) / (2π² sin θ); a uniform-colour environment is
+//                        sampled by the cosine about the shading normal n (its radiance is the
+//                        same everywhere, so the cosine is the whole integrand's shape for diffuse
+//                        reflection and no sample is wasted below the horizon); or, for tests,
+//                        uniform on the sphere
 //   EmissiveTriangle     one world-space triangle of an emissive mesh (an area light)
 //   LightSampler         picks one light in proportion to an estimate of its power (pbrt's power
 //                        light sampler), then a point or direction on it
-//     sample(p, u)       a LightSample: direction, distance, incident radiance (or the delta
-//                        light's I/d² or E), density in solid angle (0 for delta lights)
-//     pdf_environment(ω), pdf_triangle(k, p, q, n_q)   the densities that sample() would have had
+//     sample(p, n, u)    a LightSample seen from p with shading normal n: direction, distance,
+//                        incident radiance (for a delta light I/d² or E, divided by its
+//                        selection probability), density in solid angle (0 for delta lights)
+//     pdf_environment(ω, n), pdf_triangle(k, p, q, n_q)   the densities sample() would have had
 //   surface_emission(scene, material, uv)   emitted radiance of a material at a point
 #pragma once
 
@@ -26,13 +31,16 @@ class EnvironmentSampler {
   EnvironmentSampler() = default;
   // `importance` false: uniform directions (for tests and comparisons).
   EnvironmentSampler(const Environment& env, bool importance);
-  Vec3 sample(Vec2 u, float* pdf) const;
-  float pdf(Vec3 dir) const;
+  // n: the shading normal, used by the cosine sampling of a uniform-colour environment.
+  Vec3 sample(Vec2 u, Vec3 n, float* pdf) const;
+  float pdf(Vec3 dir, Vec3 n) const;
   bool uniform() const { return uniform_; }
+  bool cosine() const { return cosine_; }
 
  private:
   const Environment* env_ = nullptr;
   bool uniform_ = true;
+  bool cosine_ = false;
   Distribution2D dist_;
 };
 
@@ -60,8 +68,8 @@ class LightSampler {
   LightSampler(const Scene& scene, const Accel& accel, bool env_importance);
   bool empty() const { return select_.size() == 0; }
   // Point p sees the light; u in [0, 1)³ (select, then two for the point). False: no sample.
-  bool sample(Vec3 p, float u_select, Vec2 u, LightSample* out) const;
-  float pdf_environment(Vec3 dir) const;
+  bool sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* out) const;
+  float pdf_environment(Vec3 dir, Vec3 n) const;
   float pdf_triangle(int k, Vec3 p, Vec3 q, Vec3 n_q) const;
   // The area-light index of a mesh triangle, or −1 if it is not sampled as a light.
   int triangle_light(int instance, int prim) const {

@@ -10,18 +10,19 @@
 
 namespace facet {
 
-Ray Camera::generate(float fx, float fy, float image_aspect) const {
+Camera::Basis Camera::basis(float image_aspect) const {
   const float a = aspect > 0 ? aspect : image_aspect;
   const Vec3 forward = normalize(look_at - position);
   const Vec3 right = normalize(cross(forward, up));
   const Vec3 true_up = cross(right, forward);
+  const float h = kind == Kind::orthographic ? 0.5f * ortho_height : std::tan(0.5f * fov_deg * kPi / 180.0f);
+  return {kind, position, forward, right * (h * a), true_up * h};
+}
+
+Ray Camera::generate(const Basis& b, float fx, float fy) {
   const float sx = 2.0f * fx - 1.0f, sy = 1.0f - 2.0f * fy;
-  if (kind == Kind::orthographic) {
-    const float h = 0.5f * ortho_height;
-    return {position + right * (sx * h * a) + true_up * (sy * h), forward};
-  }
-  const float h = std::tan(0.5f * fov_deg * kPi / 180.0f);
-  return {position, normalize(forward + right * (sx * h * a) + true_up * (sy * h))};
+  if (b.kind == Kind::orthographic) return {b.position + b.right * sx + b.up * sy, b.forward};
+  return {b.position, normalize(b.forward + b.right * sx + b.up * sy)};
 }
 
 void Mesh::compute_tangents() {

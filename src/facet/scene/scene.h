@@ -37,8 +37,15 @@ struct Camera {
   float ortho_height = 2;    // film height in world units, orthographic
   float aspect = 0;          // width / height; 0: the image's
 
+  // The per-image constants of generate(): computed once per render.
+  struct Basis {
+    Kind kind;
+    Vec3 position, forward, right, up;  // right and up scaled to the film's half extent
+  };
+  Basis basis(float image_aspect) const;
+  static Ray generate(const Basis& b, float fx, float fy);
   // A ray through film position (fx, fy) ∈ [0, 1]², (0, 0) the top-left corner.
-  Ray generate(float fx, float fy, float image_aspect) const;
+  Ray generate(float fx, float fy, float image_aspect) const { return generate(basis(image_aspect), fx, fy); }
 };
 
 struct Mesh {
