@@ -44,9 +44,11 @@ constexpr uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
 // of the polynomial x + 1: v_1 = 2^31, v_k = v_{k−1} ⊕ (v_{k−1} >> 1).
 constexpr uint32_t sobol_dim0(uint32_t i) { return reverse_bits(i); }
 // The generator matrix is linear over GF(2): the result is the XOR of four byte-indexed tables.
+// rev[b][x] holds the same values bit-reversed (bit reversal is linear too), for the sampler.
 struct Dim1Tables {
   uint32_t t[4][256];
-  constexpr Dim1Tables() : t{} {
+  uint32_t rev[4][256];
+  constexpr Dim1Tables() : t{}, rev{} {
     uint32_t v[32] = {};
     v[0] = 1u << 31;
     for (int k = 1; k < 32; ++k) v[k] = v[k - 1] ^ (v[k - 1] >> 1);
@@ -56,12 +58,16 @@ struct Dim1Tables {
         for (int bit = 0; bit < 8; ++bit)
           if (x & (1u << bit)) r ^= v[8 * b + bit];
         t[b][x] = r;
+        rev[b][x] = reverse_bits(r);
       }
   }
 };
 inline constexpr Dim1Tables kDim1{};
 constexpr uint32_t sobol_dim1(uint32_t i) {
   return kDim1.t[0][i & 0xff] ^ kDim1.t[1][(i >> 8) & 0xff] ^ kDim1.t[2][(i >> 16) & 0xff] ^ kDim1.t[3][i >> 24];
+}
+constexpr uint32_t sobol_dim1_reversed(uint32_t i) {
+  return kDim1.rev[0][i & 0xff] ^ kDim1.rev[1][(i >> 8) & 0xff] ^ kDim1.rev[2][(i >> 16) & 0xff] ^ kDim1.rev[3][i >> 24];
 }
 // The same by the definition, for tests.
 constexpr uint32_t sobol_dim1_reference(uint32_t i) {
@@ -86,27 +92,40 @@ constexpr float to_unit(uint32_t x) { return float(x >> 8) * 0x1p-24f; }
 
 }  // namespace sobol_detail
 
+// The definitions, x = nus(sobol_d(nus(index, seed)), seed_d) with nus(v, s) = rev(LK(rev(v), s)),
+// are evaluated with the reversals that cancel removed: rev(index) is kept, sobol_0(i) = rev(i), and
+// the second dimension's tables come bit-reversed. Three reversals per pair instead of seven.
 class SobolSampler {
  public:
-  constexpr SobolSampler(uint32_t pixel_key, uint32_t sample_index) : key_(pixel_key), index_(sample_index) {}
+  constexpr SobolSampler(uint32_t pixel_key, uint32_t sample_index)
+      : key_(pixel_key), reversed_index_(sobol_detail::reverse_bits(sample_index)) {}
 
   Vec2 next_2d() {
     using namespace sobol_detail;
     const uint32_t seed = hash_combine(key_, dimension_++);
-    const uint32_t i = nested_uniform_scramble(index_, seed);
-    return {to_unit(nested_uniform_scramble(sobol_dim0(i), hash_combine(seed, 1))),
-            to_unit(nested_uniform_scramble(sobol_dim1(i), hash_combine(seed, 2)))};
+    const uint32_t i = reverse_bits(laine_karras(reversed_index_, seed));  // the shuffled index
+    return {to_unit(reverse_bits(laine_karras(i, hash_combine(seed, 1)))),
+            to_unit(reverse_bits(laine_karras(sobol_dim1_reversed(i), hash_combine(seed, 2))))};
   }
   float next_1d() {
     using namespace sobol_detail;
     const uint32_t seed = hash_combine(key_, dimension_++);
-    const uint32_t i = nested_uniform_scramble(index_, seed);
-    return to_unit(nested_uniform_scramble(sobol_dim0(i), hash_combine(seed, 3)));
+    const uint32_t i = reverse_bits(laine_karras(reversed_index_, seed));
+    return to_unit(reverse_bits(laine_karras(i, hash_combine(seed, 3))));
   }
   uint32_t dimension() const { return dimension_; }
 
+  // The same points by the definition (tests).
+  static Vec2 reference_2d(uint32_t key, uint32_t index, uint32_t dimension) {
+    using namespace sobol_detail;
+    const uint32_t seed = hash_combine(key, dimension);
+    const uint32_t i = nested_uniform_scramble(index, seed);
+    return {to_unit(nested_uniform_scramble(sobol_dim0(i), hash_combine(seed, 1))),
+            to_unit(nested_uniform_scramble(sobol_dim1(i), hash_combine(seed, 2)))};
+  }
+
  private:
-  uint32_t key_, index_;
+  uint32_t key_, reversed_index_;
   uint32_t dimension_ = 0;
 };
 
