@@ -129,6 +129,11 @@ def main():
     run_cycles(args, ref_spp, o("cycles_ref.pfm"), seed=7)
     eq_spp = max(1, int(args.spp * c_time / f_time))
     eq_time = run_facet(args, eq_spp, o("facet_eq.pfm"))[0]
+    for _ in range(3):  # equal time means no more time than Cycles: fewer samples if it ran over
+        if eq_time <= c_time or eq_spp == 1:
+            break
+        eq_spp = max(1, int(eq_spp * c_time / eq_time))
+        eq_time = run_facet(args, eq_spp, o("facet_eq.pfm"))[0]
     _, _, fr = read_pfm(o("facet_ref.pfm"))
     _, _, cr = read_pfm(o("cycles_ref.pfm"))
     _, _, fe = read_pfm(o("facet_eq.pfm"))
