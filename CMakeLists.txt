@@ -53,8 +53,10 @@ add_library(facet
   src/facet/sampling/warp.cpp
   src/facet/bsdf/material.cpp
   src/facet/bsdf/disney.cpp
+  src/facet/bsdf/merl.cpp
   src/facet/analysis/chi2.cpp
   src/facet/analysis/checks.cpp
+  src/facet/analysis/measured_checks.cpp
   src/facet/analysis/verify.cpp
   src/facet/analysis/brdf_batch.cpp
   src/facet/scene/material_spec.cpp

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -11,15 +12,25 @@
 #include "facet/analysis/brdf_batch.h"
 #include "facet/error.h"
 #include "facet/file.h"
+#include "facet/scene/material_spec.h"
 
 namespace facet::cli {
 
 namespace {
 
 struct BrdfArgs {
-  std::string input, output, model = "principled";
-  bool g_remap = false;
+  std::string input, output, model = "principled", measured;
+  bool g_remap = false, trilinear = false;
 };
+
+MerlBrdf load_measured(const std::string& path, bool trilinear) {
+  MerlBrdf m = MerlBrdf::load(path);
+  if (trilinear) {
+    m.set_lookup(MerlLookup::trilinear);
+    m.build_sampler();
+  }
+  return m;
+}
 
 int run_brdf(BrdfQuery query, const BrdfArgs& a) {
   BrdfOptions options;
@@ -28,6 +39,9 @@ int run_brdf(BrdfQuery query, const BrdfArgs& a) {
   options.model = *model;
   options.g_remap = a.g_remap;
 
+  std::optional<MerlBrdf> measured;
+  if (!a.measured.empty()) measured.emplace(load_measured(a.measured, a.trilinear));
+  const MerlBrdf* m = measured ? &*measured : nullptr;
   std::ifstream file;
   std::istream* in = &std::cin;
   std::string source = "<stdin>";
@@ -39,11 +53,11 @@ int run_brdf(BrdfQuery query, const BrdfArgs& a) {
   }
   if (a.output.empty() || a.output == "-") {
     std::ostringstream buffer;  // nothing reaches stdout unless every row was valid
-    run_brdf_batch(query, options, *in, source, buffer);
+    run_brdf_batch(query, options, *in, source, buffer, m);
     std::cout << buffer.str() << std::flush;
   } else {
     std::ostringstream buffer;
-    run_brdf_batch(query, options, *in, source, buffer);
+    run_brdf_batch(query, options, *in, source, buffer, m);
     write_file_atomic(a.output, buffer.str());
   }
   return 0;
@@ -73,6 +87,8 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
     sub->add_option("-m,--model", args->model, "BRDF model: disney2012 or principled")
         ->capture_default_str();
     sub->add_flag("--g-remap", args->g_remap, "use the 2012 notes' specular G remap alpha_g = (0.5 + roughness/2)^2");
+    sub->add_option("--measured", args->measured, "query this MERL .binary file instead of the Disney model (no material columns)");
+    sub->add_flag("--trilinear", args->trilinear, "with --measured: trilinear interpolation instead of the nearest bin");
     sub->footer(fmt::format(
         "Columns: {} (required, local frame: normal = +z, tangent = +x), plus any material column:\n"
         "  baseColor_r baseColor_g baseColor_b (linear) metallic subsurface specular roughness\n"
@@ -85,6 +101,32 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
     const BrdfQuery q = k.query;
     commands.push_back({sub, [q, args] { return run_brdf(q, *args); }});
   }
+
+  // tabulate: any analytic material in MERL layout.
+  struct TabArgs {
+    std::string material, out, model = "principled";
+    bool g_remap = false;
+  };
+  auto t = std::make_shared<TabArgs>();
+  CLI::App* tab = brdf->add_subcommand("tabulate", "Write an analytic material as a MERL .binary file (90 x 90 x 180 bins, bin centres)");
+  tab->add_option("material", t->material, "inline material (roughness=0.3,metallic=1,baseColor=0.9/0.6/0.2) or a .json file");
+  tab->add_option("-m,--model", t->model, "disney2012 or principled (a material's own model key wins)")->capture_default_str();
+  tab->add_flag("--g-remap", t->g_remap, "the 2012 notes' specular G remap");
+  tab->add_option("-o,--out", t->out, "output .binary file (written atomically)")->required();
+  tab->footer("Example:\n  facet brdf tabulate roughness=0.3,metallic=1,baseColor=0.95/0.64/0.54 --out copper.binary");
+  commands.push_back({tab, [t] {
+    MaterialSpec spec = parse_material_argument(t->material);
+    if (t->material.find("model=") == std::string::npos && t->material.find(".json") == std::string::npos) {
+      const auto model = parse_model(t->model);
+      if (!model) throw InputError(fmt::format("--model: unknown model '{}' (disney2012 or principled)", t->model));
+      spec.options.model = *model;
+    }
+    if (t->g_remap) spec.options.g_remap = true;
+    const DisneyBrdf brdf(spec.material, spec.options);
+    MerlBrdf::tabulate([&](Vec3 wo, Vec3 wi) { return brdf.eval(wo, wi); }).save(t->out);
+    fmt::print("facet brdf tabulate: {} ({}) -> {}\n", spec.name, model_name(spec.options.model), t->out);
+    return 0;
+  }});
 }
 
 }  // namespace facet::cli

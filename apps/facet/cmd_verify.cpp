@@ -2,6 +2,7 @@
 // checks over a sweep of materials (facet/analysis/verify.h). Exit 1 when a check fails.
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -13,8 +14,8 @@ namespace facet::cli {
 
 void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
   struct Args {
-    std::string model = "principled";
-    bool g_remap = false, all = false;
+    std::string model = "principled", measured;
+    bool g_remap = false, all = false, trilinear = false;
     int64_t samples = 100000, pairs = 10000;
     uint64_t seed = 1;
     int random = 200, threads = 0;
@@ -33,6 +34,8 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
   sub->add_option("-j,--threads", a->threads, "worker threads (0: all cores)")->capture_default_str()
       ->check(CLI::Range(0, 1024));
   sub->add_flag("--all", a->all, "print a row for every random material, not only the worst");
+  sub->add_option("--measured", a->measured, "check this MERL .binary file instead of the model sweep");
+  sub->add_flag("--trilinear", a->trilinear, "with --measured: trilinear interpolation");
   sub->footer(
       "Examples:\n"
       "  facet verify                        the principled model, default sweep\n"
@@ -49,7 +52,13 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
     cfg.seed = a->seed;
     cfg.random_materials = a->random;
     cfg.threads = a->threads;
-    const VerifyReport report = run_verify(cfg);
+    std::optional<MerlBrdf> measured;
+    if (!a->measured.empty()) {
+      measured.emplace(MerlBrdf::load(a->measured));
+      if (a->trilinear) measured->set_lookup(MerlLookup::trilinear), measured->build_sampler();
+      cfg.furnace_samples = 0;
+    }
+    const VerifyReport report = measured ? run_verify_measured(*measured, a->measured, cfg) : run_verify(cfg);
     print_verify_report(report, std::cout, a->all);
     return report.passed ? 0 : 1;
   }});

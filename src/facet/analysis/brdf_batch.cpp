@@ -60,6 +60,16 @@ class Reader {
     throw InputError(fmt::format("{}:{}:{}: {}", source_, line, column + 1, what));
   }
 
+  // The first material column, for refusing them with a measured BRDF.
+  const Column* material_column(size_t* index) const {
+    for (size_t i = 0; i < columns_.size(); ++i)
+      if (columns_[i].field == Field::param) {
+        *index = i;
+        return &columns_[i];
+      }
+    return nullptr;
+  }
+
   void read_header(std::string_view line, int64_t line_no) {
     const auto names = split(line);
     for (size_t i = 0; i < names.size(); ++i) {
@@ -177,7 +187,7 @@ class Reader {
 }  // namespace
 
 int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream& in,
-                       const std::string& source_name, std::ostream& out) {
+                       const std::string& source_name, std::ostream& out, const MerlBrdf* measured) {
   Reader reader(query, source_name);
   std::string line;
   int64_t line_no = 0, rows = 0;
@@ -187,6 +197,10 @@ int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream
     if (is_blank(line)) continue;
     if (!have_header) {
       reader.read_header(line, line_no);
+      size_t col = 0;
+      if (measured && reader.material_column(&col))
+        reader.fail(line_no, col, fmt::format("column '{}': material columns do not apply to a measured BRDF (--measured)",
+                                               reader.material_column(&col)->name));
       have_header = true;
       switch (query) {
         case BrdfQuery::eval: out << "f_r,f_g,f_b\n"; break;
@@ -196,18 +210,22 @@ int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream
       continue;
     }
     const Reader::Row row = reader.read_row(line, line_no);
-    const DisneyBrdf brdf(row.material, options);
+    std::optional<DisneyBrdf> disney;
+    if (!measured) disney.emplace(row.material, options);
+    const auto eval = [&](Vec3 wo, Vec3 wi) { return measured ? measured->eval(wo, wi) : disney->eval(wo, wi); };
+    const auto pdf = [&](Vec3 wo, Vec3 wi) { return measured ? measured->pdf(wo, wi) : disney->pdf(wo, wi); };
     switch (query) {
       case BrdfQuery::eval: {
-        const Rgb f = brdf.eval(row.wo, row.wi);
+        const Rgb f = eval(row.wo, row.wi);
         fmt::print(out, "{:.9g},{:.9g},{:.9g}\n", f.r, f.g, f.b);
         break;
       }
       case BrdfQuery::pdf:
-        fmt::print(out, "{:.9g}\n", brdf.pdf(row.wo, row.wi));
+        fmt::print(out, "{:.9g}\n", pdf(row.wo, row.wi));
         break;
       case BrdfQuery::sample: {
-        BrdfSample s = brdf.sample(row.wo, {row.u.x, row.u.y}, row.u.z);
+        BrdfSample s = measured ? measured->sample(row.wo, {row.u.x, row.u.y}, row.u.z)
+                                : disney->sample(row.wo, {row.u.x, row.u.y}, row.u.z);
         if (!s.valid()) s = BrdfSample{{0, 0, 0}, {}, 0, {}, Lobe::none};
         fmt::print(out, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", s.wi.x, s.wi.y, s.wi.z,
                    s.pdf, s.weight.r, s.weight.g, s.weight.b);

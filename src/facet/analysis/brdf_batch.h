@@ -20,6 +20,7 @@
 #include <string>
 
 #include "facet/bsdf/disney.h"
+#include "facet/bsdf/merl.h"
 
 namespace facet {
 
@@ -28,7 +29,8 @@ enum class BrdfQuery { eval, sample, pdf };
 // Processes every row of `in` and writes the results to `out`; returns the number of rows.
 // Output is written row by row: callers that must not leave partial output (a file) write to a
 // buffer and publish it only on success.
+// With `measured`, every row queries that MERL BRDF and material columns are refused.
 int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream& in,
-                       const std::string& source_name, std::ostream& out);
+                       const std::string& source_name, std::ostream& out, const MerlBrdf* measured = nullptr);
 
 }  // namespace facet

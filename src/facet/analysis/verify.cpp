@@ -1,6 +1,10 @@
 // facet/analysis/verify.cpp — see verify.h.
 #include "facet/analysis/verify.h"
 
+#include <functional>
+
+#include "facet/analysis/measured_checks.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -42,20 +46,16 @@ void parallel_indices(size_t n, int threads, const Fn& fn) {
   for (auto& t : pool) t.join();
 }
 
-MaterialVerdict verify_one(const NamedMaterial& nm, const VerifyConfig& cfg, uint64_t seed,
-                           int chi2_tests) {
+// The checks of one BRDF given as functions: `white_fn` is the one whose albedo is checked (the
+// material with a white base colour, or a measured BRDF as it is).
+using Chi2Runner = std::function<Chi2Result(Vec3 wo, int64_t samples, uint64_t seed, const Chi2Config& cc)>;
+
+MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& fn, const BrdfFunctions& white_fn,
+                                 bool energy_conserving, const VerifyConfig& cfg, uint64_t seed, int chi2_tests,
+                                 const Chi2Runner& chi2 = {}) {
   MaterialVerdict v;
   v.material = nm;
-  const DisneyBrdf brdf(nm.material, cfg.options);
-  const BrdfFunctions fn = functions_of(brdf);
-
   v.pairs = check_pairs(fn, cfg.pairs, mix_seed(seed, 1));
-
-  // Energy: the same material with a white base colour.
-  DisneyMaterial white = nm.material;
-  white.base_color = Rgb(1.0f);
-  const DisneyBrdf white_brdf(white, cfg.options);
-  const BrdfFunctions white_fn = functions_of(white_brdf);
   v.albedo_min = 1e30;
   v.albedo_max = -1;
   for (size_t i = 0; i < cfg.albedo_cos.size(); ++i) {
@@ -81,7 +81,7 @@ MaterialVerdict verify_one(const NamedMaterial& nm, const VerifyConfig& cfg, uin
   bool chi2_ok = true, norm_ok = true;
   for (size_t i = 0; i < cfg.chi2_theta_deg.size(); ++i) {
     const Vec3 wo = direction_deg(cfg.chi2_theta_deg[i], 0.7f);
-    const Chi2Result r = chi2_brdf(fn, wo, cfg.samples, mix_seed(seed, 100 + i), cc);
+    const Chi2Result r = chi2 ? chi2(wo, cfg.samples, mix_seed(seed, 100 + i), cc) : chi2_brdf(fn, wo, cfg.samples, mix_seed(seed, 100 + i), cc);
     if (!r.passed) chi2_ok = false;
     if (r.p_value <= v.chi2_min_p || !r.passed) {
       v.chi2_min_p = r.p_value;
@@ -100,13 +100,42 @@ MaterialVerdict verify_one(const NamedMaterial& nm, const VerifyConfig& cfg, uin
     }
   }
 
-  const bool energy_ok = v.albedo_finite && (!brdf.energy_conserving() || !v.energy_gain);
+  const bool energy_ok = v.albedo_finite && (!energy_conserving || !v.energy_gain);
   v.passed = v.pairs.negative == 0 && v.pairs.non_finite == 0 &&
              v.pairs.worst_reciprocity <= cfg.reciprocity_tolerance && energy_ok && chi2_ok && norm_ok;
   return v;
 }
 
+MaterialVerdict verify_one(const NamedMaterial& nm, const VerifyConfig& cfg, uint64_t seed, int chi2_tests) {
+  const DisneyBrdf brdf(nm.material, cfg.options);
+  // Energy: the same material with a white base colour.
+  DisneyMaterial white = nm.material;
+  white.base_color = Rgb(1.0f);
+  const DisneyBrdf white_brdf(white, cfg.options);
+  return verify_functions(nm, functions_of(brdf), functions_of(white_brdf), brdf.energy_conserving(), cfg, seed, chi2_tests);
+}
+
 }  // namespace
+
+VerifyReport run_verify_measured(const MerlBrdf& measured, const std::string& name, const VerifyConfig& cfg) {
+  VerifyReport report;
+  report.config = cfg;
+  report.config.random_materials = 0;
+  report.measured = name;
+  // Measured reflectance cannot exceed what arrives: an albedo above 1 marks a bad file.
+  report.energy_conserving_model = true;
+  report.chi2_tests = static_cast<int>(cfg.chi2_theta_deg.size());
+  report.chi2_threshold = chi2_sidak_threshold(cfg.significance, report.chi2_tests);
+  BrdfFunctions fn{[&](Vec3 wo, Vec3 wi) { return measured.eval(wo, wi); },
+                   [&](Vec3 wo, Vec2 u, float ul) { return measured.sample(wo, u, ul); },
+                   [&](Vec3 wo, Vec3 wi) { return measured.pdf(wo, wi); }};
+  // The tabulated sampler is χ²-tested in its own cells (analysis/measured_checks.h).
+  const Chi2Runner chi2 = [&](Vec3 wo, int64_t n, uint64_t s, const Chi2Config& cc) { return chi2_measured(measured, wo, n, s, cc); };
+  report.rows.push_back(verify_functions({name, DisneyMaterial{}}, fn, fn, true, cfg, mix_seed(cfg.seed, 1000), report.chi2_tests, chi2));
+  report.passed = report.rows[0].passed;
+  report.gains = report.rows[0].energy_gain ? 1 : 0;
+  return report;
+}
 
 std::vector<NamedMaterial> verify_materials(int random_count, uint64_t seed) {
   std::vector<NamedMaterial> out;
@@ -200,9 +229,12 @@ void print_row(std::ostream& out, const MaterialVerdict& r, bool conserving) {
 
 void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_rows) {
   const VerifyConfig& c = rep.config;
-  fmt::print(out, "facet verify: model {}{}, {} materials ({} one parameter at a time + {} random, seed {})\n",
-             model_name(c.options.model), c.options.g_remap ? " with G remap" : "", rep.rows.size(),
-             rep.rows.size() - c.random_materials, c.random_materials, c.seed);
+  if (!rep.measured.empty())
+    fmt::print(out, "facet verify: measured BRDF {} (seed {}); albedo is of the data as measured\n", rep.measured, c.seed);
+  else
+    fmt::print(out, "facet verify: model {}{}, {} materials ({} one parameter at a time + {} random, seed {})\n",
+               model_name(c.options.model), c.options.g_remap ? " with G remap" : "", rep.rows.size(),
+               rep.rows.size() - c.random_materials, c.random_materials, c.seed);
   std::string cosines, thetas;
   for (float x : c.albedo_cos) cosines += fmt::format("{}{:g}", cosines.empty() ? "" : ", ", x);
   for (float x : c.chi2_theta_deg) thetas += fmt::format("{}{:g}", thetas.empty() ? "" : ", ", x);

@@ -17,6 +17,7 @@
 
 #include "facet/analysis/checks.h"
 #include "facet/bsdf/disney.h"
+#include "facet/bsdf/merl.h"
 
 namespace facet {
 
@@ -78,9 +79,12 @@ struct VerifyReport {
   std::vector<FurnaceRow> furnace;
   bool passed = false;
   int gains = 0;  // materials whose albedo exceeds 1
+  std::string measured;  // the file, for a measured BRDF's report
 };
 
 VerifyReport run_verify(const VerifyConfig& config);
+// The same checks of one measured BRDF (positivity, reciprocity, albedo ≤ 1, χ², normalisation).
+VerifyReport run_verify_measured(const MerlBrdf& measured, const std::string& name, const VerifyConfig& config);
 void print_verify_report(const VerifyReport& report, std::ostream& out, bool all_rows);
 
 }  // namespace facet

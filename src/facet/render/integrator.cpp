@@ -34,18 +34,22 @@ float ray_epsilon(Vec3 p) { return 1e-4f * (1.0f + std::max({std::abs(p.x), std:
 struct SurfaceBrdf {
   const DisneyBrdf* disney = nullptr;
   std::optional<DisneyBrdf> local;
+  const MerlBrdf* measured = nullptr;
   bool lambert = false;
   Rgb albedo;
 
   Rgb eval(Vec3 wo, Vec3 wi) const {
+    if (measured) return measured->eval(wo, wi);
     if (lambert) return wo.z > 0 && wi.z > 0 ? albedo * kInvPi : Rgb();
     return disney->eval(wo, wi);
   }
   float pdf(Vec3 wo, Vec3 wi) const {
+    if (measured) return measured->pdf(wo, wi);
     if (lambert) return wo.z > 0 && wi.z > 0 ? wi.z * kInvPi : 0.0f;
     return disney->pdf(wo, wi);
   }
   BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const {
+    if (measured) return measured->sample(wo, u, u_lobe);
     if (!lambert) return disney->sample(wo, u, u_lobe);
     BrdfSample s;
     if (!(wo.z > 0)) return s;
@@ -96,6 +100,10 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
   sh->frame = Frame::from_normal_tangent(ns, tangent);
 
   SurfaceBrdf& b = sh->brdf;
+  if (mat.measured) {
+    b.measured = mat.measured.get();
+    return;
+  }
   Rgb base = mat.spec.material.base_color;
   if (mat.base_color_texture.valid()) {
     const auto t = c.scene.textures[size_t(mat.base_color_texture.index)].lookup(hit.uv);

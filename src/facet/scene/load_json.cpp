@@ -185,6 +185,7 @@ struct Loader {
   void material(const std::string& name, const Node& n) {
     if (!n.j.is_object()) n.fail("a material must be an object");
     Material m;
+    bool trilinear = false;
     json disney = json::object();
     for (const auto& [k, v] : n.j.items()) {
       const Node c{v, file, n.ptr + "/" + k};
@@ -196,16 +197,31 @@ struct Loader {
       else if (k == "normalTexture") m.normal_texture.index = texture(c, false);
       else if (k == "normalScale") m.normal_scale = c.number(-10, 10);
       else if (k == "emissionTexture") m.emission_texture.index = texture(c, true);
+      else if (k == "measured") {
+        const std::string path = resolve(c.string());
+        m.measured = nested(c, [&] { return std::make_shared<const MerlBrdf>(MerlBrdf::load(path)); });
+      } else if (k == "lookup") {
+        const std::string l = c.string();
+        if (l != "nearest" && l != "trilinear") c.fail("expected nearest or trilinear");
+        trilinear = l == "trilinear";
+      }
       else disney[k] = v;
     }
     if (n.has("emissionStrength") && !n.has("emission")) n.fail("\"emissionStrength\" needs \"emission\"");
+    if (n.has("lookup") && !n.has("measured")) n.fail("\"lookup\" needs \"measured\"");
+    if (m.measured && trilinear) {
+      auto copy = std::make_shared<MerlBrdf>(*m.measured);
+      copy->set_lookup(MerlLookup::trilinear);
+      copy->build_sampler();
+      m.measured = copy;
+    }
     try {
       m.spec = parse_material_json(disney, fmt::format("{}: {}", file, n.ptr));
     } catch (const InputError& e) {
       // parse_material_json names the key; add the list of scene-only keys for unknown ones.
       std::string msg = e.what();
       if (msg.find("unknown key") != std::string::npos)
-        msg += ", emission, emissionStrength, baseColorTexture, metallicRoughnessTexture, normalTexture, normalScale, emissionTexture; model may also be lambert";
+        msg += ", emission, emissionStrength, baseColorTexture, metallicRoughnessTexture, normalTexture, normalScale, emissionTexture, measured, lookup; model may also be lambert";
       throw InputError(msg);
     }
     m.spec.name = name;

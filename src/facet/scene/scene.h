@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "facet/bsdf/merl.h"
 #include "facet/image/texture.h"
 #include "facet/math/color.h"
 #include "facet/math/transform.h"
@@ -83,6 +84,7 @@ struct Material {
   MaterialSpec spec;      // name, Disney parameters, model options
   bool lambert = false;   // a Lambertian reflector of albedo base_color (analytic tests)
   bool double_sided = true;  // false (glTF doubleSided false): rays pass through the back face
+  std::shared_ptr<const MerlBrdf> measured;  // a measured BRDF replaces the Disney one
   Rgb emission{0.0f};     // emitted radiance (glTF emissiveFactor × emissive_strength)
   TextureSlot base_color_texture;          // RGB multiplies base_color (sRGB-decoded)
   TextureSlot metallic_roughness_texture;  // glTF packing: G × roughness, B × metallic
