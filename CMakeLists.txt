@@ -28,6 +28,7 @@ find_package(OpenEXR REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(TinyGLTF REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(Ceres REQUIRED)
 
 # ---- generated tables ----------------------------------------------------------------------------
 # Directional albedos for the energy-conserving model, by quadrature at build time (~6 s). The
@@ -57,6 +58,7 @@ add_library(facet
   src/facet/analysis/chi2.cpp
   src/facet/analysis/checks.cpp
   src/facet/analysis/measured_checks.cpp
+  src/facet/analysis/fit.cpp
   src/facet/analysis/verify.cpp
   src/facet/analysis/brdf_batch.cpp
   src/facet/scene/material_spec.cpp
@@ -80,6 +82,7 @@ add_library(facet
   src/facet/render/accel.cpp
   src/facet/render/lights.cpp
   src/facet/render/job.cpp
+  src/facet/render/compare.cpp
   src/facet/render/integrator.cpp
 )
 target_include_directories(facet PUBLIC src)
@@ -89,7 +92,7 @@ file(GLOB FACET_PLOT_SOURCES CONFIGURE_DEPENDS src/facet/plot/*.cpp)
 set_source_files_properties(${FACET_PLOT_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-conversion)
 target_compile_definitions(facet PUBLIC FACET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(facet PUBLIC fmt::fmt Threads::Threads nlohmann_json::nlohmann_json PkgConfig::CAIRO
-                      embree TBB::tbb OpenEXR::OpenEXR PkgConfig::STB TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader)
+                      embree TBB::tbb OpenEXR::OpenEXR PkgConfig::STB TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader Ceres::ceres)
 
 # ---- the command-line tool ---------------------------------------------------------------------
 add_executable(facet_cli
@@ -98,6 +101,7 @@ add_executable(facet_cli
   apps/facet/cmd_verify.cpp
   apps/facet/cmd_plot.cpp
   apps/facet/cmd_render.cpp
+  apps/facet/cmd_fit.cpp
 )
 set_target_properties(facet_cli PROPERTIES OUTPUT_NAME facet)
 target_link_libraries(facet_cli PRIVATE facet CLI11::CLI11)

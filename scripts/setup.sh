@@ -9,6 +9,7 @@ packages=(
   libcairo2-dev fonts-dejavu-core               # plots: Cairo, and a font for their text
   libembree-dev libtbb-dev libopenexr-dev libstb-dev libtinygltf-dev libtinyobjloader-dev  # renderer: Embree 3, oneTBB, EXR, PNG
   libgtest-dev libbenchmark-dev               # tests and benchmarks
+  libceres-dev                                # facet fit: Ceres Solver
   python3                                       # the independent reference and CLI tests
 )
 

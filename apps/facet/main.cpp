@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   facet::cli::add_verify_command(app, commands);
   facet::cli::add_plot_command(app, commands);
   facet::cli::add_render_command(app, commands);
+  facet::cli::add_fit_command(app, commands);
 
   try {
     app.parse(argc, argv);

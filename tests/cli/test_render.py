@@ -155,5 +155,51 @@ if os.path.isdir(SHARED):
 else:
     print("skip shared glTF models: ../shared/data is absent")
 
+# Measured BRDFs: tabulate, query, verify, render; malformed files exit 2.
+merl = out("copper.binary")
+r = run("brdf", "tabulate", "roughness=0.3,metallic=1,baseColor=0.95/0.64/0.54", "--out", merl)
+check("brdf tabulate writes a 34,992,012-byte MERL file", r.returncode == 0 and os.path.getsize(merl) == 34992012, r.stderr)
+q = "wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n0,0.6,0.8,0,-0.6,0.8\n0.6,0,0.8,0,0,1\n"
+a = subprocess.run([FACET, "brdf", "eval", "--measured", merl], input=q, capture_output=True, text=True)
+b = subprocess.run([FACET, "brdf", "eval", "roughness=0.3"], input=q, capture_output=True, text=True)
+d = subprocess.run([FACET, "brdf", "eval"], input="roughness,metallic,baseColor_r,baseColor_g,baseColor_b," + q.replace("\n0", "\n0.3,1,0.95,0.64,0.54,0"), capture_output=True, text=True)
+rows_m = [list(map(float, l.split(","))) for l in a.stdout.strip().split("\n")[1:]] if a.returncode == 0 else []
+rows_d = [list(map(float, l.split(","))) for l in d.stdout.strip().split("\n")[1:]] if d.returncode == 0 else []
+check("brdf eval --measured matches the analytic material within the table's resolution",
+      len(rows_m) == 2 and len(rows_d) == 2 and all(abs(x - y) <= 0.05 * max(y, 0.05) for rm, rd in zip(rows_m, rows_d) for x, y in zip(rm, rd)),
+      a.stdout + a.stderr + d.stdout + d.stderr)
+for sub, cols in (("sample", "wo_x,wo_y,wo_z,u1,u2,u3\n0,0.6,0.8,0.3,0.7,0.5\n"), ("pdf", q)):
+    r = subprocess.run([FACET, "brdf", sub, "--measured", merl, "--trilinear"], input=cols, capture_output=True, text=True)
+    check("brdf %s --measured --trilinear" % sub, r.returncode == 0 and len(r.stdout.strip().split("\n")) == cols.count("\n"), r.stderr)
+r = subprocess.run([FACET, "brdf", "eval", "--measured", merl], input="roughness," + q.replace("\n0", "\n0.5,0"), capture_output=True, text=True)
+check("brdf eval --measured refuses material columns", r.returncode == 2 and one_line_error(r) and "roughness" in r.stderr, r.stderr)
+r = run("verify", "--measured", merl, "-n", "50000", "--pairs", "2000")
+check("verify --measured passes a tabulated material", r.returncode == 0 and "PASS" in r.stdout, r.stdout[-400:] + r.stderr)
+with open(out("measured.json"), "w") as f:
+    f.write('{"environment": {"type": "sky"}, "materials": {"cu": {"measured": "copper.binary", "lookup": "trilinear"}},'
+            ' "shapes": [{"type": "sphere", "radius": 1, "material": "cu"}]}')
+r = run("render", out("measured.json"), "--width", "32", "--height", "32", "--spp", "4", "--out", out("measured.png"))
+check("a scene with a measured material renders", r.returncode == 0 and os.path.exists(out("measured.png")), r.stderr)
+import json
+r = run("fit", merl, "--bins", "400", "--compare", out("fit.png"), "--out", out("fit.json"), "--fix", "subsurface=0")
+fitted = json.loads(r.stdout) if r.returncode == 0 else {}
+check("fit prints the material as JSON, recovers it, writes the comparison", r.returncode == 0 and abs(fitted.get("roughness", 9) - 0.3) < 0.02
+      and abs(fitted.get("metallic", 9) - 1) < 0.05 and fitted.get("subsurface") == 0 and "RMS log error" in r.stderr
+      and os.path.exists(out("fit.png")) and json.load(open(out("fit.json"))) == fitted, r.stdout + r.stderr)
+with open(out("fitted-scene.json"), "w") as f:
+    json.dump({"materials": {"fit": fitted}, "shapes": [{"type": "sphere", "material": "fit"}]}, f)
+r = run("render", out("fitted-scene.json"), "--width", "16", "--height", "16", "--spp", "1", "--out", out("fitted.png"))
+check("the fitted material is usable directly in a scene", r.returncode == 0, r.stderr)
+for bad in (["--fix", "roughnes=0.3"], ["--fix", "roughness=2"], ["--fix", "roughness=abc"], ["--model", "phong"]):
+    r = run("fit", merl, "--bins", "100", *bad)
+    check("fit %s is refused" % " ".join(bad), r.returncode == 2 and one_line_error(r), r.stderr)
+with open(merl, "r+b") as f:
+    f.truncate(34992012 - 8)
+for args in (["brdf", "eval", "--measured", merl], ["verify", "--measured", merl], ["render", out("measured.json"), "--out", out("m2.png")], ["fit", merl]):
+    r = subprocess.run([FACET, *args], input=q, capture_output=True, text=True)
+    check("truncated MERL file: %s exits 2 naming it" % args[0], r.returncode == 2 and one_line_error(r) and "copper.binary" in r.stderr
+          and "truncated" in r.stderr and not os.path.exists(out("m2.png")), r.stderr)
+os.remove(merl)
+
 print("render cli: %d checks failed" % len(failures))
 sys.exit(1 if failures else 0)
