@@ -122,8 +122,8 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
       spec.options.model = *model;
     }
     if (t->g_remap) spec.options.g_remap = true;
-    const DisneyBrdf brdf(spec.material, spec.options);
-    MerlBrdf::tabulate([&](Vec3 wo, Vec3 wi) { return brdf.eval(wo, wi); }).save(t->out);
+    const DisneyBrdf analytic(spec.material, spec.options);
+    MerlBrdf::tabulate([&](Vec3 wo, Vec3 wi) { return analytic.eval(wo, wi); }).save(t->out);
     fmt::print("facet brdf tabulate: {} ({}) -> {}\n", spec.name, model_name(spec.options.model), t->out);
     return 0;
   }});

@@ -41,7 +41,7 @@ double sphere_quadrature(F f, int n = 800) {
     for (int j = 0; j < 2 * n; ++j) {
       const double phi = (j + 0.5) * kPi / n;
       const Vec3 d{float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)), float(std::sin(theta) * std::sin(phi))};
-      s += f(d) * std::sin(theta) * (kPi / n) * (kPi / n);
+      s += f(d) * std::sin(theta) * (kPi / double(n)) * (kPi / double(n));
     }
   }
   return s;
@@ -57,7 +57,9 @@ TEST(EnvironmentSampler, MapSamplesCarryTheirDensityWhichIntegratesToOne) {
       float pdf = 0;
       const Vec3 d = es.sample({rng.next_float(), rng.next_float()}, {0, 0, 1}, &pdf);
       ASSERT_NEAR(length(d), 1.0f, 1e-5f);
-      if (pdf > 0) ASSERT_NEAR(es.pdf(d, {0, 0, 1}), pdf, 2e-3f * pdf) << i;
+      if (pdf > 0) {
+        ASSERT_NEAR(es.pdf(d, {0, 0, 1}), pdf, 2e-3f * pdf) << i;
+      }
     }
     EXPECT_NEAR(sphere_quadrature([&](Vec3 d) { return es.pdf(d, {0, 0, 1}); }), 1.0, 3e-3) << rotation;
   }

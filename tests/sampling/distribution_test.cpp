@@ -61,7 +61,7 @@ TEST(Distribution2D, SampleDensityIsTheStatedDensityAndIntegratesToOne) {
   const Distribution2D d(w, nx, ny);
   double integral = 0;
   for (int y = 0; y < ny; ++y)
-    for (int x = 0; x < nx; ++x) integral += d.density({(x + 0.5f) / nx, (y + 0.5f) / ny}) / double(nx * ny);
+    for (int x = 0; x < nx; ++x) integral += d.density({(float(x) + 0.5f) / float(nx), (float(y) + 0.5f) / float(ny)}) / double(nx * ny);
   EXPECT_NEAR(integral, 1.0, 1e-6);
   Pcg32 rng(3);
   std::vector<int> count(w.size(), 0);

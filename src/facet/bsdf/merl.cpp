@@ -218,7 +218,7 @@ bool MerlBrdf::sampling_cell(Vec3 wo, Vec3 wi, int* y, int* x) {
 double MerlBrdf::tabulated_cell_probability(Vec3 wo, int y, int x) const {
   const Distribution2D& d = (*sampler_)[size_t(theta_o_bin(wo, kSampleThetaO))];
   if (d.empty()) return 0;
-  return d.density({(x + 0.5f) / kSamplePhi, (y + 0.5f) / kSampleTheta}) / (double(kSamplePhi) * kSampleTheta);
+  return d.density({(float(x) + 0.5f) / float(kSamplePhi), (float(y) + 0.5f) / float(kSampleTheta)}) / (double(kSamplePhi) * kSampleTheta);
 }
 
 void MerlBrdf::build_sampler() {
@@ -291,7 +291,7 @@ float MerlBrdf::pdf(Vec3 wo, Vec3 wi) const {
   if (!sampling_cell(wo, wi, &y, &x)) return kCosineFraction * cosine;
   const double sx = double(wo.x) + wi.x, sy = double(wo.y) + wi.y, sz = double(wo.z) + wi.z;
   const double oh = (double(wo.x) * sx + double(wo.y) * sy + double(wo.z) * sz) / std::sqrt(sx * sx + sy * sy + sz * sz);
-  const double p_cell = d.density({(x + 0.5f) / kSamplePhi, (y + 0.5f) / kSampleTheta}) / (double(kSamplePhi) * kSampleTheta);
+  const double p_cell = d.density({(float(x) + 0.5f) / float(kSamplePhi), (float(y) + 0.5f) / float(kSampleTheta)}) / (double(kSamplePhi) * kSampleTheta);
   const double pdf_h = p_cell / ring_cell_solid_angle(y, kSampleTheta, kSamplePhi);
   return kCosineFraction * cosine + (1 - kCosineFraction) * float(pdf_h / (4 * oh));
 }
