@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include <unistd.h>
 
@@ -12,6 +13,12 @@
 #include "facet/error.h"
 
 namespace facet {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
 
 void write_file_atomic(const std::string& path, std::string_view bytes) {
   const std::string tmp = fmt::format("{}.tmp-{}", path, static_cast<long>(getpid()));

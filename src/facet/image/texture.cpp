@@ -20,6 +20,7 @@
 #pragma GCC diagnostic pop
 
 #include "facet/error.h"
+#include "facet/file.h"
 #include "facet/image/image.h"
 
 namespace facet {
@@ -110,12 +111,6 @@ Texture texture_from_pixels(const void* data, int width, int height, int channel
 }
 
 namespace {
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 void check_size(const std::string& path, int w, int h) {
   // 1 GiB of float texels is far beyond any environment or texture a scene needs.

@@ -11,18 +11,15 @@
 #include <unistd.h>
 
 #include "facet/error.h"
+#include "facet/file.h"
 
 namespace facet::plot {
 
 namespace {
 
-std::string extension(const std::string& path) {
-  const size_t dot = path.find_last_of('.');
-  const size_t slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string e = path.substr(dot + 1);
-  for (char& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return e;
+std::string extension(const std::string& path) {  // without the dot
+  const std::string e = lower_extension(path);
+  return e.empty() ? e : e.substr(1);
 }
 
 void set_color(cairo_t* cr, Color c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }

@@ -10,22 +10,13 @@
 #include <fmt/format.h>
 
 #include "facet/error.h"
+#include "facet/file.h"
 
 namespace facet {
 
-namespace {
-
-std::string extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
-}  // namespace
-
 PreparedRender prepare(const RenderJob& job) {
   PreparedRender p;
-  const std::string ext = extension(job.out);
+  const std::string ext = lower_extension(job.out);
   if (ext != ".png" && ext != ".exr" && ext != ".pfm")
     throw InputError(fmt::format("{}: the output must be .png (a .exr is written beside it), .exr or .pfm", job.out));
   RenderHints hints;
@@ -90,7 +81,7 @@ RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
                          {"facet:interrupted", r.stats.cancelled ? "true" : "false"},
                          {"facet:version", FACET_VERSION},
                          {"facet:scene", p.scene_name}};
-  const std::string ext = extension(job.out);
+  const std::string ext = lower_extension(job.out);
   if (ext == ".png") {
     const std::string exr = job.out.substr(0, job.out.size() - 4) + ".exr";
     write_exr(exr, img, meta);

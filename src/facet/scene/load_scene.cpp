@@ -7,20 +7,11 @@
 #include <fmt/format.h>
 
 #include "facet/error.h"
+#include "facet/file.h"
 #include "facet/math/numeric.h"
 #include "facet/scene/load.h"
 
 namespace facet {
-
-namespace {
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
-}  // namespace
 
 void frame_camera(Scene& s) {
   const float inf = std::numeric_limits<float>::infinity();
