@@ -8,23 +8,7 @@ import subprocess
 import sys
 import tempfile
 
-FACET = os.path.abspath(sys.argv[1])
-failures = []
-
-
-def run(*args, stdin=None):
-    return subprocess.run([FACET, *args], input=stdin, capture_output=True, text=True, timeout=300)
-
-
-def check(name, cond, detail=""):
-    print(("ok   " if cond else "FAIL ") + name + ("" if cond else ": " + detail))
-    if not cond:
-        failures.append(name)
-
-
-def one_line_error(r):
-    lines = r.stderr.strip().split("\n")
-    return len(lines) == 1 and lines[0].startswith("facet: error: ")
+from cli_common import FACET, check, failures, one_line_error, run
 
 
 tmp = tempfile.mkdtemp(prefix="facet-cli-")

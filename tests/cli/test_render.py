@@ -13,25 +13,10 @@ import sys
 import tempfile
 import time
 
-FACET = os.path.abspath(sys.argv[1])
+from cli_common import FACET, check, failures, one_line_error, run
+
 SOURCE = os.path.abspath(sys.argv[2])
 SHARED = os.path.join(SOURCE, "..", "shared", "data")
-failures = []
-
-
-def run(*args, timeout=300):
-    return subprocess.run([FACET, *args], capture_output=True, text=True, timeout=timeout)
-
-
-def check(name, cond, detail=""):
-    print(("ok   " if cond else "FAIL ") + name + ("" if cond else ": " + detail))
-    if not cond:
-        failures.append(name)
-
-
-def one_line_error(r):
-    lines = r.stderr.strip().split("\n")
-    return len(lines) == 1 and lines[0].startswith("facet: error: ")
 
 
 def exr_attributes(path):

@@ -13,8 +13,6 @@
 namespace facet {
 namespace {
 
-float luminance(Rgb c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
-
 // A 64 × 32 map: a dim gradient and one bright 2 × 2 texel "sun".
 Environment test_map(float rotation) {
   auto t = std::make_shared<Texture>();

@@ -239,7 +239,7 @@ void MerlBrdf::build_sampler() {
         float target = 0;
         if (oh > 0 && wi.z > 0) {
           const Rgb f = eval(wo, wi);
-          const float lum = std::max(0.0f, 0.2126f * f.r + 0.7152f * f.g + 0.0722f * f.b);
+          const float lum = std::max(0.0f, luminance(f));
           target = float(double(lum) * wi.z * 4 * oh * omega);
         }
         w[size_t(y) * kSamplePhi + size_t(x)] = target;
@@ -257,8 +257,7 @@ BrdfSample MerlBrdf::sample(Vec3 wo, Vec2 u, float u_lobe) const {
   if (sampling_ == MerlSampling::cosine || u_lobe < kCosineFraction || d.empty()) {
     wi = square_to_cosine_hemisphere(u);
   } else {
-    float p = 0;
-    const Vec2 uv = d.sample(u, &p);
+    const Vec2 uv = d.sample(u, nullptr);
     // The cell, and the position within it (uniform in the cell's (u, v), used as uniform in
     // solid angle: cos θ linear between the ring's edges).
     const float fx = uv.x * kSamplePhi, fy = uv.y * kSampleTheta;

@@ -3,6 +3,7 @@
 //   Rgb                          linear RGB; component-wise + − * / and scalar * /
 //   mix(Rgb, Rgb, t)             see numeric.h
 //   max_component, is_finite
+//   luminance(c)                 Rec. 709 / sRGB luminance: importance weights of light and data
 #pragma once
 
 #include <algorithm>
@@ -35,6 +36,7 @@ constexpr Rgb operator-(float s, Rgb a) { return {s - a.r, s - a.g, s - a.b}; }
 constexpr bool operator==(Rgb a, Rgb c) { return a.r == c.r && a.g == c.g && a.b == c.b; }
 
 inline float max_component(Rgb a) { return std::max({a.r, a.g, a.b}); }
+inline float luminance(Rgb c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
 inline float min_component(Rgb a) { return std::min({a.r, a.g, a.b}); }
 inline bool is_finite(Rgb a) {
   return std::isfinite(a.r) && std::isfinite(a.g) && std::isfinite(a.b);

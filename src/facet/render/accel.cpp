@@ -40,7 +40,6 @@ struct Accel::Impl {
   const Scene* source = nullptr;
   unsigned sphere_geom = RTC_INVALID_GEOMETRY_ID;
   std::vector<int> instance_of_geom;  // top-level geomID → Scene::instances index
-  std::vector<Affine> normal_to_world;  // per instance, for normals: cofactor form in Affine::normal
 };
 
 Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
@@ -106,7 +105,6 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   }
   rtcCommitScene(m.scene);
   if (lo.x <= hi.x) {
-    center_ = (lo + hi) * 0.5f;
     radius_ = std::max(1e-3f, 0.5f * length(hi - lo));
   }
 }

@@ -6,7 +6,7 @@
 //   Accel(scene)                    builds the BVHs
 //   intersect(ray, tmin)            the nearest Hit, with its surface attributes in world space
 //   occluded(origin, dir, tmin, tmax)
-//   bounds_radius(), bounds_center()  a sphere around everything (for infinite lights)
+//   bounds_radius()                 the radius of a sphere around everything (infinite lights' power)
 #pragma once
 
 #include <memory>
@@ -39,12 +39,10 @@ class Accel {
   Hit intersect(const Ray& ray, float tmin) const;
   bool occluded(Vec3 origin, Vec3 dir, float tmin, float tmax) const;
   float bounds_radius() const { return radius_; }
-  Vec3 bounds_center() const { return center_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  Vec3 center_;
   float radius_ = 1;
 };
 

@@ -69,7 +69,6 @@ struct Context {
   const LightSampler& lights;
   const std::vector<DisneyBrdf>& brdfs;
   const RenderSettings& settings;
-  std::optional<Model> model;
 };
 
 // Shading frame, geometric normal and BRDF at a hit seen from direction wo_world.
@@ -126,7 +125,7 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
     m.metallic = std::clamp(m.metallic * t[2], 0.0f, 1.0f);
   }
   BrdfOptions o = mat.spec.options;
-  if (c.model) o.model = *c.model;
+  if (c.settings.model) o.model = *c.settings.model;
   b.local.emplace(m, o);
   b.disney = &*b.local;
 }
@@ -244,7 +243,7 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
   }
   const Accel accel(scene);
   const LightSampler lights(scene, accel, st.env_importance);
-  const Context ctx{scene, accel, lights, brdfs, st, st.model};
+  const Context ctx{scene, accel, lights, brdfs, st};
   const size_t pixels = size_t(st.width) * size_t(st.height);
   std::vector<double> accum(pixels * 3, 0.0);
   std::vector<float> pass(pixels * 3, 0.0f);

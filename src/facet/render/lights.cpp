@@ -10,12 +10,6 @@
 
 namespace facet {
 
-namespace {
-
-float luminance(Rgb c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
-
-}  // namespace
-
 EnvironmentSampler::EnvironmentSampler(const Environment& env, bool importance) : env_(&env) {
   cosine_ = importance && env.kind == Environment::Kind::uniform;
   uniform_ = !importance || env.kind == Environment::Kind::uniform;
@@ -77,7 +71,7 @@ Vec3 EnvironmentSampler::sample(Vec2 u, Vec3 n, float* pdf) const {
     return {0, 1, 0};
   }
   *pdf = p_uv / (2.0f * kPi * kPi * s);
-  return env_->kind == Environment::Kind::map ? env_->from_uv(uv) : env_->from_uv(uv);
+  return env_->from_uv(uv);
 }
 
 float EnvironmentSampler::pdf(Vec3 dir, Vec3 n) const {
@@ -169,11 +163,10 @@ LightSampler::LightSampler(const Scene& scene, const Accel& accel, bool env_impo
   if (infinite > 0 && local > 0)
     for (size_t i = 0; i < power.size(); ++i) power[i] = float(double(power[i]) * 0.5 / (is_infinite[i] ? infinite : local));
   select_ = Distribution1D(std::move(power));
-  if (select_.empty()) select_ = Distribution1D();
 }
 
 bool LightSampler::sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* out) const {
-  if (select_.size() == 0 || select_.empty()) return false;
+  if (select_.empty()) return false;
   const int k = int(select_.sample_discrete(u_select));
   const float sel = select_.probability(size_t(k));
   if (!(sel > 0)) return false;

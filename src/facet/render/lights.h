@@ -66,7 +66,7 @@ Rgb surface_emission(const Scene& scene, const Material& m, Vec2 uv);
 class LightSampler {
  public:
   LightSampler(const Scene& scene, const Accel& accel, bool env_importance);
-  bool empty() const { return select_.size() == 0; }
+  bool empty() const { return select_.empty(); }  // no light, or none with power
   // Point p sees the light; u in [0, 1)³ (select, then two for the point). False: no sample.
   bool sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* out) const;
   float pdf_environment(Vec3 dir, Vec3 n) const;
