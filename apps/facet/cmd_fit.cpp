@@ -20,7 +20,7 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
   struct Args {
     std::string file, model = "principled", out, compare, name;
     std::vector<std::string> fix;
-    int bins = 1500;
+    int bins = 1500, starts = 24;
     uint64_t seed = 1;
     bool trilinear = false;
   };
@@ -30,13 +30,15 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
   sub->add_option("-m,--model", a->model, "model to fit: principled or disney2012")->capture_default_str();
   sub->add_option("--fix", a->fix, "hold a parameter: name=value (repeatable), e.g. --fix metallic=0 --fix subsurface=0");
   sub->add_option("--bins", a->bins, "measured bins in the error (more: slower, steadier)")->capture_default_str()->check(CLI::Range(50, 200000));
-  sub->add_option("-s,--seed", a->seed, "which bins")->capture_default_str();
+  sub->add_option("--starts", a->starts, "starting points surveyed (more: slower, surer of the global minimum)")->capture_default_str()->check(CLI::Range(1, 1000));
+  sub->add_option("-s,--seed", a->seed, "which bins and which random starts")->capture_default_str();
   sub->add_flag("--trilinear", a->trilinear, "read the measured data with trilinear interpolation");
   sub->add_option("-o,--out", a->out, "also write the fitted material to this .json file (atomically)");
   sub->add_option("--name", a->name, "the fitted material's name (default: the file's stem)");
   sub->add_option("--compare", a->compare, "write a PNG: the measured BRDF (left) and the fit (right) on spheres, path-traced");
   sub->footer("The error is the cosine-weighted log difference, sum of [log(1 + cos(theta_i) f_fit) - log(1 + cos(theta_i) f_measured)]^2\n"
-              "over the bins; the residual printed is its RMS. Five starting points; the best is kept (docs/measured.md).\n"
+              "over the bins; the residual printed is its RMS. Many starting points are surveyed on a few bins, the best three\n"
+              "refined on all of them (docs/measured.md).\n"
               "Example:\n  facet brdf tabulate roughness=0.3,metallic=1 --out copper.binary && facet fit copper.binary --compare fit.png");
   commands.push_back({sub, [a] {
     auto measured = std::make_shared<MerlBrdf>(MerlBrdf::load(a->file));
@@ -47,6 +49,7 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
     opt.options.model = *model;
     opt.bins = a->bins;
     opt.seed = a->seed;
+    opt.starts = a->starts;
     for (const std::string& f : a->fix) {
       const size_t eq = f.find('=');
       const auto p = eq == std::string::npos ? std::nullopt : param_from_name(f.substr(0, eq));

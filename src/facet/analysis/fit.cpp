@@ -2,6 +2,8 @@
 #include "facet/analysis/fit.h"
 
 #include <chrono>
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #pragma GCC diagnostic push
@@ -42,17 +44,40 @@ std::vector<Bin> choose_bins(const MerlBrdf& m, int count, uint64_t seed) {
   return all;
 }
 
-DisneyMaterial from_params(const double* p) {
+using Params = std::array<double, kMaterialParamCount>;
+
+DisneyMaterial to_material(const Params& p) {
   DisneyMaterial m;
-  for (MaterialParam q : all_params()) set_param(m, q, float(std::clamp(p[int(q)], 0.0, 1.0)));
+  for (MaterialParam q : all_params()) set_param(m, q, float(std::clamp(p[size_t(q)], 0.0, 1.0)));
   return m;
 }
+
+// Which parameters move, and how the solver's variables u map to them. In the `Unbounded` form a
+// free parameter is p = (1 + sin u) / 2 and the solver needs no bounds; in the `Bounded` form
+// p = u with Ceres' bounds [0, 1]. A fixed parameter is p = u, held constant, in both.
+struct Mapping {
+  enum Form { Unbounded, Bounded };
+  std::array<bool, kMaterialParamCount> free{};
+  Form form = Unbounded;
+  Params to_params(const double* u) const {
+    Params p;
+    for (size_t i = 0; i < p.size(); ++i) p[i] = free[i] && form == Unbounded ? 0.5 + 0.5 * std::sin(u[i]) : u[i];
+    return p;
+  }
+  Params to_variables(const Params& p) const {
+    Params u;
+    for (size_t i = 0; i < p.size(); ++i)
+      u[i] = free[i] && form == Unbounded ? std::asin(std::clamp(2 * p[i] - 1, -1.0, 1.0)) : p[i];
+    return u;
+  }
+};
 
 struct LogCosineResiduals {
   const std::vector<Bin>* bins;
   BrdfOptions options;
-  bool operator()(const double* p, double* r) const {
-    const DisneyBrdf brdf(from_params(p), options);
+  Mapping mapping;
+  bool operator()(const double* u, double* r) const {
+    const DisneyBrdf brdf(to_material(mapping.to_params(u)), options);
     for (size_t i = 0; i < bins->size(); ++i) {
       const Bin& b = (*bins)[i];
       const Rgb f = brdf.eval(b.wo, b.wi);
@@ -62,69 +87,112 @@ struct LogCosineResiduals {
   }
 };
 
+// One Levenberg–Marquardt solve from `p` (updated in place); returns Ceres' cost, ½ Σ r².
+// The derivatives are central differences with a relative step of 10⁻³: the BRDF is evaluated in
+// float, so Ceres' default step (10⁻⁶) leaves ~10 % rounding noise in the Jacobian and the solver
+// stalls early; at 10⁻³ the rounding error is ~10⁻⁴ and the truncation error ~10⁻⁶.
+double solve(Params& p, const std::vector<Bin>& bins, const BrdfOptions& options, const Mapping& mapping,
+             int max_iterations, int* iterations) {
+  ceres::NumericDiffOptions diff;
+  diff.relative_step_size = 1e-3;
+  Params u = mapping.to_variables(p);
+  ceres::Problem problem;
+  auto* cost = new ceres::NumericDiffCostFunction<LogCosineResiduals, ceres::CENTRAL, ceres::DYNAMIC, kMaterialParamCount>(
+      new LogCosineResiduals{&bins, options, mapping}, ceres::TAKE_OWNERSHIP, int(3 * bins.size()), diff);
+  problem.AddResidualBlock(cost, nullptr, u.data());
+  std::vector<int> constant;
+  for (int i = 0; i < kMaterialParamCount; ++i) {
+    if (!mapping.free[size_t(i)]) {
+      constant.push_back(i);
+    } else if (mapping.form == Mapping::Bounded) {
+      problem.SetParameterLowerBound(u.data(), i, 0.0);
+      problem.SetParameterUpperBound(u.data(), i, 1.0);
+    }
+  }
+  if (!constant.empty()) problem.SetManifold(u.data(), new ceres::SubsetManifold(kMaterialParamCount, constant));
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = max_iterations;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.num_threads = 1;
+  so.function_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-10;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (iterations) *iterations += int(summary.iterations.size());
+  p = mapping.to_params(u.data());
+  return summary.final_cost;
+}
+
 }  // namespace
 
 FitResult fit_measured(const MerlBrdf& measured, const FitOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Bin> bins = choose_bins(measured, opt.bins, opt.seed);
-  FitResult best;
-  double best_cost = std::numeric_limits<double>::infinity();
+  // The survey uses the first few hundred of the (already shuffled) bins.
+  const std::vector<Bin> survey_bins(bins.begin(), bins.begin() + std::ptrdiff_t(std::min(bins.size(), size_t(std::max(1, opt.survey_bins)))));
 
   // A first guess of the base colour: the measured reflectance far from the specular peak
-  // (θh > 40°), f·π, clamped to [0, 1].
-  Rgb diffuse_guess(0.0f);
+  // (θh > 40°), f·π, clamped to [0.05, 0.95] — a start on a bound is a stationary point of the
+  // sine mapping, and would never move.
+  Rgb diffuse_guess(0.5f);
+  Rgb sum(0.0f);
   int n_diffuse = 0;
   for (const Bin& b : bins) {
     const Vec3 h = normalize(b.wo + b.wi);
-    if (h.z < std::cos(40.0f * 3.14159265f / 180.0f)) diffuse_guess += b.f * 3.14159265f, ++n_diffuse;
+    if (h.z < std::cos(40.0f * 3.14159265f / 180.0f)) sum += b.f * 3.14159265f, ++n_diffuse;
   }
-  if (n_diffuse > 0) diffuse_guess = diffuse_guess / float(n_diffuse);
+  if (n_diffuse > 0) diffuse_guess = sum / float(n_diffuse);
 
-  struct Start {
-    float metallic, roughness;
-  };
-  const Start starts[] = {{0.1f, 0.25f}, {0.1f, 0.65f}, {0.9f, 0.25f}, {0.9f, 0.65f}, {0.5f, 0.45f}};
-  std::vector<int> constant = {int(MaterialParam::anisotropic)};
-  for (const auto& [p, v] : opt.fixed)
-    if (p != MaterialParam::anisotropic) constant.push_back(int(p));
-  for (const Start& s : starts) {
-    std::array<double, kMaterialParamCount> p{};
-    // Interior starting values: a parameter that starts on its bound can stall there.
-    DisneyMaterial init;
-    init.subsurface = init.specular = init.specular_tint = init.sheen = init.sheen_tint = 0.5f;
-    init.clearcoat = init.clearcoat_gloss = 0.5f;
-    init.metallic = s.metallic, init.roughness = s.roughness;
-    init.base_color = {std::clamp(diffuse_guess.r, 0.05f, 1.0f), std::clamp(diffuse_guess.g, 0.05f, 1.0f), std::clamp(diffuse_guess.b, 0.05f, 1.0f)};
-    init.anisotropic = 0;
-    for (MaterialParam q : all_params()) p[size_t(q)] = get_param(init, q);
+  Mapping mapping;
+  mapping.free.fill(true);
+  mapping.free[size_t(MaterialParam::anisotropic)] = false;  // MERL data is isotropic
+  for (const auto& [q, v] : opt.fixed) mapping.free[size_t(q)] = false;
+
+  // The starting points. The first five are structured (dielectric / metal × smooth / rough, and a
+  // middle one; every other parameter at 0.5); the rest draw every free parameter but the base
+  // colour uniformly in [0.05, 0.95]. The base colour always starts at the guess.
+  Pcg32 rng(opt.seed, 0x7374617274ULL);
+  const double structured[][2] = {{0.1, 0.25}, {0.1, 0.65}, {0.9, 0.25}, {0.9, 0.65}, {0.5, 0.45}};
+  std::vector<Params> starts;
+  for (int k = 0; k < std::max(1, opt.starts); ++k) {
+    Params p;
+    p.fill(0.5);
+    if (k < 5) {
+      p[size_t(MaterialParam::metallic)] = structured[k][0];
+      p[size_t(MaterialParam::roughness)] = structured[k][1];
+    } else {
+      for (double& v : p) v = 0.05 + 0.9 * double(rng.next_float());
+    }
+    for (int c = 0; c < 3; ++c) p[size_t(MaterialParam::base_color_r) + size_t(c)] = std::clamp(diffuse_guess[c], 0.05f, 0.95f);
     for (const auto& [q, v] : opt.fixed) p[size_t(q)] = v;
     p[size_t(MaterialParam::anisotropic)] = 0;
+    starts.push_back(p);
+  }
 
-    ceres::Problem problem;
-    auto* cost = new ceres::NumericDiffCostFunction<LogCosineResiduals, ceres::CENTRAL, ceres::DYNAMIC, kMaterialParamCount>(
-        new LogCosineResiduals{&bins, opt.options}, ceres::TAKE_OWNERSHIP, int(3 * bins.size()));
-    problem.AddResidualBlock(cost, nullptr, p.data());
-    for (int i = 0; i < kMaterialParamCount; ++i) {
-      problem.SetParameterLowerBound(p.data(), i, 0.0);
-      problem.SetParameterUpperBound(p.data(), i, 1.0);
-    }
-    problem.SetManifold(p.data(), new ceres::SubsetManifold(kMaterialParamCount, constant));
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = opt.max_iterations;
-    so.logging_type = ceres::SILENT;
-    so.minimizer_progress_to_stdout = false;
-    so.num_threads = 1;
-    so.function_tolerance = 1e-12;
-    so.gradient_tolerance = 1e-14;
-    so.parameter_tolerance = 1e-10;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    ++best.starts;
-    if (summary.final_cost < best_cost) {
-      best_cost = summary.final_cost;
-      best.material = from_params(p.data());
-      best.iterations = int(summary.iterations.size());
+  // Survey: every start, a few iterations on the survey bins, unbounded. Refine: the best few, to
+  // convergence on every bin, unbounded, then polished with bounds (see fit.h).
+  std::vector<std::pair<double, size_t>> ranked;
+  for (size_t k = 0; k < starts.size(); ++k)
+    ranked.emplace_back(solve(starts[k], survey_bins, opt.options, mapping, opt.survey_iterations, nullptr), k);
+  std::sort(ranked.begin(), ranked.end());
+
+  Mapping bounded = mapping;
+  bounded.form = Mapping::Bounded;
+  FitResult best;
+  best.starts = int(starts.size());
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (size_t j = 0; j < std::min(ranked.size(), size_t(std::max(1, opt.refine))); ++j) {
+    Params p = starts[ranked[j].second];
+    int iterations = 0;
+    solve(p, bins, opt.options, mapping, opt.max_iterations, &iterations);
+    const double c = solve(p, bins, opt.options, bounded, opt.max_iterations, &iterations);
+    if (c < best_cost) {
+      best_cost = c;
+      best.material = to_material(p);
+      best.iterations = iterations;
     }
   }
   best.rms_log_error = std::sqrt(2 * best_cost / (3.0 * double(bins.size())));  // Ceres' cost is ½ Σ r²

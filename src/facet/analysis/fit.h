@@ -1,16 +1,24 @@
 // facet/analysis/fit.h — `facet fit`: the Disney parameters that best reproduce a measured BRDF,
 // by nonlinear least squares with Ceres Solver.
 //
-// The error (docs/measured.md): over K measured bins (a fixed, stratified subset of the valid
+// The error (docs/measured.md): over K measured bins (a fixed random subset of the valid
 // MERL bins; every bin is one (wo, wi) pair at its centre) and the three channels,
 //   E = Σ [ log(1 + cosθi · f_model) − log(1 + cosθi · f_measured) ]²
 // — cosine-weighted, because that is what a renderer integrates, and compressed by the log so that
 // the specular peak (f up to 10³) does not drown the diffuse part (f ≈ 0.1). The residual reported
 // is √(E / (3K)), the RMS of the log difference.
 //
-// Parameters live in [0, 1] (Ceres bounds); `anisotropic` is fixed at 0 (MERL data is
-// isotropic); any other may be fixed by name. Several starting points (dielectric and metal, smooth
-// and rough) are solved and the best is kept.
+// The solver (Levenberg–Marquardt, central-difference Jacobians with a relative step of 10⁻³
+// because the BRDF is evaluated in float) runs in three stages:
+//   survey   `starts` starting points (five structured, the rest random), `survey_iterations`
+//            each on the first `survey_bins` bins, each parameter p = (1 + sin u)/2 of an
+//            unbounded u — Ceres' bounds would pin a weak parameter on 0 or 1 in the first
+//            steps, where it stays while the others compensate;
+//   refine   the `refine` best, to convergence on every bin, still unbounded;
+//   polish   each of those again with p itself bounded to [0, 1], which converges where the sine
+//            mapping is slow (a true value within a few hundredths of a bound).
+// The best polished result is kept. `anisotropic` is fixed at 0 (MERL data is isotropic); any
+// other parameter may be fixed by name.
 //
 //   FitOptions              model, fixed parameters, bins used, starts, iterations
 //   fit_measured(m, opts)   FitResult: the material, the residual, cost, time, starts tried
@@ -29,7 +37,11 @@ struct FitOptions {
   BrdfOptions options;                                 // the model to fit
   std::vector<std::pair<MaterialParam, float>> fixed;  // held at these values
   int bins = 6000;                                     // measured bins in the error
-  int max_iterations = 100;
+  int max_iterations = 100;                            // per refine and per polish
+  int starts = 24;                                     // starting points surveyed
+  int survey_bins = 300;                               // bins used by the survey
+  int survey_iterations = 25;                          // per surveyed start
+  int refine = 3;                                      // the best surveyed starts refined
   uint64_t seed = 1;                                   // which bins
 };
 
@@ -38,7 +50,7 @@ struct FitResult {
   double rms_log_error = 0;  // √(E / (3K))
   double seconds = 0;
   int starts = 0;
-  int iterations = 0;        // of the best start
+  int iterations = 0;        // refine + polish of the best start
 };
 
 FitResult fit_measured(const MerlBrdf& measured, const FitOptions& options);

@@ -1,0 +1,102 @@
+// Measured-BRDF throughput, one core: ns per MERL eval (nearest, trilinear), sample and pdf of the
+// tabulated sampler, and seconds per `facet fit` of a synthetic table (1000 and 1500 bins, the
+// test's and the CLI's defaults). The tables are tabulated once, outside the timings.
+//   build/release/bench/bench_measured [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "facet/analysis/fit.h"
+#include "facet/bsdf/merl.h"
+#include "facet/sampling/pcg32.h"
+#include "facet/sampling/warp.h"
+
+namespace facet {
+namespace {
+
+constexpr int kInputs = 4096;
+
+DisneyMaterial dielectric() {
+  DisneyMaterial m;
+  m.base_color = {0.2f, 0.5f, 0.7f}, m.roughness = 0.45f, m.specular = 0.6f, m.clearcoat = 0.4f, m.sheen = 0.3f;
+  m.subsurface = 0.3f;
+  return m;
+}
+
+const MerlBrdf& table() {
+  static const MerlBrdf t = [] {
+    const DisneyBrdf brdf(dielectric());
+    return MerlBrdf::tabulate([&](Vec3 wo, Vec3 wi) { return brdf.eval(wo, wi); });
+  }();
+  return t;
+}
+
+struct Inputs {
+  std::vector<Vec3> wo, wi;
+  std::vector<Vec2> u;
+  std::vector<float> ul;
+  Inputs() {
+    Pcg32 rng(1);
+    for (int i = 0; i < kInputs; ++i) {
+      wo.push_back(square_to_cosine_hemisphere({rng.next_float(), rng.next_float()}));
+      wi.push_back(square_to_cosine_hemisphere({rng.next_float(), rng.next_float()}));
+      u.push_back({rng.next_float(), rng.next_float()});
+      ul.push_back(rng.next_float());
+    }
+  }
+};
+
+const Inputs& inputs() {
+  static const Inputs in;
+  return in;
+}
+
+void BM_merl_eval(benchmark::State& state) {
+  MerlBrdf t = table();
+  t.set_lookup(state.range(0) ? MerlLookup::trilinear : MerlLookup::nearest);
+  const Inputs& in = inputs();
+  int i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(t.eval(in.wo[i], in.wi[i]));
+    i = (i + 1) & (kInputs - 1);
+  }
+  state.SetLabel(state.range(0) ? "trilinear" : "nearest");
+}
+
+void BM_merl_sample(benchmark::State& state) {
+  const MerlBrdf& t = table();
+  const Inputs& in = inputs();
+  int i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(t.sample(in.wo[i], in.u[i], in.ul[i]));
+    i = (i + 1) & (kInputs - 1);
+  }
+}
+
+void BM_merl_pdf(benchmark::State& state) {
+  const MerlBrdf& t = table();
+  const Inputs& in = inputs();
+  int i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(t.pdf(in.wo[i], in.wi[i]));
+    i = (i + 1) & (kInputs - 1);
+  }
+}
+
+void BM_fit(benchmark::State& state) {
+  FitOptions opt;
+  opt.bins = int(state.range(0));
+  double error = 0;
+  for (auto _ : state) error = fit_measured(table(), opt).rms_log_error;
+  state.counters["rms_log_error"] = error;
+}
+
+BENCHMARK(BM_merl_eval)->Arg(0)->Arg(1);
+BENCHMARK(BM_merl_sample);
+BENCHMARK(BM_merl_pdf);
+BENCHMARK(BM_fit)->Arg(1000)->Arg(1500)->Unit(benchmark::kSecond)->Iterations(3);
+
+}  // namespace
+}  // namespace facet
+
+BENCHMARK_MAIN();
