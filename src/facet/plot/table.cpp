@@ -16,9 +16,9 @@ std::string Table::to_csv() const {
       if (l.find_first_of(",\"\n") == std::string::npos) {
         line = l;
       } else {
-        line = "\"";
+        line.push_back('"');  // (not `line = "\""`: GCC 12's -Wrestrict false positive, PR 105329)
         for (char ch : l) line += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-        line += "\"";
+        line.push_back('"');
       }
     }
     for (size_t i = 0; i < rows[r].size(); ++i)
