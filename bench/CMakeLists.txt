@@ -1,7 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_brdf bench_brdf.cpp)
 target_link_libraries(bench_brdf PRIVATE facet benchmark::benchmark)
-add_executable(bench_measured bench_measured.cpp)
-target_link_libraries(bench_measured PRIVATE facet benchmark::benchmark)
 add_executable(measured_noise measured_noise.cpp)
 target_link_libraries(measured_noise PRIVATE facet)

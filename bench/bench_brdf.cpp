@@ -1,12 +1,16 @@
 // BRDF throughput, one core: ns per eval, sample and pdf call, for both models, on the default
-// material and on one with every lobe active. Directions and random numbers are precomputed so
-// that only the BRDF is timed.
+// material and on one with every lobe active; the same for a measured (MERL-layout) table, nearest
+// and trilinear; and seconds per `facet fit` of a synthetic table (1000 and 1500 bins, the test's
+// and the CLI's defaults). Directions and random numbers are precomputed, and the table tabulated
+// once, so that only the calls are timed.
 //   build/release/bench/bench_brdf [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
 #include <vector>
 
+#include "facet/analysis/fit.h"
 #include "facet/bsdf/disney.h"
+#include "facet/bsdf/merl.h"
 #include "facet/sampling/pcg32.h"
 #include "facet/sampling/warp.h"
 
@@ -77,10 +81,69 @@ void BM_pdf(benchmark::State& state) {
   state.SetLabel(std::string(model_name(brdf.options().model)) + (state.range(1) ? " all lobes" : " defaults"));
 }
 
+DisneyMaterial dielectric() {
+  DisneyMaterial m;
+  m.base_color = {0.2f, 0.5f, 0.7f}, m.roughness = 0.45f, m.specular = 0.6f, m.clearcoat = 0.4f, m.sheen = 0.3f;
+  m.subsurface = 0.3f;
+  return m;
+}
+
+const MerlBrdf& table() {
+  static const MerlBrdf t = [] {
+    const DisneyBrdf brdf(dielectric());
+    return MerlBrdf::tabulate([&](Vec3 wo, Vec3 wi) { return brdf.eval(wo, wi); });
+  }();
+  return t;
+}
+
+void BM_merl_eval(benchmark::State& state) {
+  MerlBrdf t = table();
+  t.set_lookup(state.range(0) ? MerlLookup::trilinear : MerlLookup::nearest);
+  const Inputs& in = inputs();
+  int i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(t.eval(in.wo[i], in.wi[i]));
+    i = (i + 1) & (kInputs - 1);
+  }
+  state.SetLabel(state.range(0) ? "trilinear" : "nearest");
+}
+
+void BM_merl_sample(benchmark::State& state) {
+  const MerlBrdf& t = table();
+  const Inputs& in = inputs();
+  int i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(t.sample(in.wo[i], in.u[i], in.ul[i]));
+    i = (i + 1) & (kInputs - 1);
+  }
+}
+
+void BM_merl_pdf(benchmark::State& state) {
+  const MerlBrdf& t = table();
+  const Inputs& in = inputs();
+  int i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(t.pdf(in.wo[i], in.wi[i]));
+    i = (i + 1) & (kInputs - 1);
+  }
+}
+
+void BM_fit(benchmark::State& state) {
+  FitOptions opt;
+  opt.bins = int(state.range(0));
+  double error = 0;
+  for (auto _ : state) error = fit_measured(table(), opt).rms_log_error;
+  state.counters["rms_log_error"] = error;
+}
+
 // Args: {model (0 disney2012, 1 principled), all lobes}
 BENCHMARK(BM_eval)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_sample)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_pdf)->ArgsProduct({{0, 1}, {0, 1}});
+BENCHMARK(BM_merl_eval)->Arg(0)->Arg(1);
+BENCHMARK(BM_merl_sample);
+BENCHMARK(BM_merl_pdf);
+BENCHMARK(BM_fit)->Arg(1000)->Arg(1500)->Unit(benchmark::kSecond)->Iterations(3);
 
 }  // namespace
 }  // namespace facet
