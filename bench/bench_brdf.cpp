@@ -1,8 +1,8 @@
 // BRDF throughput, one core: ns per eval, sample and pdf call, for both models, on the default
 // material and on one with every lobe active; the same for a measured (MERL-layout) table, nearest
 // and trilinear; and seconds per `facet fit` of a synthetic table (1000 and 1500 bins, the test's
-// and the CLI's defaults). Directions and random numbers are precomputed, and the table tabulated
-// once, so that only the calls are timed.
+// and the CLI's defaults; one thread and all). Directions and random numbers are precomputed, and
+// the table tabulated once, so that only the calls are timed.
 //   build/release/bench/bench_brdf [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -131,6 +131,7 @@ void BM_merl_pdf(benchmark::State& state) {
 void BM_fit(benchmark::State& state) {
   FitOptions opt;
   opt.bins = int(state.range(0));
+  opt.threads = int(state.range(1));
   double error = 0;
   for (auto _ : state) error = fit_measured(table(), opt).rms_log_error;
   state.counters["rms_log_error"] = error;
@@ -143,7 +144,8 @@ BENCHMARK(BM_pdf)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_merl_eval)->Arg(0)->Arg(1);
 BENCHMARK(BM_merl_sample);
 BENCHMARK(BM_merl_pdf);
-BENCHMARK(BM_fit)->Arg(1000)->Arg(1500)->Unit(benchmark::kSecond)->Iterations(3);
+// Args: {bins, threads (0: all cores)}
+BENCHMARK(BM_fit)->ArgsProduct({{1000, 1500}, {1, 0}})->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
 
 }  // namespace
 }  // namespace facet

@@ -20,7 +20,7 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
   struct Args {
     std::string file, model = "principled", out, compare, name;
     std::vector<std::string> fix;
-    int bins = 1500, starts = 24;
+    int bins = 1500, starts = 24, threads = 0;
     uint64_t seed = 1;
     bool trilinear = false;
   };
@@ -31,6 +31,7 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
   sub->add_option("--fix", a->fix, "hold a parameter: name=value (repeatable), e.g. --fix metallic=0 --fix subsurface=0");
   sub->add_option("--bins", a->bins, "measured bins in the error (more: slower, steadier)")->capture_default_str()->check(CLI::Range(50, 200000));
   sub->add_option("--starts", a->starts, "starting points surveyed (more: slower, surer of the global minimum)")->capture_default_str()->check(CLI::Range(1, 1000));
+  sub->add_option("-j,--threads", a->threads, "threads (0: all cores); the result does not depend on it")->capture_default_str()->check(CLI::Range(0, 1024));
   sub->add_option("-s,--seed", a->seed, "which bins and which random starts")->capture_default_str();
   sub->add_flag("--trilinear", a->trilinear, "read the measured data with trilinear interpolation");
   sub->add_option("-o,--out", a->out, "also write the fitted material to this .json file (atomically)");
@@ -50,6 +51,7 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
     opt.bins = a->bins;
     opt.seed = a->seed;
     opt.starts = a->starts;
+    opt.threads = a->threads;
     for (const std::string& f : a->fix) {
       const size_t eq = f.find('=');
       const auto p = eq == std::string::npos ? std::nullopt : param_from_name(f.substr(0, eq));

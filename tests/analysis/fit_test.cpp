@@ -196,6 +196,21 @@ TEST(Fit, WithThreePercentNoiseRecoversWhatTheDataDetermine) {
   }
 }
 
+TEST(Fit, TheResultDoesNotDependOnTheThreadCount) {
+  Pcg32 rng(11);
+  const DisneyMaterial m = random_material(rng);
+  FitOptions opt;
+  opt.bins = 600;
+  const MerlBrdf table = noisy_table(m, opt.options, 0.03f);
+  opt.threads = 1;
+  const FitResult one = fit_measured(table, opt);
+  opt.threads = 0;
+  const FitResult all = fit_measured(table, opt);
+  for (MaterialParam q : all_params()) EXPECT_EQ(get_param(one.material, q), get_param(all.material, q)) << param_name(q);
+  EXPECT_EQ(one.rms_log_error, all.rms_log_error);
+  EXPECT_EQ(one.iterations, all.iterations);
+}
+
 TEST(Fit, FixedParametersStayFixed) {
   DisneyMaterial m;
   m.base_color = {0.6f, 0.3f, 0.2f}, m.roughness = 0.4f, m.metallic = 0.0f;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <algorithm>
 #include <array>
+#include <optional>
 #include <cmath>
 
 #pragma GCC diagnostic push
@@ -12,6 +13,9 @@
 #pragma GCC diagnostic ignored "-Wunused-parameter"
 #include <ceres/ceres.h>
 #pragma GCC diagnostic pop
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include "facet/sampling/pcg32.h"
 
@@ -174,9 +178,14 @@ FitResult fit_measured(const MerlBrdf& measured, const FitOptions& opt) {
 
   // Survey: every start, a few iterations on the survey bins, unbounded. Refine: the best few, to
   // convergence on every bin, unbounded, then polished with bounds (see fit.h).
-  std::vector<std::pair<double, size_t>> ranked;
-  for (size_t k = 0; k < starts.size(); ++k)
-    ranked.emplace_back(solve(starts[k], survey_bins, opt.options, mapping, opt.survey_iterations, nullptr), k);
+  // The starts are independent, so they run in parallel; each is solved on one thread, and the
+  // result does not depend on the thread count.
+  std::optional<tbb::global_control> limit;
+  if (opt.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(opt.threads));
+  std::vector<std::pair<double, size_t>> ranked(starts.size());
+  tbb::parallel_for(size_t(0), starts.size(), [&](size_t k) {
+    ranked[k] = {solve(starts[k], survey_bins, opt.options, mapping, opt.survey_iterations, nullptr), k};
+  });
   std::sort(ranked.begin(), ranked.end());
 
   Mapping bounded = mapping;
@@ -184,15 +193,20 @@ FitResult fit_measured(const MerlBrdf& measured, const FitOptions& opt) {
   FitResult best;
   best.starts = int(starts.size());
   double best_cost = std::numeric_limits<double>::infinity();
-  for (size_t j = 0; j < std::min(ranked.size(), size_t(std::max(1, opt.refine))); ++j) {
-    Params p = starts[ranked[j].second];
-    int iterations = 0;
-    solve(p, bins, opt.options, mapping, opt.max_iterations, &iterations);
-    const double c = solve(p, bins, opt.options, bounded, opt.max_iterations, &iterations);
-    if (c < best_cost) {
-      best_cost = c;
-      best.material = to_material(p);
-      best.iterations = iterations;
+  const size_t n_refine = std::min(ranked.size(), size_t(std::max(1, opt.refine)));
+  std::vector<Params> refined(n_refine);
+  std::vector<double> costs(n_refine);
+  std::vector<int> iterations(n_refine, 0);
+  tbb::parallel_for(size_t(0), n_refine, [&](size_t j) {
+    refined[j] = starts[ranked[j].second];
+    solve(refined[j], bins, opt.options, mapping, opt.max_iterations, &iterations[j]);
+    costs[j] = solve(refined[j], bins, opt.options, bounded, opt.max_iterations, &iterations[j]);
+  });
+  for (size_t j = 0; j < n_refine; ++j) {
+    if (costs[j] < best_cost) {
+      best_cost = costs[j];
+      best.material = to_material(refined[j]);
+      best.iterations = iterations[j];
     }
   }
   best.rms_log_error = std::sqrt(2 * best_cost / (3.0 * double(bins.size())));  // Ceres' cost is ½ Σ r²

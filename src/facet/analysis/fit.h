@@ -42,7 +42,8 @@ struct FitOptions {
   int survey_bins = 300;                               // bins used by the survey
   int survey_iterations = 25;                          // per surveyed start
   int refine = 3;                                      // the best surveyed starts refined
-  uint64_t seed = 1;                                   // which bins
+  uint64_t seed = 1;                                   // which bins, which random starts
+  int threads = 0;                                     // 0: all hardware threads
 };
 
 struct FitResult {
