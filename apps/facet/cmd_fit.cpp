@@ -20,7 +20,7 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
   struct Args {
     std::string file, model = "principled", out, compare, name;
     std::vector<std::string> fix;
-    int bins = 1500, starts = 24, threads = 0;
+    int bins = 1500, starts = FitOptions{}.starts, threads = 0;
     uint64_t seed = 1;
     bool trilinear = false;
   };

@@ -123,23 +123,23 @@ TEST(Fit, Disney2012HasAFamilyOfMaterialsWithOneBrdfAndPrincipledDoesNot) {
   ASSERT_GT(n.specular, 0.45f);  // a different material, every parameter in range
   ASSERT_LE(n.specular, 1.0f);
   ASSERT_LE(n.base_color.r, 1.0f);
-  double max_rel_2012 = 0, max_rel_principled = 0;
-  for (const Model model : {Model::disney2012, Model::principled}) {
+  // The largest relative difference between the two BRDFs over random direction pairs.
+  const auto largest_difference = [&](Model model) {
     BrdfOptions o;
     o.model = model;
     const DisneyBrdf a(m, o), b(n, o);
     Pcg32 rng(3);
+    double worst = 0;
     for (int i = 0; i < 2000; ++i) {
       const Vec3 wo = square_to_uniform_hemisphere({rng.next_float(), rng.next_float()});
       const Vec3 wi = square_to_uniform_hemisphere({rng.next_float(), rng.next_float()});
       const Rgb fa = a.eval(wo, wi), fb = b.eval(wo, wi);
-      for (int c = 0; c < 3; ++c) {
-        const double rel = std::abs(double(fa[c]) - double(fb[c])) / double(fa[c]);
-        (model == Model::disney2012 ? max_rel_2012 : max_rel_principled) =
-            std::max(model == Model::disney2012 ? max_rel_2012 : max_rel_principled, rel);
-      }
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(fa[c]) - double(fb[c])) / double(fa[c]));
     }
-  }
+    return worst;
+  };
+  const double max_rel_2012 = largest_difference(Model::disney2012);
+  const double max_rel_principled = largest_difference(Model::principled);
   std::printf("partner: specular %.3f, specularTint %.3f; largest relative difference %.2e (disney2012), %.2e (principled)\n", n.specular,
               n.specular_tint, max_rel_2012, max_rel_principled);
   EXPECT_LT(max_rel_2012, 1e-5);  // the same BRDF, to float rounding

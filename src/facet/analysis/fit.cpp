@@ -1,10 +1,9 @@
 // facet/analysis/fit.cpp — see fit.h.
 #include "facet/analysis/fit.h"
 
-#include <chrono>
 #include <algorithm>
 #include <array>
-#include <optional>
+#include <chrono>
 #include <cmath>
 
 #pragma GCC diagnostic push
@@ -14,9 +13,8 @@
 #include <ceres/ceres.h>
 #pragma GCC diagnostic pop
 
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
-
+#include "facet/math/numeric.h"
+#include "facet/parallel.h"
 #include "facet/sampling/pcg32.h"
 
 namespace facet {
@@ -144,9 +142,9 @@ FitResult fit_measured(const MerlBrdf& measured, const FitOptions& opt) {
   Rgb diffuse_guess(0.5f);
   Rgb sum(0.0f);
   int n_diffuse = 0;
+  const float cos_40 = std::cos(40.0f * kPi / 180.0f);
   for (const Bin& b : bins) {
-    const Vec3 h = normalize(b.wo + b.wi);
-    if (h.z < std::cos(40.0f * 3.14159265f / 180.0f)) sum += b.f * 3.14159265f, ++n_diffuse;
+    if (normalize(b.wo + b.wi).z < cos_40) sum += b.f * kPi, ++n_diffuse;
   }
   if (n_diffuse > 0) diffuse_guess = sum / float(n_diffuse);
 
@@ -180,10 +178,8 @@ FitResult fit_measured(const MerlBrdf& measured, const FitOptions& opt) {
   // convergence on every bin, unbounded, then polished with bounds (see fit.h).
   // The starts are independent, so they run in parallel; each is solved on one thread, and the
   // result does not depend on the thread count.
-  std::optional<tbb::global_control> limit;
-  if (opt.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(opt.threads));
   std::vector<std::pair<double, size_t>> ranked(starts.size());
-  tbb::parallel_for(size_t(0), starts.size(), [&](size_t k) {
+  parallel_indices(starts.size(), opt.threads, [&](size_t k) {
     ranked[k] = {solve(starts[k], survey_bins, opt.options, mapping, opt.survey_iterations, nullptr), k};
   });
   std::sort(ranked.begin(), ranked.end());
@@ -197,7 +193,7 @@ FitResult fit_measured(const MerlBrdf& measured, const FitOptions& opt) {
   std::vector<Params> refined(n_refine);
   std::vector<double> costs(n_refine);
   std::vector<int> iterations(n_refine, 0);
-  tbb::parallel_for(size_t(0), n_refine, [&](size_t j) {
+  parallel_indices(n_refine, opt.threads, [&](size_t j) {
     refined[j] = starts[ranked[j].second];
     solve(refined[j], bins, opt.options, mapping, opt.max_iterations, &iterations[j]);
     costs[j] = solve(refined[j], bins, opt.options, bounded, opt.max_iterations, &iterations[j]);

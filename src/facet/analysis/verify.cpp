@@ -4,12 +4,11 @@
 #include <functional>
 
 #include "facet/analysis/measured_checks.h"
+#include "facet/parallel.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <ostream>
-#include <thread>
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -32,19 +31,6 @@ Vec3 direction_deg(float theta_deg, float phi_rad) {
 }
 
 std::string format_value(float v) { return fmt::format("{:g}", v); }
-
-// Calls fn(i) for every i < n on `threads` threads, each taking the next index as it finishes.
-template <typename Fn>
-void parallel_indices(size_t n, int threads, const Fn& fn) {
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i = next++; i < n; i = next++) fn(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-}
 
 // The checks of one BRDF given as functions: `white_fn` is the one whose albedo is checked (the
 // material with a white base colour, or a measured BRDF as it is).
@@ -172,8 +158,7 @@ VerifyReport run_verify(const VerifyConfig& cfg) {
   report.rows.resize(materials.size());
 
   // Materials are independent and seeded by index, so the result does not depend on threads.
-  const int threads = cfg.threads > 0 ? cfg.threads : std::max(1u, std::thread::hardware_concurrency());
-  parallel_indices(materials.size(), threads, [&](size_t i) {
+  parallel_indices(materials.size(), cfg.threads, [&](size_t i) {
     report.rows[i] = verify_one(materials[i], cfg, mix_seed(cfg.seed, 1000 + i), report.chi2_tests);
   });
 
@@ -181,7 +166,7 @@ VerifyReport run_verify(const VerifyConfig& cfg) {
   for (bool metal : {true, false})
     for (float r : cfg.furnace_roughness) report.furnace.push_back({metal, r, {}, {}, true});
   if (cfg.furnace_samples > 0) {
-    parallel_indices(report.furnace.size(), threads, [&](size_t i) {
+    parallel_indices(report.furnace.size(), cfg.threads, [&](size_t i) {
       FurnaceRow& row = report.furnace[i];
       DisneyMaterial m;
       m.base_color = Rgb(1.0f);
