@@ -24,10 +24,13 @@
 #include "facet/bsdf/fresnel.h"
 #include "facet/bsdf/gtr.h"
 #include "facet/bsdf/smith.h"
+#include "facet/bsdf/vndf.h"
 
 using namespace facet;
 using energy::kEnergyMu;
 using energy::kEnergyRows;
+using energy::kAnisoRows;
+using energy::kAnisoT;
 
 namespace {
 
@@ -130,13 +133,16 @@ struct Tables {
   double ssw[kEnergyRows][kEnergyMu][3];
   double coat[kEnergyRows][kEnergyMu];
   double sheen[kEnergyMu];
+  double sheenw[kEnergyRows][kEnergyMu][2];
+  double diffsh[kEnergyRows][kEnergyMu][4];
+  double sssh[kEnergyRows][kEnergyMu][4];
 };
 
 // A diffuse shape g(wo, wi) (without ρ/π): its albedo at each node, normalised so that the
 // largest is 1 (the factor goes to *norm), and the normalised lobe's albedo weighted by E_S(μi),
 // (E − E_S)(μi) and 1 − E(μi).
 void diffuse_tables(const std::function<double(Vec3, Vec3)>& g, const AlbedoCurve& ce, const AlbedoCurve& ces,
-                    double tol, double* e, double* norm, double (*w)[3]) {
+                    const AlbedoCurve& csh, double tol, double* e, double* norm, double (*w)[3], double (*wsh)[4]) {
   double emax = 0;
   for (int k = 0; k < kEnergyMu; ++k) {
     e[k] = integrate_wi(node_mu(k), [&](Vec3 wo, Vec3 wi) { return g(wo, wi) * kInvPi * wi.z; }, tol);
@@ -151,12 +157,25 @@ void diffuse_tables(const std::function<double(Vec3, Vec3)>& g, const AlbedoCurv
     w[k][0] = weighted([&](float m) { return double(ces.at(m)); });
     w[k][1] = weighted([&](float m) { return double(ce.at(m)) - ces.at(m); });
     w[k][2] = weighted([&](float m) { return 1.0 - ce.at(m); });
+    // The same weighted by the sheen layer's albedo E_sh(μi) above the lobe (facet/bsdf/energy_tables.h).
+    wsh[k][0] = weighted([&](float m) { return double(csh.at(m)); });
+    wsh[k][1] = weighted([&](float m) { return double(csh.at(m)) * ces.at(m); });
+    wsh[k][2] = weighted([&](float m) { return double(csh.at(m)) * (double(ce.at(m)) - ces.at(m)); });
+    wsh[k][3] = weighted([&](float m) { return double(csh.at(m)) * (1.0 - ce.at(m)); });
   }
 }
 
 void compute(Tables& t, double tol) {
+  // The sheen albedo first: the diffuse shapes' tables are weighted by it.
+  for (int k = 0; k < kEnergyMu; ++k)
+    t.sheen[k] = integrate_wi(node_mu(k), [&](Vec3 wo, Vec3 wi) {
+      return double(schlick_weight(half_vector(wo, wi).cos_d)) * wi.z;
+    }, tol);
+  float sh_node[kEnergyMu];
+  for (int k = 0; k < kEnergyMu; ++k) sh_node[k] = float(t.sheen[k]);
+  const AlbedoCurve csh = AlbedoCurve::from_nodes(sh_node, 0);
   for (int r = 0; r < kEnergyRows; ++r) {
-    const double rough = double(r) / (kEnergyRows - 1);
+    const double rough = energy::roughness_of_row(r);
     const float alpha = alpha_from_roughness(float(rough));
     const float gloss = float(r) / (kEnergyRows - 1);
     const float a_cc = mix(0.1f, 0.001f, gloss);
@@ -183,13 +202,147 @@ void compute(Tables& t, double tol) {
     const auto subsurface = [&](Vec3 wo, Vec3 wi) {
       return double(hk_subsurface_factor(wi.z, wo.z, half_vector(wo, wi).cos_d, float(rough)));
     };
-    diffuse_tables(oren_nayar, ce, ces, tol, t.diff[r], &t.diff_norm[r], t.diffw[r]);
-    diffuse_tables(subsurface, ce, ces, tol, t.ss[r], &t.ss_norm[r], t.ssw[r]);
+    diffuse_tables(oren_nayar, ce, ces, csh, tol, t.diff[r], &t.diff_norm[r], t.diffw[r], t.diffsh[r]);
+    diffuse_tables(subsurface, ce, ces, csh, tol, t.ss[r], &t.ss_norm[r], t.ssw[r], t.sssh[r]);
+    // The sheen lobe weighted by the specular tables' E(μi) and E_S(μi) at this roughness.
+    for (int k = 0; k < kEnergyMu; ++k)
+      for (int c = 0; c < 2; ++c)
+        t.sheenw[r][k][c] = integrate_wi(node_mu(k), [&](Vec3 wo, Vec3 wi) {
+          return double(schlick_weight(half_vector(wo, wi).cos_d)) * wi.z * (c == 0 ? ce.at(wi.z) : ces.at(wi.z));
+        }, tol);
   }
-  for (int k = 0; k < kEnergyMu; ++k)
-    t.sheen[k] = integrate_wi(node_mu(k), [&](Vec3 wo, Vec3 wi) {
-      return double(schlick_weight(half_vector(wo, wi).cos_d)) * wi.z;
-    }, tol);
+}
+
+// ---- anisotropic GGX -----------------------------------------------------------------------------
+// E(wo) and E_S(wo) for αx, αy = anisotropic_alphas(r, anisotropic), by the visible-normal form
+//   E(wo) = ∫ G2(wo, wi)/G1(wo) dD_wo(m),   wi = reflect(wo, m),
+// whose integrand is bounded by 1 and continuous (G2 → 0 as wi reaches the horizon), integrated
+// with a product Gauss–Legendre rule on the unit square of sample_vndf_ggx's inputs.
+struct GaussLegendre {
+  std::vector<double> x, w;  // on [0, 1]
+  explicit GaussLegendre(int n) : x(n), w(n) {
+    for (int i = 0; i < n; ++i) {
+      double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 1;
+      for (int it = 0; it < 100; ++it) {
+        double p1 = 1, p2 = 0;
+        for (int j = 0; j < n; ++j) {
+          const double p3 = p2;
+          p2 = p1;
+          p1 = ((2 * j + 1) * z * p2 - j * p3) / (j + 1);
+        }
+        dp = n * (z * p1 - p2) / (z * z - 1);
+        const double z1 = z;
+        z = z1 - p1 / dp;
+        if (std::abs(z - z1) < 1e-15) break;
+      }
+      x[i] = 0.5 * (1 - z);
+      w[i] = 1.0 / ((1 - z * z) * dp * dp);
+    }
+  }
+};
+
+void aniso_albedo(Vec3 wo, AlphaXY a, const GaussLegendre& q, double* e, double* es) {
+  const float lo = lambda_ggx(wo, a.x, a.y);
+  double s0 = 0, s1 = 0;
+  const int n = int(q.x.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const Vec3 m = sample_vndf_ggx(wo, a.x, a.y, {float(q.x[i]), float(q.x[j])});
+      const Vec3 wi = reflect(wo, m);
+      if (wi.z <= 0) continue;
+      const double g = q.w[i] * q.w[j] * (1.0 + lo) / (1.0 + lo + lambda_ggx(wi, a.x, a.y));
+      s0 += g;
+      s1 += g * schlick_weight(dot(wo, m));
+    }
+  *e = s0, *es = s1;
+}
+
+// Column j of a row sits at q_j = j/(kAnisoT − 1), q = ln(α(φ)/αy) / ln(αx/αy) where the projected
+// roughness α(φ) = √(αx² cos²φ + αy² sin²φ) lies between αy and αx on a log scale, which is what
+// the albedo depends on most smoothly: in φ it changes within a few degrees of φ = 90° at a 10:1
+// aspect. With ρ = αy/αx and A = α(φ)/αx = ρ^(1 − q): cos²φ = (A² − ρ²)/(1 − ρ²).
+double aniso_cos2(double q, double rho) {
+  if (rho >= 1) return q;
+  const double a = std::pow(rho, 1 - q);
+  return std::clamp((a * a - rho * rho) / (1 - rho * rho), 0.0, 1.0);
+}
+double aniso_q(double c2, double rho) {
+  if (rho >= 1) return c2;
+  return std::clamp(std::log(std::sqrt(c2 + rho * rho * (1 - c2)) / rho) / std::log(1 / rho), 0.0, 1.0);
+}
+Vec3 aniso_dir(int k, int j, double rho) {
+  const double mu = node_mu(k), s = std::sqrt(1 - mu * mu), t = aniso_cos2(double(j) / (kAnisoT - 1), rho);
+  return {float(s * std::sqrt(t)), float(s * std::sqrt(1 - t)), float(mu)};
+}
+
+// The φ-average weights of the columns, w_j = (2/π)∫₀^{π/2} hat_j(q(φ)) dφ, by Simpson's rule.
+void aniso_column_weights(double rho, double* w) {
+  for (int j = 0; j < kAnisoT; ++j) w[j] = 0;
+  const int n = 20000;
+  for (int i = 0; i <= n; ++i) {
+    const double phi = 0.5 * M_PI * i / n, c2 = std::cos(phi) * std::cos(phi);
+    const double y = aniso_q(c2, rho) * (kAnisoT - 1);
+    const int j = std::min(int(y), kAnisoT - 2);
+    const double f = y - j, sw = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+    w[j] += sw * (1 - f), w[j + 1] += sw * f;
+  }
+  for (int j = 0; j < kAnisoT; ++j) w[j] *= 1.0 / (3.0 * n);  // (2/π)·(h/3), h = (π/2)/n
+}
+
+// The aspect ratio αy/αx of an anisotropic row (Burley: aspect² = 1 − 0.9 anisotropic).
+double aniso_rho(int an) { return 1.0 - 0.9 * energy::anisotropic_of_row(an); }
+
+struct AnisoTables {
+  std::vector<float> e;     // [an][r][k][j][2]
+  std::vector<double> avg;  // [an][r][j][2]: each column's average over μ
+  double error = 0;         // largest change against a rule of twice the order, on a subset
+};
+
+size_t aniso_index(int an, int r, int k, int j) {
+  return ((size_t(an) * kEnergyRows + r) * kEnergyMu + k) * kAnisoT + j;
+}
+
+AnisoTables compute_aniso(int order) {
+  AnisoTables t;
+  t.e.resize(aniso_index(kAnisoRows, 0, 0, 0) * 2);
+  t.avg.resize(size_t(kAnisoRows) * kEnergyRows * kAnisoT * 2);
+  const GaussLegendre q(order), q2(2 * order);
+  const unsigned nthreads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<double> errors(nthreads, 0.0);
+  std::vector<std::thread> pool;
+  for (unsigned tid = 0; tid < nthreads; ++tid)
+    pool.emplace_back([&, tid] {
+      for (int row = int(tid); row < kAnisoRows * kEnergyRows; row += int(nthreads)) {
+        const int an = row / kEnergyRows, r = row % kEnergyRows;
+        const AlphaXY a = anisotropic_alphas(float(energy::roughness_of_row(r)), float(energy::anisotropic_of_row(an)));
+        const double rho = double(a.y) / a.x;
+        for (int k = 0; k < kEnergyMu; ++k)
+          for (int j = 0; j < kAnisoT; ++j) {
+            double e, es;
+            // At the pole, and for an isotropic row, every column is the same direction's value.
+            if ((k == kEnergyMu - 1 || an == 0) && j > 0) {
+              e = t.e[aniso_index(an, r, k, 0) * 2], es = t.e[aniso_index(an, r, k, 0) * 2 + 1];
+            } else {
+              aniso_albedo(aniso_dir(k, j, rho), a, q, &e, &es);
+              if (k % 5 == 2 && j % 4 == 1 && r % 3 == 0) {
+                double e2, es2;
+                aniso_albedo(aniso_dir(k, j, rho), a, q2, &e2, &es2);
+                errors[tid] = std::max({errors[tid], std::abs(e2 - e), std::abs(es2 - es)});
+              }
+            }
+            t.e[aniso_index(an, r, k, j) * 2] = float(e), t.e[aniso_index(an, r, k, j) * 2 + 1] = float(es);
+          }
+        for (int j = 0; j < kAnisoT; ++j)
+          for (int c = 0; c < 2; ++c) {
+            double col[kEnergyMu];
+            for (int k = 0; k < kEnergyMu; ++k) col[k] = t.e[aniso_index(an, r, k, j) * 2 + c];
+            t.avg[((size_t(an) * kEnergyRows + r) * kAnisoT + j) * 2 + c] = exact_average(col);
+          }
+      }
+    });
+  for (auto& th : pool) th.join();
+  t.error = *std::max_element(errors.begin(), errors.end());
+  return t;
 }
 
 void print_row(std::FILE* f, const double* v, int n) {
@@ -226,6 +379,13 @@ int main(int argc, char** argv) {
       for (int i = 0; i < 3; ++i)
         err = std::max({err, std::abs(fine.diffw[r][k][i] - coarse.diffw[r][k][i]), std::abs(fine.ssw[r][k][i] - coarse.ssw[r][k][i]),
                         std::abs(fine.ss[r][k] - coarse.ss[r][k])});
+  for (int r = 0; r < kEnergyRows; ++r)
+    for (int k = 0; k < kEnergyMu; ++k) {
+      for (int i = 0; i < 4; ++i)
+        err = std::max({err, std::abs(fine.diffsh[r][k][i] - coarse.diffsh[r][k][i]), std::abs(fine.sssh[r][k][i] - coarse.sssh[r][k][i])});
+      for (int i = 0; i < 2; ++i) err = std::max(err, std::abs(fine.sheenw[r][k][i] - coarse.sheenw[r][k][i]));
+    }
+  const AnisoTables aniso = compute_aniso(64);
 
   const std::string tmp = std::string(argv[1]) + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "w");
@@ -236,7 +396,8 @@ int main(int argc, char** argv) {
   std::fprintf(f, "// Generated by tools/gen_energy_tables.cpp — do not edit.\n");
   std::fprintf(f, "// Largest difference between quadrature at two resolutions: %.3g.\n", err);
   std::fprintf(f, "#include \"facet/bsdf/energy_tables.h\"\n\nnamespace facet::energy {\n\n");
-  std::fprintf(f, "const double kQuadratureError = %.3g;\n\n", err);
+  std::fprintf(f, "const double kQuadratureError = %.3g;\n", err);
+  std::fprintf(f, "const double kAnisoQuadratureError = %.3g;\n\n", aniso.error);
   std::fprintf(f, "const float kSpec[kEnergyRows][kEnergyMu][2] = {\n");
   for (int r = 0; r < kEnergyRows; ++r) {
     std::fprintf(f, "  {");
@@ -289,11 +450,67 @@ int main(int argc, char** argv) {
   for (int r = 0; r < kEnergyRows; ++r) std::fprintf(f, "  %#.9gf,\n", fine.ss_norm[r]);
   std::fprintf(f, "};\n\nconst float kSheen[kEnergyMu] = {");
   print_row(f, fine.sheen, kEnergyMu);
-  std::fprintf(f, "};\n\nconst float kSheenAvg = %#.9gf;\n\n}  // namespace facet::energy\n", average(fine.sheen));
+  std::fprintf(f, "};\n\nconst float kSheenAvg = %#.9gf;\n\n", average(fine.sheen));
+  std::fprintf(f, "const float kCoatMax[kEnergyRows] = {\n");
+  for (int r = 0; r < kEnergyRows; ++r) std::fprintf(f, "  %#.9gf,\n", *std::max_element(fine.coat[r], fine.coat[r] + kEnergyMu));
+  auto channels = [&](const char* name, const auto& t, int n) {
+    std::fprintf(f, "};\n\nconst float %s[kEnergyRows][kEnergyMu][%d] = {\n", name, n);
+    for (int r = 0; r < kEnergyRows; ++r) {
+      std::fprintf(f, "  {");
+      for (int k = 0; k < kEnergyMu; ++k) {
+        std::fprintf(f, "%s{", k ? ", " : "");
+        print_row(f, t[r][k], n);
+        std::fprintf(f, "}");
+      }
+      std::fprintf(f, "},\n");
+    }
+  };
+  channels("kSheenW", fine.sheenw, 2);
+  channels("kDiffWSh", fine.diffsh, 4);
+  channels("kSSWSh", fine.sssh, 4);
+  std::fprintf(f, "};\n\nconst float kAnisoColumnWeight[kAnisoRows][kAnisoT] = {\n");
+  for (int an = 0; an < kAnisoRows; ++an) {
+    double colw[kAnisoT];
+    aniso_column_weights(aniso_rho(an), colw);
+    std::fprintf(f, "  {");
+    print_row(f, colw, kAnisoT);
+    std::fprintf(f, "},\n");
+  }
+  std::fprintf(f, "};\n\nconst float kSpecAniso[kAnisoRows][kEnergyRows][kEnergyMu][kAnisoT][2] = {\n");
+  for (int an = 0; an < kAnisoRows; ++an) {
+    std::fprintf(f, " {\n");
+    for (int r = 0; r < kEnergyRows; ++r) {
+      std::fprintf(f, "  {");
+      for (int k = 0; k < kEnergyMu; ++k) {
+        std::fprintf(f, "%s{", k ? ",\n   " : "");
+        for (int j = 0; j < kAnisoT; ++j) {
+          const size_t i = aniso_index(an, r, k, j) * 2;
+          std::fprintf(f, "%s{%#.7gf, %#.7gf}", j ? ", " : "", aniso.e[i], aniso.e[i + 1]);
+        }
+        std::fprintf(f, "}");
+      }
+      std::fprintf(f, "},\n");
+    }
+    std::fprintf(f, " },\n");
+  }
+  std::fprintf(f, "};\n\nconst float kSpecAnisoColumnAvg[kAnisoRows][kEnergyRows][kAnisoT][2] = {\n");
+  for (int an = 0; an < kAnisoRows; ++an) {
+    std::fprintf(f, " {\n");
+    for (int r = 0; r < kEnergyRows; ++r) {
+      std::fprintf(f, "  {");
+      for (int j = 0; j < kAnisoT; ++j) {
+        const size_t i = ((size_t(an) * kEnergyRows + r) * kAnisoT + j) * 2;
+        std::fprintf(f, "%s{%#.9gf, %#.9gf}", j ? ", " : "", aniso.avg[i], aniso.avg[i + 1]);
+      }
+      std::fprintf(f, "},\n");
+    }
+    std::fprintf(f, " },\n");
+  }
+  std::fprintf(f, "};\n\n}  // namespace facet::energy\n");
   if (std::fclose(f) != 0 || std::rename(tmp.c_str(), argv[1]) != 0) {
     std::fprintf(stderr, "gen_energy_tables: cannot write %s\n", argv[1]);
     return 1;
   }
-  std::fprintf(stderr, "gen_energy_tables: %s (quadrature error %.3g)\n", argv[1], err);
+  std::fprintf(stderr, "gen_energy_tables: %s (quadrature error %.3g, anisotropic %.3g)\n", argv[1], err, aniso.error);
   return 0;
 }

@@ -30,8 +30,8 @@ double stratified(int n, const Sample& weight_of) {
 }
 
 TEST(EnergyTables, SpecularEntriesMatchVisibleNormalSampling) {
-  for (int r : {0, 5, 12, 20, 31}) {
-    const float rough = float(r) / (energy::kEnergyRows - 1), a = alpha_from_roughness(rough);
+  for (int r : {0, 7, 18, 30, 47}) {
+    const float rough = float(energy::roughness_of_row(r)), a = alpha_from_roughness(rough);
     for (int k : {2, 8, 16, 31}) {
       const Vec3 wo = view(node_mu(k));
       // VNDF: f cos/pdf = F G2/G1(wo), zero below the horizon.
@@ -49,8 +49,8 @@ TEST(EnergyTables, SpecularEntriesMatchVisibleNormalSampling) {
 }
 
 TEST(EnergyTables, DiffuseSheenAndCoatEntriesMatchSampling) {
-  for (int r : {0, 9, 31}) {
-    const float rough = float(r) / (energy::kEnergyRows - 1);
+  for (int r : {0, 14, 47}) {
+    const float rough = float(energy::roughness_of_row(r)), gloss = float(r) / (energy::kEnergyRows - 1);
     for (int k : {3, 15, 31}) {
       const Vec3 wo = view(node_mu(k));
       // Cosine sampling: f cos/pdf = π f.
@@ -61,7 +61,7 @@ TEST(EnergyTables, DiffuseSheenAndCoatEntriesMatchSampling) {
       EXPECT_NEAR(energy::kDiff[r][k], on, 1e-3) << r << " " << k;
       EXPECT_LE(energy::kDiff[r][k], 1.0f + 1e-6f);  // normalised: never above 1
       // GTR1 sampling of h: f cos/pdf = D F V cosθi · 4 (wo·h) / (D cosθh).
-      const float a_cc = mix(0.1f, 0.001f, rough);
+      const float a_cc = mix(0.1f, 0.001f, gloss);
       const double coat = stratified(400, [&](Vec2 u) {
         const Vec3 h = sample_gtr1_h(a_cc, u);
         const Vec3 wi = reflect(wo, h);
@@ -84,8 +84,8 @@ TEST(EnergyTables, DiffuseSheenAndCoatEntriesMatchSampling) {
 
 TEST(EnergyTables, AveragesAreExactForTheInterpolant) {
   // 2∫E μ dμ of the piecewise-linear-in-√μ curve, by brute force.
-  for (int r : {0, 13, 31}) {
-    const AlbedoCurve c = AlbedoCurve::from_table(energy::kSpec, energy::kSpecAvg, float(r) / 31, 0);
+  for (int r : {0, 20, 47}) {
+    const AlbedoCurve c = AlbedoCurve::from_table(energy::kSpec, energy::kSpecAvg, float(r), 0);
     double sum = 0;
     const int n = 200000;
     for (int i = 0; i < n; ++i) {

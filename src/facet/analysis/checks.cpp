@@ -58,6 +58,11 @@ PairCheck check_pairs(const BrdfFunctions& brdf, int64_t pairs, uint64_t seed) {
   return out;
 }
 
+// Defensive importance sampling (Hesterberg 1995): half the samples from the BRDF's own sampler,
+// half cosine-weighted, each weighted by the mixture density (one-sample balance heuristic). The
+// estimate is unbiased whatever the sampler does, and its weight f cos/p̄ ≤ 2π f stays bounded
+// where the sampler's pdf is small, so the standard error is trustworthy at 10⁵ samples even for
+// layered materials whose sampler neglects a faint lobe.
 AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed) {
   Pcg32 rng(seed, 0x3c6ef372fe94f82bULL);
   double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
@@ -65,15 +70,26 @@ AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t sa
   AlbedoEstimate out;
   for (int64_t i = 0; i < samples; ++i) {
     const Vec2 u{rng.next_float(), rng.next_float()};
-    const BrdfSample s = brdf.sample(wo, u, rng.next_float());
-    if (!s.valid()) {
-      ++failed;
-      continue;
+    const float u_lobe = rng.next_float();
+    Rgb weight;
+    if (i % 2 == 0) {
+      const BrdfSample s = brdf.sample(wo, u, u_lobe);
+      if (!s.valid()) {
+        ++failed;
+        continue;
+      }
+      const float mixture = 0.5f * s.pdf + 0.5f * pdf_cosine_hemisphere(s.wi);
+      weight = s.f * (std::abs(s.wi.z) / mixture);
+    } else {
+      const Vec3 wi = square_to_cosine_hemisphere(u);
+      const float mixture = 0.5f * brdf.pdf(wo, wi) + 0.5f * pdf_cosine_hemisphere(wi);
+      if (!(mixture > 0)) continue;
+      weight = brdf.eval(wo, wi) * (wi.z / mixture);
     }
-    if (!is_finite(s.weight)) out.finite = false;
+    if (!is_finite(weight)) out.finite = false;
     for (int c = 0; c < 3; ++c) {
-      sum[c] += s.weight[c];
-      sum2[c] += double(s.weight[c]) * s.weight[c];
+      sum[c] += weight[c];
+      sum2[c] += double(weight[c]) * weight[c];
     }
   }
   const double n = double(samples);
@@ -86,7 +102,7 @@ AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t sa
   }
   out.mean = {mean[0], mean[1], mean[2]};
   out.std_error = {se[0], se[1], se[2]};
-  out.failed_fraction = double(failed) / n;
+  out.failed_fraction = double(failed) / std::max(1.0, std::ceil(n / 2));
   return out;
 }
 

@@ -6,7 +6,8 @@
 //   functions_of(brdf)           wraps a DisneyBrdf
 //   check_pairs(...)             positivity and Helmholtz reciprocity over random direction pairs
 //   directional_albedo(...)      E(wo) = ∫ f(wo, wi) cosθi dωi, estimated with the BRDF's own
-//                                importance sampling, with its standard error
+//                                importance sampling mixed with cosine sampling (defensive),
+//                                with its standard error
 //   chi2_brdf(...)               χ² of sample() against pdf() for one wo, in the half-vector
 //                                domain (chi2.h); also yields ∫pdf + P(failed sample)
 #pragma once

@@ -36,29 +36,50 @@ std::string format_value(float v) { return fmt::format("{:g}", v); }
 // material with a white base colour, or a measured BRDF as it is).
 using Chi2Runner = std::function<Chi2Result(Vec3 wo, int64_t samples, uint64_t seed, const Chi2Config& cc)>;
 
+Vec3 direction_cos_phi(float c, float phi_deg) {
+  const float s = std::sqrt(std::max(0.0f, 1.0f - c * c)), phi = phi_deg * kPi / 180.0f;
+  return {s * std::cos(phi), s * std::sin(phi), c};
+}
+
 MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& fn, const BrdfFunctions& white_fn,
                                  bool energy_conserving, const VerifyConfig& cfg, uint64_t seed, int chi2_tests,
-                                 const Chi2Runner& chi2 = {}) {
+                                 const Chi2Runner& chi2 = {}, bool check_coloured = true) {
   MaterialVerdict v;
   v.material = nm;
   v.pairs = check_pairs(fn, cfg.pairs, mix_seed(seed, 1));
   v.albedo_min = 1e30;
   v.albedo_max = -1;
-  for (size_t i = 0; i < cfg.albedo_cos.size(); ++i) {
-    const float c = cfg.albedo_cos[i];
-    const Vec3 wo{std::sqrt(1.0f - c * c) * std::cos(0.7f), std::sqrt(1.0f - c * c) * std::sin(0.7f), c};
-    const AlbedoEstimate e = directional_albedo(white_fn, wo, cfg.samples, mix_seed(seed, 10 + i));
-    v.albedo_finite = v.albedo_finite && e.finite;
-    for (int ch = 0; ch < 3; ++ch) {
-      if (e.mean[ch] > v.albedo_max) {
-        v.albedo_max = e.mean[ch];
-        v.albedo_max_se = e.std_error[ch];
-        v.albedo_max_cos = c;
+  const double k = cfg.energy_sigmas;
+  int index = 0;
+  for (float phi : cfg.albedo_phi_deg)
+    for (float c : cfg.albedo_cos) {
+      const AlbedoEstimate e = directional_albedo(white_fn, direction_cos_phi(c, phi), cfg.samples, mix_seed(seed, 10 + index++));
+      v.albedo_finite = v.albedo_finite && e.finite;
+      for (int ch = 0; ch < 3; ++ch) {
+        // The worst is the one furthest outside its bound, in standard errors.
+        const double se = e.std_error[ch];
+        if (e.mean[ch] - k * se > v.albedo_max - k * v.albedo_max_se) {
+          v.albedo_max = e.mean[ch], v.albedo_max_se = se, v.albedo_max_cos = c, v.albedo_max_phi = phi;
+        }
+        if (e.mean[ch] + k * se < v.albedo_min + k * v.albedo_min_se) {
+          v.albedo_min = e.mean[ch], v.albedo_min_se = se, v.albedo_min_cos = c, v.albedo_min_phi = phi;
+        }
       }
-      v.albedo_min = std::min(v.albedo_min, double(e.mean[ch]));
     }
+  v.energy_gain = v.albedo_max > 1.0 + cfg.energy_margin + k * v.albedo_max_se;
+  v.energy_loss = v.albedo_min < cfg.energy_floor - k * v.albedo_min_se;
+  // The material as it is: no channel may reflect more than it receives either.
+  if (check_coloured) {
+    v.coloured_max = -1;
+    for (float c : cfg.coloured_cos) {
+      const AlbedoEstimate e = directional_albedo(fn, direction_cos_phi(c, 45.0f), cfg.samples, mix_seed(seed, 60 + index++));
+      v.albedo_finite = v.albedo_finite && e.finite;
+      for (int ch = 0; ch < 3; ++ch)
+        if (e.mean[ch] - k * e.std_error[ch] > v.coloured_max - k * v.coloured_max_se)
+          v.coloured_max = e.mean[ch], v.coloured_max_se = e.std_error[ch];
+    }
+    if (v.coloured_max > 1.0 + cfg.energy_margin + k * v.coloured_max_se) v.energy_gain = true;
   }
-  v.energy_gain = v.albedo_max > 1.0 + cfg.energy_margin + cfg.energy_sigmas * v.albedo_max_se;
 
   // Sampling: χ² and normalisation at a few view angles.
   Chi2Config cc;
@@ -86,7 +107,7 @@ MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& f
     }
   }
 
-  const bool energy_ok = v.albedo_finite && (!energy_conserving || !v.energy_gain);
+  const bool energy_ok = v.albedo_finite && (!energy_conserving || (!v.energy_gain && !v.energy_loss));
   v.passed = v.pairs.negative == 0 && v.pairs.non_finite == 0 &&
              v.pairs.worst_reciprocity <= cfg.reciprocity_tolerance && energy_ok && chi2_ok && norm_ok;
   return v;
@@ -98,7 +119,8 @@ MaterialVerdict verify_one(const NamedMaterial& nm, const VerifyConfig& cfg, uin
   DisneyMaterial white = nm.material;
   white.base_color = Rgb(1.0f);
   const DisneyBrdf white_brdf(white, cfg.options);
-  return verify_functions(nm, functions_of(brdf), functions_of(white_brdf), brdf.energy_conserving(), cfg, seed, chi2_tests);
+  const auto fns = cfg.functions ? cfg.functions : [](const DisneyBrdf& b) { return functions_of(b); };
+  return verify_functions(nm, fns(brdf), fns(white_brdf), brdf.energy_conserving(), cfg, seed, chi2_tests);
 }
 
 }  // namespace
@@ -117,7 +139,11 @@ VerifyReport run_verify_measured(const MerlBrdf& measured, const std::string& na
                    [&](Vec3 wo, Vec3 wi) { return measured.pdf(wo, wi); }};
   // The tabulated sampler is χ²-tested in its own cells (analysis/measured_checks.h).
   const Chi2Runner chi2 = [&](Vec3 wo, int64_t n, uint64_t s, const Chi2Config& cc) { return chi2_measured(measured, wo, n, s, cc); };
-  report.rows.push_back(verify_functions({name, DisneyMaterial{}}, fn, fn, true, cfg, mix_seed(cfg.seed, 1000), report.chi2_tests, chi2));
+  // A measured material is not white: its albedo is bounded above only.
+  VerifyConfig c = cfg;
+  c.energy_floor = -1;
+  report.config.energy_floor = -1;
+  report.rows.push_back(verify_functions({name, DisneyMaterial{}}, fn, fn, true, c, mix_seed(cfg.seed, 1000), report.chi2_tests, chi2, false));
   report.passed = report.rows[0].passed;
   report.gains = report.rows[0].energy_gain ? 1 : 0;
   return report;
@@ -138,6 +164,30 @@ std::vector<NamedMaterial> verify_materials(int random_count, uint64_t seed) {
       }
       out.push_back({fmt::format("{}={}", names[p], format_value(value)), m});
     }
+  }
+  // Corner cases: the extremes of anisotropy over the roughness range, and layers over them.
+  for (float metallic : {1.0f, 0.0f})
+    for (float r : {0.05f, 0.1f, 0.2f, 0.3f, 0.5f, 0.7f, 1.0f}) {
+      DisneyMaterial m;
+      m.metallic = metallic, m.anisotropic = 1, m.roughness = r;
+      out.push_back({fmt::format("aniso=1,r={:g},m={:g}", r, metallic), m});
+    }
+  {
+    DisneyMaterial m;
+    for (MaterialParam p : all_params()) set_param(m, p, 1.0f);
+    out.push_back({"every parameter=1", m});
+    m.metallic = 0;
+    out.push_back({"every parameter=1,m=0", m});
+    DisneyMaterial coat;
+    coat.roughness = 0.6f, coat.clearcoat = 1, coat.sheen = 1;
+    out.push_back({"r=0.6,clearcoat=1,sheen=1", coat});
+    DisneyMaterial coated_metal;
+    coated_metal.metallic = 1, coated_metal.anisotropic = 0.8f, coated_metal.roughness = 0.42f, coated_metal.clearcoat = 1;
+    coated_metal.clearcoat_gloss = 0;
+    out.push_back({"aniso metal+clearcoat", coated_metal});
+    DisneyMaterial smooth;
+    smooth.roughness = 0, smooth.anisotropic = 1, smooth.subsurface = 1, smooth.sheen = 1;
+    out.push_back({"r=0,aniso=1,ss=1,sheen=1", smooth});
   }
   Pcg32 rng(seed, 0xa54ff53a5f1d36f1ULL);
   for (int i = 0; i < random_count; ++i) {
@@ -162,25 +212,21 @@ VerifyReport run_verify(const VerifyConfig& cfg) {
     report.rows[i] = verify_one(materials[i], cfg, mix_seed(cfg.seed, 1000 + i), report.chi2_tests);
   });
 
-  // The white furnace, one row per (metal or dielectric, roughness), in parallel too.
-  for (bool metal : {true, false})
-    for (float r : cfg.furnace_roughness) report.furnace.push_back({metal, r, {}, {}, true});
+  // The white furnace, one row per case, in parallel too.
+  report.furnace = furnace_rows(cfg);
   if (cfg.furnace_samples > 0) {
     parallel_indices(report.furnace.size(), cfg.threads, [&](size_t i) {
       FurnaceRow& row = report.furnace[i];
-      DisneyMaterial m;
-      m.base_color = Rgb(1.0f);
-      m.metallic = row.metal ? 1.0f : 0.0f;
-      m.roughness = row.roughness;
-      const DisneyBrdf brdf(m, cfg.options);
-      const BrdfFunctions fn = functions_of(brdf);
+      const DisneyBrdf brdf(row.material, cfg.options);
+      const BrdfFunctions fn = cfg.functions ? cfg.functions(brdf) : functions_of(brdf);
       for (size_t k = 0; k < cfg.furnace_cos.size(); ++k) {
         const float c = cfg.furnace_cos[k];
-        const AlbedoEstimate e = directional_albedo(fn, {std::sqrt(1.0f - c * c), 0, c}, cfg.furnace_samples,
+        const AlbedoEstimate e = directional_albedo(fn, direction_cos_phi(c, row.phi_deg), cfg.furnace_samples,
                                                     mix_seed(cfg.seed, 50000 + 100 * i + k));
         row.albedo.push_back(e.mean.g);
         row.std_error.push_back(e.std_error.g);
-        if (report.energy_conserving_model && (e.mean.g < 0.99 || e.mean.g > 1.001 + 3.0 * e.std_error.g))
+        if (report.energy_conserving_model &&
+            (e.mean.g < cfg.energy_floor - 3.0 * e.std_error.g || e.mean.g > 1.0 + cfg.energy_margin + 3.0 * e.std_error.g))
           row.passed = false;
       }
     });
@@ -190,7 +236,35 @@ VerifyReport run_verify(const VerifyConfig& cfg) {
                   std::all_of(report.furnace.begin(), report.furnace.end(), [](auto& r) { return r.passed; });
   report.gains = static_cast<int>(std::count_if(report.rows.begin(), report.rows.end(),
                                                 [](auto& r) { return r.energy_gain; }));
+  report.losses = static_cast<int>(std::count_if(report.rows.begin(), report.rows.end(),
+                                                 [](auto& r) { return r.energy_loss; }));
   return report;
+}
+
+std::vector<FurnaceRow> furnace_rows(const VerifyConfig& cfg) {
+  std::vector<FurnaceRow> rows;
+  DisneyMaterial white;
+  white.base_color = Rgb(1.0f);
+  for (bool metal : {true, false})
+    for (float r : cfg.furnace_roughness) {
+      DisneyMaterial m = white;
+      m.metallic = metal ? 1.0f : 0.0f, m.roughness = r;
+      rows.push_back({fmt::format("{} roughness {:g}", metal ? "metal" : "dielectric", r), m, 0.0f, {}, {}, true});
+    }
+  for (bool metal : {true, false})
+    for (float r : {0.3f, 0.6f, 1.0f})
+      for (float phi : {0.0f, 45.0f, 90.0f}) {
+        DisneyMaterial m = white;
+        m.metallic = metal ? 1.0f : 0.0f, m.roughness = r, m.anisotropic = 1;
+        rows.push_back({fmt::format("{} r {:g} aniso 1 phi {:g}", metal ? "metal" : "diel.", r, phi), m, phi, {}, {}, true});
+      }
+  DisneyMaterial coated = white;
+  coated.roughness = 0.6f, coated.clearcoat = 1, coated.sheen = 1;
+  rows.push_back({"diel. r 0.6 clearcoat+sheen", coated, 0.0f, {}, {}, true});
+  DisneyMaterial coated_metal = white;
+  coated_metal.metallic = 1, coated_metal.roughness = 0.42f, coated_metal.anisotropic = 0.8f, coated_metal.clearcoat = 1;
+  rows.push_back({"metal r .42 an .8 clearcoat", coated_metal, 90.0f, {}, {}, true});
+  return rows;
 }
 
 namespace {
@@ -199,12 +273,13 @@ std::string energy_cell(const MaterialVerdict& r, bool conserving) {
   std::string tag = "";
   if (!r.albedo_finite) tag = " NOT FINITE";
   else if (r.energy_gain) tag = conserving ? " GAIN: FAIL" : " gain*";
-  return fmt::format("{:.4f}±{:.4f} @{:<4g}{}", r.albedo_max, r.albedo_max_se, r.albedo_max_cos, tag);
+  else if (r.energy_loss && conserving) tag = " LOSS: FAIL";
+  return fmt::format("{:.4f}±{:.4f} @{:g},{:g}°{}", r.albedo_max, r.albedo_max_se, r.albedo_max_cos, r.albedo_max_phi, tag);
 }
 
 void print_row(std::ostream& out, const MaterialVerdict& r, bool conserving) {
   const int64_t bad = r.pairs.negative + r.pairs.non_finite;
-  fmt::print(out, "{:<20} {:>5} {:>9.1e} {:<32} {:>6.4f}..{:<6.4f} {:>9.3g} {:>8.1e}/{:<7.1e} {}\n",
+  fmt::print(out, "{:<26} {:>5} {:>9.1e} {:<34} {:>6.4f}..{:<6.4f} {:>9.3g} {:>8.1e}/{:<7.1e} {}\n",
              r.material.name, bad, r.pairs.worst_reciprocity, energy_cell(r, conserving),
              r.albedo_min, r.albedo_max, r.chi2_min_p, r.norm_error, r.norm_tolerance,
              r.passed ? "ok" : "FAIL");
@@ -220,25 +295,30 @@ void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_ro
     fmt::print(out, "facet verify: model {}{}, {} materials ({} one parameter at a time + {} random, seed {})\n",
                model_name(c.options.model), c.options.g_remap ? " with G remap" : "", rep.rows.size(),
                rep.rows.size() - c.random_materials, c.random_materials, c.seed);
-  std::string cosines, thetas;
+  std::string cosines, thetas, phis, coloured;
   for (float x : c.albedo_cos) cosines += fmt::format("{}{:g}", cosines.empty() ? "" : ", ", x);
+  for (float x : c.albedo_phi_deg) phis += fmt::format("{}{:g}", phis.empty() ? "" : ", ", x);
+  for (float x : c.coloured_cos) coloured += fmt::format("{}{:g}", coloured.empty() ? "" : ", ", x);
   for (float x : c.chi2_theta_deg) thetas += fmt::format("{}{:g}", thetas.empty() ? "" : ", ", x);
   fmt::print(out,
              "checks (per material):\n"
              "  positivity     f >= 0 and finite over {} direction pairs (10% grazing, 2% normal)\n"
              "  reciprocity    |f(wo,wi) - f(wi,wo)| <= {:g} * max|f|, per channel, same pairs\n"
              "  energy         directional albedo E of the material with white baseColor, {} samples\n"
-             "                 at cos(theta_o) in {{{}}}; a gain is E > 1 + {:g} + {:g} standard errors,\n"
-             "                 a failure for a model that claims energy conservation ({})\n"
+             "                 at cos(theta_o) in {{{}}} x phi_o in {{{}}} deg, and of the material as it is\n"
+             "                 at cos(theta_o) in {{{}}}, phi_o 45 deg, per channel; a gain is E > 1 + {:g}\n"
+             "                 + {:g} s.e.; for a model that claims energy conservation ({}) a gain\n"
+             "                 fails, and so does a white material's loss, E < {:g} - {:g} s.e.\n"
              "  sampling       chi-square of sample() against pdf(), {} samples, half-vector cells\n"
              "                 32 x 64, theta_o in {{{}}} deg; Sidak-corrected alpha {:g} over {} tests:\n"
              "                 each p >= {:.3g}\n"
              "  normalisation  |integral of pdf + P(failed sample) - 1| <= 2e-3 + 4 binomial s.e.\n",
-             c.pairs, c.reciprocity_tolerance, c.samples, cosines, c.energy_margin, c.energy_sigmas,
-             rep.energy_conserving_model ? "this one does" : "this one does not", c.samples, thetas,
+             c.pairs, c.reciprocity_tolerance, c.samples, cosines, phis, coloured, c.energy_margin, c.energy_sigmas,
+             rep.energy_conserving_model ? "this one does" : "this one does not", c.energy_floor, c.energy_sigmas,
+             c.samples, thetas,
              c.significance, rep.chi2_tests, rep.chi2_threshold);
-  fmt::print(out, "\n{:<20} {:>5} {:>9} {:<32} {:>14} {:>9} {:>17} {}\n", "material", "f<0", "recip",
-             "albedo max (+-se @cos)", "albedo range", "chi2 p", "norm err/tol", "verdict");
+  fmt::print(out, "\n{:<26} {:>5} {:>9} {:<34} {:>14} {:>9} {:>17} {}\n", "material", "f<0", "recip",
+             "albedo max (+-se @cos,phi)", "albedo range", "chi2 p", "norm err/tol", "verdict");
   const size_t fixed = rep.rows.size() - c.random_materials;
   for (size_t i = 0; i < rep.rows.size(); ++i) {
     const MaterialVerdict& r = rep.rows[i];
@@ -259,12 +339,13 @@ void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_ro
 
   if (!rep.furnace.empty() && c.furnace_samples > 0) {
     fmt::print(out, "\nwhite furnace: albedo of baseColor 1, {} samples each{}\n", c.furnace_samples,
-               rep.energy_conserving_model ? "; must lie in [0.99, 1.001] (+3 s.e.)" : " (reported; this model does not conserve energy)");
-    std::string header = fmt::format("{:<26}", "material  cos(theta_o):");
+               rep.energy_conserving_model ? fmt::format("; must lie in [{:g}, {:g}] (+-3 s.e.)", c.energy_floor, 1 + c.energy_margin)
+                                           : std::string(" (reported; this model does not conserve energy)"));
+    std::string header = fmt::format("{:<32}", "material            cos(theta_o):");
     for (float x : c.furnace_cos) header += fmt::format(" {:>8g}", x);
     fmt::print(out, "{}\n", header);
     for (const FurnaceRow& r : rep.furnace) {
-      std::string line = fmt::format("{:<26}", fmt::format("{} roughness {:g}", r.metal ? "metal" : "dielectric", r.roughness));
+      std::string line = fmt::format("{:<32}", r.name);
       for (double a : r.albedo) line += fmt::format(" {:>8.4f}", a);
       fmt::print(out, "{}{}\n", line, r.passed ? "" : "  FAIL");
     }

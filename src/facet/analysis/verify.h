@@ -4,13 +4,16 @@
 //
 //   VerifyConfig             model, sample counts, seed, tolerances' inputs
 //   verify_materials(n, s)   every parameter at 0, 0.5 and 1 with the others at their defaults,
-//                            then n seeded random materials (every parameter uniform in [0, 1])
+//                            corner cases (anisotropic 1 from roughness 0.05 to 1, metal and
+//                            dielectric; every lobe at once; coats over anisotropic metal), then
+//                            n seeded random materials (every parameter uniform in [0, 1])
 //   run_verify(config)       MaterialVerdict per material, the white furnace table, and the
 //                            overall verdict
 //   print_verify_report      the table `facet verify` prints, with its tolerances stated
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -28,25 +31,36 @@ struct VerifyConfig {
   uint64_t seed = 1;
   int random_materials = 200;
   int threads = 0;            // 0: all hardware threads
-  std::vector<float> albedo_cos = {1.0f, 0.75f, 0.5f, 0.25f, 0.1f, 0.05f};
+  // Energy: the albedo of the white material at every (cos θo, φo) of these lists, and of the
+  // material as it is (coloured) at coloured_cos, φo = 45°.
+  std::vector<float> albedo_cos = {1.0f, 0.5f, 0.2f, 0.05f};
+  std::vector<float> albedo_phi_deg = {0.0f, 45.0f, 90.0f};
+  std::vector<float> coloured_cos = {1.0f, 0.2f, 0.05f};
   std::vector<float> chi2_theta_deg = {10.0f, 50.0f, 80.0f};
   double significance = 0.01;          // χ², before the Šidák correction
   double reciprocity_tolerance = 1e-5; // relative to max|f|
   double energy_sigmas = 3.0;          // albedo > 1 + margin + k·σ counts as an energy gain
-  double energy_margin = 0.002;        // the energy tables' stated accuracy (docs/brdf.md)
-  int64_t furnace_samples = 1000000;   // per furnace estimate (0: skip the furnace table)
+  double energy_margin = 0.001;        // the energy-conserving model's bound: albedo ≤ 1.001
+  double energy_floor = 0.99;          // ... and ≥ 0.99 for a white material (− k·σ): a loss fails too
+  int64_t furnace_samples = 400000;    // per furnace estimate (0: skip the furnace table)
   std::vector<float> furnace_roughness = {0.0f, 0.25f, 0.5f, 0.75f, 1.0f};
   std::vector<float> furnace_cos = {1.0f, 0.5f, 0.25f, 0.1f, 0.05f};
+  // The functions the checks call for one BRDF. functions_of by default; a test substitutes a
+  // deliberately broken BRDF here to see the checks fail.
+  std::function<BrdfFunctions(const DisneyBrdf&)> functions;
 };
 
-// The white furnace: a white metal and a white dielectric, their albedo at each roughness and
-// cos θo. An energy-conserving model must keep both in [0.99, 1.001] (+ 3σ of the estimate).
+// The white furnace: white metals and dielectrics, isotropic at each roughness, anisotropic
+// (anisotropic 1) seen from φo = 0°, 45° and 90°, and layered (sheen and clearcoat), their albedo
+// at each cos θo. An energy-conserving model must keep all in [0.99, 1.001] (+ 3σ).
 struct FurnaceRow {
-  bool metal = true;
-  float roughness = 0;
+  std::string name;
+  DisneyMaterial material;  // base colour 1
+  float phi_deg = 0;
   std::vector<double> albedo, std_error;  // per furnace_cos
   bool passed = true;
 };
+std::vector<FurnaceRow> furnace_rows(const VerifyConfig& config);
 
 struct NamedMaterial {
   std::string name;
@@ -59,10 +73,13 @@ struct MaterialVerdict {
   NamedMaterial material;
   PairCheck pairs;
   double albedo_max = 0, albedo_max_se = 0;  // worst (largest) albedo, white base colour
-  float albedo_max_cos = 1;                  // at this cos θo
-  double albedo_min = 0;                     // smallest, for the record (energy loss)
+  float albedo_max_cos = 1, albedo_max_phi = 0;  // at this cos θo and φo (degrees)
+  double albedo_min = 0, albedo_min_se = 0;  // smallest
+  float albedo_min_cos = 1, albedo_min_phi = 0;
+  double coloured_max = 0, coloured_max_se = 0;  // largest channel albedo of the material as it is
   bool albedo_finite = true;
-  bool energy_gain = false;                  // albedo_max > 1 + k·σ
+  bool energy_gain = false;                  // albedo_max (or coloured_max) > 1 + margin + k·σ
+  bool energy_loss = false;                  // albedo_min < floor − k·σ (a failure for `principled`)
   double chi2_min_p = 1;
   std::string chi2_message;                  // of the worst test
   double norm_error = 0;                     // worst |∫pdf + P(failed) − 1|
@@ -78,7 +95,8 @@ struct VerifyReport {
   std::vector<MaterialVerdict> rows;
   std::vector<FurnaceRow> furnace;
   bool passed = false;
-  int gains = 0;  // materials whose albedo exceeds 1
+  int gains = 0;   // materials whose albedo exceeds 1
+  int losses = 0;  // white materials whose albedo is below the floor
   std::string measured;  // the file, for a measured BRDF's report
 };
 

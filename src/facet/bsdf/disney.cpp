@@ -13,6 +13,17 @@
 
 namespace facet {
 
+float energy::roughness_row(float roughness) {
+  const double r = std::clamp(double(roughness), 0.0, 1.0), b = kRowBend;
+  const double p = 0.5 * (-b + std::sqrt(b * b + 4 * (1 + b) * r));
+  return std::clamp(float(p * (kEnergyRows - 1)), 0.0f, float(kEnergyRows - 1));
+}
+
+float energy::anisotropic_row(float anisotropic) {
+  const double rho = 1 - 0.9 * std::clamp(double(anisotropic), 0.0, 1.0);
+  return std::clamp(float(std::log(rho) / std::log(0.1) * (kAnisoRows - 1)), 0.0f, float(kAnisoRows - 1));
+}
+
 std::string_view model_name(Model m) {
   return m == Model::disney2012 ? "disney2012" : "principled";
 }
@@ -125,8 +136,6 @@ DisneyBrdf::DisneyBrdf(const DisneyMaterial& m, BrdfOptions options)
 
 namespace {
 
-Rgb inverse(Rgb v) { return {1.0f / v.r, 1.0f / v.g, 1.0f / v.b}; }
-Rgb sqrt_rgb(Rgb v) { return {std::sqrt(v.r), std::sqrt(v.g), std::sqrt(v.b)}; }
 
 // Kulla & Conty 2017: the multiple-scattering lobe's colour for Fresnel F0, with Schlick's
 // hemispherical mean F_avg = F0 + (1 − F0)/21 at each of the bounces after the first.
@@ -140,45 +149,45 @@ Rgb kulla_conty_colour(Rgb f0, float e_avg) {
   return out;
 }
 
-float row_lerp(const float* rows, float param) {
-  const float x = std::clamp(param, 0.0f, 1.0f) * float(energy::kEnergyRows - 1);
+float row_lerp(const float* rows, float row) {
+  const float x = std::clamp(row, 0.0f, float(energy::kEnergyRows - 1));
   const int r0 = std::min(static_cast<int>(x), energy::kEnergyRows - 2);
   return mix(rows[r0], rows[r0 + 1], x - float(r0));
 }
 
 }  // namespace
 
-// The energy-conserving layering of `principled`, per material. With T(μ) = 1 − E_s(μ), what the
-// dielectric specular layer (single + multiple scattering) transmits at μ, the diffuse below it is
-//   f_d = C [ T(μo) T(μi)/T̄ · f_ON + D(μo) D(μi)/(π D̄) ],   D(μ) = T(μ) (1 − W(μ)/T̄),
-// where W(μ) = ∫ T(μi) f_ON cos θi dωi comes from the tables (T is linear in F0 and in the
-// Kulla–Conty colour). The first term alone would be exact for a Lambertian f_ON; D restores
-// exactly what it misses for Oren–Nayar, so a white dielectric reflects 1 at every angle.
+// The energy-conserving layering of `principled`, per material (docs/brdf.md, "Energy"). Every
+// layer follows one rule: what a layer does not reflect reaches the layer below, and what the
+// coupling of the two misses comes back as a separable term g(wo) g(wi)/(π ḡ), whose albedo is
+// exactly g(wo). From the bottom:
+//   substrate  f_sub = sheen + C [T_sh(μo) T_sh(μi)/N_sh f_ON + g_sh g_sh/(π ḡ_sh)],
+//              T_sh = 1 − sheen_w E_sh, W_sh = ∫T_sh f_ON cos, g_sh = T_sh (1 − W_sh/N_sh):
+//              albedo sheen_w E_sh + C T_sh, which is 1 for a white material.
+//   dielectric f_d = f_spec(F0) + F_ms f_ms + κ² T0(μo) T0(μi)/N_τ f_sub + g_d g_d/(π ḡ_d),
+//              T(wo) = 1 − [F0 (E − E_S) + E_S + F_ms (1 − E)] what the specular layer transmits
+//              (anisotropic: a function of θo and φo), T0 the same at anisotropic 0, κ the largest
+//              factor with κ T0(μo) ≤ T(wo), W_sub = ∫T0 f_sub cos from the tables, and
+//              g_d(wo) = s T(wo) − κ² T0(μo) W_sub(μo)/N_τ: albedo 1 − (1 − s) T(wo).
+//   metal      f_m = f_spec(C) + F_ms(C) f_ms, Kulla–Conty with the anisotropic E(wo).
+//   clearcoat  f = f_cc + c [(1 − m) f_d + m f_m] + ρ̄ (T_cc(μo) − c)(T_cc(μi) − c)/(π (T̄_cc − c)),
+//              c = min T_cc: albedo E_cc + c E_base + ρ̄ (T_cc − c), 1 for a white material.
+// The normalisations N are chosen so that every g ≥ 0; all terms are symmetric in (wo, wi).
 void DisneyBrdf::init_energy() {
   using namespace energy;
   const DisneyMaterial& m = material_;
   EnergyTerms& e = energy_;
-  // The tables are isotropic. An anisotropic lobe seen from azimuth φ masks like an isotropic one
-  // of roughness between r_y and r_x (αx, αy = r²/aspect, r²·aspect); its albedo is bounded by
-  // the upper envelope of the isotropic albedos over that range, which the compensation then
-  // uses: it can only undershoot, so anisotropic materials stay at or below 1.
-  const float r = m.roughness;
-  e.spec_e = AlbedoCurve::from_table(kSpec, kSpecAvg, r, 0);
-  AlbedoCurve spec_es = AlbedoCurve::from_table(kSpec, kSpecAvg, r, 1);
-  if (m.anisotropic > 0) {
-    const float r_x = std::sqrt(specular_.alpha.x), r_y = std::sqrt(specular_.alpha.y);
-    for (int j = 0; j <= 8; ++j) {
-      const float rj = mix(r_y, std::min(1.0f, r_x), float(j) / 8.0f);
-      const AlbedoCurve a = AlbedoCurve::from_table(kSpec, kSpecAvg, rj, 0), b = AlbedoCurve::from_table(kSpec, kSpecAvg, rj, 1);
-      for (int k = 0; k < kEnergyMu; ++k) {
-        e.spec_e.node[k] = std::max(e.spec_e.node[k], a.node[k]);
-        spec_es.node[k] = std::max(spec_es.node[k], b.node[k]);
-      }
-    }
-    e.spec_e.average = static_cast<float>(exact_average(e.spec_e.node));
-    spec_es.average = static_cast<float>(exact_average(spec_es.node));
+  const float r = m.roughness, row = roughness_row(r), gloss = gloss_row(m.clearcoat_gloss);
+  e.spec_e = AlbedoCurve::from_table(kSpec, kSpecAvg, row, 0);
+  e.spec_es = AlbedoCurve::from_table(kSpec, kSpecAvg, row, 1);
+  e.anisotropic = m.anisotropic > 0 && !options_.g_remap;
+  if (e.anisotropic) {
+    e.aniso = AnisoAlbedo(r, m.anisotropic);
+    e.avg = e.aniso.average();
+  } else {
+    e.avg = {e.spec_e.average, e.spec_es.average};
   }
-  const float e_avg = e.spec_e.average, es_avg = spec_es.average;
+  const float e_avg = e.avg.e, es_avg = e.avg.es;
   e.ms_scale = kInvPi / std::max(1e-6f, 1.0f - e_avg);
   const Rgb c = m.base_color;
   const float lum = disney_luminance(c);
@@ -186,73 +195,128 @@ void DisneyBrdf::init_energy() {
   e.f0_dielectric = m.specular * 0.08f * mix(Rgb(1.0f), c_tint, m.specular_tint);
   e.ms_dielectric = kulla_conty_colour(e.f0_dielectric, e_avg);
   e.ms_metal = kulla_conty_colour(c, e_avg);
-
-  // T(μ) = 1 − [F0 (E − E_S) + E_S + F_ms (1 − E)], and its average.
   const Rgb f0 = e.f0_dielectric, fms = e.ms_dielectric;
-  const Rgb t_avg = 1.0f - (f0 * (e_avg - es_avg) + Rgb(es_avg) + fms * (1.0f - e_avg));
-  const Rgb t_avg_inv = inverse(Rgb(std::max(1e-6f, t_avg.r), std::max(1e-6f, t_avg.g), std::max(1e-6f, t_avg.b)));
-  // The diffuse shape: Oren–Nayar blended towards Disney's subsurface flattening by `subsurface`
-  // (each normalised); its albedo and weighted albedos blend the same way, linearly.
+
+  // ---- the substrate ----
   const float ss = m.subsurface;
   auto blend = [&](const auto& on_table, const auto& ss_table, const auto& on_avg, const auto& ss_avg, int ch) {
-    AlbedoCurve a = AlbedoCurve::from_table(on_table, on_avg, r, ch), b = AlbedoCurve::from_table(ss_table, ss_avg, r, ch);
+    AlbedoCurve a = AlbedoCurve::from_table(on_table, on_avg, row, ch), b = AlbedoCurve::from_table(ss_table, ss_avg, row, ch);
     for (int k = 0; k < kEnergyMu; ++k) a.node[k] = mix(a.node[k], b.node[k], ss);
     a.average = mix(a.average, b.average, ss);
     return a;
   };
-  const AlbedoCurve w_es = blend(kDiffW, kSSW, kDiffAvg, kSSAvg, 0);
-  const AlbedoCurve w_ed = blend(kDiffW, kSSW, kDiffAvg, kSSAvg, 1);
-  const AlbedoCurve w_1e = blend(kDiffW, kSSW, kDiffAvg, kSSAvg, 2);
   const AlbedoCurve e_on = blend(kDiff, kSS, kDiffAvg, kSSAvg, -1);
-  Rgb t_node[kEnergyMu], d_node[kEnergyMu];
-  for (int k = 0; k < kEnergyMu; ++k) {
-    const float ee = e.spec_e.node[k], es = spec_es.node[k];
-    t_node[k] = 1.0f - (f0 * (ee - es) + Rgb(es) + fms * (1.0f - ee));
-    // W = ∫ T(μi) f_ON cos = E_ON − ∫E_S f − F0 ∫(E − E_S) f − F_ms ∫(1 − E) f
-    const Rgb w = Rgb(e_on.node[k] - w_es.node[k]) - f0 * w_ed.node[k] - fms * w_1e.node[k];
-    const Rgb d = t_node[k] * (1.0f - w * t_avg_inv);
-    d_node[k] = {std::max(0.0f, d.r), std::max(0.0f, d.g), std::max(0.0f, d.b)};
-  }
-  Rgb d_avg;
-  for (int ch = 0; ch < 3; ++ch) {
-    float nodes[kEnergyMu];
-    for (int k = 0; k < kEnergyMu; ++k) nodes[k] = d_node[k][ch];
-    d_avg[ch] = static_cast<float>(exact_average(nodes));
-  }
-  const Rgb t_scale = sqrt_rgb(t_avg_inv);
-  Rgb d_scale;
-  for (int ch = 0; ch < 3; ++ch)
-    d_scale[ch] = d_avg[ch] > 1e-9f ? 1.0f / std::sqrt(kPi * d_avg[ch]) : 0.0f;
-  for (int k = 0; k < kEnergyMu; ++k) {
-    e.diff_t.node[k] = t_node[k] * t_scale;
-    e.diff_d.node[k] = d_node[k] * d_scale;
-  }
-  e.diff_norm = row_lerp(kDiffNorm, r) * (1.0f - ss);
-  e.ss_norm = row_lerp(kSSNorm, r) * ss;
+  AlbedoCurve w_on[3], w_sh[4];  // ∫ {E_S, E − E_S, 1 − E} f cos, and ∫ E_sh {1, E_S, E − E_S, 1 − E} f cos
+  for (int i = 0; i < 3; ++i) w_on[i] = blend(kDiffW, kSSW, kDiffAvg, kSSAvg, i);
+  for (int i = 0; i < 4; ++i) w_sh[i] = blend(kDiffWSh, kSSWSh, kDiffAvg, kSSAvg, i);
+  const AlbedoCurve sheen_w0 = AlbedoCurve::from_table(kSheenW, kDiffAvg, row, 0), sheen_w1 = AlbedoCurve::from_table(kSheenW, kDiffAvg, row, 1);
+  e.diff_norm = row_lerp(kDiffNorm, row) * (1.0f - ss);
+  e.ss_norm = row_lerp(kSSNorm, row) * ss;
   e.sigma = r;
+  e.sheen_w = m.sheen > 0 ? diffuse_.c_sheen * m.sheen : Rgb(0.0f);
+  const Rgb sw = e.sheen_w;
 
-  e.sheen_e = AlbedoCurve::from_nodes(kSheen, kSheenAvg);
-  e.sheen_w = diffuse_.c_sheen * m.sheen;
-  const float sheen_min = *std::min_element(kSheen, kSheen + kEnergyMu);
-  e.sheen_t_max_inv = inverse(1.0f - e.sheen_w * sheen_min);
+  Rgb t_sh[kEnergyMu], w_shn[kEnergyMu], g_sh[kEnergyMu];
+  Rgb n_sh = 1.0f - sw * kSheenAvg;  // N_sh ≥ T̄_sh and ≥ every W_sh
+  for (int k = 0; k < kEnergyMu; ++k) {
+    t_sh[k] = 1.0f - sw * kSheen[k];
+    w_shn[k] = Rgb(e_on.node[k]) - sw * w_sh[0].node[k];
+    for (int ch = 0; ch < 3; ++ch) n_sh[ch] = std::max(n_sh[ch], w_shn[k][ch]);
+  }
+  Rgb sub_max(0.0f);
+  for (int k = 0; k < kEnergyMu; ++k) {
+    for (int ch = 0; ch < 3; ++ch) g_sh[k][ch] = std::max(0.0f, t_sh[k][ch] * (1.0f - w_shn[k][ch] / n_sh[ch]));
+    const Rgb albedo = sw * kSheen[k] + c * t_sh[k];
+    for (int ch = 0; ch < 3; ++ch) sub_max[ch] = std::max(sub_max[ch], albedo[ch]);
+  }
+  for (int ch = 0; ch < 3; ++ch) sub_max[ch] = std::clamp(sub_max[ch], 1e-6f, 1.0f);
+  e.sub_max = sub_max;
+  const Rgb g_sh_avg = rgb_average(g_sh);
+  Rgb g_sh_scale, t_sh_scale;
+  for (int ch = 0; ch < 3; ++ch) {
+    g_sh_scale[ch] = g_sh_avg[ch] > 1e-9f ? 1.0f / std::sqrt(kPi * g_sh_avg[ch]) : 0.0f;
+    t_sh_scale[ch] = 1.0f / std::sqrt(n_sh[ch]);
+  }
+  for (int k = 0; k < kEnergyMu; ++k) e.sub_t.node[k] = t_sh[k] * t_sh_scale, e.sub_g.node[k] = g_sh[k] * g_sh_scale;
 
-  e.coat_e = AlbedoCurve::from_table(kCoat, kCoatAvg, m.clearcoat_gloss);
-  e.coat_t_max_inv = 1.0f / (1.0f - clearcoat_.weight * row_lerp(kCoatMin, m.clearcoat_gloss));
+  // ---- the dielectric specular layer over it ----
+  // T0 = (1 − F_ms) − (F0 − F_ms) E0 − (1 − F0) E_S0: linear in the curves the tables weight by.
+  const Rgb a1 = 1.0f - fms, ae = f0 - fms, as = 1.0f - f0;
+  Rgb t0[kEnergyMu];
+  for (int k = 0; k < kEnergyMu; ++k) t0[k] = a1 - ae * e.spec_e.node[k] - as * e.spec_es.node[k];
+  // κ: the largest factor with κ T0(μ) ≤ T(μ, φ) at every node (T − κ T0 is bilinear in a cell,
+  // so it holds between nodes too).
+  Rgb kappa(1.0f);
+  if (e.anisotropic) {
+    for (int k = 0; k < kEnergyMu; ++k)
+      for (int j = 0; j < kAnisoT; ++j) {
+        const SpecAlbedo n = e.aniso.node(k, j);
+        const Rgb t = a1 - ae * n.e - as * n.es;
+        for (int ch = 0; ch < 3; ++ch)
+          if (t0[k][ch] > 1e-6f) kappa[ch] = std::min(kappa[ch], std::max(0.0f, t[ch]) / t0[k][ch]);
+      }
+  }
+  // W_sub = ∫ T0(μi) f_sub cos dωi, with C and the sheen colour.
+  Rgb avg_t0_g = rgb_average_product(t0, g_sh);
+  Rgb w_sub[kEnergyMu];
+  for (int k = 0; k < kEnergyMu; ++k) {
+    const float e_shk = kSheen[k];
+    const Rgb t0_sheen = a1 * e_shk - ae * sheen_w0.node[k] - as * sheen_w1.node[k];
+    const Rgb t0_on = a1 * e_on.node[k] - a1 * w_on[0].node[k] - ae * w_on[1].node[k];
+    const Rgb t0_esh_on = a1 * w_sh[0].node[k] - a1 * w_sh[1].node[k] - ae * w_sh[2].node[k];
+    Rgb diffuse_part = t_sh[k] * (t0_on - sw * t0_esh_on);
+    for (int ch = 0; ch < 3; ++ch) diffuse_part[ch] /= n_sh[ch];
+    for (int ch = 0; ch < 3; ++ch)
+      if (g_sh_avg[ch] > 1e-9f) diffuse_part[ch] += g_sh[k][ch] * avg_t0_g[ch] / g_sh_avg[ch];
+    w_sub[k] = sw * t0_sheen + c * diffuse_part;
+  }
+  const Rgb t0_avg = rgb_average(t0);
+  Rgb n_tau = kappa * t0_avg;  // N_τ ≥ κ T̄0 and ≥ κ W_sub/s
+  for (int k = 0; k < kEnergyMu; ++k)
+    for (int ch = 0; ch < 3; ++ch) n_tau[ch] = std::max(n_tau[ch], kappa[ch] * w_sub[k][ch] / sub_max[ch]);
+  Rgb p[kEnergyMu];
+  for (int k = 0; k < kEnergyMu; ++k)
+    for (int ch = 0; ch < 3; ++ch) {
+      const float nt = std::max(1e-9f, n_tau[ch]);
+      e.diel_t.node[k][ch] = kappa[ch] * t0[k][ch] / std::sqrt(nt);
+      p[k][ch] = kappa[ch] * kappa[ch] * t0[k][ch] * w_sub[k][ch] / nt;
+      e.diel_p.node[k][ch] = p[k][ch];
+    }
+  const Rgb t_avg = a1 - ae * e_avg - as * es_avg;
+  const Rgb g_d_avg = sub_max * t_avg - rgb_average(p);
+  for (int ch = 0; ch < 3; ++ch) e.diel_g_scale[ch] = g_d_avg[ch] > 1e-9f ? 1.0f / (kPi * g_d_avg[ch]) : 0.0f;
+
+  // ---- the clearcoat over everything ----
+  e.coat_e = AlbedoCurve::from_table(kCoat, kCoatAvg, gloss);
+  const float wcc = clearcoat_.weight;
+  e.coat_c = 1.0f - wcc * row_lerp(kCoatMax, gloss);
+  const float coat_spread = (1.0f - wcc * e.coat_e.average) - e.coat_c;  // T̄_cc − c
+  if (wcc > 0 && coat_spread > 1e-7f) {
+    // ρ̄: the base's hemispherical mean albedo (an upper bound on the dielectric's), 1 when white.
+    const Rgb rho_d = 1.0f - (1.0f - sub_max) * t_avg;
+    const Rgb rho_m = c * (e_avg - es_avg) + Rgb(es_avg) + e.ms_metal * (1.0f - e_avg);
+    const Rgb rho = mix(rho_d, rho_m, m.metallic);
+    e.coat_g_scale = rho * (kInvPi / coat_spread);
+    e.coat_g_estimate = disney_luminance(rho) * (1.0f - e.coat_c);
+  } else {
+    e.coat_g_scale = Rgb(0.0f);
+  }
 }
 
-// f = f_cc + T_cc(μo) T_cc(μi)/max T_cc · [ (1 − metallic) f_dielectric + metallic f_metal ]
-// f_dielectric = f_sheen + T_sh(μo) T_sh(μi)/max T_sh · (f_spec(F0) + f_ms(F0) + f_d)
-// f_metal      = f_spec(C) + f_ms(C)
-// Layers over directional stacks divide by the maximum transmission, which bounds the albedo by 1
-// whatever lies below; the diffuse layer is exact (init_energy). Every factor is symmetric in
-// (wo, wi).
+SpecAlbedo DisneyBrdf::spec_albedo(Vec3 w) const {
+  if (energy_.anisotropic) return energy_.aniso.at(w);
+  const CurvePosition p(w.z);
+  return {energy_.spec_e.at(p), energy_.spec_es.at(p)};
+}
+
+// The layers of init_energy, evaluated. Every factor is symmetric in (wo, wi).
 Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   const EnergyTerms& e = energy_;
   const float dv = D_gtr2_aniso(hv.h, specular_.alpha.x, specular_.alpha.y) *
                    V_correlated(wo, wi, specular_.alpha_g.x, specular_.alpha_g.y);
   const float s = schlick_weight(hv.cos_d);
-  const CurvePosition po(wo.z), pi(wi.z);
-  const float ms = (1.0f - e.spec_e.at(po)) * (1.0f - e.spec_e.at(pi)) * e.ms_scale;
+  const SpecAlbedo ao = spec_albedo(wo), ai = spec_albedo(wi);
+  const float ms = (1.0f - ao.e) * (1.0f - ai.e) * e.ms_scale;
   const float metallic = material_.metallic;
   Rgb f;
   if (metallic > 0) {
@@ -260,21 +324,28 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
     f = (c + (1.0f - c) * s) * (dv * metallic) + e.ms_metal * (ms * metallic);
   }
   if (metallic < 1) {
-    const Rgb f0 = e.f0_dielectric;
-    Rgb diel = (f0 + (1.0f - f0) * s) * dv + e.ms_dielectric * ms;
+    const Rgb f0 = e.f0_dielectric, fms = e.ms_dielectric;
+    const CurvePosition po(wo.z), pi(wi.z);
+    // The substrate.
     float on = e.diff_norm * fon_factor(wo, wi, e.sigma);
     if (e.ss_norm > 0) on += e.ss_norm * hk_subsurface_factor(wi.z, wo.z, hv.cos_d, e.sigma);
     on *= kInvPi;
-    diel += diffuse_.base_color * (e.diff_t.at(po) * e.diff_t.at(pi) * on + e.diff_d.at(po) * e.diff_d.at(pi));
-    if (material_.sheen > 0) {
-      const Rgb to = 1.0f - e.sheen_w * e.sheen_e.at(po), ti = 1.0f - e.sheen_w * e.sheen_e.at(pi);
-      diel = sheen_term(hv.cos_d, material_.sheen, diffuse_.c_sheen) + diel * (to * ti * e.sheen_t_max_inv);
-    }
+    Rgb sub = diffuse_.base_color * (e.sub_t.at(po) * e.sub_t.at(pi) * on + e.sub_g.at(po) * e.sub_g.at(pi));
+    if (material_.sheen > 0) sub += e.sheen_w * s;
+    // The dielectric layer over it.
+    Rgb diel = (f0 + (1.0f - f0) * s) * dv + fms * ms + e.diel_t.at(po) * e.diel_t.at(pi) * sub;
+    auto g_d = [&](const SpecAlbedo& a, const CurvePosition& pos) {
+      const Rgb t = (1.0f - fms) - (f0 - fms) * a.e - (1.0f - f0) * a.es;
+      const Rgb g = e.sub_max * t - e.diel_p.at(pos);
+      return Rgb(std::max(0.0f, g.r), std::max(0.0f, g.g), std::max(0.0f, g.b));
+    };
+    diel += g_d(ao, po) * g_d(ai, pi) * e.diel_g_scale;
     f += diel * (1.0f - metallic);
   }
   if (clearcoat_.weight > 0) {
-    const float to = 1.0f - clearcoat_.weight * e.coat_e.at(po), ti = 1.0f - clearcoat_.weight * e.coat_e.at(pi);
-    f = f * (to * ti * e.coat_t_max_inv) + Rgb(clearcoat_.eval(wo, wi, hv));
+    const float w = clearcoat_.weight;
+    const float go = 1.0f - w * e.coat_e.at(wo.z) - e.coat_c, gi = 1.0f - w * e.coat_e.at(wi.z) - e.coat_c;
+    f = f * e.coat_c + e.coat_g_scale * (std::max(0.0f, go) * std::max(0.0f, gi)) + Rgb(clearcoat_.eval(wo, wi, hv));
   }
   return f;
 }
@@ -299,13 +370,15 @@ LobeProbabilities DisneyBrdf::lobe_probabilities(Vec3 wo) const {
   float spec_p = spec;
   if (options_.model == Model::principled) {
     // The multiple-scattering terms are cosine-distributed: they are sampled with the diffuse lobe.
-    const float e_ss = energy_.spec_e.at(wo.z);
+    const float e_ss = spec_albedo(wo).e;
     const Rgb ms = mix(energy_.ms_dielectric, energy_.ms_metal, material_.metallic);
     cosine += disney_luminance(ms) * (1.0f - e_ss);
     // The single-scattering lobe reflects E(μo) of what reaches it; the diffuse layer sits under
     // the dielectric coat and receives what that coat transmits.
     spec_p = spec * e_ss;
     cosine -= diffuse_estimate_ * std::min(1.0f, disney_luminance(mix(energy_.f0_dielectric, Rgb(1.0f), s)) * e_ss);
+    // The clearcoat's separable term is cosine-distributed too; the base under it is scaled.
+    if (clearcoat_.weight > 0) cosine = cosine * energy_.coat_c + energy_.coat_g_estimate;
   }
   const float total = cosine + spec_p + cc;
   return {cosine / total, spec_p / total, cc / total};

@@ -109,24 +109,38 @@ class DisneyBrdf {
   const ClearcoatLobe& clearcoat() const { return clearcoat_; }
 
  private:
-  // Precomputed per material for `principled` (docs/brdf.md, "Energy").
+  // Precomputed per material for `principled` (docs/brdf.md, "Energy"). Names follow the layers:
+  // the substrate (sheen over the diffuse shape), the dielectric specular layer over it, the metal,
+  // and the clearcoat over both.
   struct EnergyTerms {
-    AlbedoCurve spec_e;         // single-scattering GGX albedo E(μ), F = 1
-    float ms_scale = 0;         // 1 / (π (1 − E_avg))
+    // The specular lobe's albedos: isotropic curves, or the anisotropic table's slices.
+    AlbedoCurve spec_e, spec_es;  // E(μ), E_S(μ) at anisotropic 0 (the curves T0 is built from)
+    AnisoAlbedo aniso;            // E(wo), E_S(wo) when anisotropic > 0
+    bool anisotropic = false;
+    SpecAlbedo avg;               // hemispherical averages of E and E_S
+    float ms_scale = 0;           // 1 / (π (1 − E_avg))
     Rgb ms_dielectric, ms_metal;  // Kulla–Conty colours F_avg² E_avg / (1 − F_avg (1 − E_avg))
-    Rgb f0_dielectric;          // 0.08·specular·mix(1, Ctint, specularTint)
-    RgbCurve diff_t;            // T(μ) / √T̄: what the dielectric specular layer transmits
-    RgbCurve diff_d;            // D(μ) / √(π D̄): the layer-level compensation of the diffuse
-    float diff_norm = 1;        // Oren–Nayar normalisation (max albedo 1) × (1 − subsurface)
-    float ss_norm = 0;          // the subsurface shape's normalisation × subsurface
-    float sigma = 0;            // Oren–Nayar σ (the roughness)
-    AlbedoCurve sheen_e;        // the sheen term's albedo per unit sheen·Csheen
-    Rgb sheen_w;                // sheen · Csheen
-    Rgb sheen_t_max_inv;        // 1 / max_μ (1 − E_sheen(μ))
-    AlbedoCurve coat_e;         // the clearcoat lobe's albedo per unit weight
-    float coat_t_max_inv = 1;   // 1 / max_μ (1 − E_coat(μ))
+    Rgb f0_dielectric;            // 0.08·specular·mix(1, Ctint, specularTint)
+    // The substrate: sheen over the normalised Oren–Nayar / subsurface shape.
+    float diff_norm = 1;          // Oren–Nayar normalisation (max albedo 1) × (1 − subsurface)
+    float ss_norm = 0;            // the subsurface shape's normalisation × subsurface
+    float sigma = 0;              // Oren–Nayar σ (the roughness)
+    Rgb sheen_w;                  // sheen · Csheen
+    RgbCurve sub_t;               // T_sh(μ) = 1 − sheen_w E_sh(μ), scaled by 1/√N_sh
+    RgbCurve sub_g;               // the substrate's separable compensation, scaled by 1/√(π ḡ)
+    Rgb sub_max;                  // s: the substrate's largest albedo (1 when white)
+    // The dielectric specular layer over the substrate.
+    RgbCurve diel_t;              // κ T0(μ) / √N_τ: the coupling of the substrate
+    RgbCurve diel_p;              // κ² T0(μ) W_sub(μ) / N_τ: the product term's albedo
+    Rgb diel_g_scale;             // 1 / (π ḡ_d) of the separable term s T(wo) − diel_p(μo)
+    // The clearcoat over both: base scaled by coat_c, plus a separable term.
+    AlbedoCurve coat_e;           // the clearcoat lobe's albedo per unit weight
+    float coat_c = 1;             // min_μ T_cc(μ) (a lower bound): the base's scale
+    Rgb coat_g_scale;             // ρ̄ / (π (T̄_cc − coat_c))
+    float coat_g_estimate = 0;    // that term's albedo, roughly (for lobe_probabilities)
   };
 
+  SpecAlbedo spec_albedo(Vec3 w) const;
   Rgb eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
   void init_energy();
   float pdf_mixture(Vec3 wo, Vec3 wi, const LobeProbabilities& p) const;

@@ -2,11 +2,14 @@
 // tables). A material's roughness (or clearcoat gloss) is fixed, so its row is blended once at
 // construction; a lookup is then one √μ, two loads and a lerp.
 //
-//   AlbedoCurve::from_table(table, param)   E(μ) at a fixed parameter, as 32 nodes in √μ
+//   AlbedoCurve::from_table(table, row)     E(μ) at a fixed parameter's row, as 32 nodes in √μ
 //   AlbedoCurve::at(mu)                     E(μ), linear between nodes
 //   average                                 2∫E(μ) μ dμ, exact for that interpolant
 //   exact_average(nodes)                    that integral for any node values
 //   RgbCurve                                the same for three channels, built per material
+//   exact_average_product(a, b)             2∫a(μ) b(μ) μ dμ for two such interpolants
+//   AnisoAlbedo(r, anisotropic).at(w)       E and E_S of anisotropic GGX at direction w
+//                                           (kSpecAniso, linear in r, anisotropic, √μ, cos²φ)
 #pragma once
 
 #include <algorithm>
@@ -15,6 +18,8 @@
 #include "facet/bsdf/energy_tables.h"
 
 #include "facet/math/color.h"
+#include "facet/math/numeric.h"
+#include "facet/math/vec.h"
 
 namespace facet {
 
@@ -28,6 +33,25 @@ double exact_average(const T* e, int n = energy::kEnergyMu) {
     const double b = (double(e[k + 1]) - double(e[k])) / (x1 - x0), a = double(e[k]) - b * x0;
     const double x04 = x0 * x0 * x0 * x0, x14 = x1 * x1 * x1 * x1;
     sum += a * (x14 - x04) + 0.8 * b * (x14 * x1 - x04 * x0);
+  }
+  return sum;
+}
+
+// 2∫a(μ) b(μ) μ dμ for a, b linear in x = √μ between the nodes: each segment's integrand
+// 4 a(x) b(x) x³ is a polynomial of degree 5, which three-point Gauss–Legendre integrates exactly.
+template <typename T>
+double exact_average_product(const T* a, const T* b, int n = energy::kEnergyMu) {
+  static constexpr double kNode[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
+  static constexpr double kWeight[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+  double sum = 0;
+  for (int k = 0; k + 1 < n; ++k) {
+    const double h = 1.0 / (n - 1), x0 = k * h;
+    for (int q = 0; q < 3; ++q) {
+      const double s = 0.5 * (1 + kNode[q]), x = x0 + s * h;
+      const double av = double(a[k]) + (double(a[k + 1]) - double(a[k])) * s;
+      const double bv = double(b[k]) + (double(b[k + 1]) - double(b[k])) * s;
+      sum += kWeight[q] * 0.5 * h * 4 * av * bv * x * x * x;
+    }
   }
   return sum;
 }
@@ -52,14 +76,35 @@ struct RgbCurve {
   Rgb at(float mu) const { return at(CurvePosition(mu)); }
 };
 
+// Per channel: exact_average of an RgbCurve's nodes, and of the product of two.
+inline Rgb rgb_average(const Rgb* nodes) {
+  Rgb out;
+  for (int ch = 0; ch < 3; ++ch) {
+    float v[energy::kEnergyMu];
+    for (int k = 0; k < energy::kEnergyMu; ++k) v[k] = nodes[k][ch];
+    out[ch] = static_cast<float>(exact_average(v));
+  }
+  return out;
+}
+inline Rgb rgb_average_product(const Rgb* a, const Rgb* b) {
+  Rgb out;
+  for (int ch = 0; ch < 3; ++ch) {
+    float va[energy::kEnergyMu], vb[energy::kEnergyMu];
+    for (int k = 0; k < energy::kEnergyMu; ++k) va[k] = a[k][ch], vb[k] = b[k][ch];
+    out[ch] = static_cast<float>(exact_average_product(va, vb));
+  }
+  return out;
+}
+
 struct AlbedoCurve {
   float node[energy::kEnergyMu] = {};
   float average = 0;
 
   // `stride` and `offset` select one channel of an interleaved table (kSpec holds two).
   template <typename Table, typename Avg>
-  static AlbedoCurve from_table(const Table& table, const Avg& avg, float param, int channel = -1) {
-    const float x = std::clamp(param, 0.0f, 1.0f) * float(energy::kEnergyRows - 1);
+  // `row` is a continuous row coordinate: energy::roughness_row(r) or energy::gloss_row(g).
+  static AlbedoCurve from_table(const Table& table, const Avg& avg, float row, int channel = -1) {
+    const float x = std::clamp(row, 0.0f, float(energy::kEnergyRows - 1));
     const int r0 = std::min(static_cast<int>(x), energy::kEnergyRows - 2);
     const float w = x - float(r0);
     AlbedoCurve c;
@@ -86,6 +131,87 @@ struct AlbedoCurve {
   static float value(float v, int) { return v; }
   static float value(const float (&v)[2], int channel) { return v[channel]; }
   static float value(const float (&v)[3], int channel) { return v[channel]; }
+  static float value(const float (&v)[4], int channel) { return v[channel]; }
+};
+
+// Single-scattering albedos of the GGX specular lobe at one direction: F = 1 and Schlick's weight.
+struct SpecAlbedo {
+  float e = 1, es = 0;
+};
+
+// E(wo), E_S(wo) of anisotropic GGX for one material: the four (anisotropic, roughness) corner
+// slices of kSpecAniso and their weights are found once; a lookup is bilinear in (√μ, cos²φ) on
+// each of them (16 taps of two floats). The hemispherical averages blend the same way, so they are
+// exact for the interpolant the lookups return.
+class AnisoAlbedo {
+ public:
+  AnisoAlbedo() = default;
+  AnisoAlbedo(float roughness, float anisotropic) {
+    using namespace energy;
+    const float xr = roughness_row(roughness);
+    const float xa = anisotropic_row(anisotropic);
+    const int r0 = std::min(static_cast<int>(xr), kEnergyRows - 2), a0 = std::min(static_cast<int>(xa), kAnisoRows - 2);
+    const float wr = xr - float(r0), wa = xa - float(a0);
+    rho_ = 1.0f - 0.9f * std::clamp(anisotropic, 0.0f, 1.0f);  // αy/αx = aspect²
+    inv_log_rho_ = rho_ < 1 ? 1.0f / std::log(1.0f / rho_) : 0.0f;
+    for (int c = 0; c < 4; ++c) {
+      const int a = a0 + (c >> 1), r = r0 + (c & 1);
+      slice_[c] = &kSpecAniso[a][r][0][0][0];
+      weight_[c] = ((c >> 1) ? wa : 1 - wa) * ((c & 1) ? wr : 1 - wr);
+      for (int j = 0; j < kAnisoT; ++j) {
+        const float w = weight_[c] * mix(kAnisoColumnWeight[a0][j], kAnisoColumnWeight[a0 + 1][j], wa);
+        average_.e += w * kSpecAnisoColumnAvg[a][r][j][0];
+        average_.es += w * kSpecAnisoColumnAvg[a][r][j][1];
+      }
+    }
+  }
+
+  // The column coordinate q of direction w (energy_tables.h).
+  float column(Vec3 w) const {
+    const float s2 = w.x * w.x + w.y * w.y;
+    if (!(s2 > 0) || rho_ >= 1) return 1.0f;
+    const float c2 = std::clamp(w.x * w.x / s2, 0.0f, 1.0f);
+    return std::clamp(std::log(std::sqrt(c2 + rho_ * rho_ * (1 - c2)) / rho_) * inv_log_rho_, 0.0f, 1.0f);
+  }
+
+  SpecAlbedo at(Vec3 w) const {
+    using namespace energy;
+    const float x = std::sqrt(std::clamp(w.z, 0.0f, 1.0f)) * float(kEnergyMu - 1);
+    const int i = std::min(static_cast<int>(x), kEnergyMu - 2);
+    const float fx = x - float(i);
+    const float y = column(w) * float(kAnisoT - 1);
+    const int j = std::min(static_cast<int>(y), kAnisoT - 2);
+    const float fy = y - float(j);
+    const int base = (i * kAnisoT + j) * 2, row = kAnisoT * 2;
+    const float b00 = (1 - fx) * (1 - fy), b01 = (1 - fx) * fy, b10 = fx * (1 - fy), b11 = fx * fy;
+    SpecAlbedo out{0, 0};
+    for (int c = 0; c < 4; ++c) {
+      const float* p = slice_[c] + base;
+      const float e = b00 * p[0] + b01 * p[2] + b10 * p[row] + b11 * p[row + 2];
+      const float es = b00 * p[1] + b01 * p[3] + b10 * p[row + 1] + b11 * p[row + 3];
+      out.e += weight_[c] * e, out.es += weight_[c] * es;
+    }
+    return out;
+  }
+
+  // 2∫∫ E μ dμ dφ / π over the hemisphere, and the same for E_S.
+  SpecAlbedo average() const { return average_; }
+
+  // The value at node (k, j) of the blended slice: what the lookup returns at that node.
+  SpecAlbedo node(int k, int j) const {
+    SpecAlbedo out{0, 0};
+    for (int c = 0; c < 4; ++c) {
+      const float* p = slice_[c] + (k * energy::kAnisoT + j) * 2;
+      out.e += weight_[c] * p[0], out.es += weight_[c] * p[1];
+    }
+    return out;
+  }
+
+ private:
+  const float* slice_[4] = {};
+  float weight_[4] = {};
+  float rho_ = 1, inv_log_rho_ = 0;
+  SpecAlbedo average_{0, 0};
 };
 
 }  // namespace facet

@@ -4,7 +4,9 @@
 // checked against Monte Carlo estimates in tests/bsdf/energy_test.cpp.
 //
 // Every table is sampled at kEnergyMu values of x = √μ (μ = cos θ, denser towards grazing) and,
-// where it has one, kEnergyRows values of its parameter, uniformly in [0, 1]. Between nodes the
+// where it has one, kEnergyRows values of its parameter: clearcoat gloss uniformly in [0, 1],
+// roughness at r(p) = p (p + b)/(1 + b), p = row/(kEnergyRows − 1), b = kRowBend: three times
+// denser near r = 0, where α = r² and the grazing albedo change fastest (roughness_row). Between nodes the
 // tables are linear in x and in the parameter; the averages E_avg = 2∫E(μ) μ dμ stored beside
 // them are exact for that interpolant, which is what makes the compensation terms integrate to
 // exactly the energy they restore.
@@ -18,12 +20,45 @@
 //   ssw    as diffw, for the subsurface shape
 //   coat   GTR1 clearcoat, α = mix(0.1, 0.001, gloss), G at α = 0.25, F = Schlick(0.04)
 //   sheen  ∫ (1 − cosθd)⁵ cosθi dωi, the Disney sheen term's albedo per unit weight
+//   sheenw the sheen term weighted by the specular layer above it: [0] ∫E(μi) sh cos, [1] ∫E_S(μi) sh cos
+//   diffsh, sssh  the diffuse shapes weighted by the sheen albedo E_sh(μi) above them, times
+//          [0] 1, [1] E_S(μi), [2] (E − E_S)(μi), [3] 1 − E(μi)
+//   coatmax  max_μ of each coat row
+//   specaniso  anisotropic GGX single scattering (αx, αy = anisotropic_alphas(r, anisotropic)):
+//          [anisotropic][r][x = √μ][q][E, E_S], kAnisoRows × kEnergyRows × kEnergyMu × kAnisoT,
+//          linear in each coordinate between nodes. q = ln(α(φ)/αy)/ln(αx/αy) is where the
+//          projected roughness α(φ) = √(αx² cos²φ + αy² sin²φ) lies between αy and αx on a log
+//          scale: the albedo is smooth in q even at a 10:1 aspect, where it changes within a few
+//          degrees of φ = 90°.
+//          kSpecAnisoColumnAvg holds each column's average over μ (exact_average); with the
+//          column weights w_j = (2/π)∫hat_j(q(φ)) dφ of kAnisoColumnWeight (per anisotropic row,
+//          as they depend on the aspect only) they give the hemispherical average.
 #pragma once
+
+#include <cmath>
 
 namespace facet::energy {
 
 inline constexpr int kEnergyMu = 32;
-inline constexpr int kEnergyRows = 32;
+inline constexpr int kEnergyRows = 48;
+inline constexpr double kRowBend = 0.1;
+inline constexpr int kAnisoRows = 16;  // uniform in ln(αy/αx) (anisotropic_of_row)
+inline constexpr int kAnisoT = 13;     // q = 0, 1/12, …, 1
+
+// The roughness of a row, and the (continuous) row of a roughness.
+inline double roughness_of_row(int row) {
+  const double p = double(row) / (kEnergyRows - 1);
+  return p * (p + kRowBend) / (1 + kRowBend);
+}
+float roughness_row(float roughness);  // in [0, kEnergyRows − 1]
+// Anisotropic rows are uniform in the log of the aspect ratio ρ = αy/αx = 1 − 0.9 anisotropic,
+// from 1 to 0.1: αx = r²/√ρ grows steeply as anisotropic → 1, and the albedo with it.
+inline double anisotropic_of_row(int row) {
+  const double s = double(row) / (kAnisoRows - 1);
+  return (1 - std::pow(0.1, s)) / 0.9;
+}
+float anisotropic_row(float anisotropic);  // in [0, kAnisoRows − 1]
+inline float gloss_row(float gloss) { return (gloss < 0 ? 0 : gloss > 1 ? 1 : gloss) * float(kEnergyRows - 1); }
 
 extern const float kSpec[kEnergyRows][kEnergyMu][2];
 extern const float kSpecAvg[kEnergyRows][2];
@@ -40,6 +75,14 @@ extern const float kCoatAvg[kEnergyRows];
 extern const float kCoatMin[kEnergyRows];
 extern const float kSheen[kEnergyMu];
 extern const float kSheenAvg;
+extern const float kCoatMax[kEnergyRows];
+extern const float kSheenW[kEnergyRows][kEnergyMu][2];
+extern const float kDiffWSh[kEnergyRows][kEnergyMu][4];
+extern const float kSSWSh[kEnergyRows][kEnergyMu][4];
+extern const float kAnisoColumnWeight[kAnisoRows][kAnisoT];  // the φ-average: Σ_j w_j E_j
+extern const float kSpecAniso[kAnisoRows][kEnergyRows][kEnergyMu][kAnisoT][2];
+extern const float kSpecAnisoColumnAvg[kAnisoRows][kEnergyRows][kAnisoT][2];
 extern const double kQuadratureError;  // largest change between two quadrature resolutions
+extern const double kAnisoQuadratureError;  // the same for kSpecAniso (Gauss–Legendre 64² vs 128², sampled entries)
 
 }  // namespace facet::energy
