@@ -80,7 +80,13 @@ TEST(Fit, RecoversEveryParameterFromNoiseFreeData) {
     // The tolerances ...
     EXPECT_NEAR(f.roughness, m.roughness, 0.02) << "material " << k;
     EXPECT_NEAR(f.metallic, m.metallic, 0.05) << "material " << k;
-    EXPECT_NEAR(f.specular, m.specular, 0.05) << "material " << k;
+    // specular reaches a near-pure metal's BRDF only through (1 − metallic)·0.08·specular of F0
+    // (5·10⁻⁴ for material 3: metallic 0.973, specular 0.223): there F0 itself is what is recovered.
+    if (1 - m.metallic >= 0.05f) {
+      EXPECT_NEAR(f.specular, m.specular, 0.05) << "material " << k;
+    } else {
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(f0(f)[c], f0(m)[c], 0.002) << "material " << k << " F0 channel " << c;
+    }
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(f.base_color[c], m.base_color[c], 0.02) << "material " << k << " channel " << c;
     // ... and the other lobes.
     for (MaterialParam q : {MaterialParam::subsurface, MaterialParam::sheen, MaterialParam::sheen_tint, MaterialParam::clearcoat,

@@ -22,13 +22,15 @@ VerifyConfig small(Model model) {
 
 TEST(Verify, SweepHasEveryParameterAtThreeValuesAndRandomMaterials) {
   const auto m = verify_materials(200, 1);
-  EXPECT_EQ(m.size(), 33u + 200u);
+  EXPECT_EQ(m.size(), 33u + 19u + 200u);  // one at a time, corner cases, random
   EXPECT_EQ(m[0].name, "baseColor=0");
   EXPECT_EQ(m[3 * 4 + 2].name, "roughness=1");
   EXPECT_EQ(m[3 * 4 + 2].material.roughness, 1.0f);
-  EXPECT_EQ(verify_materials(5, 7)[34].material.metallic, verify_materials(5, 7)[34].material.metallic)
+  const size_t first_random = 33 + 19;
+  EXPECT_EQ(m[first_random].name, "random#0");
+  EXPECT_EQ(verify_materials(5, 7)[first_random + 1].material.metallic, verify_materials(5, 7)[first_random + 1].material.metallic)
       << "the same seed gives the same materials";
-  EXPECT_NE(verify_materials(5, 7)[33].material.metallic, verify_materials(5, 8)[33].material.metallic);
+  EXPECT_NE(verify_materials(5, 7)[first_random].material.metallic, verify_materials(5, 8)[first_random].material.metallic);
 }
 
 TEST(Verify, BothModelsPassAndDisneysGainIsReported) {
@@ -39,7 +41,7 @@ TEST(Verify, BothModelsPassAndDisneysGainIsReported) {
     print_verify_report(r, out, false);
     EXPECT_NE(out.str().find("result: PASS"), std::string::npos);
     EXPECT_NE(out.str().find("white furnace"), std::string::npos);
-    ASSERT_EQ(r.furnace.size(), 10u);
+    ASSERT_EQ(r.furnace.size(), 30u);  // isotropic, anisotropic at φo = 0°, 45°, 90°, layered
     if (model == Model::disney2012) {
       EXPECT_FALSE(r.energy_conserving_model);
       EXPECT_GT(r.gains, 0) << "the Burley diffuse gains energy at grazing angles";
@@ -93,16 +95,65 @@ namespace facet {
 namespace {
 
 // Issue target, as stated: every material of the default sweep, with white baseColor, has albedo
-// ≤ 1 + 3 standard errors at every angle (no table margin), and the whole default verify passes.
+// in [0.99, 1.001] (± 3 standard errors) at every (θo, φo), and the whole default verify passes.
 TEST(Verify, PrincipledDefaultSweepMeetsTheStrictEnergyTarget) {
   VerifyConfig c;
   c.options.model = Model::principled;
-  c.energy_margin = 0;
   c.furnace_samples = 0;
   const VerifyReport r = run_verify(c);
-  EXPECT_EQ(r.rows.size(), 233u);
+  EXPECT_EQ(r.rows.size(), 252u);
   EXPECT_EQ(r.gains, 0);
+  EXPECT_EQ(r.losses, 0);
   EXPECT_TRUE(r.passed);
+}
+
+// verify must fail a model that is wrong by a few per cent: the specular lobe scaled by 0.95 (a
+// loss) or by 1.05 (a gain), f = f_principled + (s − 1) f_spec, with the sampler unchanged.
+BrdfFunctions scaled_specular(const DisneyBrdf& b, float scale) {
+  BrdfFunctions fn = functions_of(b);
+  const auto eval = [&b, scale](Vec3 wo, Vec3 wi) {
+    const Rgb f = b.eval(wo, wi);
+    if (wo.z <= 0 || wi.z <= 0) return f;
+    const Rgb spec = b.specular().eval(wo, wi, half_vector(wo, wi));
+    const Rgb g = f + spec * (scale - 1.0f);
+    return Rgb(std::max(0.0f, g.r), std::max(0.0f, g.g), std::max(0.0f, g.b));
+  };
+  auto sample = fn.sample;
+  fn.sample = [sample, eval](Vec3 wo, Vec2 u, float ul) {
+    BrdfSample s = sample(wo, u, ul);
+    if (s.valid()) s.f = eval(wo, s.wi), s.weight = s.f * (std::abs(s.wi.z) / s.pdf);
+    return s;
+  };
+  fn.eval = eval;
+  return fn;
+}
+
+TEST(Verify, FailsAModelWithALobeScaledByFivePerCent) {
+  for (float scale : {0.95f, 1.05f}) {
+    VerifyConfig c = small(Model::principled);
+    c.random_materials = 4;
+    c.furnace_samples = 20000;
+    c.functions = [scale](const DisneyBrdf& b) { return scaled_specular(b, scale); };
+    const VerifyReport r = run_verify(c);
+    EXPECT_FALSE(r.passed) << scale;
+    if (scale < 1) {
+      EXPECT_GT(r.losses, 0);
+    } else {
+      EXPECT_GT(r.gains, 0);
+    }
+    int furnace_failed = 0;
+    for (const FurnaceRow& f : r.furnace) furnace_failed += !f.passed;
+    EXPECT_GT(furnace_failed, 5) << scale;
+    std::ostringstream out;
+    print_verify_report(r, out, false);
+    EXPECT_NE(out.str().find(scale < 1 ? "LOSS: FAIL" : "GAIN: FAIL"), std::string::npos);
+    EXPECT_NE(out.str().find("result: FAIL"), std::string::npos);
+  }
+  // The unbroken model passes the same reduced sweep.
+  VerifyConfig c = small(Model::principled);
+  c.random_materials = 4;
+  c.furnace_samples = 20000;
+  EXPECT_TRUE(run_verify(c).passed);
 }
 
 }  // namespace

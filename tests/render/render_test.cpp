@@ -77,6 +77,42 @@ TEST(Render, WhiteFurnacePrincipled) {
   EXPECT_NEAR(img.at(0, 0).g, 1.0f, 1e-6f);  // the background
 }
 
+// Issue 11's render furnace: anisotropic and layered white spheres (the materials the issue found
+// at 0.902, 0.515 and 0.983) vanish into a uniform white environment.
+TEST(Render, WhiteFurnacePrincipledAnisotropicAndLayered) {
+  Scene s = furnace_scene(Model::principled);
+  s.spheres.clear();
+  const auto add = [&](DisneyMaterial m) {
+    m.base_color = Rgb(1.0f);
+    const int id = s.add_material("white", m);
+    s.materials[size_t(id)].spec.options = {Model::principled, false};
+    s.spheres.push_back({{(float(s.spheres.size()) - 2.5f) * 0.42f, 0, 0}, 0.2f, id});
+  };
+  DisneyMaterial a;
+  a.metallic = 1, a.anisotropic = 0.8f, a.roughness = 0.42f;
+  add(a);
+  a.anisotropic = 1, a.roughness = 0.6f;
+  add(a);
+  DisneyMaterial coated;
+  coated.roughness = 0.6f, coated.clearcoat = 1, coated.sheen = 1;
+  add(coated);
+  DisneyMaterial diel;
+  diel.anisotropic = 1, diel.roughness = 0.3f;
+  add(diel);
+  DisneyMaterial every;
+  for (MaterialParam p : all_params()) set_param(every, p, 1.0f);
+  add(every);
+  every.metallic = 0, every.roughness = 0.2f;
+  add(every);
+  RenderSettings st;
+  st.width = 210, st.height = 100, st.spp = 128, st.seed = 4;
+  const std::vector<Mean> m = sphere_means(s, render(s, st));
+  for (size_t k = 0; k < m.size(); ++k) {
+    EXPECT_LT(4 * m[k].se, 0.01) << "sphere " << k;
+    EXPECT_NEAR(m[k].mean, 1.0, 0.01) << "sphere " << k;
+  }
+}
+
 TEST(Render, WhiteFurnaceDisney2012LosesEnergyOnRoughMetal) {
   const Scene s = furnace_scene(Model::disney2012);
   RenderSettings st;
