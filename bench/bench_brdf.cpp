@@ -2,7 +2,8 @@
 // material and on one with every lobe active; the same for a measured (MERL-layout) table, nearest
 // and trilinear; and seconds per `facet fit` of a synthetic table (1000 and 1500 bins, the test's
 // and the CLI's defaults; one thread and all). Directions and random numbers are precomputed, and
-// the table tabulated once, so that only the calls are timed.
+// the table tabulated once, so that only the calls are timed. BM_textured_hit times what a
+// textured hit costs: construct the BRDF for the texel's parameters, then two evals.
 //   build/release/bench/bench_brdf [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -138,7 +139,27 @@ void BM_fit(benchmark::State& state) {
 }
 
 // Args: {model (0 disney2012, 1 principled), all lobes}
+// A textured hit: the texel changes base colour, roughness and metallic, so the renderer builds
+// the BRDF for the hit (and its per-material energy set-up) and evaluates it twice (light sample
+// and BRDF sample, as next-event estimation with MIS does).
+void BM_textured_hit(benchmark::State& state) {
+  const Inputs& in = inputs();
+  const BrdfOptions options{static_cast<Model>(state.range(0)), false};
+  DisneyMaterial m = material(state.range(1));
+  int i = 0;
+  for (auto _ : state) {
+    m.base_color = Rgb(0.2f + 0.5f * in.ul[i], 0.5f, 0.3f);
+    m.roughness = 0.2f + 0.6f * in.u[i].x, m.metallic = in.u[i].y;
+    const DisneyBrdf brdf(m, options);
+    benchmark::DoNotOptimize(brdf.eval(in.wo[i], in.wi[i]));
+    benchmark::DoNotOptimize(brdf.eval(in.wo[i], in.wi[(i + 1) & (kInputs - 1)]));
+    i = (i + 1) & (kInputs - 1);
+  }
+  state.SetLabel(std::string(model_name(options.model)) + (state.range(1) ? " all lobes" : " defaults"));
+}
+
 BENCHMARK(BM_eval)->ArgsProduct({{0, 1}, {0, 1}});
+BENCHMARK(BM_textured_hit)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_sample)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_pdf)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_merl_eval)->Arg(0)->Arg(1);

@@ -237,7 +237,6 @@ void DisneyBrdf::init_energy() {
     g_sh_scale[ch] = g_sh_avg[ch] > 1e-9f ? 1.0f / std::sqrt(kPi * g_sh_avg[ch]) : 0.0f;
     t_sh_scale[ch] = 1.0f / std::sqrt(n_sh[ch]);
   }
-  for (int k = 0; k < kEnergyMu; ++k) e.sub_t.node[k] = t_sh[k] * t_sh_scale, e.sub_g.node[k] = g_sh[k] * g_sh_scale;
 
   // ---- the dielectric specular layer over it ----
   // T0 = (1 − F_ms) − (F0 − F_ms) E0 − (1 − F0) E_S0: linear in the curves the tables weight by.
@@ -281,9 +280,13 @@ void DisneyBrdf::init_energy() {
       e.diel_t.node[k][ch] = kappa[ch] * t0[k][ch] / std::sqrt(nt);
       p[k][ch] = kappa[ch] * kappa[ch] * t0[k][ch] * w_sub[k][ch] / nt;
       e.diel_p.node[k][ch] = p[k][ch];
+      e.couple_on.node[k][ch] = e.diel_t.node[k][ch] * t_sh[k][ch] * t_sh_scale[ch];
+      e.couple_g.node[k][ch] = e.diel_t.node[k][ch] * g_sh[k][ch] * g_sh_scale[ch];
+      e.diel_g.node[k][ch] = std::max(0.0f, sub_max[ch] * t0[k][ch] - p[k][ch]);
     }
   const Rgb t_avg = a1 - ae * e_avg - as * es_avg;
-  const Rgb g_d_avg = sub_max * t_avg - rgb_average(p);
+  // ḡ_d: of s T(wo) − diel_p(μo), or, isotropic, of the diel_g curve itself (the same unless clamped).
+  const Rgb g_d_avg = e.anisotropic ? sub_max * t_avg - rgb_average(p) : rgb_average(e.diel_g.node);
   for (int ch = 0; ch < 3; ++ch) e.diel_g_scale[ch] = g_d_avg[ch] > 1e-9f ? 1.0f / (kPi * g_d_avg[ch]) : 0.0f;
 
   // ---- the clearcoat over everything ----
@@ -315,7 +318,13 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   const float dv = D_gtr2_aniso(hv.h, specular_.alpha.x, specular_.alpha.y) *
                    V_correlated(wo, wi, specular_.alpha_g.x, specular_.alpha_g.y);
   const float s = schlick_weight(hv.cos_d);
-  const SpecAlbedo ao = spec_albedo(wo), ai = spec_albedo(wi);
+  const CurvePosition po(wo.z), pi(wi.z);
+  SpecAlbedo ao, ai;
+  if (e.anisotropic) {
+    ao = e.aniso.at(wo, po), ai = e.aniso.at(wi, pi);
+  } else {
+    ao.e = e.spec_e.at(po), ai.e = e.spec_e.at(pi);
+  }
   const float ms = (1.0f - ao.e) * (1.0f - ai.e) * e.ms_scale;
   const float metallic = material_.metallic;
   Rgb f;
@@ -325,26 +334,29 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   }
   if (metallic < 1) {
     const Rgb f0 = e.f0_dielectric, fms = e.ms_dielectric;
-    const CurvePosition po(wo.z), pi(wi.z);
     // The substrate.
     float on = e.diff_norm * fon_factor(wo, wi, e.sigma);
     if (e.ss_norm > 0) on += e.ss_norm * hk_subsurface_factor(wi.z, wo.z, hv.cos_d, e.sigma);
     on *= kInvPi;
-    Rgb sub = diffuse_.base_color * (e.sub_t.at(po) * e.sub_t.at(pi) * on + e.sub_g.at(po) * e.sub_g.at(pi));
-    if (material_.sheen > 0) sub += e.sheen_w * s;
-    // The dielectric layer over it.
-    Rgb diel = (f0 + (1.0f - f0) * s) * dv + fms * ms + e.diel_t.at(po) * e.diel_t.at(pi) * sub;
-    auto g_d = [&](const SpecAlbedo& a, const CurvePosition& pos) {
-      const Rgb t = (1.0f - fms) - (f0 - fms) * a.e - (1.0f - f0) * a.es;
-      const Rgb g = e.sub_max * t - e.diel_p.at(pos);
-      return Rgb(std::max(0.0f, g.r), std::max(0.0f, g.g), std::max(0.0f, g.b));
-    };
-    diel += g_d(ao, po) * g_d(ai, pi) * e.diel_g_scale;
+    // The dielectric layer over it: T(μo) T(μi) f_sub with the couplings multiplied in.
+    Rgb diel = (f0 + (1.0f - f0) * s) * dv + fms * ms +
+               diffuse_.base_color * (e.couple_on.at(po) * e.couple_on.at(pi) * on + e.couple_g.at(po) * e.couple_g.at(pi));
+    if (material_.sheen > 0) diel += e.diel_t.at(po) * e.diel_t.at(pi) * e.sheen_w * s;
+    if (e.anisotropic) {
+      auto g_d = [&](const SpecAlbedo& a, const CurvePosition& pos) {
+        const Rgb t = (1.0f - fms) - (f0 - fms) * a.e - (1.0f - f0) * a.es;
+        const Rgb g = e.sub_max * t - e.diel_p.at(pos);
+        return Rgb(std::max(0.0f, g.r), std::max(0.0f, g.g), std::max(0.0f, g.b));
+      };
+      diel += g_d(ao, po) * g_d(ai, pi) * e.diel_g_scale;
+    } else {
+      diel += e.diel_g.at(po) * e.diel_g.at(pi) * e.diel_g_scale;
+    }
     f += diel * (1.0f - metallic);
   }
   if (clearcoat_.weight > 0) {
     const float w = clearcoat_.weight;
-    const float go = 1.0f - w * e.coat_e.at(wo.z) - e.coat_c, gi = 1.0f - w * e.coat_e.at(wi.z) - e.coat_c;
+    const float go = 1.0f - w * e.coat_e.at(po) - e.coat_c, gi = 1.0f - w * e.coat_e.at(pi) - e.coat_c;
     f = f * e.coat_c + e.coat_g_scale * (std::max(0.0f, go) * std::max(0.0f, gi)) + Rgb(clearcoat_.eval(wo, wi, hv));
   }
   return f;

@@ -126,12 +126,14 @@ class DisneyBrdf {
     float ss_norm = 0;            // the subsurface shape's normalisation × subsurface
     float sigma = 0;              // Oren–Nayar σ (the roughness)
     Rgb sheen_w;                  // sheen · Csheen
-    RgbCurve sub_t;               // T_sh(μ) = 1 − sheen_w E_sh(μ), scaled by 1/√N_sh
-    RgbCurve sub_g;               // the substrate's separable compensation, scaled by 1/√(π ḡ)
     Rgb sub_max;                  // s: the substrate's largest albedo (1 when white)
-    // The dielectric specular layer over the substrate.
-    RgbCurve diel_t;              // κ T0(μ) / √N_τ: the coupling of the substrate
+    // The dielectric specular layer over the substrate, its couplings multiplied into the
+    // substrate's curves (node by node) so that eval reads each once per direction:
+    RgbCurve diel_t;              // κ T0(μ) / √N_τ: the coupling of the substrate (read for sheen)
+    RgbCurve couple_on;           // diel_t · T_sh(μ)/√N_sh: what reaches the Oren–Nayar shape
+    RgbCurve couple_g;            // diel_t · g_sh(μ)/√(π ḡ_sh): the substrate's separable term
     RgbCurve diel_p;              // κ² T0(μ) W_sub(μ) / N_τ: the product term's albedo
+    RgbCurve diel_g;              // isotropic: max(0, s T0(μ) − diel_p(μ)), the separable term
     Rgb diel_g_scale;             // 1 / (π ḡ_d) of the separable term s T(wo) − diel_p(μo)
     // The clearcoat over both: base scaled by coat_c, plus a separable term.
     AlbedoCurve coat_e;           // the clearcoat lobe's albedo per unit weight

@@ -76,22 +76,46 @@ struct RgbCurve {
   Rgb at(float mu) const { return at(CurvePosition(mu)); }
 };
 
+// Both averages are linear (bilinear) in the node values: their weights, computed once from
+// exact_average and exact_average_product on unit vectors. The product's form is tridiagonal.
+struct AverageWeights {
+  float w[energy::kEnergyMu];                             // exact_average = Σ w_k e_k
+  float diag[energy::kEnergyMu], off[energy::kEnergyMu];  // Σ diag_k a_k b_k + off_k (a_k b_k+1 + a_k+1 b_k)
+  static const AverageWeights& get() {
+    static const AverageWeights weights = [] {
+      constexpr int n = energy::kEnergyMu;
+      AverageWeights a{};
+      double e[n] = {}, f[n] = {};
+      for (int k = 0; k < n; ++k) {
+        e[k] = 1;
+        a.w[k] = float(exact_average(e));
+        a.diag[k] = float(exact_average_product(e, e));
+        if (k + 1 < n) {
+          f[k + 1] = 1;
+          a.off[k] = float(exact_average_product(e, f));
+          f[k + 1] = 0;
+        }
+        e[k] = 0;
+      }
+      return a;
+    }();
+    return weights;
+  }
+};
+
 // Per channel: exact_average of an RgbCurve's nodes, and of the product of two.
 inline Rgb rgb_average(const Rgb* nodes) {
+  const AverageWeights& a = AverageWeights::get();
   Rgb out;
-  for (int ch = 0; ch < 3; ++ch) {
-    float v[energy::kEnergyMu];
-    for (int k = 0; k < energy::kEnergyMu; ++k) v[k] = nodes[k][ch];
-    out[ch] = static_cast<float>(exact_average(v));
-  }
+  for (int k = 0; k < energy::kEnergyMu; ++k) out += nodes[k] * a.w[k];
   return out;
 }
-inline Rgb rgb_average_product(const Rgb* a, const Rgb* b) {
+inline Rgb rgb_average_product(const Rgb* x, const Rgb* y) {
+  const AverageWeights& a = AverageWeights::get();
   Rgb out;
-  for (int ch = 0; ch < 3; ++ch) {
-    float va[energy::kEnergyMu], vb[energy::kEnergyMu];
-    for (int k = 0; k < energy::kEnergyMu; ++k) va[k] = a[k][ch], vb[k] = b[k][ch];
-    out[ch] = static_cast<float>(exact_average_product(va, vb));
+  for (int k = 0; k < energy::kEnergyMu; ++k) {
+    out += x[k] * y[k] * a.diag[k];
+    if (k + 1 < energy::kEnergyMu) out += (x[k] * y[k + 1] + x[k + 1] * y[k]) * a.off[k];
   }
   return out;
 }
@@ -140,9 +164,9 @@ struct SpecAlbedo {
 };
 
 // E(wo), E_S(wo) of anisotropic GGX for one material: the four (anisotropic, roughness) corner
-// slices of kSpecAniso and their weights are found once; a lookup is bilinear in (√μ, cos²φ) on
-// each of them (16 taps of two floats). The hemispherical averages blend the same way, so they are
-// exact for the interpolant the lookups return.
+// slices of kSpecAniso are blended once into the material's slice (3.3 KB); a lookup is bilinear
+// in (√μ, q) on it. The hemispherical averages blend the same way, so they are exact for the
+// interpolant the lookups return.
 class AnisoAlbedo {
  public:
   AnisoAlbedo() = default;
@@ -154,44 +178,48 @@ class AnisoAlbedo {
     const float wr = xr - float(r0), wa = xa - float(a0);
     rho_ = 1.0f - 0.9f * std::clamp(anisotropic, 0.0f, 1.0f);  // αy/αx = aspect²
     inv_log_rho_ = rho_ < 1 ? 1.0f / std::log(1.0f / rho_) : 0.0f;
+    // The material's slice, blended once from the four (anisotropic, roughness) corners.
+    const float* corner[4];
+    float weight[4];
     for (int c = 0; c < 4; ++c) {
       const int a = a0 + (c >> 1), r = r0 + (c & 1);
-      slice_[c] = &kSpecAniso[a][r][0][0][0];
-      weight_[c] = ((c >> 1) ? wa : 1 - wa) * ((c & 1) ? wr : 1 - wr);
+      corner[c] = &kSpecAniso[a][r][0][0][0];
+      weight[c] = ((c >> 1) ? wa : 1 - wa) * ((c & 1) ? wr : 1 - wr);
       for (int j = 0; j < kAnisoT; ++j) {
-        const float w = weight_[c] * mix(kAnisoColumnWeight[a0][j], kAnisoColumnWeight[a0 + 1][j], wa);
+        const float w = weight[c] * mix(kAnisoColumnWeight[a0][j], kAnisoColumnWeight[a0 + 1][j], wa);
         average_.e += w * kSpecAnisoColumnAvg[a][r][j][0];
         average_.es += w * kSpecAnisoColumnAvg[a][r][j][1];
       }
     }
+    constexpr int n = kEnergyMu * kAnisoT * 2;
+    for (int i = 0; i < n; ++i)
+      slice_[i] = weight[0] * corner[0][i] + weight[1] * corner[1][i] + weight[2] * corner[2][i] + weight[3] * corner[3][i];
   }
 
-  // The column coordinate q of direction w (energy_tables.h).
+  // The column coordinate q of direction w (energy_tables.h): q = ln(A²/ρ²) / (2 ln(1/ρ)) with
+  // A² = c² + ρ²(1 − c²).
   float column(Vec3 w) const {
     const float s2 = w.x * w.x + w.y * w.y;
     if (!(s2 > 0) || rho_ >= 1) return 1.0f;
     const float c2 = std::clamp(w.x * w.x / s2, 0.0f, 1.0f);
-    return std::clamp(std::log(std::sqrt(c2 + rho_ * rho_ * (1 - c2)) / rho_) * inv_log_rho_, 0.0f, 1.0f);
+    const float ratio = c2 / (rho_ * rho_) + (1 - c2);  // A²/ρ² ≥ 1
+    return std::clamp(std::log(ratio) * 0.5f * inv_log_rho_, 0.0f, 1.0f);
   }
 
-  SpecAlbedo at(Vec3 w) const {
+  SpecAlbedo at(Vec3 w) const { return at(w, CurvePosition(w.z)); }
+  // With the direction's place on the √μ nodes already found (CurvePosition).
+  SpecAlbedo at(Vec3 w, const CurvePosition& pos) const {
     using namespace energy;
-    const float x = std::sqrt(std::clamp(w.z, 0.0f, 1.0f)) * float(kEnergyMu - 1);
-    const int i = std::min(static_cast<int>(x), kEnergyMu - 2);
-    const float fx = x - float(i);
+    const int i = pos.i;
+    const float fx = pos.t;
     const float y = column(w) * float(kAnisoT - 1);
     const int j = std::min(static_cast<int>(y), kAnisoT - 2);
     const float fy = y - float(j);
-    const int base = (i * kAnisoT + j) * 2, row = kAnisoT * 2;
+    const float* p = slice_ + (i * kAnisoT + j) * 2;
+    constexpr int row = kAnisoT * 2;
     const float b00 = (1 - fx) * (1 - fy), b01 = (1 - fx) * fy, b10 = fx * (1 - fy), b11 = fx * fy;
-    SpecAlbedo out{0, 0};
-    for (int c = 0; c < 4; ++c) {
-      const float* p = slice_[c] + base;
-      const float e = b00 * p[0] + b01 * p[2] + b10 * p[row] + b11 * p[row + 2];
-      const float es = b00 * p[1] + b01 * p[3] + b10 * p[row + 1] + b11 * p[row + 3];
-      out.e += weight_[c] * e, out.es += weight_[c] * es;
-    }
-    return out;
+    return {b00 * p[0] + b01 * p[2] + b10 * p[row] + b11 * p[row + 2],
+            b00 * p[1] + b01 * p[3] + b10 * p[row + 1] + b11 * p[row + 3]};
   }
 
   // 2∫∫ E μ dμ dφ / π over the hemisphere, and the same for E_S.
@@ -199,17 +227,12 @@ class AnisoAlbedo {
 
   // The value at node (k, j) of the blended slice: what the lookup returns at that node.
   SpecAlbedo node(int k, int j) const {
-    SpecAlbedo out{0, 0};
-    for (int c = 0; c < 4; ++c) {
-      const float* p = slice_[c] + (k * energy::kAnisoT + j) * 2;
-      out.e += weight_[c] * p[0], out.es += weight_[c] * p[1];
-    }
-    return out;
+    const float* p = slice_ + (k * energy::kAnisoT + j) * 2;
+    return {p[0], p[1]};
   }
 
  private:
-  const float* slice_[4] = {};
-  float weight_[4] = {};
+  float slice_[energy::kEnergyMu * energy::kAnisoT * 2];  // [x][q][E, E_S]; filled by the constructor
   float rho_ = 1, inv_log_rho_ = 0;
   SpecAlbedo average_{0, 0};
 };
