@@ -55,6 +55,7 @@ add_library(facet
   src/facet/bsdf/material.cpp
   src/facet/bsdf/disney.cpp
   src/facet/bsdf/merl.cpp
+  src/facet/bsdf/bsdf.cpp
   src/facet/analysis/chi2.cpp
   src/facet/analysis/checks.cpp
   src/facet/analysis/measured_checks.cpp

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "facet/analysis/fit.h"
-#include "facet/bsdf/disney.h"
+#include "facet/bsdf/bsdf.h"
 #include "facet/bsdf/merl.h"
 #include "facet/sampling/pcg32.h"
 #include "facet/sampling/warp.h"
@@ -158,7 +158,28 @@ void BM_textured_hit(benchmark::State& state) {
   state.SetLabel(std::string(model_name(options.model)) + (state.range(1) ? " all lobes" : " defaults"));
 }
 
+// Next-event estimation needs f and the pdf of the same direction pair: eval_pdf against the two
+// calls, through the closed BSDF type (bsdf.h) the renderer uses.
+void BM_eval_pdf(benchmark::State& state) {
+  const AnyBrdf brdf(DisneyBrdf(material(state.range(1)), {static_cast<Model>(state.range(0)), false}));
+  const Inputs& in = inputs();
+  int i = 0;
+  const bool together = state.range(2) != 0;
+  for (auto _ : state) {
+    if (together) {
+      benchmark::DoNotOptimize(brdf.eval_pdf(in.wo[i], in.wi[i]));
+    } else {
+      benchmark::DoNotOptimize(brdf.eval(in.wo[i], in.wi[i]));
+      benchmark::DoNotOptimize(brdf.pdf(in.wo[i], in.wi[i]));
+    }
+    i = (i + 1) & (kInputs - 1);
+  }
+  state.SetLabel(std::string(state.range(0) ? "principled" : "disney2012") + (state.range(1) ? " all lobes" : " defaults") +
+                 (together ? ", eval_pdf" : ", eval + pdf"));
+}
+
 BENCHMARK(BM_eval)->ArgsProduct({{0, 1}, {0, 1}});
+BENCHMARK(BM_eval_pdf)->ArgsProduct({{0, 1}, {0, 1}, {0, 1}});
 BENCHMARK(BM_textured_hit)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_sample)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_pdf)->ArgsProduct({{0, 1}, {0, 1}});

@@ -1,5 +1,6 @@
 // apps/facet/cmd_plot.cpp — `facet plot VIEW [materials...] [options] --out FILE`: the views of
 // facet/plot/views.h. Materials are JSON files (*.json) or inline lists "key=value,key=value".
+#include <filesystem>
 #include <memory>
 
 #include <fmt/format.h>
@@ -28,15 +29,20 @@ void add_common(CLI::App* sub, PlotArgs& a, const std::string& view, int w, int 
   sub->add_option("--width", a.width, "image width in pixels")->capture_default_str()->check(CLI::Range(16, 16384));
   sub->add_option("--height", a.height, "image height in pixels")->capture_default_str()->check(CLI::Range(16, 16384));
   sub->add_option("--csv", a.csv, "also write the numbers behind the plot as CSV");
-  sub->add_option("--measured", a.measured, "a measured BRDF file (MERL .binary)");
+  sub->add_option("--measured", a.measured, "a measured BRDF file (MERL .binary), drawn beside the materials");
 }
 
+// The analytic materials, then the measured file (drawn beside them), or the Disney defaults.
 std::vector<MaterialSpec> materials_of(const PlotArgs& a) {
-  if (!a.measured.empty())
-    throw InputError(fmt::format("{}: measured BRDFs are not supported yet; plot analytic materials", a.measured));
   std::vector<MaterialSpec> out;
   for (const std::string& m : a.materials) out.push_back(parse_material_argument(m));
-  if (out.empty()) out.push_back({"defaults", DisneyMaterial{}, BrdfOptions{}});
+  if (!a.measured.empty()) {
+    MaterialSpec measured;
+    measured.name = std::filesystem::path(a.measured).filename().string();
+    measured.measured = std::make_shared<const MerlBrdf>(MerlBrdf::load(a.measured));
+    out.push_back(std::move(measured));
+  }
+  if (out.empty()) out.push_back({"defaults", DisneyMaterial{}, BrdfOptions{}, nullptr});
   return out;
 }
 

@@ -115,7 +115,8 @@ check("plot polar CSV equals facet brdf eval (%d rows, worst rel %.1e)" % (len(r
 for args, what in [(["plot", "polar", "--out", os.path.join(tmp, "x.jpg")], "unknown image type"),
                    (["plot", "polar", "roughnes=0.3"], "unknown key"),
                    (["plot", "slice", os.path.join(tmp, "missing.json")], "cannot open"),
-                   (["plot", "albedo", "--measured", "x.binary"], "not supported"),
+                   (["plot", "albedo", "--measured", os.path.join(tmp, "x.binary")], "x.binary"),
+                   (["plot", "terms", "--measured", os.path.join(tmp, "x.binary")], "not materials"),
                    (["plot", "terms", "roughness=0.3"], "not materials"),
                    (["plot", "sphere", "--out", os.path.join(tmp, "no", "dir.png")], "cannot")]:
     r = run(*args)

@@ -158,6 +158,24 @@ for sub, cols in (("sample", "wo_x,wo_y,wo_z,u1,u2,u3\n0,0.6,0.8,0.3,0.7,0.5\n")
     check("brdf %s --measured --trilinear" % sub, r.returncode == 0 and len(r.stdout.strip().split("\n")) == cols.count("\n"), r.stderr)
 r = subprocess.run([FACET, "brdf", "eval", "--measured", merl], input="roughness," + q.replace("\n0", "\n0.5,0"), capture_output=True, text=True)
 check("brdf eval --measured refuses material columns", r.returncode == 2 and one_line_error(r) and "roughness" in r.stderr, r.stderr)
+# The measured file through every plot view, beside an analytic material; polar's numbers are
+# the measured BRDF's own (facet brdf eval --measured on the same directions).
+for view in ("polar", "slice", "lobe", "albedo", "sphere"):
+    png, csv = out("measured-%s.png" % view), out("measured-%s.csv" % view)
+    extra = ["--samples", "2000"] if view == "albedo" else []
+    r = run("plot", view, "roughness=0.3,metallic=1,baseColor=0.95/0.64/0.54,name=analytic", "--measured", merl,
+            "--out", png, "--csv", csv, "--width", "320", "--height", "240", *extra)
+    names = set(l.split(",")[0] for l in open(csv).read().strip().split("\n")[1:]) if r.returncode == 0 and os.path.exists(csv) else set()
+    check("plot %s --measured draws the measured file beside the material" % view,
+          r.returncode == 0 and os.path.getsize(png) > 1000 and ("copper.binary" in names or view in ("slice", "lobe", "sphere")), r.stderr)
+lines = open(out("measured-polar.csv")).read().strip().split("\n")
+hdr = lines[0].split(",")
+mrows = [l.split(",") for l in lines[1:] if l.startswith("copper.binary")][::40]
+q = "wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n" + "".join(",".join(r[hdr.index(k)] for k in ("wo_x", "wo_y", "wo_z", "wi_x", "wi_y", "wi_z")) + "\n" for r in mrows)
+e = subprocess.run([FACET, "brdf", "eval", "--measured", merl], input=q, capture_output=True, text=True)
+evals = [list(map(float, l.split(","))) for l in e.stdout.strip().split("\n")[1:]] if e.returncode == 0 else []
+check("plot polar --measured values equal brdf eval --measured (%d rows)" % len(mrows),
+      len(evals) == len(mrows) > 3 and all(abs(float(r[hdr.index("f_r")]) - v[0]) <= 1e-6 * max(1.0, v[0]) for r, v in zip(mrows, evals)), e.stderr)
 r = run("verify", "--measured", merl, "-n", "50000", "--pairs", "2000")
 check("verify --measured passes a tabulated material", r.returncode == 0 and "PASS" in r.stdout, r.stdout[-400:] + r.stderr)
 with open(out("measured.json"), "w") as f:

@@ -1,6 +1,8 @@
 // facet/analysis/brdf_batch.cpp — see brdf_batch.h.
 #include "facet/analysis/brdf_batch.h"
 
+#include "facet/bsdf/bsdf.h"
+
 #include <charconv>
 #include <cmath>
 #include <istream>
@@ -210,22 +212,18 @@ int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream
       continue;
     }
     const Reader::Row row = reader.read_row(line, line_no);
-    std::optional<DisneyBrdf> disney;
-    if (!measured) disney.emplace(row.material, options);
-    const auto eval = [&](Vec3 wo, Vec3 wi) { return measured ? measured->eval(wo, wi) : disney->eval(wo, wi); };
-    const auto pdf = [&](Vec3 wo, Vec3 wi) { return measured ? measured->pdf(wo, wi) : disney->pdf(wo, wi); };
+    const AnyBrdf brdf = measured ? AnyBrdf(measured) : AnyBrdf(DisneyBrdf(row.material, options));
     switch (query) {
       case BrdfQuery::eval: {
-        const Rgb f = eval(row.wo, row.wi);
+        const Rgb f = brdf.eval(row.wo, row.wi);
         fmt::print(out, "{:.9g},{:.9g},{:.9g}\n", f.r, f.g, f.b);
         break;
       }
       case BrdfQuery::pdf:
-        fmt::print(out, "{:.9g}\n", pdf(row.wo, row.wi));
+        fmt::print(out, "{:.9g}\n", brdf.pdf(row.wo, row.wi));
         break;
       case BrdfQuery::sample: {
-        BrdfSample s = measured ? measured->sample(row.wo, {row.u.x, row.u.y}, row.u.z)
-                                : disney->sample(row.wo, {row.u.x, row.u.y}, row.u.z);
+        BrdfSample s = brdf.sample(row.wo, {row.u.x, row.u.y}, row.u.z);
         if (!s.valid()) s = BrdfSample{{0, 0, 0}, {}, 0, {}, Lobe::none};
         fmt::print(out, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", s.wi.x, s.wi.y, s.wi.z,
                    s.pdf, s.weight.r, s.weight.g, s.weight.b);

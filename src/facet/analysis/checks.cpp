@@ -8,6 +8,14 @@
 
 namespace facet {
 
+BrdfFunctions functions_of(const AnyBrdf& brdf) {
+  return {
+      [&brdf](Vec3 wo, Vec3 wi) { return brdf.eval(wo, wi); },
+      [&brdf](Vec3 wo, Vec2 u, float ul) { return brdf.sample(wo, u, ul); },
+      [&brdf](Vec3 wo, Vec3 wi) { return brdf.pdf(wo, wi); },
+  };
+}
+
 BrdfFunctions functions_of(const DisneyBrdf& brdf) {
   return {
       [&brdf](Vec3 wo, Vec3 wi) { return brdf.eval(wo, wi); },

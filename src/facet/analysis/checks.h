@@ -3,7 +3,7 @@
 // wrong. `facet verify` runs them over a sweep of materials (verify.h).
 //
 //   BrdfFunctions                eval / sample / pdf, as DisneyBrdf has them
-//   functions_of(brdf)           wraps a DisneyBrdf
+//   functions_of(brdf)           wraps an AnyBrdf (bsdf.h): Disney, Lambert or measured
 //   check_pairs(...)             positivity and Helmholtz reciprocity over random direction pairs
 //   directional_albedo(...)      E(wo) = ∫ f(wo, wi) cosθi dωi, estimated with the BRDF's own
 //                                importance sampling mixed with cosine sampling (defensive),
@@ -16,7 +16,7 @@
 #include <functional>
 
 #include "facet/analysis/chi2.h"
-#include "facet/bsdf/disney.h"
+#include "facet/bsdf/bsdf.h"
 
 namespace facet {
 
@@ -26,6 +26,8 @@ struct BrdfFunctions {
   std::function<float(Vec3, Vec3)> pdf;
 };
 
+// The functions refer to `brdf`, which must outlive them.
+BrdfFunctions functions_of(const AnyBrdf& brdf);
 BrdfFunctions functions_of(const DisneyBrdf& brdf);
 
 struct PairCheck {

@@ -1,6 +1,8 @@
 // facet/analysis/fit.cpp — see fit.h.
 #include "facet/analysis/fit.h"
 
+#include "facet/bsdf/bsdf.h"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -79,7 +81,7 @@ struct LogCosineResiduals {
   BrdfOptions options;
   Mapping mapping;
   bool operator()(const double* u, double* r) const {
-    const DisneyBrdf brdf(to_material(mapping.to_params(u)), options);
+    const AnyBrdf brdf(DisneyBrdf(to_material(mapping.to_params(u)), options));
     for (size_t i = 0; i < bins->size(); ++i) {
       const Bin& b = (*bins)[i];
       const Rgb f = brdf.eval(b.wo, b.wi);

@@ -134,9 +134,8 @@ VerifyReport run_verify_measured(const MerlBrdf& measured, const std::string& na
   report.energy_conserving_model = true;
   report.chi2_tests = static_cast<int>(cfg.chi2_theta_deg.size());
   report.chi2_threshold = chi2_sidak_threshold(cfg.significance, report.chi2_tests);
-  BrdfFunctions fn{[&](Vec3 wo, Vec3 wi) { return measured.eval(wo, wi); },
-                   [&](Vec3 wo, Vec2 u, float ul) { return measured.sample(wo, u, ul); },
-                   [&](Vec3 wo, Vec3 wi) { return measured.pdf(wo, wi); }};
+  const AnyBrdf brdf(&measured);
+  const BrdfFunctions fn = functions_of(brdf);
   // The tabulated sampler is χ²-tested in its own cells (analysis/measured_checks.h).
   const Chi2Runner chi2 = [&](Vec3 wo, int64_t n, uint64_t s, const Chi2Config& cc) { return chi2_measured(measured, wo, n, s, cc); };
   // A measured material is not white: its albedo is bounded above only.

@@ -15,7 +15,7 @@
 //   same_hemisphere(a, b)                               a.z and b.z have the same sign
 //   reflect(wo, h)                                      mirror wo about h: 2(wo·h)h − wo
 //   HalfVector, half_vector(wo, wi)                     h = normalize(wo + wi) and cos θd
-//   Lobe, BrdfSample                                    the sample record
+//   Lobe, BrdfSample, EvalPdf                           the sample record; f and pdf at once
 //   kAlphaMin, alpha_from_roughness, anisotropic_alphas
 #pragma once
 
@@ -59,6 +59,12 @@ struct BrdfSample {
   Lobe lobe = Lobe::none;
 
   bool valid() const { return pdf > 0; }
+};
+
+// f and the sampling density at one direction pair, computed together (eval_pdf).
+struct EvalPdf {
+  Rgb f;
+  float pdf = 0;
 };
 
 // The smallest alpha facet uses. The Disney shader clamps αx, αy to 0.001: below that the GGX

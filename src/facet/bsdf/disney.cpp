@@ -53,9 +53,9 @@ Rgb DiffuseLobe::eval(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   return (lambert + sheen_term(cos_d, sheen, c_sheen)) * weight;
 }
 
-Vec3 DiffuseLobe::sample(Vec3, Vec2 u) const { return square_to_cosine_hemisphere(u); }
+std::optional<Vec3> DiffuseLobe::sample(Vec3, Vec2 u) const { return square_to_cosine_hemisphere(u); }
 
-float DiffuseLobe::pdf(Vec3, Vec3 wi) const { return pdf_cosine_hemisphere(wi); }
+float DiffuseLobe::pdf(Vec3, Vec3 wi, Vec3) const { return pdf_cosine_hemisphere(wi); }
 
 // ---- SpecularLobe ------------------------------------------------------------------------------
 
@@ -65,7 +65,7 @@ Rgb SpecularLobe::eval(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   return f * (d * visibility(shadowing, wo, wi, alpha_g));
 }
 
-Vec3 SpecularLobe::sample(Vec3 wo, Vec2 u) const {
+std::optional<Vec3> SpecularLobe::sample(Vec3 wo, Vec2 u) const {
   const Vec3 m = sample_vndf_ggx(wo, alpha.x, alpha.y, u);
   return reflect(wo, m);
 }
@@ -84,9 +84,9 @@ float ClearcoatLobe::eval(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   return weight * d * f * visibility(shadowing, wo, wi, {kAlphaG, kAlphaG});
 }
 
-Vec3 ClearcoatLobe::sample(Vec3 wo, Vec2 u) const {
+std::optional<Vec3> ClearcoatLobe::sample(Vec3 wo, Vec2 u) const {
   const Vec3 m = sample_gtr1_h(alpha, u);
-  if (dot(wo, m) <= 0) return {0, 0, -1};  // a back-facing microfacet reflects nothing
+  if (dot(wo, m) <= 0) return std::nullopt;  // a back-facing microfacet reflects nothing
   return reflect(wo, m);
 }
 
@@ -364,7 +364,16 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
 
 Rgb DisneyBrdf::eval(Vec3 wo, Vec3 wi) const {
   if (wo.z <= 0 || wi.z <= 0) return {};  // a BRDF: both directions above the surface
+  return eval_half(wo, wi, half_vector(wo, wi));
+}
+
+EvalPdf DisneyBrdf::eval_pdf(Vec3 wo, Vec3 wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return {};
   const HalfVector hv = half_vector(wo, wi);
+  return {eval_half(wo, wi, hv), pdf_mixture(wo, wi, hv.h, lobe_probabilities(wo))};
+}
+
+Rgb DisneyBrdf::eval_half(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   if (options_.model == Model::principled) return eval_principled(wo, wi, hv);
   Rgb f = diffuse_.eval(wo, wi, hv) + specular_.eval(wo, wi, hv);
   if (clearcoat_.weight > 0) f += Rgb(clearcoat_.eval(wo, wi, hv));
@@ -396,38 +405,39 @@ LobeProbabilities DisneyBrdf::lobe_probabilities(Vec3 wo) const {
   return {cosine / total, spec_p / total, cc / total};
 }
 
-float DisneyBrdf::pdf_mixture(Vec3 wo, Vec3 wi, const LobeProbabilities& p) const {
-  const Vec3 h = half_vector(wo, wi).h;
+float DisneyBrdf::pdf_mixture(Vec3 wo, Vec3 wi, Vec3 h, const LobeProbabilities& p) const {
   float pdf = p.specular * specular_.pdf(wo, wi, h);
-  if (p.diffuse > 0) pdf += p.diffuse * diffuse_.pdf(wo, wi);
+  if (p.diffuse > 0) pdf += p.diffuse * diffuse_.pdf(wo, wi, h);
   if (p.clearcoat > 0) pdf += p.clearcoat * clearcoat_.pdf(wo, wi, h);
   return pdf;
 }
 
 float DisneyBrdf::pdf(Vec3 wo, Vec3 wi) const {
   if (wo.z <= 0 || wi.z <= 0) return 0.0f;
-  return pdf_mixture(wo, wi, lobe_probabilities(wo));
+  return pdf_mixture(wo, wi, half_vector(wo, wi).h, lobe_probabilities(wo));
 }
 
 BrdfSample DisneyBrdf::sample(Vec3 wo, Vec2 u, float u_lobe) const {
   if (!(wo.z > 0)) return {};
   const LobeProbabilities p = lobe_probabilities(wo);
-  Vec3 wi;
+  std::optional<Vec3> sampled;
   Lobe lobe;
   if (u_lobe < p.diffuse) {
-    wi = diffuse_.sample(wo, u), lobe = Lobe::diffuse;
+    sampled = diffuse_.sample(wo, u), lobe = Lobe::diffuse;
   } else if (u_lobe < p.diffuse + p.specular || p.clearcoat == 0) {
-    wi = specular_.sample(wo, u), lobe = Lobe::specular;
+    sampled = specular_.sample(wo, u), lobe = Lobe::specular;
   } else {
-    wi = clearcoat_.sample(wo, u), lobe = Lobe::clearcoat;
+    sampled = clearcoat_.sample(wo, u), lobe = Lobe::clearcoat;
   }
-  if (!(wi.z > 0)) return {};  // reflected below the horizon: no contribution
+  if (!sampled || !(sampled->z > 0)) return {};  // failed, or reflected below the horizon
+  const Vec3 wi = *sampled;
 
   BrdfSample s;
   s.wi = wi;
-  s.pdf = pdf_mixture(wo, wi, p);
+  const HalfVector hv = half_vector(wo, wi);
+  s.pdf = pdf_mixture(wo, wi, hv.h, p);
   if (!(s.pdf > 0) || !std::isfinite(s.pdf)) return {};
-  s.f = eval(wo, wi);
+  s.f = eval_half(wo, wi, hv);
   s.weight = s.f * (wi.z / s.pdf);
   s.lobe = lobe;
   return s;

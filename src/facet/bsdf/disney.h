@@ -14,8 +14,8 @@
 //     + D·F·G / (4 cosθi cosθo)                                       SpecularLobe (seed eq. 2)
 //     + 0.25·clearcoat·Dr·Fr·Gr / (4 cosθi cosθo)                      ClearcoatLobe
 //
-// Each lobe is a small value type with eval(wo, wi, hv) / sample(wo, u) / pdf(wo, wi, h) in the
-// local frame (brdf.h). DisneyBrdf sums them, picks one per sample with probabilities from
+// Each lobe is a small value type with one signature: eval(wo, wi, hv), sample(wo, u) → the
+// direction or nullopt (a failed sample is explicit), pdf(wo, wi, h), in the local frame (brdf.h). DisneyBrdf sums them, picks one per sample with probabilities from
 // cheap estimates of their weights (lobe_probabilities), and returns the exact density of the
 // whole mixture, so that a renderer's MIS is correct.
 //
@@ -55,8 +55,8 @@ struct DiffuseLobe {
   float weight = 1.0f;  // 1 − metallic
 
   Rgb eval(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
-  Vec3 sample(Vec3 wo, Vec2 u) const;
-  float pdf(Vec3 wo, Vec3 wi) const;
+  std::optional<Vec3> sample(Vec3 wo, Vec2 u) const;
+  float pdf(Vec3 wo, Vec3 wi, Vec3 h) const;
 };
 
 // Anisotropic GGX with Schlick Fresnel towards white; sampled by visible normals (Heitz 2018).
@@ -67,7 +67,7 @@ struct SpecularLobe {
   Shadowing shadowing = Shadowing::separable;
 
   Rgb eval(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
-  Vec3 sample(Vec3 wo, Vec2 u) const;
+  std::optional<Vec3> sample(Vec3 wo, Vec2 u) const;
   float pdf(Vec3 wo, Vec3 wi, Vec3 h) const;
 };
 
@@ -80,7 +80,7 @@ struct ClearcoatLobe {
   static constexpr float kAlphaG = 0.25f;
 
   float eval(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
-  Vec3 sample(Vec3 wo, Vec2 u) const;
+  std::optional<Vec3> sample(Vec3 wo, Vec2 u) const;
   float pdf(Vec3 wo, Vec3 wi, Vec3 h) const;
 };
 
@@ -96,6 +96,8 @@ class DisneyBrdf {
   // u picks the direction within a lobe, u_lobe picks the lobe.
   BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const;
   float pdf(Vec3 wo, Vec3 wi) const;
+  // Both at once, sharing the half vector: bit-identical to eval and pdf.
+  EvalPdf eval_pdf(Vec3 wo, Vec3 wi) const;
 
   LobeProbabilities lobe_probabilities(Vec3 wo) const;
   // Whether the model promises albedo ≤ 1 (checked by `facet verify`): `principled` does;
@@ -145,7 +147,8 @@ class DisneyBrdf {
   SpecAlbedo spec_albedo(Vec3 w) const;
   Rgb eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
   void init_energy();
-  float pdf_mixture(Vec3 wo, Vec3 wi, const LobeProbabilities& p) const;
+  float pdf_mixture(Vec3 wo, Vec3 wi, Vec3 h, const LobeProbabilities& p) const;
+  Rgb eval_half(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
 
   DisneyMaterial material_;
   BrdfOptions options_;

@@ -51,6 +51,7 @@ class MerlBrdf {
   Rgb eval(Vec3 wo, Vec3 wi) const;
   BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const;
   float pdf(Vec3 wo, Vec3 wi) const;
+  EvalPdf eval_pdf(Vec3 wo, Vec3 wi) const { return {eval(wo, wi), pdf(wo, wi)}; }
 
   void set_lookup(MerlLookup l) { lookup_ = l; }
   void set_sampling(MerlSampling s) { sampling_ = s; }

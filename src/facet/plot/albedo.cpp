@@ -16,9 +16,9 @@ Table albedo_data(const std::vector<MaterialSpec>& materials, const AlbedoOption
   t.columns = {"material", "theta_o_deg", "albedo_r", "albedo_g", "albedo_b", "se_r", "se_g", "se_b", "value"};
   const int n = static_cast<int>(std::floor(88.0 / o.step + 1e-6));
   for (size_t mi = 0; mi < materials.size(); ++mi) {
-    DisneyMaterial m = materials[mi].material;
-    if (o.white) m.base_color = Rgb(1.0f);
-    const DisneyBrdf brdf(m, materials[mi].options);
+    MaterialSpec spec = materials[mi];
+    if (o.white) spec.material.base_color = Rgb(1.0f);  // a measured BRDF is plotted as measured
+    const AnyBrdf brdf = brdf_of(spec);
     const BrdfFunctions fn = functions_of(brdf);
     for (int k = 0; k <= n + 1; ++k) {
       const double theta = k <= n ? k * o.step : 89.0;  // the last point close to grazing

@@ -13,7 +13,7 @@ namespace facet::plot {
 Table lobe_data(const MaterialSpec& m, const LobeOptions& o) {
   Table t;
   t.columns = {"theta_deg", "phi_deg", "wo_x", "wo_y", "wo_z", "wi_x", "wi_y", "wi_z", "f_r", "f_g", "f_b", "value"};
-  const DisneyBrdf brdf(m.material, m.options);
+  const AnyBrdf brdf = brdf_of(m);
   const Vec3 wi = dir_deg(o.theta_i, o.phi_i);
   const int nt = o.resolution, np = 2 * o.resolution;
   for (int i = 0; i <= nt; ++i) {

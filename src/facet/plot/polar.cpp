@@ -22,7 +22,7 @@ Table polar_data(const std::vector<MaterialSpec>& materials, const PolarOptions&
   const Vec3 wi = dir_deg(-o.theta_i, o.phi_i);
   const int n = static_cast<int>(std::lround(180.0 / o.step));
   for (const MaterialSpec& m : materials) {
-    const DisneyBrdf brdf(m.material, m.options);
+    const AnyBrdf brdf = brdf_of(m);
     for (int k = 0; k <= n; ++k) {
       const double theta = -90.0 + 180.0 * k / n;
       const Vec3 wo = dir_deg(theta, o.phi_i);

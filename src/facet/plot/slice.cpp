@@ -15,7 +15,7 @@ Table slice_data(const MaterialSpec& m, const SliceOptions& o) {
   Table t;
   t.columns = {"theta_h_deg", "theta_d_deg", "phi_d_deg", "wo_x", "wo_y", "wo_z", "wi_x", "wi_y", "wi_z",
                "f_r", "f_g", "f_b", "value"};
-  const DisneyBrdf brdf(m.material, m.options);
+  const AnyBrdf brdf = brdf_of(m);
   const int n = o.resolution;
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {

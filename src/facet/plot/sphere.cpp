@@ -31,7 +31,7 @@ double reinhard_extended(double x) {
 Table sphere_data(const MaterialSpec& m, const SphereOptions& o, int res) {
   Table t;
   t.columns = {"px", "py", "wo_x", "wo_y", "wo_z", "wl_x", "wl_y", "wl_z", "f_r", "f_g", "f_b", "L_r", "L_g", "L_b"};
-  const DisneyBrdf brdf(m.material, m.options);
+  const AnyBrdf brdf = brdf_of(m);
   const Vec3 light = dir_deg(o.light_theta, o.light_phi);  // view frame: x right, y up, z to the viewer
   const int strata = std::max(1, static_cast<int>(std::sqrt(double(o.ambient_samples))));
   for (int py = 0; py < res; ++py) {

@@ -9,6 +9,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include "facet/bsdf/bsdf.h"
 #include "facet/math/frame.h"
 #include "facet/math/numeric.h"
 #include "facet/render/accel.h"
@@ -29,40 +30,6 @@ float power_heuristic(float a, float b) {
 // Ray offsets: proportional to the magnitude of the hit position (float's relative precision).
 float ray_epsilon(Vec3 p) { return 1e-4f * (1.0f + std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)})); }
 
-// The BRDF at one shading point: a Disney BRDF (shared per material, or built for this point when
-// textures change its parameters), or a Lambertian reflector.
-struct SurfaceBrdf {
-  const DisneyBrdf* disney = nullptr;
-  std::optional<DisneyBrdf> local;
-  const MerlBrdf* measured = nullptr;
-  bool lambert = false;
-  Rgb albedo;
-
-  Rgb eval(Vec3 wo, Vec3 wi) const {
-    if (measured) return measured->eval(wo, wi);
-    if (lambert) return wo.z > 0 && wi.z > 0 ? albedo * kInvPi : Rgb();
-    return disney->eval(wo, wi);
-  }
-  float pdf(Vec3 wo, Vec3 wi) const {
-    if (measured) return measured->pdf(wo, wi);
-    if (lambert) return wo.z > 0 && wi.z > 0 ? wi.z * kInvPi : 0.0f;
-    return disney->pdf(wo, wi);
-  }
-  BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const {
-    if (measured) return measured->sample(wo, u, u_lobe);
-    if (!lambert) return disney->sample(wo, u, u_lobe);
-    BrdfSample s;
-    if (!(wo.z > 0)) return s;
-    s.wi = square_to_cosine_hemisphere(u);
-    if (!(s.wi.z > 0)) return s;
-    s.pdf = s.wi.z * kInvPi;
-    s.f = albedo * kInvPi;
-    s.weight = albedo;
-    s.lobe = Lobe::diffuse;
-    return s;
-  }
-};
-
 struct Context {
   const Scene& scene;
   const Accel& accel;
@@ -71,11 +38,10 @@ struct Context {
   const RenderSettings& settings;
 };
 
-// Shading frame, geometric normal and BRDF at a hit seen from direction wo_world.
+// The BSDF (shading frame and BRDF) and the geometric normal at a hit seen from direction wo_world.
 struct Shading {
-  Frame frame;
+  Bsdf bsdf;
   Vec3 ng;  // geometric normal on the side of wo
-  SurfaceBrdf brdf;
 };
 
 void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
@@ -96,11 +62,10 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
   // A shading normal that puts the viewer below its horizon (interpolation, normal maps) would
   // make the BRDF zero or reflect into the surface: fall back to the geometric normal there.
   if (!(dot(ns, wo_world) > 1e-4f)) ns = sh->ng;
-  sh->frame = Frame::from_normal_tangent(ns, tangent);
+  const Frame frame = Frame::from_normal_tangent(ns, tangent);
 
-  SurfaceBrdf& b = sh->brdf;
   if (mat.measured) {
-    b.measured = mat.measured.get();
+    sh->bsdf = Bsdf(frame, AnyBrdf(mat.measured.get()));
     return;
   }
   Rgb base = mat.spec.material.base_color;
@@ -109,12 +74,11 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
     base = base * Rgb(t[0], t[1], t[2]);
   }
   if (mat.lambert) {
-    b.lambert = true;
-    b.albedo = base;
+    sh->bsdf = Bsdf(frame, AnyBrdf(LambertBrdf{base}));
     return;
   }
   if (!mat.base_color_texture.valid() && !mat.metallic_roughness_texture.valid()) {
-    b.disney = &c.brdfs[size_t(hit.material)];
+    sh->bsdf = Bsdf(frame, AnyBrdf(&c.brdfs[size_t(hit.material)]));
     return;
   }
   DisneyMaterial m = mat.spec.material;
@@ -126,8 +90,7 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
   }
   BrdfOptions o = mat.spec.options;
   if (c.settings.model) o.model = *c.settings.model;
-  b.local.emplace(m, o);
-  b.disney = &*b.local;
+  sh->bsdf = Bsdf(frame, AnyBrdf(DisneyBrdf(m, o)));
 }
 
 // One camera path: L = Σ β Le w, with β the product of f cos / pdf and w the MIS weight.
@@ -162,7 +125,6 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays) {
     const Vec3 wo_world = -ray.dir;
     Shading sh;
     shade(c, hit, wo_world, &sh);
-    const Vec3 wo = sh.frame.to_local(wo_world);
     const Vec3 origin = hit.p + sh.ng * ray_epsilon(hit.p);
 
     // Next-event estimation: one light, one point or direction on it.
@@ -170,18 +132,18 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays) {
       LightSample ls;
       const float u_sel = rng.next_1d();
       const Vec2 u_l = rng.next_2d();
-      if (c.lights.sample(origin, sh.frame.n, u_sel, u_l, &ls) && dot(ls.wi, sh.ng) > 0) {
-        const Vec3 wi = sh.frame.to_local(ls.wi);
-        const Rgb f = sh.brdf.eval(wo, wi);
-        if (wi.z > 0 && max_component(f) > 0 && max_component(ls.L) > 0) {
+      if (c.lights.sample(origin, sh.bsdf.normal(), u_sel, u_l, &ls) && dot(ls.wi, sh.ng) > 0) {
+        const WorldEval e = sh.bsdf.eval_pdf(wo_world, ls.wi);
+        const Rgb f = e.f;
+        if (e.cos_i > 0 && max_component(f) > 0 && max_component(ls.L) > 0) {
           ++*rays;
           const float tmax = std::isinf(ls.distance) ? ls.distance : ls.distance * (1.0f - 1e-4f);
           if (!c.accel.occluded(origin, ls.wi, 0.0f, tmax)) {
             if (ls.delta()) {
-              L += beta * f * ls.L * wi.z;
+              L += beta * f * ls.L * e.cos_i;
             } else {
-              const float w = strategy == LightStrategy::light ? 1.0f : power_heuristic(ls.pdf, sh.brdf.pdf(wo, wi));
-              L += beta * f * ls.L * (wi.z * w / ls.pdf);
+              const float w = strategy == LightStrategy::light ? 1.0f : power_heuristic(ls.pdf, e.pdf);
+              L += beta * f * ls.L * (e.cos_i * w / ls.pdf);
             }
           }
         }
@@ -190,14 +152,14 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays) {
 
     // Continue the path by sampling the BRDF.
     const Vec2 u = rng.next_2d();
-    const BrdfSample s = sh.brdf.sample(wo, u, rng.next_1d());
+    const WorldSample s = sh.bsdf.sample(wo_world, u, rng.next_1d());
     if (!s.valid()) break;
-    const Vec3 wi_world = normalize(sh.frame.to_world(s.wi));
+    const Vec3 wi_world = s.wi;
     if (!(dot(wi_world, sh.ng) > 0)) break;  // below the geometric surface: no light leaks
     beta = beta * s.weight;
     brdf_pdf = s.pdf;
     prev_p = origin;
-    prev_n = sh.frame.n;
+    prev_n = sh.bsdf.normal();
     ray = {origin, wi_world};
     if (depth + 1 >= c.settings.rr_depth) {
       const float survive = std::min(0.95f, max_component(beta));

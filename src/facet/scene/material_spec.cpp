@@ -162,4 +162,9 @@ nlohmann::json material_to_json(const MaterialSpec& spec) {
   return j;
 }
 
+AnyBrdf brdf_of(const MaterialSpec& spec) {
+  if (spec.measured) return AnyBrdf(spec.measured.get());
+  return AnyBrdf(DisneyBrdf(spec.material, spec.options));
+}
+
 }  // namespace facet

@@ -1,7 +1,8 @@
 // facet/scene/material_spec.h — a material as users write it: a JSON object (files, scenes, the
 // output of `facet fit`) or an inline "key=value,key=value" list on the command line.
 //
-//   MaterialSpec                    name, Disney parameters, model options
+//   MaterialSpec                    name, Disney parameters, model options; or a measured BRDF
+//   brdf_of(spec)                   the spec's BRDF as the closed value type (bsdf.h)
 //   parse_material_inline(text)     "roughness=0.3,metallic=1,baseColor=0.9/0.6/0.2,model=disney2012,name=gold"
 //   parse_material_json(j, where)   {"name": ..., "model": ..., "gRemap": false, "baseColor": [r, g, b],
 //                                    "metallic": ..., ...}; parameter names as in the CSV contract
@@ -10,12 +11,13 @@
 // Every error is an InputError naming the source and the key. baseColor is linear RGB.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <string_view>
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "facet/bsdf/disney.h"
+#include "facet/bsdf/bsdf.h"
 
 namespace facet {
 
@@ -23,7 +25,11 @@ struct MaterialSpec {
   std::string name;
   DisneyMaterial material;
   BrdfOptions options;
+  std::shared_ptr<const MerlBrdf> measured;  // when set, replaces the Disney model
 };
+
+// The BRDF of a spec: the measured one it refers to, or its Disney BRDF (built here, owned).
+AnyBrdf brdf_of(const MaterialSpec& spec);
 
 MaterialSpec parse_material_inline(std::string_view text);
 MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& where);

@@ -95,7 +95,7 @@ bool Environment::black() const {
 
 int Scene::add_material(const std::string& name, const DisneyMaterial& m, Rgb emission) {
   Material mat;
-  mat.spec = {name, m, {}};
+  mat.spec = {name, m, {}, nullptr};
   mat.emission = emission;
   materials.push_back(std::move(mat));
   return static_cast<int>(materials.size()) - 1;
