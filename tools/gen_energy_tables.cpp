@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "facet/bsdf/brdf.h"
+#include "facet/bsdf/conversions.h"
 #include "facet/bsdf/diffuse.h"
 #include "facet/bsdf/energy.h"
 #include "facet/bsdf/fresnel.h"
@@ -178,7 +179,7 @@ void compute(Tables& t, double tol) {
     const double rough = energy::roughness_of_row(r);
     const float alpha = alpha_from_roughness(float(rough));
     const float gloss = float(r) / (kEnergyRows - 1);
-    const float a_cc = mix(0.1f, 0.001f, gloss);
+    const float a_cc = clearcoat_alpha(gloss);
     for (int k = 0; k < kEnergyMu; ++k) {
       const double mu = node_mu(k);
       double e_s = 0;

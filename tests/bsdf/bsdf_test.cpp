@@ -82,3 +82,39 @@ TEST(AnyBrdf, ChecksRunOnEveryKind) {
 
 }  // namespace
 }  // namespace facet
+
+#include "facet/bsdf/conversions.h"
+
+namespace facet {
+namespace {
+
+// bsdf/conversions.h: known values and both directions of every conversion.
+TEST(Conversions, KnownValuesAndRoundTrips) {
+  EXPECT_NEAR(f0_from_ior(1.5f), 0.04f, 1e-7f);
+  EXPECT_NEAR(specular_from_ior(1.5f), 0.5f, 1e-6f);  // Burley: specular 0.5 is F0 = 0.04, ior 1.5
+  EXPECT_NEAR(ior_from_specular(0.5f), 1.5f, 1e-5f);
+  EXPECT_NEAR(clearcoat_alpha(0.0f), 0.1f, 1e-7f);
+  EXPECT_NEAR(clearcoat_alpha(1.0f), 0.001f, 1e-7f);
+  EXPECT_NEAR(roughness_from_phong(0.0f), 1.0f, 1e-6f);  // α² = 1
+  EXPECT_NEAR(alpha_from_roughness(roughness_from_phong(98.0f)), std::sqrt(2.0f / 100.0f), 1e-6f);
+  for (float x = 0.0f; x <= 1.0f; x += 0.05f) {
+    EXPECT_NEAR(clearcoat_gloss_from_alpha(clearcoat_alpha(x)), x, 1e-5f);
+    EXPECT_NEAR(specular_from_f0(f0_from_specular(x)), x, 1e-6f);
+    // specular ∈ [0, 1] spans F0 ∈ [0, 0.08], ior ∈ [1, 1.789]; beyond that specular clamps at 1.
+    if (1.0f + x <= 1.78f) {
+      EXPECT_NEAR(ior_from_specular(specular_from_ior(1.0f + x)), 1.0f + x, 1e-3f);
+    } else {
+      EXPECT_EQ(specular_from_ior(1.0f + x), 1.0f);
+    }
+    if (x >= std::sqrt(kAlphaMin)) {
+      EXPECT_NEAR(roughness_from_alpha(alpha_from_roughness(x)), x, 1e-6f);
+    }
+    // glTF's coat roughness r → the gloss whose GTR1 α is r², inside GTR1's range.
+    if (x * x >= 0.001f && x * x <= 0.1f) {
+      EXPECT_NEAR(clearcoat_alpha(clearcoat_gloss_from_roughness(x)), x * x, 1e-6f);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace facet

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "facet/bsdf/conversions.h"
 #include "facet/bsdf/diffuse.h"
 #include "facet/bsdf/fresnel.h"
 #include "facet/bsdf/gtr.h"
@@ -119,10 +120,10 @@ DisneyBrdf::DisneyBrdf(const DisneyMaterial& m, BrdfOptions options)
   } else {
     specular_.alpha_g = specular_.alpha;
   }
-  specular_.f0 = mix(m.specular * 0.08f * mix(Rgb(1.0f), c_tint, m.specular_tint), c, m.metallic);
+  specular_.f0 = mix(f0_from_specular(m.specular) * mix(Rgb(1.0f), c_tint, m.specular_tint), c, m.metallic);
   specular_.shadowing = shadowing;
 
-  clearcoat_.alpha = mix(0.1f, 0.001f, m.clearcoat_gloss);
+  clearcoat_.alpha = clearcoat_alpha(m.clearcoat_gloss);
   clearcoat_.weight = 0.25f * m.clearcoat;
   clearcoat_.shadowing = shadowing;
 
@@ -192,7 +193,7 @@ void DisneyBrdf::init_energy() {
   const Rgb c = m.base_color;
   const float lum = disney_luminance(c);
   const Rgb c_tint = lum > 0 ? c / lum : Rgb(1.0f);
-  e.f0_dielectric = m.specular * 0.08f * mix(Rgb(1.0f), c_tint, m.specular_tint);
+  e.f0_dielectric = f0_from_specular(m.specular) * mix(Rgb(1.0f), c_tint, m.specular_tint);
   e.ms_dielectric = kulla_conty_colour(e.f0_dielectric, e_avg);
   e.ms_metal = kulla_conty_colour(c, e_avg);
   const Rgb f0 = e.f0_dielectric, fms = e.ms_dielectric;

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "facet/bsdf/conversions.h"
 #include "facet/bsdf/diffuse.h"
 #include "facet/bsdf/fresnel.h"
 #include "facet/bsdf/gtr.h"
@@ -27,7 +28,7 @@ Table terms_data(const TermsOptions& o) {
   t.columns = {"angle_deg", "D_gtr2", "D_gtr1", "F_schlick", "F_exact", "G1_i", "G1_v", "G_separable",
                "G_correlated", "Fd_factor", "Fd_factor_r0", "Fd_factor_r1"};
   const float alpha = alpha_from_roughness(o.roughness);
-  const float alpha_cc = mix(0.1f, 0.001f, o.clearcoat_gloss);
+  const float alpha_cc = clearcoat_alpha(o.clearcoat_gloss);
   const float eta = eta_from_f0(o.f0);
   const Vec3 wo = dir_deg(o.theta_v, 0);
   for (int k = 0; k <= 179; ++k) {
@@ -66,7 +67,7 @@ void plot_terms(const TermsOptions& o, const Output& out) {
     p.series(x, column(1), palette(0));
     p.series(x, column(2), palette(1));
     p.legend({{fmt::format("γ = 2 (GGX), α = {:.3g}", alpha), palette(0)},
-              {fmt::format("γ = 1 (clearcoat), α = {:.3g}", mix(0.1f, 0.001f, o.clearcoat_gloss)), palette(1)}});
+              {fmt::format("γ = 1 (clearcoat), α = {:.3g}", clearcoat_alpha(o.clearcoat_gloss)), palette(1)}});
   }
   {  // F, eq. (4)
     XYPlot p(c, hw, 30, hw, hh, {0, 90, false, "θd (degrees)"}, {0, 1, false, "F"},

@@ -12,6 +12,7 @@
 #include <tiny_gltf.h>
 #pragma GCC diagnostic pop
 
+#include "facet/bsdf/conversions.h"
 #include "facet/error.h"
 #include "facet/math/numeric.h"
 #include "facet/scene/load.h"
@@ -195,23 +196,23 @@ struct GltfLoader {
       if (const auto* e = ext("KHR_materials_emissive_strength")) m.emission = m.emission * float(number(*e, "emissiveStrength", 1.0));
       // Dielectric F0 = ((ior − 1)/(ior + 1))² · specularFactor · specularColorFactor; Disney's is
       // 0.08 · specular, tinted by specularTint towards the base colour.
-      double f0 = 0.04;
+      double f0 = f0_from_ior(1.5f);
       if (const auto* e = ext("KHR_materials_ior")) {
         const double ior = number(*e, "ior", 1.5);
-        f0 = ior >= 1 ? std::pow((ior - 1) / (ior + 1), 2.0) : 0.04;
+        f0 = ior >= 1 ? f0_from_ior(float(ior)) : f0_from_ior(1.5f);
       }
       if (const auto* e = ext("KHR_materials_specular")) {
         const auto c = numbers(*e, "specularColorFactor");
         const double lum = c.size() == 3 ? 0.3 * c[0] + 0.6 * c[1] + 0.1 * c[2] : 1.0;
         f0 *= number(*e, "specularFactor", 1.0) * lum;
       }
-      d.specular = float(std::clamp(f0 / 0.08, 0.0, 1.0));
+      d.specular = specular_from_f0(float(f0));
       if (const auto* e = ext("KHR_materials_clearcoat")) {
         // glTF's coat is a full GGX layer of coverage clearcoatFactor; Disney's is GTR1 scaled
         // by 0.25 with α = mix(0.1, 0.001, gloss). Gloss is set so the two α agree.
         d.clearcoat = std::clamp(float(number(*e, "clearcoatFactor", 0.0)), 0.0f, 1.0f);
         const double r = number(*e, "clearcoatRoughnessFactor", 0.0);
-        d.clearcoat_gloss = float(std::clamp((0.1 - r * r) / 0.099, 0.0, 1.0));
+        d.clearcoat_gloss = clearcoat_gloss_from_roughness(float(std::clamp(r, 0.0, 1.0)));
       }
       if (const auto* e = ext("KHR_materials_sheen")) {
         const auto c = numbers(*e, "sheenColorFactor");

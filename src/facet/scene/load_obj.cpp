@@ -15,6 +15,7 @@
 #include <tiny_obj_loader.h>
 #pragma GCC diagnostic pop
 
+#include "facet/bsdf/conversions.h"
 #include "facet/error.h"
 #include "facet/scene/load.h"
 
@@ -70,14 +71,14 @@ void append_obj(const std::string& path, const Affine& to_world, Scene& scene) {
     if (pbr) {
       d.roughness = unit(t.roughness), d.metallic = unit(t.metallic), d.sheen = unit(t.sheen);
       d.clearcoat = unit(t.clearcoat_thickness);
-      d.clearcoat_gloss = unit((0.1 - double(t.clearcoat_roughness) * t.clearcoat_roughness) / 0.099);
+      d.clearcoat_gloss = clearcoat_gloss_from_roughness(unit(t.clearcoat_roughness));
       d.anisotropic = unit(t.anisotropy);
     } else {
       // Blinn–Phong exponent → Beckmann/GGX α: α² = 2/(Ns + 2); roughness = √α.
       const double ns = std::max(0.0, double(t.shininess));
-      d.roughness = unit(std::pow(2.0 / (ns + 2.0), 0.25));
+      d.roughness = roughness_from_phong(float(ns));
       const double ks = std::max({t.specular[0], t.specular[1], t.specular[2]});
-      d.specular = unit(ks > 0 ? std::min(1.0, ks / 0.08 * 0.04) : 0.5);
+      d.specular = ks > 0 ? specular_from_f0(float(std::min(1.0, ks * 0.04))) : 0.5f;
     }
     m.emission = Rgb(std::max(0.0f, float(t.emission[0])), std::max(0.0f, float(t.emission[1])), std::max(0.0f, float(t.emission[2])));
     m.base_color_texture.index = texture(t.diffuse_texname, true);
