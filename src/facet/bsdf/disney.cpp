@@ -200,17 +200,24 @@ void DisneyBrdf::init_energy() {
 
   // ---- the substrate ----
   const float ss = m.subsurface;
+  // Only the tables a material's lobes need are read: no subsurface, no sheen, no coat, no work.
   auto blend = [&](const auto& on_table, const auto& ss_table, const auto& on_avg, const auto& ss_avg, int ch) {
-    AlbedoCurve a = AlbedoCurve::from_table(on_table, on_avg, row, ch), b = AlbedoCurve::from_table(ss_table, ss_avg, row, ch);
-    for (int k = 0; k < kEnergyMu; ++k) a.node[k] = mix(a.node[k], b.node[k], ss);
-    a.average = mix(a.average, b.average, ss);
+    AlbedoCurve a = AlbedoCurve::from_table(on_table, on_avg, row, ch);
+    if (ss > 0) {
+      const AlbedoCurve b = AlbedoCurve::from_table(ss_table, ss_avg, row, ch);
+      for (int k = 0; k < kEnergyMu; ++k) a.node[k] = mix(a.node[k], b.node[k], ss);
+      a.average = mix(a.average, b.average, ss);
+    }
     return a;
   };
   const AlbedoCurve e_on = blend(kDiff, kSS, kDiffAvg, kSSAvg, -1);
   AlbedoCurve w_on[3], w_sh[4];  // ∫ {E_S, E − E_S, 1 − E} f cos, and ∫ E_sh {1, E_S, E − E_S, 1 − E} f cos
   for (int i = 0; i < 3; ++i) w_on[i] = blend(kDiffW, kSSW, kDiffAvg, kSSAvg, i);
-  for (int i = 0; i < 4; ++i) w_sh[i] = blend(kDiffWSh, kSSWSh, kDiffAvg, kSSAvg, i);
-  const AlbedoCurve sheen_w0 = AlbedoCurve::from_table(kSheenW, kDiffAvg, row, 0), sheen_w1 = AlbedoCurve::from_table(kSheenW, kDiffAvg, row, 1);
+  AlbedoCurve sheen_w0, sheen_w1;
+  if (m.sheen > 0) {
+    for (int i = 0; i < 3; ++i) w_sh[i] = blend(kDiffWSh, kSSWSh, kDiffAvg, kSSAvg, i);
+    sheen_w0 = AlbedoCurve::from_table(kSheenW, kDiffAvg, row, 0), sheen_w1 = AlbedoCurve::from_table(kSheenW, kDiffAvg, row, 1);
+  }
   e.diff_norm = row_lerp(kDiffNorm, row) * (1.0f - ss);
   e.ss_norm = row_lerp(kSSNorm, row) * ss;
   e.sigma = r;
@@ -291,8 +298,8 @@ void DisneyBrdf::init_energy() {
   for (int ch = 0; ch < 3; ++ch) e.diel_g_scale[ch] = g_d_avg[ch] > 1e-9f ? 1.0f / (kPi * g_d_avg[ch]) : 0.0f;
 
   // ---- the clearcoat over everything ----
-  e.coat_e = AlbedoCurve::from_table(kCoat, kCoatAvg, gloss);
   const float wcc = clearcoat_.weight;
+  if (wcc > 0) e.coat_e = AlbedoCurve::from_table(kCoat, kCoatAvg, gloss);
   e.coat_c = 1.0f - wcc * row_lerp(kCoatMax, gloss);
   const float coat_spread = (1.0f - wcc * e.coat_e.average) - e.coat_c;  // T̄_cc − c
   if (wcc > 0 && coat_spread > 1e-7f) {
