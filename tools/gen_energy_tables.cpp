@@ -135,15 +135,15 @@ struct Tables {
   double coat[kEnergyRows][kEnergyMu];
   double sheen[kEnergyMu];
   double sheenw[kEnergyRows][kEnergyMu][2];
-  double diffsh[kEnergyRows][kEnergyMu][4];
-  double sssh[kEnergyRows][kEnergyMu][4];
+  double diffsh[kEnergyRows][kEnergyMu][3];
+  double sssh[kEnergyRows][kEnergyMu][3];
 };
 
 // A diffuse shape g(wo, wi) (without ρ/π): its albedo at each node, normalised so that the
 // largest is 1 (the factor goes to *norm), and the normalised lobe's albedo weighted by E_S(μi),
 // (E − E_S)(μi) and 1 − E(μi).
 void diffuse_tables(const std::function<double(Vec3, Vec3)>& g, const AlbedoCurve& ce, const AlbedoCurve& ces,
-                    const AlbedoCurve& csh, double tol, double* e, double* norm, double (*w)[3], double (*wsh)[4]) {
+                    const AlbedoCurve& csh, double tol, double* e, double* norm, double (*w)[3], double (*wsh)[3]) {
   double emax = 0;
   for (int k = 0; k < kEnergyMu; ++k) {
     e[k] = integrate_wi(node_mu(k), [&](Vec3 wo, Vec3 wi) { return g(wo, wi) * kInvPi * wi.z; }, tol);
@@ -162,7 +162,6 @@ void diffuse_tables(const std::function<double(Vec3, Vec3)>& g, const AlbedoCurv
     wsh[k][0] = weighted([&](float m) { return double(csh.at(m)); });
     wsh[k][1] = weighted([&](float m) { return double(csh.at(m)) * ces.at(m); });
     wsh[k][2] = weighted([&](float m) { return double(csh.at(m)) * (double(ce.at(m)) - ces.at(m)); });
-    wsh[k][3] = weighted([&](float m) { return double(csh.at(m)) * (1.0 - ce.at(m)); });
   }
 }
 
@@ -382,7 +381,7 @@ int main(int argc, char** argv) {
                         std::abs(fine.ss[r][k] - coarse.ss[r][k])});
   for (int r = 0; r < kEnergyRows; ++r)
     for (int k = 0; k < kEnergyMu; ++k) {
-      for (int i = 0; i < 4; ++i)
+      for (int i = 0; i < 3; ++i)
         err = std::max({err, std::abs(fine.diffsh[r][k][i] - coarse.diffsh[r][k][i]), std::abs(fine.sssh[r][k][i] - coarse.sssh[r][k][i])});
       for (int i = 0; i < 2; ++i) err = std::max(err, std::abs(fine.sheenw[r][k][i] - coarse.sheenw[r][k][i]));
     }
@@ -429,8 +428,6 @@ int main(int argc, char** argv) {
   for (int r = 0; r < kEnergyRows; ++r) std::fprintf(f, "  %#.9gf,\n", fine.diff_norm[r]);
   table2("kCoat", fine.coat);
   averages("kCoatAvg", fine.coat);
-  std::fprintf(f, "};\n\nconst float kCoatMin[kEnergyRows] = {\n");
-  for (int r = 0; r < kEnergyRows; ++r) std::fprintf(f, "  %#.9gf,\n", *std::min_element(fine.coat[r], fine.coat[r] + kEnergyMu));
   std::fprintf(f, "};\n\nconst float kDiffW[kEnergyRows][kEnergyMu][3] = {\n");
   for (int r = 0; r < kEnergyRows; ++r) {
     std::fprintf(f, "  {");
@@ -467,8 +464,8 @@ int main(int argc, char** argv) {
     }
   };
   channels("kSheenW", fine.sheenw, 2);
-  channels("kDiffWSh", fine.diffsh, 4);
-  channels("kSSWSh", fine.sssh, 4);
+  channels("kDiffWSh", fine.diffsh, 3);
+  channels("kSSWSh", fine.sssh, 3);
   std::fprintf(f, "};\n\nconst float kAnisoColumnWeight[kAnisoRows][kAnisoT] = {\n");
   for (int an = 0; an < kAnisoRows; ++an) {
     double colw[kAnisoT];

@@ -211,7 +211,7 @@ void DisneyBrdf::init_energy() {
     return a;
   };
   const AlbedoCurve e_on = blend(kDiff, kSS, kDiffAvg, kSSAvg, -1);
-  AlbedoCurve w_on[3], w_sh[4];  // ∫ {E_S, E − E_S, 1 − E} f cos, and ∫ E_sh {1, E_S, E − E_S, 1 − E} f cos
+  AlbedoCurve w_on[3], w_sh[3];  // ∫ {E_S, E − E_S, 1 − E} f cos, and ∫ E_sh {1, E_S, E − E_S} f cos
   for (int i = 0; i < 3; ++i) w_on[i] = blend(kDiffW, kSSW, kDiffAvg, kSSAvg, i);
   AlbedoCurve sheen_w0, sheen_w1;
   if (m.sheen > 0) {

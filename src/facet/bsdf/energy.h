@@ -155,7 +155,6 @@ struct AlbedoCurve {
   static float value(float v, int) { return v; }
   static float value(const float (&v)[2], int channel) { return v[channel]; }
   static float value(const float (&v)[3], int channel) { return v[channel]; }
-  static float value(const float (&v)[4], int channel) { return v[channel]; }
 };
 
 // Single-scattering albedos of the GGX specular lobe at one direction: F = 1 and Schlick's weight.

@@ -22,7 +22,7 @@
 //   sheen  ∫ (1 − cosθd)⁵ cosθi dωi, the Disney sheen term's albedo per unit weight
 //   sheenw the sheen term weighted by the specular layer above it: [0] ∫E(μi) sh cos, [1] ∫E_S(μi) sh cos
 //   diffsh, sssh  the diffuse shapes weighted by the sheen albedo E_sh(μi) above them, times
-//          [0] 1, [1] E_S(μi), [2] (E − E_S)(μi), [3] 1 − E(μi)
+//          [0] 1, [1] E_S(μi), [2] (E − E_S)(μi)
 //   coatmax  max_μ of each coat row
 //   specaniso  anisotropic GGX single scattering (αx, αy = anisotropic_alphas(r, anisotropic)):
 //          [anisotropic][r][x = √μ][q][E, E_S], kAnisoRows × kEnergyRows × kEnergyMu × kAnisoT,
@@ -72,13 +72,12 @@ extern const float kSSNorm[kEnergyRows];
 extern const float kSSW[kEnergyRows][kEnergyMu][3];
 extern const float kCoat[kEnergyRows][kEnergyMu];
 extern const float kCoatAvg[kEnergyRows];
-extern const float kCoatMin[kEnergyRows];
 extern const float kSheen[kEnergyMu];
 extern const float kSheenAvg;
 extern const float kCoatMax[kEnergyRows];
 extern const float kSheenW[kEnergyRows][kEnergyMu][2];
-extern const float kDiffWSh[kEnergyRows][kEnergyMu][4];
-extern const float kSSWSh[kEnergyRows][kEnergyMu][4];
+extern const float kDiffWSh[kEnergyRows][kEnergyMu][3];
+extern const float kSSWSh[kEnergyRows][kEnergyMu][3];
 extern const float kAnisoColumnWeight[kAnisoRows][kAnisoT];  // the φ-average: Σ_j w_j E_j
 extern const float kSpecAniso[kAnisoRows][kEnergyRows][kEnergyMu][kAnisoT][2];
 extern const float kSpecAnisoColumnAvg[kAnisoRows][kEnergyRows][kAnisoT][2];
