@@ -291,7 +291,7 @@ void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_ro
   if (!rep.measured.empty())
     fmt::print(out, "facet verify: measured BRDF {} (seed {}); albedo is of the data as measured\n", rep.measured, c.seed);
   else
-    fmt::print(out, "facet verify: model {}{}, {} materials ({} one parameter at a time + {} random, seed {})\n",
+    fmt::print(out, "facet verify: model {}{}, {} materials ({} fixed: one parameter at a time and corner cases, + {} random, seed {})\n",
                model_name(c.options.model), c.options.g_remap ? " with G remap" : "", rep.rows.size(),
                rep.rows.size() - c.random_materials, c.random_materials, c.seed);
   std::string cosines, thetas, phis, coloured;

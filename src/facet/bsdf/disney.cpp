@@ -3,6 +3,7 @@
 #include "facet/bsdf/disney.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "facet/bsdf/conversions.h"
 #include "facet/bsdf/diffuse.h"
@@ -231,9 +232,10 @@ void DisneyBrdf::init_energy() {
     w_shn[k] = Rgb(e_on.node[k]) - sw * w_sh[0].node[k];
     for (int ch = 0; ch < 3; ++ch) n_sh[ch] = std::max(n_sh[ch], w_shn[k][ch]);
   }
-  Rgb sub_max(0.0f);
+  Rgb sub_max(0.0f), inv_n_sh;
+  for (int ch = 0; ch < 3; ++ch) inv_n_sh[ch] = 1.0f / n_sh[ch];
   for (int k = 0; k < kEnergyMu; ++k) {
-    for (int ch = 0; ch < 3; ++ch) g_sh[k][ch] = std::max(0.0f, t_sh[k][ch] * (1.0f - w_shn[k][ch] / n_sh[ch]));
+    for (int ch = 0; ch < 3; ++ch) g_sh[k][ch] = std::max(0.0f, t_sh[k][ch] * (1.0f - w_shn[k][ch] * inv_n_sh[ch]));
     const Rgb albedo = sw * kSheen[k] + c * t_sh[k];
     for (int ch = 0; ch < 3; ++ch) sub_max[ch] = std::max(sub_max[ch], albedo[ch]);
   }
@@ -255,53 +257,75 @@ void DisneyBrdf::init_energy() {
   // so it holds between nodes too).
   Rgb kappa(1.0f);
   if (e.anisotropic) {
-    for (int k = 0; k < kEnergyMu; ++k)
+    for (int k = 0; k < kEnergyMu; ++k) {
+      // min over j of T/T0 is (min over j of T)/T0: one division per node.
+      Rgb t_min(std::numeric_limits<float>::infinity());
       for (int j = 0; j < kAnisoT; ++j) {
         const SpecAlbedo n = e.aniso.node(k, j);
         const Rgb t = a1 - ae * n.e - as * n.es;
-        for (int ch = 0; ch < 3; ++ch)
-          if (t0[k][ch] > 1e-6f) kappa[ch] = std::min(kappa[ch], std::max(0.0f, t[ch]) / t0[k][ch]);
+        for (int ch = 0; ch < 3; ++ch) t_min[ch] = std::min(t_min[ch], t[ch]);
       }
+      for (int ch = 0; ch < 3; ++ch)
+        if (t0[k][ch] > 1e-6f) kappa[ch] = std::min(kappa[ch], std::max(0.0f, t_min[ch]) / t0[k][ch]);
+    }
   }
   // W_sub = ∫ T0(μi) f_sub cos dωi, with C and the sheen colour.
-  Rgb avg_t0_g = rgb_average_product(t0, g_sh);
+  const Rgb avg_t0_g = rgb_average_product(t0, g_sh);
+  Rgb g_share;  // ∫T0 g_sh cos / ḡ_sh: what the separable term hands on, per unit g_sh(μo)
+  for (int ch = 0; ch < 3; ++ch) g_share[ch] = g_sh_avg[ch] > 1e-9f ? avg_t0_g[ch] / g_sh_avg[ch] : 0.0f;
+  const bool sheen = m.sheen > 0;
   Rgb w_sub[kEnergyMu];
   for (int k = 0; k < kEnergyMu; ++k) {
-    const float e_shk = kSheen[k];
-    const Rgb t0_sheen = a1 * e_shk - ae * sheen_w0.node[k] - as * sheen_w1.node[k];
     const Rgb t0_on = a1 * e_on.node[k] - a1 * w_on[0].node[k] - ae * w_on[1].node[k];
-    const Rgb t0_esh_on = a1 * w_sh[0].node[k] - a1 * w_sh[1].node[k] - ae * w_sh[2].node[k];
-    Rgb diffuse_part = t_sh[k] * (t0_on - sw * t0_esh_on);
-    for (int ch = 0; ch < 3; ++ch) diffuse_part[ch] /= n_sh[ch];
-    for (int ch = 0; ch < 3; ++ch)
-      if (g_sh_avg[ch] > 1e-9f) diffuse_part[ch] += g_sh[k][ch] * avg_t0_g[ch] / g_sh_avg[ch];
-    w_sub[k] = sw * t0_sheen + c * diffuse_part;
+    if (sheen) {
+      const Rgb t0_sheen = a1 * kSheen[k] - ae * sheen_w0.node[k] - as * sheen_w1.node[k];
+      const Rgb t0_esh_on = a1 * w_sh[0].node[k] - a1 * w_sh[1].node[k] - ae * w_sh[2].node[k];
+      w_sub[k] = sw * t0_sheen + c * (t_sh[k] * (t0_on - sw * t0_esh_on) * inv_n_sh + g_sh[k] * g_share);
+    } else {
+      w_sub[k] = c * (t0_on * inv_n_sh + g_sh[k] * g_share);
+    }
   }
   const Rgb t0_avg = rgb_average(t0);
-  Rgb n_tau = kappa * t0_avg;  // N_τ ≥ κ T̄0 and ≥ κ W_sub/s
+  Rgb w_sub_max(0.0f);  // N_τ ≥ κ T̄0 and ≥ κ W_sub/s
   for (int k = 0; k < kEnergyMu; ++k)
-    for (int ch = 0; ch < 3; ++ch) n_tau[ch] = std::max(n_tau[ch], kappa[ch] * w_sub[k][ch] / sub_max[ch]);
-  Rgb p[kEnergyMu];
+    for (int ch = 0; ch < 3; ++ch) w_sub_max[ch] = std::max(w_sub_max[ch], w_sub[k][ch]);
+  Rgb n_tau, t_scale, p_scale;
+  for (int ch = 0; ch < 3; ++ch) {
+    n_tau[ch] = std::max({1e-9f, kappa[ch] * t0_avg[ch], kappa[ch] * w_sub_max[ch] / sub_max[ch]});
+    t_scale[ch] = kappa[ch] / std::sqrt(n_tau[ch]);
+    p_scale[ch] = kappa[ch] * kappa[ch] / n_tau[ch];
+  }
+  Rgb p[kEnergyMu], diel_g[kEnergyMu];
   for (int k = 0; k < kEnergyMu; ++k)
     for (int ch = 0; ch < 3; ++ch) {
-      const float nt = std::max(1e-9f, n_tau[ch]);
-      e.diel_t.node[k][ch] = kappa[ch] * t0[k][ch] / std::sqrt(nt);
-      p[k][ch] = kappa[ch] * kappa[ch] * t0[k][ch] * w_sub[k][ch] / nt;
-      e.diel_p.node[k][ch] = p[k][ch];
-      e.couple_on.node[k][ch] = e.diel_t.node[k][ch] * t_sh[k][ch] * t_sh_scale[ch];
-      e.couple_g.node[k][ch] = e.diel_t.node[k][ch] * g_sh[k][ch] * g_sh_scale[ch];
-      e.diel_g.node[k][ch] = std::max(0.0f, sub_max[ch] * t0[k][ch] - p[k][ch]);
+      const float diel_t = t0[k][ch] * t_scale[ch];
+      p[k][ch] = t0[k][ch] * w_sub[k][ch] * p_scale[ch];
+      diel_g[k][ch] = std::max(0.0f, sub_max[ch] * t0[k][ch] - p[k][ch]);
+      float* node = e.nodes.v[k];
+      node[LayerNodes::kDielT + ch] = diel_t;
+      node[LayerNodes::kCoupleOn + ch] = diel_t * t_sh[k][ch] * t_sh_scale[ch];
+      node[LayerNodes::kCoupleG + ch] = diel_t * g_sh[k][ch] * g_sh_scale[ch];
+      node[LayerNodes::kDielX + ch] = e.anisotropic ? p[k][ch] : diel_g[k][ch];
     }
+  for (int k = 0; k < kEnergyMu; ++k) e.nodes.v[k][LayerNodes::kSpecE] = e.spec_e.node[k];
   const Rgb t_avg = a1 - ae * e_avg - as * es_avg;
   // ḡ_d: of s T(wo) − diel_p(μo), or, isotropic, of the diel_g curve itself (the same unless clamped).
-  const Rgb g_d_avg = e.anisotropic ? sub_max * t_avg - rgb_average(p) : rgb_average(e.diel_g.node);
+  const Rgb g_d_avg = e.anisotropic ? sub_max * t_avg - rgb_average(p) : rgb_average(diel_g);
   for (int ch = 0; ch < 3; ++ch) e.diel_g_scale[ch] = g_d_avg[ch] > 1e-9f ? 1.0f / (kPi * g_d_avg[ch]) : 0.0f;
+  const float on_a = 1.0f / (1.0f + (kPiOver2 - 2.0f / 3.0f) * r);  // fon_factor's A and B = σA
+  e.on_a = e.diff_norm * on_a * kInvPi, e.on_b = e.diff_norm * r * on_a * kInvPi;
+  e.ss_scale = e.ss_norm * kInvPi;
 
   // ---- the clearcoat over everything ----
   const float wcc = clearcoat_.weight;
-  if (wcc > 0) e.coat_e = AlbedoCurve::from_table(kCoat, kCoatAvg, gloss);
+  AlbedoCurve coat_e;  // the clearcoat lobe's albedo per unit weight
+  if (wcc > 0) coat_e = AlbedoCurve::from_table(kCoat, kCoatAvg, gloss);
   e.coat_c = 1.0f - wcc * row_lerp(kCoatMax, gloss);
-  const float coat_spread = (1.0f - wcc * e.coat_e.average) - e.coat_c;  // T̄_cc − c
+  for (int k = 0; k < kEnergyMu; ++k) e.nodes.v[k][LayerNodes::kCoatG] = 1.0f - wcc * coat_e.node[k] - e.coat_c;
+  const float a2 = sqr(clearcoat_.alpha);  // D_gtr1 = (α² − 1) / (π ln α² (1 + (α² − 1) cos²θh))
+  e.coat_d_a2m1 = a2 - 1.0f;
+  e.coat_d_scale = wcc * (a2 - 1.0f) / (kPi * std::log(a2));
+  const float coat_spread = (1.0f - wcc * coat_e.average) - e.coat_c;  // T̄_cc − c
   if (wcc > 0 && coat_spread > 1e-7f) {
     // ρ̄: the base's hemispherical mean albedo (an upper bound on the dielectric's), 1 when white.
     const Rgb rho_d = 1.0f - (1.0f - sub_max) * t_avg;
@@ -322,16 +346,20 @@ SpecAlbedo DisneyBrdf::spec_albedo(Vec3 w) const {
 
 // The layers of init_energy, evaluated. Every factor is symmetric in (wo, wi).
 Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
+  using N = LayerNodes;
   const EnergyTerms& e = energy_;
   const float dv = D_gtr2_aniso(hv.h, specular_.alpha.x, specular_.alpha.y) *
                    V_correlated(wo, wi, specular_.alpha_g.x, specular_.alpha_g.y);
   const float s = schlick_weight(hv.cos_d);
   const CurvePosition po(wo.z), pi(wi.z);
+  alignas(16) float no[N::kWidth], ni[N::kWidth];  // every curve at μo and at μi
+  e.nodes.at(po, no);
+  e.nodes.at(pi, ni);
   SpecAlbedo ao, ai;
   if (e.anisotropic) {
     ao = e.aniso.at(wo, po), ai = e.aniso.at(wi, pi);
   } else {
-    ao.e = e.spec_e.at(po), ai.e = e.spec_e.at(pi);
+    ao.e = no[N::kSpecE], ai.e = ni[N::kSpecE];
   }
   const float ms = (1.0f - ao.e) * (1.0f - ai.e) * e.ms_scale;
   const float metallic = material_.metallic;
@@ -342,30 +370,32 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   }
   if (metallic < 1) {
     const Rgb f0 = e.f0_dielectric, fms = e.ms_dielectric;
-    // The substrate.
-    float on = e.diff_norm * fon_factor(wo, wi, e.sigma);
-    if (e.ss_norm > 0) on += e.ss_norm * hk_subsurface_factor(wi.z, wo.z, hv.cos_d, e.sigma);
-    on *= kInvPi;
+    // The substrate: fon_factor and the subsurface shape, their normalisations and 1/π folded in.
+    const float sd = dot(wi, wo) - wi.z * wo.z;
+    float on = e.on_a + e.on_b * sd / (sd > 0 ? std::max(wi.z, wo.z) : 1.0f);
+    if (e.ss_scale > 0) on += e.ss_scale * hk_subsurface_factor(wi.z, wo.z, hv.cos_d, e.sigma);
     // The dielectric layer over it: T(μo) T(μi) f_sub with the couplings multiplied in.
     Rgb diel = (f0 + (1.0f - f0) * s) * dv + fms * ms +
-               diffuse_.base_color * (e.couple_on.at(po) * e.couple_on.at(pi) * on + e.couple_g.at(po) * e.couple_g.at(pi));
-    if (material_.sheen > 0) diel += e.diel_t.at(po) * e.diel_t.at(pi) * e.sheen_w * s;
+               diffuse_.base_color * (N::rgb(no, N::kCoupleOn) * N::rgb(ni, N::kCoupleOn) * on +
+                                      N::rgb(no, N::kCoupleG) * N::rgb(ni, N::kCoupleG));
+    if (material_.sheen > 0) diel += N::rgb(no, N::kDielT) * N::rgb(ni, N::kDielT) * e.sheen_w * s;
     if (e.anisotropic) {
-      auto g_d = [&](const SpecAlbedo& a, const CurvePosition& pos) {
+      auto g_d = [&](const SpecAlbedo& a, const float* n) {
         const Rgb t = (1.0f - fms) - (f0 - fms) * a.e - (1.0f - f0) * a.es;
-        const Rgb g = e.sub_max * t - e.diel_p.at(pos);
+        const Rgb g = e.sub_max * t - N::rgb(n, N::kDielX);
         return Rgb(std::max(0.0f, g.r), std::max(0.0f, g.g), std::max(0.0f, g.b));
       };
-      diel += g_d(ao, po) * g_d(ai, pi) * e.diel_g_scale;
+      diel += g_d(ao, no) * g_d(ai, ni) * e.diel_g_scale;
     } else {
-      diel += e.diel_g.at(po) * e.diel_g.at(pi) * e.diel_g_scale;
+      diel += N::rgb(no, N::kDielX) * N::rgb(ni, N::kDielX) * e.diel_g_scale;
     }
     f += diel * (1.0f - metallic);
   }
   if (clearcoat_.weight > 0) {
-    const float w = clearcoat_.weight;
-    const float go = 1.0f - w * e.coat_e.at(po) - e.coat_c, gi = 1.0f - w * e.coat_e.at(pi) - e.coat_c;
-    f = f * e.coat_c + e.coat_g_scale * (std::max(0.0f, go) * std::max(0.0f, gi)) + Rgb(clearcoat_.eval(wo, wi, hv));
+    // ClearcoatLobe::eval with GTR1's constant precomputed: w D_gtr1 F_schlick(0.04) V.
+    const float d = e.coat_d_scale / (1.0f + e.coat_d_a2m1 * hv.h.z * hv.h.z);
+    const float cc = d * mix(0.04f, 1.0f, s) * V_correlated(wo, wi, ClearcoatLobe::kAlphaG, ClearcoatLobe::kAlphaG);
+    f = f * e.coat_c + e.coat_g_scale * (std::max(0.0f, no[N::kCoatG]) * std::max(0.0f, ni[N::kCoatG])) + Rgb(cc);
   }
   return f;
 }

@@ -130,18 +130,25 @@ class DisneyBrdf {
     Rgb sheen_w;                  // sheen · Csheen
     Rgb sub_max;                  // s: the substrate's largest albedo (1 when white)
     // The dielectric specular layer over the substrate, its couplings multiplied into the
-    // substrate's curves (node by node) so that eval reads each once per direction:
-    RgbCurve diel_t;              // κ T0(μ) / √N_τ: the coupling of the substrate (read for sheen)
-    RgbCurve couple_on;           // diel_t · T_sh(μ)/√N_sh: what reaches the Oren–Nayar shape
-    RgbCurve couple_g;            // diel_t · g_sh(μ)/√(π ḡ_sh): the substrate's separable term
-    RgbCurve diel_p;              // κ² T0(μ) W_sub(μ) / N_τ: the product term's albedo
-    RgbCurve diel_g;              // isotropic: max(0, s T0(μ) − diel_p(μ)), the separable term
+    // substrate's curves node by node, and every curve eval reads packed into one node
+    // (LayerNodes: one lerp of 16 floats per direction):
+    //   spec_e    E(μ) (isotropic)
+    //   coat_g    1 − w_cc E_cc(μ) − coat_c: the clearcoat's separable term, before clamping
+    //   couple_on diel_t · T_sh(μ)/√N_sh: what reaches the Oren–Nayar shape
+    //   couple_g  diel_t · g_sh(μ)/√(π ḡ_sh): the substrate's separable term
+    //   diel_t    κ T0(μ) / √N_τ: the coupling of the substrate (read for sheen)
+    //   diel_x    anisotropic: diel_p = κ² T0(μ) W_sub(μ) / N_τ, the product term's albedo;
+    //             isotropic: diel_g = max(0, s T0(μ) − diel_p(μ)), the separable term
+    LayerNodes nodes;
     Rgb diel_g_scale;             // 1 / (π ḡ_d) of the separable term s T(wo) − diel_p(μo)
+    float on_a = 0, on_b = 0;     // Oren–Nayar A, B times diff_norm / π
+    float ss_scale = 0;           // ss_norm / π
     // The clearcoat over both: base scaled by coat_c, plus a separable term.
-    AlbedoCurve coat_e;           // the clearcoat lobe's albedo per unit weight
     float coat_c = 1;             // min_μ T_cc(μ) (a lower bound): the base's scale
     Rgb coat_g_scale;             // ρ̄ / (π (T̄_cc − coat_c))
     float coat_g_estimate = 0;    // that term's albedo, roughly (for lobe_probabilities)
+    float coat_d_scale = 0;       // w_cc (α² − 1) / (π ln α²): GTR1's constant, times the weight
+    float coat_d_a2m1 = 0;        // α² − 1
   };
 
   SpecAlbedo spec_albedo(Vec3 w) const;

@@ -120,6 +120,21 @@ inline Rgb rgb_average_product(const Rgb* x, const Rgb* y) {
   return out;
 }
 
+// Several curves of one material packed node by node, so that a direction reads all of them
+// with one position and one lerp of kWidth floats (which the compiler vectorises).
+struct LayerNodes {
+  static constexpr int kSpecE = 0, kCoatG = 1, kCoupleOn = 2, kCoupleG = 5, kDielT = 8, kDielX = 11, kWidth = 16;
+  alignas(64) float v[energy::kEnergyMu][kWidth] = {};
+
+  void set(int k, int field, Rgb c) { v[k][field] = c.r, v[k][field + 1] = c.g, v[k][field + 2] = c.b; }
+  void at(const CurvePosition& p, float* out) const {
+    const float* a = v[p.i];
+    const float* b = v[p.i + 1];
+    for (int j = 0; j < kWidth; ++j) out[j] = a[j] + (b[j] - a[j]) * p.t;
+  }
+  static Rgb rgb(const float* x, int field) { return {x[field], x[field + 1], x[field + 2]}; }
+};
+
 struct AlbedoCurve {
   float node[energy::kEnergyMu] = {};
   float average = 0;
@@ -177,6 +192,7 @@ class AnisoAlbedo {
     const float wr = xr - float(r0), wa = xa - float(a0);
     rho_ = 1.0f - 0.9f * std::clamp(anisotropic, 0.0f, 1.0f);  // αy/αx = aspect²
     inv_log_rho_ = rho_ < 1 ? 1.0f / std::log(1.0f / rho_) : 0.0f;
+    inv_rho2_ = 1.0f / (rho_ * rho_);
     // The material's slice, blended once from the four (anisotropic, roughness) corners.
     const float* corner[4];
     float weight[4];
@@ -201,9 +217,10 @@ class AnisoAlbedo {
     const float s2 = w.x * w.x + w.y * w.y;
     if (!(s2 > 0) || rho_ >= 1) return 1.0f;
     const float c2 = std::clamp(w.x * w.x / s2, 0.0f, 1.0f);
-    const float ratio = c2 / (rho_ * rho_) + (1 - c2);  // A²/ρ² ≥ 1
+    const float ratio = c2 * inv_rho2_ + (1 - c2);  // A²/ρ² ≥ 1
     return std::clamp(std::log(ratio) * 0.5f * inv_log_rho_, 0.0f, 1.0f);
   }
+
 
   SpecAlbedo at(Vec3 w) const { return at(w, CurvePosition(w.z)); }
   // With the direction's place on the √μ nodes already found (CurvePosition).
@@ -232,7 +249,7 @@ class AnisoAlbedo {
 
  private:
   float slice_[energy::kEnergyMu * energy::kAnisoT * 2];  // [x][q][E, E_S]; filled by the constructor
-  float rho_ = 1, inv_log_rho_ = 0;
+  float rho_ = 1, inv_log_rho_ = 0, inv_rho2_ = 1;
   SpecAlbedo average_{0, 0};
 };
 
