@@ -11,9 +11,19 @@ option(FACET_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FACET_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
-if(FACET_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+option(FACET_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang only; ASan + UBSan)" OFF)
+if(FACET_SANITIZE OR FACET_FUZZ)
+  # GCC's `undefined` group lacks float-cast-overflow (a float → int conversion out of range);
+  # clang's includes it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      $<$<CXX_COMPILER_ID:GNU>:-fsanitize=float-cast-overflow>)
+  add_link_options(-fsanitize=address,undefined $<$<CXX_COMPILER_ID:GNU>:-fsanitize=float-cast-overflow>)
+endif()
+if(FACET_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FACET_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link -gline-tables-only)
 endif()
 
 find_package(fmt REQUIRED)
@@ -25,9 +35,10 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenEXR REQUIRED)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(TinyGLTF REQUIRED)
-find_package(tinyobjloader REQUIRED)
 find_package(Ceres REQUIRED)
 
 # ---- generated tables ----------------------------------------------------------------------------
@@ -72,6 +83,7 @@ add_library(facet
   src/facet/plot/albedo.cpp
   src/facet/plot/terms.cpp
   src/facet/plot/sphere.cpp
+  src/facet/image/decode.cpp
   src/facet/image/image.cpp
   src/facet/image/stb_image_write.cpp
   src/facet/image/texture.cpp
@@ -93,7 +105,7 @@ file(GLOB FACET_PLOT_SOURCES CONFIGURE_DEPENDS src/facet/plot/*.cpp)
 set_source_files_properties(${FACET_PLOT_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-conversion)
 target_compile_definitions(facet PUBLIC FACET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(facet PUBLIC fmt::fmt Threads::Threads nlohmann_json::nlohmann_json PkgConfig::CAIRO
-                      embree TBB::tbb OpenEXR::OpenEXR PkgConfig::STB TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader Ceres::ceres)
+                      embree TBB::tbb OpenEXR::OpenEXR PkgConfig::STB PNG::PNG JPEG::JPEG TinyGLTF::TinyGLTF Ceres::ceres)
 
 # ---- the command-line tool ---------------------------------------------------------------------
 add_executable(facet_cli
@@ -118,4 +130,7 @@ if(FACET_BUILD_TESTS)
 endif()
 if(FACET_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(FACET_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config  # toolchain
   libfmt-dev libcli11-dev nlohmann-json3-dev    # library and CLI
   libcairo2-dev fonts-dejavu-core               # plots: Cairo, and a font for their text
-  libembree-dev libtbb-dev libopenexr-dev libstb-dev libtinygltf-dev libtinyobjloader-dev  # renderer: Embree 3, oneTBB, EXR, PNG
+  libembree-dev libtbb-dev libopenexr-dev libstb-dev libpng-dev libjpeg-dev libtinygltf-dev  # renderer: Embree 3, oneTBB, EXR, PNG writing (stb), PNG/JPEG reading (libpng, libjpeg-turbo)
   libgtest-dev libbenchmark-dev               # tests and benchmarks
   libceres-dev                                # facet fit: Ceres Solver
   python3                                       # the independent reference and CLI tests

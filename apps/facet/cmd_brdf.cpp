@@ -42,12 +42,11 @@ int run_brdf(BrdfQuery query, const BrdfArgs& a) {
   std::optional<MerlBrdf> measured;
   if (!a.measured.empty()) measured.emplace(load_measured(a.measured, a.trilinear));
   const MerlBrdf* m = measured ? &*measured : nullptr;
-  std::ifstream file;
+  std::istringstream file;
   std::istream* in = &std::cin;
   std::string source = "<stdin>";
   if (!a.input.empty() && a.input != "-") {
-    file.open(a.input);
-    if (!file) throw InputError(fmt::format("{}: cannot open for reading", a.input));
+    file.str(read_input_file(a.input, "CSV file", kMaxTextBytes));
     in = &file;
     source = a.input;
   }

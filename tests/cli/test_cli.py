@@ -114,7 +114,7 @@ worst = max(abs(e[c] - row[idx["f_" + "rgb"[c]]]) / max(1e-30, abs(e[c])) for e,
 check("plot polar CSV equals facet brdf eval (%d rows, worst rel %.1e)" % (len(rows), worst), len(evals) == len(rows) and worst < 2e-5)
 for args, what in [(["plot", "polar", "--out", os.path.join(tmp, "x.jpg")], "unknown image type"),
                    (["plot", "polar", "roughnes=0.3"], "unknown key"),
-                   (["plot", "slice", os.path.join(tmp, "missing.json")], "cannot open"),
+                   (["plot", "slice", os.path.join(tmp, "missing.json")], "no such material file"),
                    (["plot", "albedo", "--measured", os.path.join(tmp, "x.binary")], "x.binary"),
                    (["plot", "terms", "--measured", os.path.join(tmp, "x.binary")], "not materials"),
                    (["plot", "terms", "roughness=0.3"], "not materials"),

@@ -65,7 +65,7 @@ TEST(MaterialSpec, JsonErrors) {
   EXPECT_NE(error_of([] { parse_material_json(json::parse(R"({"baseColor": [1, 2]})"), "m.json"); }).find("array of 3 numbers"), std::string::npos);
   EXPECT_NE(error_of([] { parse_material_json(json::parse(R"({"colour": 1})"), "m.json"); }).find("unknown key \"colour\""), std::string::npos);
   EXPECT_NE(error_of([] { parse_material_json(json::parse(R"([1, 2])"), "m.json"); }).find("JSON object"), std::string::npos);
-  EXPECT_NE(error_of([] { load_material_file("/nonexistent/m.json"); }).find("/nonexistent/m.json: cannot open"), std::string::npos);
+  EXPECT_NE(error_of([] { load_material_file("/nonexistent/m.json"); }).find("/nonexistent/m.json: no such material file"), std::string::npos);
   const std::string path = testing::TempDir() + "broken.json";
   std::ofstream(path) << "{\"roughness\": 0.2,\n";
   const std::string e = error_of([&] { load_material_file(path); });

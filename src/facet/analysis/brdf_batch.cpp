@@ -196,6 +196,8 @@ int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream
   bool have_header = false;
   while (std::getline(in, line)) {
     ++line_no;
+    // A UTF-8 byte-order mark (as spreadsheet programs write) before the header is not a column.
+    if (line_no == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
     if (is_blank(line)) continue;
     if (!have_header) {
       reader.read_header(line, line_no);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -60,14 +61,12 @@ int clamp_index(double x, int n) { return std::clamp(int(std::floor(x)), 0, n - 
 }  // namespace
 
 MerlBrdf MerlBrdf::load(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(fmt::format("{}: no such MERL file", path));
-  const auto size = std::filesystem::file_size(path, ec);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open for reading", path));
+  const std::string bytes = read_input_file(path, "MERL file", 2 * kFileBytes);
+  const size_t size = bytes.size();
   int32_t dims[3] = {0, 0, 0};
-  if (size < sizeof(dims) || !in.read(reinterpret_cast<char*>(dims), sizeof(dims)))
+  if (size < sizeof(dims))
     throw InputError(fmt::format("{}: byte 0: truncated header ({} bytes; a MERL file starts with three int32 dimensions)", path, size));
+  std::memcpy(dims, bytes.data(), sizeof(dims));
   if (dims[0] != kThetaH || dims[1] != kThetaD || dims[2] != kPhiD)
     throw InputError(fmt::format("{}: byte 0: dimensions {} x {} x {}, expected {} x {} x {}", path, dims[0], dims[1], dims[2], kThetaH, kThetaD, kPhiD));
   if (size != kFileBytes)
@@ -75,11 +74,13 @@ MerlBrdf MerlBrdf::load(const std::string& path) {
                                  size < kFileBytes ? "truncated" : "trailing data", kSamples));
   MerlBrdf m;
   m.values_.resize(3 * kSamples);
-  if (!in.read(reinterpret_cast<char*>(m.values_.data()), std::streamsize(m.values_.size() * sizeof(double))))
-    throw InputError(fmt::format("{}: read error", path));
+  std::memcpy(m.values_.data(), bytes.data() + sizeof(dims), m.values_.size() * sizeof(double));
   for (size_t i = 0; i < m.values_.size(); ++i) {
-    if (!std::isfinite(m.values_[i]))
-      throw InputError(fmt::format("{}: byte {}: sample {} of channel {} is NaN or infinite", path, 12 + 8 * i, i % kSamples, "RGB"[i / kSamples]));
+    // Finite after the channel scale and in float, which is how lookups return it.
+    const double scaled = m.values_[i] * kScale[i / kSamples];
+    if (!std::isfinite(m.values_[i]) || !(std::abs(scaled) <= double(std::numeric_limits<float>::max())))
+      throw InputError(fmt::format("{}: byte {}: sample {} of channel {} is NaN, infinite or too large ({:g})", path, 12 + 8 * i,
+                                   i % kSamples, "RGB"[i / kSamples], m.values_[i]));
   }
   for (size_t i = 0; i < kSamples; ++i) m.invalid_ += m.valid(i) ? 0 : 1;
   if (m.invalid_ == kSamples) throw InputError(fmt::format("{}: every sample is negative (not measured)", path));
@@ -174,7 +175,6 @@ Rgb MerlBrdf::eval(Vec3 wo, Vec3 wi) const {
 // cell's centre times its solid angle Ω_cell.
 namespace {
 
-constexpr float kCosineFraction = MerlBrdf::kCosineFraction;
 
 Vec3 reflect_about(Vec3 wo, Vec3 h) { return h * (2 * dot(wo, h)) - wo; }
 

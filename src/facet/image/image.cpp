@@ -98,19 +98,23 @@ void write_pfm(const std::string& path, const Image& img) {
 }
 
 Image read_pfm(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open for reading", path));
+  const std::string bytes = read_input_file(path, "PFM image");
+  std::istringstream in(bytes);
   std::string magic;
   int w = 0, h = 0;
   double scale = 0;
   in >> magic >> w >> h >> scale;
   in.get();
-  if (magic != "PF" || w <= 0 || h <= 0 || w > 65536 || h > 65536 || scale >= 0)
+  if (!in || magic != "PF" || w <= 0 || h <= 0 || w > 65536 || h > 65536 || !(scale < 0))
     throw InputError(fmt::format("{}: not a little-endian RGB PFM file", path));
+  // The header's size is checked against the bytes that follow before anything is allocated.
+  const size_t pixels = size_t(in.tellg());
+  if (bytes.size() - pixels < size_t(w) * size_t(h) * 12)
+    throw InputError(fmt::format("{}: truncated: {} bytes of pixels for {}x{} (needs {})", path, bytes.size() - pixels, w, h, size_t(w) * size_t(h) * 12));
   Image img(w, h);
+  const char* p = bytes.data() + pixels;
   for (int y = h - 1; y >= 0; --y)
-    for (int x = 0; x < w; ++x)
-      if (!in.read(reinterpret_cast<char*>(&img.at(x, y)), 12)) throw InputError(fmt::format("{}: truncated", path));
+    for (int x = 0; x < w; ++x, p += 12) std::memcpy(&img.at(x, y), p, 12);
   return img;
 }
 

@@ -5,22 +5,20 @@
 #include <cmath>
 #include <filesystem>
 #include <cstdio>
+#include <cstring>
+#include <stdexcept>
 #include <fstream>
 #include <iterator>
+#include <map>
 
 #include <ImfArray.h>
+#include <ImfIO.h>
 #include <ImfRgbaFile.h>
 #include <fmt/format.h>
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#include <stb/stb_image.h>
-#pragma GCC diagnostic pop
-
 #include "facet/error.h"
 #include "facet/file.h"
+#include "facet/image/decode.h"
 #include "facet/image/image.h"
 
 namespace facet {
@@ -54,14 +52,14 @@ std::array<float, 4> Texture::lookup(Vec2 uv) const {
   // Texel centres sit at half-integers: x = u·w − ½.
   const float fx = uv.x * float(width) - 0.5f, fy = uv.y * float(height) - 0.5f;
   if (!std::isfinite(fx) || !std::isfinite(fy)) return texel(0, 0);
+  // Far-away coordinates would overflow int; the wrap modes make them periodic or clamped anyway.
+  const auto to_int = [](float v) { return int(std::clamp(v, -1e8f, 1e8f)); };
   if (nearest) {
-    const int x = wrap(int(std::floor(fx + 0.5f)), width, wrap_s), y = wrap(int(std::floor(fy + 0.5f)), height, wrap_t);
+    const int x = wrap(to_int(std::floor(fx + 0.5f)), width, wrap_s), y = wrap(to_int(std::floor(fy + 0.5f)), height, wrap_t);
     return texel(x, y);
   }
   const float x0f = std::floor(fx), y0f = std::floor(fy);
   const float tx = fx - x0f, ty = fy - y0f;
-  // Far-away coordinates would overflow int; the wrap modes make them periodic or clamped anyway.
-  const auto to_int = [](float v) { return int(std::clamp(v, -1e8f, 1e8f)); };
   const int x0 = to_int(x0f), y0 = to_int(y0f);
   const int xa = wrap(x0, width, wrap_s), xb = wrap(x0 + 1, width, wrap_s);
   const int ya = wrap(y0, height, wrap_t), yb = wrap(y0 + 1, height, wrap_t);
@@ -112,18 +110,98 @@ Texture texture_from_pixels(const void* data, int width, int height, int channel
 
 namespace {
 
-void check_size(const std::string& path, int w, int h) {
-  // 1 GiB of float texels is far beyond any environment or texture a scene needs.
-  if (w <= 0 || h <= 0 || double(w) * double(h) * 16.0 > double(1u << 30))
-    throw InputError(fmt::format("{}: image size {}x{} is empty or too large", path, w, h));
+// 1 GiB of float texels is far beyond any environment or texture a scene needs.
+void check_size(const std::string& path, int w, int h) { check_image_size(path, w, h); }
+
+// OpenEXR reads from the bytes facet has already read and checked (read_input_file).
+class MemoryStream : public Imf::IStream {
+ public:
+  MemoryStream(const std::string& bytes, const std::string& name) : Imf::IStream(name.c_str()), bytes_(bytes) {}
+  bool read(char c[], int n) override {
+    if (n < 0 || size_t(n) > bytes_.size() - pos_) throw std::runtime_error("unexpected end of file");
+    std::memcpy(c, bytes_.data() + pos_, size_t(n));
+    pos_ += size_t(n);
+    return pos_ < bytes_.size();
+  }
+  uint64_t tellg() override { return pos_; }
+  void seekg(uint64_t pos) override { pos_ = std::min<uint64_t>(pos, bytes_.size()); }
+
+ private:
+  const std::string& bytes_;
+  size_t pos_ = 0;
+};
+
+// The header's attributes (name, type, int32 size, value), walked before OpenEXR sees them. OpenEXR
+// reads most values by their type, not by the declared size (a chlist up to its terminating
+// name, a box2i as 16 bytes), and allocates what a string or preview declares before reading it;
+// so every declared size must be what the type takes and fit in the file, or the file is refused.
+// Deep and multi-part files are refused too (not images facet reads).
+void check_exr_header(const std::string& path, const std::string& b) {
+  if (b.size() < 8 || std::memcmp(b.data(), "\x76\x2f\x31\x01", 4) != 0)
+    throw InputError(fmt::format("{}: not an OpenEXR file (no magic number)", path));
+  uint32_t version = 0;
+  std::memcpy(&version, b.data() + 4, 4);
+  if ((version & 0xff) != 2) throw InputError(fmt::format("{}: byte 4: OpenEXR version {} (only 2 exists)", path, version & 0xff));
+  if (version & 0x1800) throw InputError(fmt::format("{}: byte 4: deep or multi-part OpenEXR files are not supported", path));
+  static const std::map<std::string, int, std::less<>> kFixed = {
+      {"box2i", 16}, {"box2f", 16}, {"compression", 1}, {"envmap", 1}, {"lineOrder", 1}, {"deepImageState", 1},
+      {"float", 4}, {"double", 8}, {"int", 4}, {"v2i", 8}, {"v2f", 8}, {"v2d", 16}, {"v3i", 12}, {"v3f", 12},
+      {"v3d", 24}, {"m33f", 36}, {"m33d", 72}, {"m44f", 64}, {"m44d", 128}, {"chromaticities", 32},
+      {"keycode", 28}, {"timecode", 8}, {"rational", 8}, {"tiledesc", 9}};
+  size_t pos = 8;
+  const auto bad = [&](size_t at, const std::string& what) {
+    throw InputError(fmt::format("{}: byte {}: {} in the OpenEXR header", path, at, what));
+  };
+  const auto cstring = [&](const char* what) {
+    const size_t end = b.find('\0', pos);
+    if (end == std::string::npos || end - pos > 255) bad(pos, fmt::format("a bad attribute {}", what));
+    std::string s = b.substr(pos, end - pos);
+    pos = end + 1;
+    return s;
+  };
+  for (int n = 0;; ++n) {
+    if (n > 10000) bad(pos, "more than 10000 attributes");
+    const std::string name = cstring("name");
+    if (name.empty()) break;  // the empty name ends the header
+    const std::string type = cstring("type");
+    int32_t size = 0;
+    if (b.size() - pos < 4) bad(pos, "a truncated attribute");
+    std::memcpy(&size, b.data() + pos, 4);
+    pos += 4;
+    const size_t value = pos;
+    if (size < 0 || size_t(size) > b.size() - pos) bad(value - 4, fmt::format("an attribute of {} bytes in a file of {}", size, b.size()));
+    size_t takes = size_t(size);
+    if (const auto it = kFixed.find(type); it != kFixed.end()) {
+      takes = size_t(it->second);
+    } else if (type == "chlist") {  // entries: name, then 16 bytes, up to an empty name
+      size_t q = pos;
+      while (q < pos + size_t(size) && b[q] != '\0') {
+        const size_t end = b.find('\0', q);
+        if (end == std::string::npos) bad(q, "a truncated channel list");
+        q = end + 1 + 16;
+      }
+      takes = q + 1 - pos;
+    } else if (type == "preview") {  // width, height, then 4 bytes a pixel
+      uint32_t wh[2] = {0, 0};
+      if (size >= 8) std::memcpy(wh, b.data() + pos, 8);
+      takes = 8 + 4 * size_t(wh[0]) * size_t(wh[1]);
+    }
+    if (takes != size_t(size))
+      bad(value - 4, fmt::format("attribute '{}' of type {} declares {} bytes but takes {}", printable(name, 40), printable(type, 40), size, takes));
+    pos += size_t(size);
+  }
 }
 
 Texture read_exr(const std::string& path) {
+  const std::string bytes = read_input_file(path, "OpenEXR image");
+  check_exr_header(path, bytes);
   try {
-    Imf::RgbaInputFile file(path.c_str());
+    MemoryStream stream(bytes, path);
+    Imf::RgbaInputFile file(stream);
     const Imath::Box2i dw = file.dataWindow();
-    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
-    check_size(path, w, h);
+    const long long wl = (long long)dw.max.x - dw.min.x + 1, hl = (long long)dw.max.y - dw.min.y + 1;
+    check_image_size(path, wl, hl);
+    const int w = int(wl), h = int(hl);
     Imf::Array2D<Imf::Rgba> px(h, w);
     file.setFrameBuffer(&px[0][0] - dw.min.x - ptrdiff_t(dw.min.y) * w, 1, size_t(w));
     file.readPixels(dw.min.y, dw.max.y);
@@ -151,9 +229,7 @@ Texture read_exr(const std::string& path) {
 // "-Y H +X W", then H scanlines, each flat or in the new run-length encoding (Ward, "Real
 // Pixels", Graphics Gems II; the Radiance file format notes).
 Texture read_hdr(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open for reading", path));
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = read_input_file(path, "Radiance HDR image");
   size_t pos = 0;
   int line_no = 0;
   const auto line = [&]() -> std::string {
@@ -168,13 +244,19 @@ Texture read_hdr(const std::string& path) {
   if (magic.rfind("#?", 0) != 0) throw InputError(fmt::format("{}: line 1: not a Radiance HDR file (no #? signature)", path));
   for (std::string l = line(); !l.empty(); l = line())
     if (l.rfind("FORMAT=", 0) == 0 && l != "FORMAT=32-bit_rle_rgbe")
-      throw InputError(fmt::format("{}: line {}: unsupported {}", path, line_no, l));
+      throw InputError(fmt::format("{}: line {}: unsupported {}", path, line_no, printable(l)));
   const std::string res = line();
   int h = 0, w = 0;
   char extra = 0;
   if (std::sscanf(res.c_str(), "-Y %d +X %d%c", &h, &w, &extra) != 2)
-    throw InputError(fmt::format("{}: line {}: unsupported resolution line '{}' (expected -Y H +X W)", path, line_no, res));
+    throw InputError(fmt::format("{}: line {}: unsupported resolution line '{}' (expected -Y H +X W)", path, line_no, printable(res)));
   check_size(path, w, h);
+  // The smallest a scanline can be: 4 bytes flat per pixel, or, run-length encoded, a 4-byte
+  // marker and 4 channels of runs of at most 127 (2 bytes each). A file shorter than h of them
+  // is truncated: refused before the image is allocated.
+  const double min_line = (w >= 8 && w < 32768) ? 4.0 + 8.0 * std::ceil(w / 127.0) : 4.0 * w;
+  if (double(bytes.size() - pos) < min_line * h)
+    throw InputError(fmt::format("{}: truncated: {} bytes of pixels cannot hold {}x{}", path, bytes.size() - pos, w, h));
   Texture t;
   t.width = w, t.height = h;
   t.texels.resize(size_t(w) * size_t(h) * 4);
@@ -226,7 +308,7 @@ Texture read_hdr(const std::string& path) {
 
 Texture read_image(const std::string& path, bool srgb) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(fmt::format("{}: no such image file", path));
+  if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("{}: no such image file", path));
   const std::string ext = lower_extension(path);
   Texture t;
   if (ext == ".exr") {
@@ -241,16 +323,9 @@ Texture read_image(const std::string& path, bool srgb) {
       t.texels[4 * i] = img.pixels[i].r, t.texels[4 * i + 1] = img.pixels[i].g, t.texels[4 * i + 2] = img.pixels[i].b,
       t.texels[4 * i + 3] = 1;
   } else {
-    int w = 0, h = 0, comp = 0;
-    if (!stbi_info(path.c_str(), &w, &h, &comp))
-      throw InputError(fmt::format("{}: not a readable image ({})", path, stbi_failure_reason()));
-    check_size(path, w, h);
-    {
-      unsigned char* data = stbi_load(path.c_str(), &w, &h, &comp, 0);
-      if (!data) throw InputError(fmt::format("{}: cannot decode the image ({})", path, stbi_failure_reason()));
-      t = texture_from_pixels(data, w, h, comp, 8, srgb);
-      stbi_image_free(data);
-    }
+    const std::string bytes = read_input_file(path, "image");
+    const DecodedImage d = decode_image(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), path);
+    t = texture_from_pixels(d.data.data(), d.width, d.height, d.channels, d.bits, srgb);
   }
   for (float v : t.texels)
     if (!std::isfinite(v)) throw InputError(fmt::format("{}: the image holds NaN or infinite values", path));

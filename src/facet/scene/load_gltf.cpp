@@ -1,7 +1,11 @@
 // facet/scene/load_gltf.cpp — glTF 2.0 (.gltf and .glb) through tinygltf. The mapping of glTF
 // materials onto the Disney parameters is documented in docs/scene-format.md ("glTF"): what is
 // exact, what is approximate, what is ignored.
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
 #include <map>
 
 #include <fmt/format.h>
@@ -14,6 +18,8 @@
 
 #include "facet/bsdf/conversions.h"
 #include "facet/error.h"
+#include "facet/file.h"
+#include "facet/image/decode.h"
 #include "facet/math/numeric.h"
 #include "facet/scene/load.h"
 
@@ -30,6 +36,9 @@ struct GltfLoader {
   std::map<std::pair<int, int>, int> primitive_meshes;  // (mesh, primitive) → Scene::meshes
   bool camera_found = false;
   bool take_camera_and_lights = false;
+  size_t node_visits = 0;
+  static constexpr size_t kMaxAccessorCount = size_t(1) << 26;  // 1 GiB as float4
+  static constexpr size_t kMaxNodeVisits = 1000000;
 
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
     throw InputError(fmt::format("{}: {}: {}", path, where, what));
@@ -43,6 +52,8 @@ struct GltfLoader {
     if (a.sparse.isSparse) fail(at, "sparse accessors are not supported");
     const int n = tinygltf::GetNumComponentsInType(uint32_t(a.type));
     if (n != components) fail(at, fmt::format("expected {} components, found {}", components, n));
+    // Checked before allocating: an accessor without a buffer view holds only its count.
+    if (a.count > kMaxAccessorCount) fail(at, fmt::format("{} elements, more than the {} facet reads", a.count, kMaxAccessorCount));
     std::vector<std::array<float, 4>> out(a.count, std::array<float, 4>{0, 0, 0, 0});
     if (a.bufferView < 0) return out;  // all zeros, as the spec says
     const auto [base, stride] = view(a, at);
@@ -297,6 +308,9 @@ struct GltfLoader {
   void node(int index, const Affine& parent, int depth) {
     if (index < 0 || index >= int(model.nodes.size())) fail("nodes", fmt::format("node {} does not exist", index));
     if (depth > 256) fail(fmt::format("nodes[{}]", index), "the node hierarchy is deeper than 256 (a cycle?)");
+    // Nodes shared at every level of a graph expand exponentially: the visits are counted.
+    if (++node_visits > kMaxNodeVisits)
+      fail(fmt::format("nodes[{}]", index), fmt::format("the node graph expands to more than {} node instances", kMaxNodeVisits));
     const tinygltf::Node& n = model.nodes[size_t(index)];
     const Affine world = parent * local_transform(n);
     if (n.mesh >= 0) {
@@ -347,21 +361,103 @@ struct GltfLoader {
 
 }  // namespace
 
+namespace {
+
+// The deepest nesting of arrays and objects in JSON text (strings skipped): tinygltf parses
+// `extras` and extensions recursively, so a deep file would overflow the stack.
+int json_depth(const char* p, size_t n) {
+  int depth = 0, deepest = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < n; ++i) {
+    const char c = p[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+constexpr int kMaxJsonDepth = 64;
+
+// Every file tinygltf opens (buffers, images) goes through read_input_file: regular files only,
+// size-capped; paths are used as written (tinygltf's default expands them with wordexp).
+bool gltf_file_exists(const std::string& path, void*) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+std::string gltf_expand_path(const std::string& path, void*) { return path; }
+bool gltf_read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+  try {
+    const std::string bytes = read_input_file(path, "glTF resource");
+    out->assign(bytes.begin(), bytes.end());
+    return true;
+  } catch (const InputError& e) {
+    if (err) *err += e.what();
+    return false;
+  }
+}
+bool gltf_write_file(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "facet does not write glTF files";
+  return false;
+}
+
+// Images through facet's decoders (image/decode.h), not tinygltf's stb_image.
+bool gltf_decode_image(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
+                       const unsigned char* bytes, int size, void*) {
+  try {
+    DecodedImage d = decode_image(bytes, size_t(std::max(0, size)), fmt::format("images[{}]", index));
+    image->width = d.width, image->height = d.height, image->component = d.channels, image->bits = d.bits;
+    image->pixel_type = d.bits == 16 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+    image->image = std::move(d.data);
+    return true;
+  } catch (const InputError& e) {
+    if (err) *err += e.what();
+    return false;
+  }
+}
+
+}  // namespace
+
 bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, bool take_camera_and_lights) {
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
+  loader.SetFsCallbacks({gltf_file_exists, gltf_expand_path, gltf_read_file, gltf_write_file, nullptr});
+  loader.SetImageLoader(gltf_decode_image, nullptr);
   std::string err, warn;
-  const bool binary = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 || path.compare(path.size() - 4, 4, ".GLB") == 0);
+  const std::string bytes = read_input_file(path, "glTF file");
+  const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
+  // The JSON part: all of a .gltf, or a .glb's first chunk (12-byte header, 8-byte chunk header).
+  const char* json = bytes.data();
+  size_t json_size = bytes.size();
+  if (binary) {
+    uint32_t chunk = 0;
+    if (bytes.size() >= 20) std::memcpy(&chunk, bytes.data() + 12, 4);
+    json = bytes.data() + std::min<size_t>(20, bytes.size());
+    json_size = std::min<size_t>(chunk, bytes.size() - std::min<size_t>(20, bytes.size()));
+  }
+  if (const int depth = json_depth(json, json_size); depth > kMaxJsonDepth)
+    throw InputError(fmt::format("{}: JSON nested {} deep (at most {})", path, depth, kMaxJsonDepth));
+  if (bytes.size() > std::numeric_limits<unsigned int>::max()) throw InputError(fmt::format("{}: larger than 4 GiB", path));
+  const std::string base_dir = std::filesystem::path(path).parent_path().string();
   bool ok = false;
   try {
-    ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+    ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                              unsigned(bytes.size()), base_dir)
+                : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir);
   } catch (const std::exception& e) {
     err = e.what();
   }
   if (!ok) {
     std::string msg = err.empty() ? "cannot be read as glTF 2.0" : err;
     for (char& c : msg)
-      if (c == '\n') c = ' ';
+      if (static_cast<unsigned char>(c) < 0x20) c = ' ';
     while (!msg.empty() && msg.back() == ' ') msg.pop_back();
     throw InputError(fmt::format("{}: {}", path, msg));
   }

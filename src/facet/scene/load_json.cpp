@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "facet/error.h"
+#include "facet/file.h"
 #include "facet/math/numeric.h"
 #include "facet/scene/load.h"
 
@@ -78,12 +79,9 @@ struct Node {
 };
 
 json parse_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open for reading", path));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  const std::string text = read_input_file(path, "scene file", kMaxTextBytes);
   try {
-    return json::parse(buffer.str());
+    return json::parse(text);
   } catch (const json::exception& e) {
     // "[json.exception.parse_error.101] parse error at line L, column C: ..."; number overflow
     // is an out_of_range exception of the same form.

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "facet/error.h"
+#include "facet/file.h"
 
 namespace facet {
 
@@ -119,13 +120,10 @@ MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& whe
 }
 
 MaterialSpec load_material_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open for reading", path));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  const std::string text = read_input_file(path, "material file", kMaxTextBytes);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(buffer.str());
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // e.what() reads "[json.exception.parse_error.101] parse error at line L, column C: ..."
     std::string msg = e.what();

@@ -159,6 +159,13 @@ void Scene::finalize(const std::string& source) {
   if (!is_finite(c.position) || !is_finite(c.look_at) || !is_finite(c.up) || !(length_squared(c.look_at - c.position) > 0) ||
       !(length_squared(cross(c.look_at - c.position, c.up)) > 0))
     throw InputError(fmt::format("{}: the camera needs distinct position and look_at and an up vector not along the view", source));
+  // Derived quantities too: finite inputs can still overflow (a position of 1e19 squares to inf).
+  {
+    const Camera::Basis b = c.basis(1.0f);
+    if (!is_finite(b.forward) || !is_finite(b.right) || !is_finite(b.up) || !(length_squared(b.right) > 0) ||
+        std::abs(c.position.x) > 1e15f || std::abs(c.position.y) > 1e15f || std::abs(c.position.z) > 1e15f)
+      throw InputError(fmt::format("{}: the camera's position, look_at or up is too large to form a view (|x| ≤ 1e15)", source));
+  }
   if (c.kind == Camera::Kind::perspective && !(c.fov_deg > 0 && c.fov_deg < 180)) throw InputError(fmt::format("{}: camera fov {} is not in (0, 180) degrees", source, c.fov_deg));
   if (c.kind == Camera::Kind::orthographic && !(c.ortho_height > 0 && std::isfinite(c.ortho_height))) throw InputError(fmt::format("{}: orthographic camera height {} is not positive", source, c.ortho_height));
   const Environment& e = environment;

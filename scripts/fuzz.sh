@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses (tests/fuzz/, clang + ASan + UBSan, build/fuzz) and runs them.
+#   scripts/fuzz.sh NAME SECONDS   one harness for SECONDS; its corpus grows in build/fuzz/corpus/NAME
+#                                  and crashes land in build/fuzz/findings/NAME
+#   scripts/fuzz.sh smoke [RUNS]   every harness, RUNS executions each (default 3000) from its seeds
+#                                  (what CI runs: a regression is caught, minutes in total)
+#   scripts/fuzz.sh list           the harness names
+set -euo pipefail
+cd "$(dirname "$0")/.."
+names=(scene_json gltf obj image hdr exr pfm merl csv material render)
+[ "${1:-}" = list ] && { printf '%s\n' "${names[@]}"; exit 0; }
+[ $# -ge 1 ] || { sed -n '2,8p' "$0" >&2; exit 2; }
+
+build=build/fuzz
+if [ ! -f "$build/build.ninja" ]; then
+  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+    -DFACET_FUZZ=ON -DFACET_BUILD_TESTS=OFF -DFACET_BUILD_BENCH=OFF >/dev/null
+fi
+cmake --build "$build" --parallel "$(nproc)" >/dev/null
+
+# Seeds: generated ones, the repository's scenes, and small files from ../shared/data where present.
+seeds=$build/seeds
+rm -rf "$seeds"
+/usr/bin/python3 tests/fuzz/make_seeds.py "$seeds"
+cp scenes/*.json "$seeds/scene_json/"
+cp scenes/*.json "$seeds/render/"
+if [ -d ../shared/data ]; then
+  find ../shared/data -name '*.glb' -size -1024k -exec cp {} "$seeds/gltf/" \;
+  find ../shared/data -name '*.gltf' -size -256k -exec cp {} "$seeds/gltf/" \;
+  find ../shared/data \( -name '*.png' -o -name '*.jpg' -o -name '*.jpeg' \) -size -128k -exec cp {} "$seeds/image/" \;
+fi
+mkdir -p "$seeds/exr"
+ASAN_OPTIONS=detect_leaks=0 "$build/facet" render --width 6 --height 4 --spp 1 -o "$seeds/exr/small.exr" >/dev/null 2>&1
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:allocator_may_return_null=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+flags_for() {
+  case $1 in
+    scene_json|gltf|material|render) echo "-dict=tests/fuzz/json.dict" ;;
+    obj) echo "-dict=tests/fuzz/obj.dict" ;;
+  esac
+}
+max_len_for() {
+  case $1 in gltf|image) echo 1048576 ;; *) echo 65536 ;; esac
+}
+
+run() {  # name, extra libFuzzer flags...
+  local name=$1; shift
+  mkdir -p "$build/corpus/$name" "$build/findings/$name"
+  "$build/tests/fuzz/fuzz_$name" -rss_limit_mb=2048 -timeout=10 -max_len="$(max_len_for "$name")" \
+    -artifact_prefix="$build/findings/$name/" -print_final_stats=1 $(flags_for "$name") "$@" \
+    "$build/corpus/$name" "$seeds/$name"
+}
+
+if [ "$1" = smoke ]; then
+  runs=${2:-3000}
+  for n in "${names[@]}"; do
+    printf 'fuzz smoke %-11s ' "$n"
+    start=$SECONDS
+    n_runs=$runs
+    [ "$n" = merl ] && n_runs=$((runs / 20 + 1))  # a whole table per overlaid input: 0.2 s each
+    if ! out=$(run "$n" -runs="$n_runs" 2>&1); then
+      echo "FAILED"; echo "$out" | tail -40; exit 1
+    fi
+    printf '%s executions in %d s: ok\n' "$(echo "$out" | sed -n 's/^stat::number_of_executed_units: *//p')" $((SECONDS - start))
+  done
+  exit 0
+fi
+name=$1 seconds=${2:?seconds}
+[[ " ${names[*]} " == *" $name "* ]] || { echo "scripts/fuzz.sh: unknown harness '$name' (scripts/fuzz.sh list)" >&2; exit 2; }
+run "$name" -max_total_time="$seconds"

@@ -1,0 +1,175 @@
+// facet/image/decode.cpp — see decode.h. Both libraries report errors through a callback that must
+// not return; each decoder below longjmps back to its own setjmp, in a function that holds no
+// object with a destructor (so the jump skips none), then throws.
+#include "facet/image/decode.h"
+
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+
+#include <fmt/format.h>
+#include <jpeglib.h>
+#include <png.h>
+
+#include "facet/error.h"
+
+namespace facet {
+
+void check_image_size(const std::string& name, long long width, long long height) {
+  if (width <= 0 || height <= 0 || width > 65536 || height > 65536 || size_t(width) * size_t(height) > kMaxImagePixels)
+    throw InputError(fmt::format("{}: image size {}x{} is empty or too large (at most {} pixels)", name, width, height, kMaxImagePixels));
+}
+
+namespace {
+
+// ---- PNG ---------------------------------------------------------------------------------------
+
+struct PngSource {
+  const uint8_t* bytes;
+  size_t size, pos;
+  char message[200];
+};
+
+void png_read_memory(png_structp png, png_bytep out, png_size_t n) {
+  auto* s = static_cast<PngSource*>(png_get_io_ptr(png));
+  if (n > s->size - s->pos) png_error(png, "truncated file");
+  std::memcpy(out, s->bytes + s->pos, n);
+  s->pos += n;
+}
+
+[[noreturn]] void png_on_error(png_structp png, png_const_charp message) {
+  auto* s = static_cast<PngSource*>(png_get_error_ptr(png));
+  std::snprintf(s->message, sizeof s->message, "%s", message);
+  png_longjmp(png, 1);
+}
+
+void png_on_warning(png_structp, png_const_charp) {}
+
+// Returns false with source->message set on a decoding error; throws for a size beyond the limit
+// only before libpng holds any state it would leak (the size check runs between the two phases).
+bool decode_png(PngSource* source, DecodedImage* out, const std::string* name) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, source, png_on_error, png_on_warning);
+  if (!png) return std::snprintf(source->message, sizeof source->message, "out of memory"), false;
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_read_struct(&png, nullptr, nullptr);
+    return std::snprintf(source->message, sizeof source->message, "out of memory"), false;
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return false;
+  }
+  png_set_read_fn(png, source, png_read_memory);
+  png_set_user_limits(png, 65536, 65536);
+  png_read_info(png, info);
+  const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+  if (w == 0 || h == 0 || size_t(w) * size_t(h) > kMaxImagePixels) {
+    std::snprintf(source->message, sizeof source->message, "image size %ux%u is empty or too large (at most %zu pixels)",
+                  unsigned(w), unsigned(h), kMaxImagePixels);
+    png_destroy_read_struct(&png, &info, nullptr);
+    return false;
+  }
+  png_set_expand(png);  // palette → RGB, grey below 8 bits → 8, tRNS → alpha
+  if (png_get_bit_depth(png, info) == 16) png_set_swap(png);  // PNG is big-endian
+  const int passes = png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  out->width = int(w), out->height = int(h);
+  out->channels = png_get_channels(png, info);
+  out->bits = png_get_bit_depth(png, info);
+  const size_t row = png_get_rowbytes(png, info);
+  if (out->channels < 1 || out->channels > 4 || (out->bits != 8 && out->bits != 16) ||
+      row != size_t(w) * size_t(out->channels) * size_t(out->bits / 8))
+    png_error(png, "unsupported pixel layout");
+  out->data.assign(row * h, 0);
+  for (int pass = 0; pass < passes; ++pass)
+    for (png_uint_32 y = 0; y < h; ++y) png_read_row(png, out->data.data() + row * y, nullptr);
+  png_destroy_read_struct(&png, &info, nullptr);
+  (void)name;
+  return true;
+}
+
+// ---- JPEG --------------------------------------------------------------------------------------
+
+struct JpegError {
+  jpeg_error_mgr manager;
+  std::jmp_buf jump;
+  char message[JMSG_LENGTH_MAX];
+};
+
+[[noreturn]] void jpeg_on_error(j_common_ptr c) {
+  auto* e = reinterpret_cast<JpegError*>(c->err);
+  (*c->err->format_message)(c, e->message);
+  std::longjmp(e->jump, 1);
+}
+
+void jpeg_on_message(j_common_ptr, int) {}
+
+// A progressive JPEG may hold thousands of tiny scans, each costing a pass over the whole image:
+// more than 1000 is refused (libjpeg-turbo's own fuzzers stop at 500).
+void jpeg_on_progress(j_common_ptr c) {
+  if (c->is_decompressor && reinterpret_cast<j_decompress_ptr>(c)->input_scan_number > 1000) {
+    auto* e = reinterpret_cast<JpegError*>(c->err);
+    std::snprintf(e->message, sizeof e->message, "more than 1000 progressive scans");
+    std::longjmp(e->jump, 1);
+  }
+}
+
+bool decode_jpeg(const uint8_t* bytes, size_t size, DecodedImage* out, JpegError* err) {
+  jpeg_decompress_struct cinfo;
+  cinfo.err = jpeg_std_error(&err->manager);
+  err->manager.error_exit = jpeg_on_error;
+  err->manager.emit_message = jpeg_on_message;
+  jpeg_progress_mgr progress{};
+  progress.progress_monitor = jpeg_on_progress;
+  if (setjmp(err->jump)) {
+    jpeg_destroy_decompress(&cinfo);
+    return false;
+  }
+  jpeg_create_decompress(&cinfo);
+  cinfo.progress = &progress;
+  cinfo.mem->max_memory_to_use = long(512) << 20;
+  jpeg_mem_src(&cinfo, bytes, static_cast<unsigned long>(size));
+  jpeg_read_header(&cinfo, TRUE);
+  if (cinfo.image_width == 0 || cinfo.image_height == 0 || size_t(cinfo.image_width) * cinfo.image_height > kMaxImagePixels) {
+    std::snprintf(err->message, sizeof err->message, "image size %ux%u is empty or too large (at most %zu pixels)",
+                  unsigned(cinfo.image_width), unsigned(cinfo.image_height), kMaxImagePixels);
+    jpeg_destroy_decompress(&cinfo);
+    return false;
+  }
+  if (cinfo.jpeg_color_space == JCS_CMYK || cinfo.jpeg_color_space == JCS_YCCK) {
+    std::snprintf(err->message, sizeof err->message, "CMYK JPEG images are not supported");
+    jpeg_destroy_decompress(&cinfo);
+    return false;
+  }
+  cinfo.out_color_space = cinfo.num_components == 1 ? JCS_GRAYSCALE : JCS_RGB;
+  jpeg_start_decompress(&cinfo);
+  out->width = int(cinfo.output_width), out->height = int(cinfo.output_height);
+  out->channels = cinfo.output_components, out->bits = 8;
+  const size_t row = size_t(out->width) * size_t(out->channels);
+  out->data.assign(row * size_t(out->height), 0);
+  while (cinfo.output_scanline < cinfo.output_height) {
+    JSAMPROW line = out->data.data() + row * cinfo.output_scanline;
+    if (jpeg_read_scanlines(&cinfo, &line, 1) != 1) break;  // a suspending source cannot occur in memory
+  }
+  jpeg_destroy_decompress(&cinfo);  // not finish: trailing bytes after the image do not matter
+  return true;
+}
+
+}  // namespace
+
+DecodedImage decode_image(const uint8_t* bytes, size_t size, const std::string& name) {
+  static constexpr uint8_t kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  DecodedImage out;
+  if (size >= 8 && std::memcmp(bytes, kPng, 8) == 0) {
+    PngSource source{bytes, size, 0, {}};
+    if (!decode_png(&source, &out, &name)) throw InputError(fmt::format("{}: PNG: {}", name, printable(source.message)));
+  } else if (size >= 3 && bytes[0] == 0xff && bytes[1] == 0xd8 && bytes[2] == 0xff) {
+    JpegError err{};
+    if (!decode_jpeg(bytes, size, &out, &err)) throw InputError(fmt::format("{}: JPEG: {}", name, printable(err.message)));
+  } else {
+    throw InputError(fmt::format("{}: not a PNG or JPEG image (unknown signature)", name));
+  }
+  return out;
+}
+
+}  // namespace facet
