@@ -11,6 +11,7 @@ names=(scene_json gltf obj image hdr exr pfm merl csv material render)
 [ "${1:-}" = list ] && { printf '%s\n' "${names[@]}"; exit 0; }
 [ $# -ge 1 ] || { sed -n '2,8p' "$0" >&2; exit 2; }
 
+bash scripts/setup.sh fuzz
 build=build/fuzz
 if [ ! -f "$build/build.ninja" ]; then
   cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
@@ -30,7 +31,8 @@ if [ -d ../shared/data ]; then
   find ../shared/data \( -name '*.png' -o -name '*.jpg' -o -name '*.jpeg' \) -size -128k -exec cp {} "$seeds/image/" \;
 fi
 mkdir -p "$seeds/exr"
-ASAN_OPTIONS=detect_leaks=0 "$build/facet" render --width 6 --height 4 --spp 1 -o "$seeds/exr/small.exr" >/dev/null 2>&1
+ASAN_OPTIONS=detect_leaks=0 "$build/facet" render --width 6 --height 4 --spp 1 -o "$seeds/exr/small.exr" >/dev/null 2>&1 \
+  || echo "scripts/fuzz.sh: could not render the EXR seed" >&2
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

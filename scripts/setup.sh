@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages facet needs to build, test and benchmark. Idempotent: when every
 # package is already installed it only asks dpkg and returns (well under a second).
+#   scripts/setup.sh        the build, the tests and the benchmarks
+#   scripts/setup.sh fuzz   and clang with libFuzzer (tests/fuzz, scripts/fuzz.sh)
 set -euo pipefail
 
 packages=(
@@ -12,6 +14,10 @@ packages=(
   libceres-dev                                # facet fit: Ceres Solver
   python3                                       # the independent reference and CLI tests
 )
+
+if [ "${1:-}" = fuzz ]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -41,6 +41,7 @@ facet_test(lights_test render/lights_test.cpp)
 facet_test(integrator_test render/integrator_test.cpp)
 facet_test(load_test scene/load_test.cpp)
 facet_test(gltf_test scene/gltf_test.cpp)
+facet_test(hostile_input_test scene/hostile_input_test.cpp)
 
 # The command-line tool, end to end, and the comparison with the independent Python
 # implementation of the Disney notes (tests/reference/disney_reference.py).

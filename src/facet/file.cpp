@@ -1,12 +1,15 @@
 // facet/file.cpp — see file.h.
 #include "facet/file.h"
 
+#include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -49,19 +52,66 @@ std::string read_input_file(const std::string& path, std::string_view what, size
   return bytes;
 }
 
+namespace {
+
+// ".NAME.facet-tmp-PID-N" beside the target: hidden, and named after the process that wrote it.
+std::string temp_prefix(const std::filesystem::path& target) {
+  return fmt::format(".{}.facet-tmp-", target.filename().string());
+}
+
+// Temporaries a killed run left behind (their process is gone) are removed.
+void remove_stale_temporaries(const std::filesystem::path& target) {
+  std::error_code ec;
+  const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  const std::string prefix = temp_prefix(target);
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    if (pid > 0 && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove(it->path(), ec);
+  }
+}
+
+}  // namespace
+
+// The target: a symlink is written through (its target is replaced, the link stays); an existing
+// file that is not regular (a device, a FIFO, a directory) is refused; an existing file keeps
+// its permissions. The bytes go to a temporary beside the target, then rename() makes them
+// appear at once.
 void write_file_atomic(const std::string& path, std::string_view bytes) {
-  const std::string tmp = fmt::format("{}.tmp-{}", path, static_cast<long>(getpid()));
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw InputError(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
-  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  const int err = errno;
-  if (std::fclose(f) != 0 || !ok) {
-    std::remove(tmp.c_str());
+  std::error_code ec;
+  std::filesystem::path target(path);
+  if (std::filesystem::is_symlink(target, ec)) {
+    const std::filesystem::path resolved = std::filesystem::weakly_canonical(target, ec);
+    if (ec) throw InputError(fmt::format("{}: cannot resolve the symbolic link: {}", path, ec.message()));
+    target = resolved;
+  }
+  struct stat st {};
+  const bool exists = ::stat(target.c_str(), &st) == 0;
+  if (exists && !S_ISREG(st.st_mode))
+    throw InputError(fmt::format("{}: not a regular file (a device, FIFO or directory): facet writes only regular files", path));
+  remove_stale_temporaries(target);
+  static std::atomic<long> counter{0};
+  const std::filesystem::path tmp = target.parent_path() /
+      fmt::format("{}{}-{}", temp_prefix(target), static_cast<long>(getpid()), counter++);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) throw InputError(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
+  bool ok = !exists || ::fchmod(fd, st.st_mode & 07777) == 0;
+  int err = ok ? 0 : errno;
+  for (size_t done = 0; ok && done < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) ok = false, err = errno;
+    else done += size_t(n);
+  }
+  if (::close(fd) != 0 && ok) ok = false, err = errno;
+  if (!ok) {
+    ::unlink(tmp.c_str());
     throw InputError(fmt::format("{}: write failed: {}", path, std::strerror(err)));
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
     const int rerr = errno;
-    std::remove(tmp.c_str());
+    ::unlink(tmp.c_str());
     throw InputError(fmt::format("{}: cannot replace: {}", path, std::strerror(rerr)));
   }
 }

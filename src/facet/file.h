@@ -1,8 +1,11 @@
 // facet/file.h — whole-file output that is never half-written.
 //
-//   write_file_atomic(path, bytes)   writes to "<path>.tmp-<pid>" then renames it over path, so a
-//                                    reader sees the old file or the complete new one; throws
-//                                    InputError naming the path when it cannot
+//   write_file_atomic(path, bytes)   writes to ".<name>.facet-tmp-<pid>-<n>" beside the target, then
+//                                    renames it over the target, so a reader sees the old file or
+//                                    the complete new one. A symlink is written through; a target
+//                                    that exists and is not a regular file is refused; an existing
+//                                    file keeps its mode; temporaries of runs that were killed are
+//                                    removed. Throws InputError naming the path when it cannot
 //   lower_extension(path)            ".png" for "a/B.PNG": the extension, lower case, with its dot
 //   read_input_file(path, what, max) the bytes of an input file: only a regular file is opened
 //                                    (O_NONBLOCK, so a FIFO never blocks; fstat confirms it), and

@@ -82,6 +82,11 @@ TEST(Merl, MalformedFilesAreRefusedWithOneLineNamingTheFile) {
   std::string nan = good;
   const double q = std::nan("");
   std::memcpy(nan.data() + 12 + 8 * 1000, &q, 8);
+  // Finite as a double, infinite as the float a lookup returns after the channel scale (issue 18:
+  // `brdf eval` printed inf).
+  std::string huge = good;
+  const double big = 1e300;
+  std::memcpy(huge.data() + 12 + 8 * 2000, &big, 8);
   std::string all_negative = good;
   for (size_t i = 12; i + 8 <= all_negative.size(); i += 8) {
     const double m1 = -1;
@@ -98,6 +103,7 @@ TEST(Merl, MalformedFilesAreRefusedWithOneLineNamingTheFile) {
       {"oversized", good + std::string(8, '\0'), "trailing data"},
       {"wrong dims", wrong_dims, "dimensions 91 x 90 x 180"},
       {"NaN", nan, "NaN"},
+      {"too large for float", huge, "too large (1e+300)"},
       {"all negative", all_negative, "not measured"},
   };
   const std::string path = testing::TempDir() + "facet-bad.binary";

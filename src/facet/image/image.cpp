@@ -11,6 +11,7 @@
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfIO.h>
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
 #include <fmt/format.h>
@@ -46,7 +47,29 @@ double srgb_from_linear(double x) {
   return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
 }
 
-void write_png(const std::string& path, const Image& img, float exposure, ToneMap tm) {
+namespace {
+
+// CRC-32 of PNG chunks (ISO 3309, the table-less bitwise form: text chunks are tiny).
+uint32_t png_crc(const std::string& bytes) {
+  uint32_t c = 0xffffffffu;
+  for (unsigned char b : bytes) {
+    c ^= b;
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
+  }
+  return c ^ 0xffffffffu;
+}
+
+std::string png_chunk(const char* type, const std::string& data) {
+  const auto be32 = [](uint32_t v) {
+    return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+  };
+  const std::string body = std::string(type, 4) + data;
+  return be32(uint32_t(data.size())) + body + be32(png_crc(body));
+}
+
+}  // namespace
+
+void write_png(const std::string& path, const Image& img, float exposure, ToneMap tm, const Metadata& text) {
   const float gain = std::exp2(exposure);
   std::vector<unsigned char> bytes(size_t(img.width) * img.height * 3);
   for (size_t i = 0; i < img.pixels.size(); ++i) {
@@ -58,11 +81,38 @@ void write_png(const std::string& path, const Image& img, float exposure, ToneMa
   auto sink = [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size); };
   if (!stbi_write_png_to_func(sink, &png, img.width, img.height, 3, bytes.data(), img.width * 3))
     throw InputError(fmt::format("{}: PNG encoding failed", path));
+  // tEXt chunks (keyword, NUL, Latin-1 text) right after the 33-byte signature and IHDR.
+  std::string chunks;
+  for (const auto& [key, value] : text) chunks += png_chunk("tEXt", key.substr(0, 79) + std::string(1, '\0') + value);
+  png.insert(33, chunks);
   write_file_atomic(path, png);
 }
 
+namespace {
+
+// OpenEXR writes here, seeking back to fill in its offset table; the bytes then go out through
+// write_file_atomic like every other output.
+class MemoryOStream : public Imf::OStream {
+ public:
+  explicit MemoryOStream(const char* name) : Imf::OStream(name) {}
+  void write(const char c[], int n) override {
+    if (pos_ + size_t(n) > bytes_.size()) bytes_.resize(pos_ + size_t(n));
+    std::memcpy(bytes_.data() + pos_, c, size_t(n));
+    pos_ += size_t(n);
+  }
+  uint64_t tellp() override { return pos_; }
+  void seekp(uint64_t pos) override { pos_ = size_t(pos); }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+  size_t pos_ = 0;
+};
+
+}  // namespace
+
 void write_exr(const std::string& path, const Image& img, const Metadata& meta) {
-  const std::string tmp = fmt::format("{}.tmp-{}.exr", path, static_cast<long>(getpid()));
+  MemoryOStream stream(path.c_str());
   try {
     Imf::Header header(img.width, img.height);
     for (const char* ch : {"R", "G", "B"}) header.channels().insert(ch, Imf::Channel(Imf::FLOAT));
@@ -73,17 +123,13 @@ void write_exr(const std::string& path, const Image& img, const Metadata& meta) 
     fb.insert("R", Imf::Slice(Imf::FLOAT, base + offsetof(Rgb, r), xs, ys));
     fb.insert("G", Imf::Slice(Imf::FLOAT, base + offsetof(Rgb, g), xs, ys));
     fb.insert("B", Imf::Slice(Imf::FLOAT, base + offsetof(Rgb, b), xs, ys));
-    Imf::OutputFile file(tmp.c_str(), header);
+    Imf::OutputFile file(stream, header);
     file.setFrameBuffer(fb);
     file.writePixels(img.height);
   } catch (const std::exception& e) {
-    std::remove(tmp.c_str());
     throw InputError(fmt::format("{}: cannot write EXR: {}", path, e.what()));
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(fmt::format("{}: cannot write (rename failed)", path));
-  }
+  write_file_atomic(path, stream.bytes());
 }
 
 // PFM: "PF", width height, scale (negative: little-endian), then rows bottom to top.

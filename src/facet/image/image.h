@@ -30,12 +30,14 @@ struct Image {
 
 enum class ToneMap { none, clamp, neutral };
 
+using Metadata = std::vector<std::pair<std::string, std::string>>;
+
 Rgb tone_map(Rgb c, ToneMap mode);
 double srgb_from_linear(double x);
 
-using Metadata = std::vector<std::pair<std::string, std::string>>;
-
-void write_png(const std::string& path, const Image& img, float exposure = 0.0f, ToneMap tm = ToneMap::neutral);
+// `text`: tEXt chunks (facet:runId pairs a PNG with the EXR written beside it).
+void write_png(const std::string& path, const Image& img, float exposure = 0.0f, ToneMap tm = ToneMap::neutral,
+               const Metadata& text = {});
 void write_exr(const std::string& path, const Image& img, const Metadata& meta = {});
 void write_pfm(const std::string& path, const Image& img);
 Image read_pfm(const std::string& path);

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -49,6 +50,8 @@ PreparedRender prepare(const RenderJob& job) {
     env.rotation_deg = *job.env_rotation;
   }
 
+  if (!(std::abs(job.exposure) <= 20)) throw InputError(fmt::format("--exposure: {} is not a finite number in [-20, 20]", job.exposure));
+  if (!(job.film_limit_bytes >= 0)) throw InputError("--film-limit-gb: must be a number ≥ 0");
   RenderSettings& st = p.settings;
   st = job.settings;
   st.width = job.width.value_or(hints.width > 0 ? hints.width : 800);
@@ -72,7 +75,11 @@ RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
   const Image img = render(p.scene, p.settings, &r.stats);
   if (r.stats.spp == 0) return r;  // cancelled before the first pass: nothing to write
   const RenderSettings& st = p.settings;
-  const Metadata meta = {{"facet:spp", std::to_string(r.stats.spp)},
+  // One id for the files of one run: the PNG, written last, carries the id of the EXR beside it,
+  // so a reader can tell a matched pair from one a killed run left half-replaced.
+  const std::string run_id = fmt::format("{}-{}", static_cast<long long>(std::time(nullptr)), static_cast<long>(getpid()));
+  const Metadata meta = {{"facet:runId", run_id},
+                         {"facet:spp", std::to_string(r.stats.spp)},
                          {"facet:sppRequested", std::to_string(st.spp)},
                          {"facet:seed", std::to_string(st.seed)},
                          {"facet:maxDepth", std::to_string(st.max_depth)},
@@ -85,7 +92,7 @@ RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
   if (ext == ".png") {
     const std::string exr = job.out.substr(0, job.out.size() - 4) + ".exr";
     write_exr(exr, img, meta);
-    write_png(job.out, img, job.exposure, job.tonemap);
+    write_png(job.out, img, job.exposure, job.tonemap, {{"facet:runId", run_id}});
     r.written = {job.out, exr};
   } else if (ext == ".exr") {
     write_exr(job.out, img, meta);

@@ -37,7 +37,11 @@ struct GltfLoader {
   bool camera_found = false;
   bool take_camera_and_lights = false;
   size_t node_visits = 0;
-  static constexpr size_t kMaxAccessorCount = size_t(1) << 26;  // 1 GiB as float4
+  // Limits that bound memory before it is allocated: one accessor, and all accessors of a file
+  // (256 MiB and 1 GiB as float4; a mesh's vertices take as much again).
+  static constexpr size_t kMaxAccessorCount = size_t(1) << 24;
+  static constexpr size_t kMaxElementsRead = size_t(1) << 26;
+  mutable size_t elements_read = 0;
   static constexpr size_t kMaxNodeVisits = 1000000;
 
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
@@ -54,6 +58,8 @@ struct GltfLoader {
     if (n != components) fail(at, fmt::format("expected {} components, found {}", components, n));
     // Checked before allocating: an accessor without a buffer view holds only its count.
     if (a.count > kMaxAccessorCount) fail(at, fmt::format("{} elements, more than the {} facet reads", a.count, kMaxAccessorCount));
+    if ((elements_read += a.count) > kMaxElementsRead)
+      fail(at, fmt::format("the file's accessors hold more than {} elements together", kMaxElementsRead));
     std::vector<std::array<float, 4>> out(a.count, std::array<float, 4>{0, 0, 0, 0});
     if (a.bufferView < 0) return out;  // all zeros, as the spec says
     const auto [base, stride] = view(a, at);

@@ -1,0 +1,63 @@
+#!/usr/bin/python3
+"""Writes the hostile-input regression files of tests/data/fuzz/ (the findings of issue 18 and
+of facet's own fuzzing), each listed in expected.txt with the one-line error it must get.
+Deterministic; run from this folder: /usr/bin/python3 make_regressions.py
+"""
+import base64, json, struct, zlib
+
+
+def w(name, data):
+    with open(name, "wb") as f:
+        f.write(data if isinstance(data, bytes) else data.encode())
+
+
+def chunk(t, b):
+    return struct.pack(">I", len(b)) + t + b + struct.pack(">I", zlib.crc32(t + b) & 0xffffffff)
+
+
+TRI = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+       "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+       "accessors": [{"componentType": 5126, "count": 3, "type": "VEC3"}]}
+
+# glTF: `extras` nested 20 000 deep (tinygltf's recursive value parser overflowed the stack).
+w("gltf_deep_extras.gltf", '{"asset": {"version": "2.0"}, "extras": ' + "[" * 20000 + "]" * 20000 + "}")
+# glTF: an accessor of 3·2^23 elements with no buffer view (1.5 GB of zeros).
+g = json.loads(json.dumps(TRI)); g["accessors"][0]["count"] = 3 * 2 ** 23
+w("gltf_accessor_huge.gltf", json.dumps(g))
+# glTF: a node graph shared at every level, depth 30 (2^30 instances).
+g = json.loads(json.dumps(TRI)); g["nodes"] = [{"children": [i + 1, i + 1]} for i in range(30)] + [{"mesh": 0}]
+w("gltf_node_dag.gltf", json.dumps(g))
+# glTF: a PNG whose header claims 16384 × 16384 (5 GB of texels).
+big = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 16384, 16384, 8, 2, 0, 0, 0)) + chunk(b"IDAT", zlib.compress(b"\0" * 100)) + chunk(b"IEND", b"")
+g = json.loads(json.dumps(TRI))
+g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(big).decode()}]
+g["textures"] = [{"source": 0}]
+g["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+g["meshes"][0]["primitives"][0]["material"] = 0
+w("gltf_image_huge.gltf", json.dumps(g))
+# A truncated PNG (IHDR then nothing) and a JPEG whose Huffman table counts sum past 256 (stb_image
+# wrote out of bounds on this).
+w("png_truncated.png", b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 4, 4, 8, 2, 0, 0, 0)))
+dht = b"\x00" + bytes([255] * 16)  # class 0, id 0; 16 counts of 255 = 4080 codes
+w("jpeg_bad_huffman.jpg", b"\xff\xd8" + b"\xff\xc4" + struct.pack(">H", 2 + len(dht)) + dht + b"\xff\xd9")
+# Camera: finite components whose squared length overflows float.
+w("camera_1e19.json", json.dumps({"camera": {"position": [1.9e19, 0, 0], "lookAt": [0, 0, 0]},
+                                  "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}]}))
+# PFM and HDR headers claiming 16384² and 8192² over a few bytes.
+w("pfm_huge.pfm", b"PF\n16384 16384\n-1.0\n" + b"\0" * 24)
+w("hdr_huge.hdr", b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 8192 +X 8192\n" + b"\2\2\x20\0" + b"\x80\x01")
+# HDR: a resolution line with control bytes (the message quoted them raw, over several lines).
+w("hdr_control_chars.hdr", b"#?RADIANCE\n\n\rY 3 +X\x0f\x006\n" + b"\0" * 40)
+# EXR: a string attribute declaring 2 GiB in a tiny file.
+exr = b"\x76\x2f\x31\x01\x02\x00\x00\x00" + b"comments\0string\0" + struct.pack("<i", 0x7fffffff) + b"abc"
+w("exr_huge_string.exr", exr)
+# OBJ: exponents that overflow (signed overflow in tinyobjloader), and a joint id of 1e30 (a
+# float → int conversion out of range); facet's reader refuses the first and ignores vw lines.
+w("obj_huge_exponent.obj", "v 1e99999999999 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+w("obj_joint_id.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvw 1 1e30 0.5\n")
+w("obj_index_overflow.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -99999999999999999999\n")
+# EXR: a channel list declaring 52 bytes that takes 55 (OpenEXR reads by type, so its walk and the
+# declared sizes part ways; a later string then allocated 1.7 GB: a 14 s timeout in fuzzing).
+chl = b"".join(c + b"\0" + struct.pack("<iBBBBii", 1, 0, 0, 0, 0, 1, 1) for c in (b"B", b"G", b"R")) + b"\0"
+w("exr_chlist_mismatch.exr", b"\x76\x2f\x31\x01\x02\x00\x00\x00" + b"channels\0chlist\0" + struct.pack("<i", 52) + chl +
+  b"comments\0string\0" + struct.pack("<i", 0x653f0001) + b"x" * 64)
