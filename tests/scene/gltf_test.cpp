@@ -183,11 +183,15 @@ TEST(Gltf, MalformedFilesGiveOneLineErrors) {
       {"index past the vertices", [](json& g) { g["accessors"][0]["count"] = 2; g["accessors"][1]["count"] = 2; g["accessors"][2]["count"] = 2; }, "past the 2 vertices"},
       {"missing material", [](json& g) { g["meshes"][0]["primitives"][0]["material"] = 7; }, "material"},
       {"missing node", [](json& g) { g["scenes"][0]["nodes"] = {9}; }, "node"},
-      {"missing image file", [](json& g) { g["images"][0]["uri"] = "nope.png"; }, "nope.png"},
+      {"missing image file", [](json& g) { g["images"][0]["uri"] = "nope.png"; }, "no such file: "},
       {"bad version", [](json& g) { g["asset"]["version"] = 2; }, ""},
       {"cycle", [](json& g) { g["nodes"][1]["children"] = {0}; }, ""},
       {"no position", [](json& g) { g["meshes"][0]["primitives"][0]["attributes"].erase("POSITION"); }, "POSITION"},
       {"out of range factor", [](json& g) { g["materials"][0]["pbrMetallicRoughness"]["metallicFactor"] = 3; }, "metallicFactor"},
+      {"required extension", [](json& g) {
+         g["extensionsUsed"] = {"KHR_materials_pbrSpecularGlossiness"};
+         g["extensionsRequired"] = {"KHR_materials_pbrSpecularGlossiness"};
+       }, "extensionsRequired: KHR_materials_pbrSpecularGlossiness is not implemented"},
   };
   for (const Case& c : cases) {
     json g = feature_gltf();
@@ -214,6 +218,24 @@ TEST(Gltf, MalformedFilesGiveOneLineErrors) {
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
+  }
+}
+
+// A required extension facet implements is loaded; UnlitTest (which requires KHR_materials_unlit)
+// is refused rather than rendered shaded.
+TEST(Gltf, RequiredExtensionsAreHonoured) {
+  const std::string d = test::temp_dir("gltf-required");
+  json g = feature_gltf();
+  g["extensionsUsed"] = {"KHR_materials_emissive_strength"};
+  g["extensionsRequired"] = {"KHR_materials_emissive_strength"};
+  EXPECT_NO_THROW(load_scene(write_gltf(d, g)));
+  const std::string data = test::shared_data();
+  if (data.empty()) return;
+  try {
+    load_scene(data + "/gltf/UnlitTest/UnlitTest.gltf");
+    ADD_FAILURE() << "UnlitTest was not refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("KHR_materials_unlit"), std::string::npos) << e.what();
   }
 }
 

@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <string_view>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wconversion"
@@ -148,7 +150,15 @@ struct GltfLoader {
     if (t.source < 0 || t.source >= int(model.images.size())) fail(where, fmt::format("texture {} has no image", index));
     const tinygltf::Image& img = model.images[size_t(t.source)];
     const std::string at = fmt::format("images[{}] ('{}')", t.source, img.name.empty() ? img.uri : img.name);
-    if (img.width <= 0 || img.height <= 0 || img.image.empty()) fail(at, "the image could not be decoded");
+    if (img.width <= 0 || img.height <= 0 || img.image.empty()) {
+      // tinygltf only warns when an external image is missing: say which file.
+      if (!img.uri.empty() && img.uri.rfind("data:", 0) != 0) {
+        std::error_code ec;
+        const std::filesystem::path file = std::filesystem::path(path).parent_path() / img.uri;
+        if (!std::filesystem::is_regular_file(file, ec)) fail(at, fmt::format("no such file: {}", file.string()));
+      }
+      fail(at, "the image could not be decoded");
+    }
     if (img.bits != 8 && img.bits != 16) fail(at, fmt::format("{} bits per channel is not supported", img.bits));
     if (img.image.size() < size_t(img.width) * size_t(img.height) * size_t(img.component) * size_t(img.bits / 8))
       fail(at, "the decoded image is shorter than its size");
@@ -467,6 +477,14 @@ bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, 
     while (!msg.empty() && msg.back() == ' ') msg.pop_back();
     throw InputError(fmt::format("{}: {}", path, msg));
   }
+  // The spec: a loader must refuse an asset that requires an extension it does not implement.
+  static constexpr std::string_view kImplemented[] = {
+      "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular",
+      "KHR_materials_clearcoat", "KHR_materials_sheen", "KHR_materials_anisotropy"};
+  for (const std::string& e : model.extensionsRequired)
+    if (std::find(std::begin(kImplemented), std::end(kImplemented), e) == std::end(kImplemented))
+      throw InputError(fmt::format("{}: extensionsRequired: {} is not implemented by facet (it implements {})", path, e,
+                                   fmt::join(kImplemented, ", ")));
   GltfLoader g{path, model, scene, 0, {}, {}};
   g.take_camera_and_lights = take_camera_and_lights;
   g.materials();
