@@ -124,7 +124,7 @@ inline Rgb rgb_average_product(const Rgb* x, const Rgb* y) {
 // with one position and one lerp of kWidth floats (which the compiler vectorises).
 struct LayerNodes {
   static constexpr int kSpecE = 0, kCoatG = 1, kCoupleOn = 2, kCoupleG = 5, kDielT = 8, kDielX = 11, kWidth = 16;
-  alignas(64) float v[energy::kEnergyMu][kWidth] = {};
+  alignas(16) float v[energy::kEnergyMu][kWidth] = {};
 
   void set(int k, int field, Rgb c) { v[k][field] = c.r, v[k][field + 1] = c.g, v[k][field + 2] = c.b; }
   void at(const CurvePosition& p, float* out) const {
