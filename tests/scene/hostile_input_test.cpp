@@ -38,6 +38,17 @@ std::string error_of(const std::string& loader, const std::string& path) {
   return "(no error)";
 }
 
+// fn must throw an InputError whose message contains `text`.
+template <typename F>
+void expect_error_containing(F&& fn, const std::string& text, const std::string& what) {
+  try {
+    fn();
+    ADD_FAILURE() << what << ": no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  }
+}
+
 TEST(HostileInput, EveryRegressionFileGetsItsOneLineError) {
   const std::string dir = std::string(FACET_SOURCE_DIR) + "/tests/data/fuzz/";
   std::ifstream list(dir + "expected.txt");
@@ -64,14 +75,8 @@ TEST(HostileInput, OnlyRegularFilesAreRead) {
   ::unlink(fifo.c_str());
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   // A FIFO nobody writes to would block open() forever; a device would be read without end.
-  for (const std::string& path : {fifo, std::string("/dev/zero")}) {
-    try {
-      read_input_file(path, "OBJ file");
-      ADD_FAILURE() << path << ": no error";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
-    }
-  }
+  for (const std::string& path : {fifo, std::string("/dev/zero")})
+    expect_error_containing([&] { read_input_file(path, "OBJ file"); }, "not a regular file", path);
   EXPECT_THROW(load_scene(fifo), InputError);
   const std::string scene = test::write_text(d + "zero.json", R"({"shapes": [{"type": "obj", "file": "/dev/zero"}]})");
   EXPECT_NE(error_of("scene", scene).find("not a regular file"), std::string::npos) << error_of("scene", scene);
@@ -79,12 +84,7 @@ TEST(HostileInput, OnlyRegularFilesAreRead) {
   EXPECT_THROW(read_image(fifo, true), InputError);
   // A size cap is checked before reading.
   const std::string big = test::write_text(d + "big.txt", std::string(2000, 'x'));
-  try {
-    read_input_file(big, "test file", 1000);
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("2000 bytes"), std::string::npos) << e.what();
-  }
+  expect_error_containing([&] { read_input_file(big, "test file", 1000); }, "2000 bytes", big);
   ::unlink(fifo.c_str());
 }
 
@@ -132,12 +132,7 @@ TEST(HostileInput, AtomicWritesRespectWhatIsThere) {
   ::unlink(fifo.c_str());
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   for (const std::string& path : {fifo, std::string("/dev/null")}) {
-    try {
-      write_file_atomic(path, "x");
-      ADD_FAILURE() << path << ": no error";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
-    }
+    expect_error_containing([&] { write_file_atomic(path, "x"); }, "not a regular file", path);
     ASSERT_EQ(::stat(path.c_str(), &st), 0);
     EXPECT_FALSE(S_ISREG(st.st_mode)) << path << " was replaced";
   }

@@ -15,8 +15,16 @@
 
 namespace facet {
 
+namespace {
+
+bool image_size_ok(long long width, long long height) {
+  return width > 0 && height > 0 && width <= 65536 && height <= 65536 && size_t(width) * size_t(height) <= kMaxImagePixels;
+}
+
+}  // namespace
+
 void check_image_size(const std::string& name, long long width, long long height) {
-  if (width <= 0 || height <= 0 || width > 65536 || height > 65536 || size_t(width) * size_t(height) > kMaxImagePixels)
+  if (!image_size_ok(width, height))
     throw InputError(fmt::format("{}: image size {}x{} is empty or too large (at most {} pixels)", name, width, height, kMaxImagePixels));
 }
 
@@ -45,9 +53,9 @@ void png_read_memory(png_structp png, png_bytep out, png_size_t n) {
 
 void png_on_warning(png_structp, png_const_charp) {}
 
-// Returns false with source->message set on a decoding error; throws for a size beyond the limit
-// only before libpng holds any state it would leak (the size check runs between the two phases).
-bool decode_png(PngSource* source, DecodedImage* out, const std::string* name) {
+// Returns false with source->message set on a decoding error, or with it empty and the header's
+// size in `out` when that size is beyond the limit (the caller reports it: check_image_size).
+bool decode_png(PngSource* source, DecodedImage* out) {
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, source, png_on_error, png_on_warning);
   if (!png) return std::snprintf(source->message, sizeof source->message, "out of memory"), false;
   png_infop info = png_create_info_struct(png);
@@ -63,9 +71,8 @@ bool decode_png(PngSource* source, DecodedImage* out, const std::string* name) {
   png_set_user_limits(png, 65536, 65536);
   png_read_info(png, info);
   const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
-  if (w == 0 || h == 0 || size_t(w) * size_t(h) > kMaxImagePixels) {
-    std::snprintf(source->message, sizeof source->message, "image size %ux%u is empty or too large (at most %zu pixels)",
-                  unsigned(w), unsigned(h), kMaxImagePixels);
+  out->width = int(w), out->height = int(h);  // at most 65536 (png_set_user_limits)
+  if (!image_size_ok(w, h)) {
     png_destroy_read_struct(&png, &info, nullptr);
     return false;
   }
@@ -73,7 +80,6 @@ bool decode_png(PngSource* source, DecodedImage* out, const std::string* name) {
   if (png_get_bit_depth(png, info) == 16) png_set_swap(png);  // PNG is big-endian
   const int passes = png_set_interlace_handling(png);
   png_read_update_info(png, info);
-  out->width = int(w), out->height = int(h);
   out->channels = png_get_channels(png, info);
   out->bits = png_get_bit_depth(png, info);
   const size_t row = png_get_rowbytes(png, info);
@@ -84,7 +90,6 @@ bool decode_png(PngSource* source, DecodedImage* out, const std::string* name) {
   for (int pass = 0; pass < passes; ++pass)
     for (png_uint_32 y = 0; y < h; ++y) png_read_row(png, out->data.data() + row * y, nullptr);
   png_destroy_read_struct(&png, &info, nullptr);
-  (void)name;
   return true;
 }
 
@@ -130,9 +135,8 @@ bool decode_jpeg(const uint8_t* bytes, size_t size, DecodedImage* out, JpegError
   cinfo.mem->max_memory_to_use = long(512) << 20;
   jpeg_mem_src(&cinfo, bytes, static_cast<unsigned long>(size));
   jpeg_read_header(&cinfo, TRUE);
-  if (cinfo.image_width == 0 || cinfo.image_height == 0 || size_t(cinfo.image_width) * cinfo.image_height > kMaxImagePixels) {
-    std::snprintf(err->message, sizeof err->message, "image size %ux%u is empty or too large (at most %zu pixels)",
-                  unsigned(cinfo.image_width), unsigned(cinfo.image_height), kMaxImagePixels);
+  out->width = int(cinfo.image_width), out->height = int(cinfo.image_height);  // at most 65500
+  if (!image_size_ok(cinfo.image_width, cinfo.image_height)) {  // reported by the caller
     jpeg_destroy_decompress(&cinfo);
     return false;
   }
@@ -162,10 +166,16 @@ DecodedImage decode_image(const uint8_t* bytes, size_t size, const std::string& 
   DecodedImage out;
   if (size >= 8 && std::memcmp(bytes, kPng, 8) == 0) {
     PngSource source{bytes, size, 0, {}};
-    if (!decode_png(&source, &out, &name)) throw InputError(fmt::format("{}: PNG: {}", name, printable(source.message)));
+    if (!decode_png(&source, &out)) {
+      if (!source.message[0]) check_image_size(name, out.width, out.height);
+      throw InputError(fmt::format("{}: PNG: {}", name, source.message));
+    }
   } else if (size >= 3 && bytes[0] == 0xff && bytes[1] == 0xd8 && bytes[2] == 0xff) {
     JpegError err{};
-    if (!decode_jpeg(bytes, size, &out, &err)) throw InputError(fmt::format("{}: JPEG: {}", name, printable(err.message)));
+    if (!decode_jpeg(bytes, size, &out, &err)) {
+      if (!err.message[0]) check_image_size(name, out.width, out.height);
+      throw InputError(fmt::format("{}: JPEG: {}", name, err.message));
+    }
   } else {
     throw InputError(fmt::format("{}: not a PNG or JPEG image (unknown signature)", name));
   }

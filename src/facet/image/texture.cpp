@@ -110,8 +110,6 @@ Texture texture_from_pixels(const void* data, int width, int height, int channel
 
 namespace {
 
-// 1 GiB of float texels is far beyond any environment or texture a scene needs.
-void check_size(const std::string& path, int w, int h) { check_image_size(path, w, h); }
 
 // OpenEXR reads from the bytes facet has already read and checked (read_input_file).
 class MemoryStream : public Imf::IStream {
@@ -250,7 +248,7 @@ Texture read_hdr(const std::string& path) {
   char extra = 0;
   if (std::sscanf(res.c_str(), "-Y %d +X %d%c", &h, &w, &extra) != 2)
     throw InputError(fmt::format("{}: line {}: unsupported resolution line '{}' (expected -Y H +X W)", path, line_no, printable(res)));
-  check_size(path, w, h);
+  check_image_size(path, w, h);
   // The smallest a scanline can be: 4 bytes flat per pixel, or, run-length encoded, a 4-byte
   // marker and 4 channels of runs of at most 127 (2 bytes each). A file shorter than h of them
   // is truncated: refused before the image is allocated.

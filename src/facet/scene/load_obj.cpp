@@ -62,14 +62,18 @@ struct LineReader {
 
   [[noreturn]] void fail(const std::string& what) const { throw InputError(fmt::format("{}:{}: {}", path, line_no, what)); }
 
-  float number(size_t i) const {
-    if (i >= tokens.size()) fail(fmt::format("'{}' needs {} numbers", tokens[0], i));
-    const std::string_view t = tokens[i];
+  // The whole token as a float, or nothing (not a number, out of range, trailing characters).
+  static std::optional<float> parse_float(std::string_view t) {
     float v = 0;
     const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v))
-      fail(fmt::format("'{}' is not a finite number", t));
+    if (ec != std::errc() || end != t.data() + t.size()) return std::nullopt;
     return v;
+  }
+  float number(size_t i) const {
+    if (i >= tokens.size()) fail(fmt::format("'{}' needs {} numbers", tokens[0], i));
+    const std::optional<float> v = parse_float(tokens[i]);
+    if (!v || !std::isfinite(*v)) fail(fmt::format("'{}' is not a finite number", tokens[i]));
+    return *v;
   }
   Vec3 vec3(size_t first) const { return {number(first), number(first + 1), number(first + 2)}; }
   // Everything after token `first` (a name or a file name with spaces).
@@ -100,13 +104,7 @@ std::string texture_file(const LineReader& r) {
     } else if (opt == "-mm") {
       i += 2;
     } else if (opt == "-o" || opt == "-s" || opt == "-t") {  // 1 to 3 numbers
-      for (int k = 0; k < 3 && i < r.tokens.size(); ++k) {
-        float v = 0;
-        const std::string_view t = r.tokens[i];
-        const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-        if (ec != std::errc() || end != t.data() + t.size()) break;
-        ++i;
-      }
+      for (int k = 0; k < 3 && i < r.tokens.size() && LineReader::parse_float(r.tokens[i]); ++k) ++i;
     } else {
       r.fail(fmt::format("unknown texture option '{}'", opt));
     }
