@@ -11,6 +11,9 @@ option(FACET_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FACET_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# facet never reads errno after a math call; without this, every std::sqrt keeps a branch to the
+# library for a negative argument and loops of square roots are not vectorised.
+add_compile_options(-fno-math-errno)
 option(FACET_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang only; ASan + UBSan)" OFF)
 if(FACET_SANITIZE OR FACET_FUZZ)
   # GCC's `undefined` group lacks float-cast-overflow (a float → int conversion out of range);

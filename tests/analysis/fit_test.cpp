@@ -63,8 +63,9 @@ Rgb f0(const DisneyMaterial& m) {
 }
 
 void print(int k, const DisneyMaterial& m, const FitResult& r) {
-  std::printf("material %d: %.2f s, %d iterations, RMS log error %.2e; metallic %.3f -> %.3f, specular %.3f -> %.3f\n", k,
-              r.seconds, r.iterations, r.rms_log_error, m.metallic, r.material.metallic, m.specular, r.material.specular);
+  std::printf("material %d: %.2f s, %d iterations, RMS log error %.2e; metallic %.3f -> %.3f, specular %.3f -> %.3f, sheen %.3f -> %.3f\n",
+              k, r.seconds, r.iterations, r.rms_log_error, m.metallic, r.material.metallic, m.specular, r.material.specular, m.sheen,
+              r.material.sheen);
 }
 
 TEST(Fit, RecoversEveryParameterFromNoiseFreeData) {
@@ -89,9 +90,13 @@ TEST(Fit, RecoversEveryParameterFromNoiseFreeData) {
     }
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(f.base_color[c], m.base_color[c], 0.02) << "material " << k << " channel " << c;
     // ... and the other lobes.
-    for (MaterialParam q : {MaterialParam::subsurface, MaterialParam::sheen, MaterialParam::sheen_tint, MaterialParam::clearcoat,
-                            MaterialParam::clearcoat_gloss})
+    for (MaterialParam q : {MaterialParam::subsurface, MaterialParam::sheen, MaterialParam::clearcoat, MaterialParam::clearcoat_gloss})
       EXPECT_NEAR(get_param(f, q), get_param(m, q), 0.02) << "material " << k << " " << param_name(q);
+    // sheenTint, like specularTint, reaches the BRDF only through (1 − metallic)·sheen (0.027·sheen
+    // for material 3, where the fit matches the data to 1e-7 with the tint 0.03 off).
+    if ((1 - m.metallic) * m.sheen >= 0.05f) {
+      EXPECT_NEAR(f.sheen_tint, m.sheen_tint, 0.02) << "material " << k;
+    }
     if ((1 - m.metallic) * m.specular >= 0.01f) {
       EXPECT_NEAR(f.specular_tint, m.specular_tint, 0.02) << "material " << k;
     }

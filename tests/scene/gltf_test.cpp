@@ -106,6 +106,8 @@ TEST(Gltf, EveryFeatureOfTheGeneratedFileLoads) {
   EXPECT_EQ(m.uvs.size(), 4u);
   ASSERT_EQ(m.tangents.size(), 4u);  // computed from the UVs: u runs along +x
   EXPECT_NEAR(m.tangents[0][0], 1, 1e-5f);
+  // v runs down the image (glTF), the normal map's +y up: the bitangent n × t · w is +y, w = +1.
+  for (const auto& t : m.tangents) EXPECT_EQ(t[3], 1.0f);
   // The camera.
   ASSERT_TRUE(ls.has_camera);
   EXPECT_NEAR(s.camera.position.z, 10, 1e-5f);
@@ -237,6 +239,53 @@ TEST(Gltf, RequiredExtensionsAreHonoured) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("KHR_materials_unlit"), std::string::npos) << e.what();
   }
+}
+
+// Two quads side by side whose UVs mirror about their shared edge (as a symmetric model's halves):
+// the shared vertices are split, each half keeps its own handedness, and the tangents follow u.
+TEST(Gltf, ComputedTangentsSplitAMirroredSeam) {
+  Mesh m;
+  m.positions = {{-1, -1, 0}, {0, -1, 0}, {0, 1, 0}, {-1, 1, 0}, {1, -1, 0}, {1, 1, 0}};
+  m.normals.assign(6, Vec3{0, 0, 1});
+  // Left half: u rises to the right; right half: u falls to the right (mirrored). v down the image.
+  m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}, {0, 1}, {0, 0}};
+  m.indices = {0, 1, 2, 0, 2, 3, 1, 4, 5, 1, 5, 2};
+  m.compute_tangents();
+  ASSERT_EQ(m.positions.size(), 8u);  // vertices 1 and 2 are on the seam: one copy each
+  ASSERT_EQ(m.tangents.size(), 8u);
+  for (size_t t = 0; t < m.indices.size(); ++t) {
+    const auto& tg = m.tangents[m.indices[t]];
+    const bool left = t < 6;
+    EXPECT_NEAR(tg[0], left ? 1.0f : -1.0f, 1e-5f) << "corner " << t;
+    // The bitangent n × t · w must point up (+y) on both halves: w = +1 left, −1 right.
+    EXPECT_EQ(tg[3], left ? 1.0f : -1.0f) << "corner " << t;
+  }
+}
+
+// NormalTangentMirrorTest supplies MikkTSpace tangents: the ones computed without them agree in
+// handedness at every corner and in direction to within a few degrees.
+TEST(Gltf, ComputedTangentsMatchTheSuppliedMikkTSpaceOnes) {
+  const std::string data = test::shared_data();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const LoadedScene ls = load_scene(data + "/gltf/NormalTangentMirrorTest/NormalTangentMirrorTest.gltf");
+  size_t corners = 0, sign_agree = 0, close = 0;
+  for (const Mesh& supplied : ls.scene.meshes) {
+    if (supplied.tangents.empty() || supplied.uvs.empty()) continue;
+    Mesh computed = supplied;
+    computed.tangents.clear();
+    computed.compute_tangents();
+    ASSERT_EQ(computed.indices.size(), supplied.indices.size());
+    for (size_t k = 0; k < supplied.indices.size(); ++k) {
+      const auto& a = supplied.tangents[supplied.indices[k]];
+      const auto& b = computed.tangents[computed.indices[k]];
+      ++corners;
+      sign_agree += a[3] == b[3];
+      close += a[0] * b[0] + a[1] * b[1] + a[2] * b[2] > std::cos(5.0f * kPi / 180);
+    }
+  }
+  ASSERT_GT(corners, 1000u);
+  EXPECT_EQ(sign_agree, corners);
+  EXPECT_GE(double(close), 0.99 * double(corners));
 }
 
 // The real Khronos sample models (../shared/data/gltf): they load, and render finite, lit images.

@@ -323,8 +323,11 @@ void DisneyBrdf::init_energy() {
   e.coat_c = 1.0f - wcc * row_lerp(kCoatMax, gloss);
   for (int k = 0; k < kEnergyMu; ++k) e.nodes.v[k][LayerNodes::kCoatG] = 1.0f - wcc * coat_e.node[k] - e.coat_c;
   const float a2 = sqr(clearcoat_.alpha);  // D_gtr1 = (α² − 1) / (π ln α² (1 + (α² − 1) cos²θh))
-  e.coat_d_a2m1 = a2 - 1.0f;
+  e.coat_d_a2 = a2;
   e.coat_d_scale = wcc * (a2 - 1.0f) / (kPi * std::log(a2));
+  const AlphaXY a = specular_.alpha, ag = specular_.alpha_g;
+  e.d_inv_ax2 = 1.0f / (a.x * a.x), e.d_inv_ay2 = 1.0f / (a.y * a.y), e.d_norm = 1.0f / (kPi * a.x * a.y);
+  e.g_ax2 = ag.x * ag.x, e.g_ay2 = ag.y * ag.y;
   const float coat_spread = (1.0f - wcc * coat_e.average) - e.coat_c;  // T̄_cc − c
   if (wcc > 0 && coat_spread > 1e-7f) {
     // ρ̄: the base's hemispherical mean albedo (an upper bound on the dielectric's), 1 when white.
@@ -348,16 +351,31 @@ SpecAlbedo DisneyBrdf::spec_albedo(Vec3 w) const {
 Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   using N = LayerNodes;
   const EnergyTerms& e = energy_;
-  const float dv = D_gtr2_aniso(hv.h, specular_.alpha.x, specular_.alpha.y) *
-                   V_correlated(wo, wi, specular_.alpha_g.x, specular_.alpha_g.y);
+  // The anisotropic columns first: their logarithms are the longest chain, the rest overlaps them.
+  float qo = 1, qi = 1;
+  if (e.anisotropic) qo = e.aniso.column(wo), qi = e.aniso.column(wi);
+  // Every square root of both directions in one batch (the compiler packs it into one vector
+  // instruction): √μ for the curves, the specular and the clearcoat Smith roots (smith.h).
+  const float mo = std::min(wo.z, 1.0f), mi = std::min(wi.z, 1.0f);
+  constexpr float kCoatA2 = ClearcoatLobe::kAlphaG * ClearcoatLobe::kAlphaG;
+  float root[6] = {mo, mi,
+                   e.g_ax2 * wo.x * wo.x + e.g_ay2 * wo.y * wo.y + wo.z * wo.z,
+                   e.g_ax2 * wi.x * wi.x + e.g_ay2 * wi.y * wi.y + wi.z * wi.z,
+                   kCoatA2 + (1.0f - kCoatA2) * wo.z * wo.z, kCoatA2 + (1.0f - kCoatA2) * wi.z * wi.z};
+  for (float& x : root) x = std::sqrt(x);
+  // D_gtr2_aniso(h) with h = (wo + wi)/|wo + wi| and |wo + wi| = 2 cosθd: no normalisation.
+  const Vec3 sum = wo + wi;
+  const float len2 = dot(sum, sum);
+  const float dt = sum.x * sum.x * e.d_inv_ax2 + sum.y * sum.y * e.d_inv_ay2 + sum.z * sum.z;
+  const float dv = e.d_norm * len2 * len2 * 0.5f / (dt * dt * (wi.z * root[2] + wo.z * root[3]));
   const float s = schlick_weight(hv.cos_d);
-  const CurvePosition po(wo.z), pi(wi.z);
+  const CurvePosition po = CurvePosition::from_root(root[0]), pi = CurvePosition::from_root(root[1]);
   alignas(16) float no[N::kWidth], ni[N::kWidth];  // every curve at μo and at μi
   e.nodes.at(po, no);
   e.nodes.at(pi, ni);
   SpecAlbedo ao, ai;
   if (e.anisotropic) {
-    ao = e.aniso.at(wo, po), ai = e.aniso.at(wi, pi);
+    ao = e.aniso.at_column(qo, po), ai = e.aniso.at_column(qi, pi);
   } else {
     ao.e = no[N::kSpecE], ai.e = ni[N::kSpecE];
   }
@@ -393,8 +411,9 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   }
   if (clearcoat_.weight > 0) {
     // ClearcoatLobe::eval with GTR1's constant precomputed: w D_gtr1 F_schlick(0.04) V.
-    const float d = e.coat_d_scale / (1.0f + e.coat_d_a2m1 * hv.h.z * hv.h.z);
-    const float cc = d * mix(0.04f, 1.0f, s) * V_correlated(wo, wi, ClearcoatLobe::kAlphaG, ClearcoatLobe::kAlphaG);
+    // 1 + (α² − 1) cos²θh = (sx² + sy² + α² sz²)/|s|²: without the cancellation of 1 − cos²θh.
+    const float d = e.coat_d_scale * len2 / (sum.x * sum.x + sum.y * sum.y + e.coat_d_a2 * sum.z * sum.z);
+    const float cc = d * mix(0.04f, 1.0f, s) * 0.5f / (wi.z * root[4] + wo.z * root[5]);
     f = f * e.coat_c + e.coat_g_scale * (std::max(0.0f, no[N::kCoatG]) * std::max(0.0f, ni[N::kCoatG])) + Rgb(cc);
   }
   return f;

@@ -148,7 +148,9 @@ class DisneyBrdf {
     Rgb coat_g_scale;             // ρ̄ / (π (T̄_cc − coat_c))
     float coat_g_estimate = 0;    // that term's albedo, roughly (for lobe_probabilities)
     float coat_d_scale = 0;       // w_cc (α² − 1) / (π ln α²): GTR1's constant, times the weight
-    float coat_d_a2m1 = 0;        // α² − 1
+    float coat_d_a2 = 0;          // α²
+    // D_gtr2_aniso and the Smith root in multiplications: 1/αx², 1/αy², 1/(π αx αy); αgx², αgy².
+    float d_inv_ax2 = 1, d_inv_ay2 = 1, d_norm = 0, g_ax2 = 0, g_ay2 = 0;
   };
 
   SpecAlbedo spec_albedo(Vec3 w) const;

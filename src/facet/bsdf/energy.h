@@ -68,6 +68,17 @@ struct CurvePosition {
   int i;
   float t;
   explicit CurvePosition(float mu) { curve_position(mu, &i, &t); }
+  // From √μ already computed (μ in [0, 1]).
+  static CurvePosition from_root(float root) {
+    CurvePosition p;
+    const float x = root * float(energy::kEnergyMu - 1);
+    p.i = std::min(static_cast<int>(x), energy::kEnergyMu - 2);
+    p.t = x - float(p.i);
+    return p;
+  }
+
+ private:
+  CurvePosition() = default;
 };
 
 struct RgbCurve {
@@ -224,11 +235,13 @@ class AnisoAlbedo {
 
   SpecAlbedo at(Vec3 w) const { return at(w, CurvePosition(w.z)); }
   // With the direction's place on the √μ nodes already found (CurvePosition).
-  SpecAlbedo at(Vec3 w, const CurvePosition& pos) const {
+  SpecAlbedo at(Vec3 w, const CurvePosition& pos) const { return at_column(column(w), pos); }
+  // With the column coordinate q = column(w) too.
+  SpecAlbedo at_column(float q, const CurvePosition& pos) const {
     using namespace energy;
     const int i = pos.i;
     const float fx = pos.t;
-    const float y = column(w) * float(kAnisoT - 1);
+    const float y = q * float(kAnisoT - 1);
     const int j = std::min(static_cast<int>(y), kAnisoT - 2);
     const float fy = y - float(j);
     const float* p = slice_ + (i * kAnisoT + j) * 2;

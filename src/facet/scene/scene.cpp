@@ -25,34 +25,79 @@ Ray Camera::generate(const Basis& b, float fx, float fy) {
   return {b.position, normalize(b.forward + b.right * sx + b.up * sy)};
 }
 
+// MikkTSpace's construction (Mikkelsen 2008, the tangent space glTF 2.0 prescribes when a mesh has
+// none): each triangle corner contributes its face's UV gradient ∂P/∂u, projected onto the tangent
+// plane of the vertex normal, normalised and weighted by the corner's angle; corners are grouped per
+// vertex by handedness, and a vertex whose corners disagree (a mirrored UV seam) is split in two.
+// glTF's v runs down the image while its normal maps' +y is up, so the bitangent that a map's green
+// channel follows is −∂P/∂v: w = sign((n × t) · (−∂P/∂v)).
+uint32_t Mesh::duplicate_vertex(uint32_t v) {
+  auto copy = [v](auto& attribute) {
+    if (!attribute.empty()) attribute.push_back(attribute[v]);
+  };
+  copy(positions), copy(normals), copy(uvs), copy(tangents);
+  return static_cast<uint32_t>(positions.size() - 1);
+}
+
 void Mesh::compute_tangents() {
   if (!tangents.empty() || uvs.empty() || normals.empty()) return;
-  std::vector<Vec3> tan(positions.size()), bit(positions.size());
+  const size_t n_vertices = positions.size();
+  // Per corner: its face's handedness (+1, −1; 0 where the UVs are degenerate).
+  std::vector<signed char> corner_sign(indices.size(), 0);
+  std::vector<Vec3> corner_tangent(indices.size());
   for (size_t t = 0; t + 2 < indices.size(); t += 3) {
-    const uint32_t i0 = indices[t], i1 = indices[t + 1], i2 = indices[t + 2];
-    const Vec3 e1 = positions[i1] - positions[i0], e2 = positions[i2] - positions[i0];
-    const float du1 = uvs[i1].x - uvs[i0].x, dv1 = uvs[i1].y - uvs[i0].y;
-    const float du2 = uvs[i2].x - uvs[i0].x, dv2 = uvs[i2].y - uvs[i0].y;
+    const uint32_t v[3] = {indices[t], indices[t + 1], indices[t + 2]};
+    const Vec3 e1 = positions[v[1]] - positions[v[0]], e2 = positions[v[2]] - positions[v[0]];
+    const float du1 = uvs[v[1]].x - uvs[v[0]].x, dv1 = uvs[v[1]].y - uvs[v[0]].y;
+    const float du2 = uvs[v[2]].x - uvs[v[0]].x, dv2 = uvs[v[2]].y - uvs[v[0]].y;
     const float det = du1 * dv2 - du2 * dv1;
     if (!(std::abs(det) > 1e-20f)) continue;
-    const float r = 1.0f / det;
-    const Vec3 sdir = (e1 * dv2 - e2 * dv1) * r, tdir = (e2 * du1 - e1 * du2) * r;
-    if (!is_finite(sdir) || !is_finite(tdir)) continue;
-    for (uint32_t i : {i0, i1, i2}) tan[i] = tan[i] + sdir, bit[i] = bit[i] + tdir;
-  }
-  tangents.resize(positions.size());
-  for (size_t i = 0; i < positions.size(); ++i) {
-    const Vec3 n = normals[i];
-    Vec3 t = tan[i] - n * dot(n, tan[i]);
-    if (!(length_squared(t) > 1e-20f)) {
-      // No UV gradient here: any tangent orthogonal to n.
-      t = std::abs(n.x) < 0.9f ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0});
+    const Vec3 dp_du = (e1 * dv2 - e2 * dv1) * (1.0f / det), dp_dv = (e2 * du1 - e1 * du2) * (1.0f / det);
+    if (!is_finite(dp_du) || !is_finite(dp_dv)) continue;
+    for (int c = 0; c < 3; ++c) {
+      const Vec3 n = normals[v[c]];
+      const Vec3 tp = dp_du - n * dot(n, dp_du);
+      if (!(length_squared(tp) > 1e-30f)) continue;
+      const Vec3 a = positions[v[(c + 1) % 3]] - positions[v[c]], b = positions[v[(c + 2) % 3]] - positions[v[c]];
+      const Vec3 ap = a - n * dot(n, a), bp = b - n * dot(n, b);
+      const float la = length(ap), lb = length(bp);
+      if (!(la > 0 && lb > 0)) continue;
+      const float angle = std::acos(std::clamp(dot(ap, bp) / (la * lb), -1.0f, 1.0f));
+      corner_tangent[t + c] = normalize(tp) * angle;
+      corner_sign[t + c] = dot(cross(n, tp), dp_dv) > 0 ? -1 : 1;
     }
-    t = normalize(t);
-    // glTF: bitangent = cross(normal, tangent.xyz) * w.
-    const float w = dot(cross(n, t), bit[i]) < 0 ? -1.0f : 1.0f;
-    tangents[i] = {t.x, t.y, t.z, w};
   }
+  // Accumulate per (vertex, handedness); the negative group of a vertex with both gets a copy.
+  std::vector<Vec3> sum_pos(n_vertices), sum_neg(n_vertices);
+  std::vector<char> has_pos(n_vertices, 0), has_neg(n_vertices, 0);
+  for (size_t k = 0; k < indices.size(); ++k) {
+    const uint32_t v = indices[k];
+    if (corner_sign[k] > 0) sum_pos[v] = sum_pos[v] + corner_tangent[k], has_pos[v] = 1;
+    if (corner_sign[k] < 0) sum_neg[v] = sum_neg[v] + corner_tangent[k], has_neg[v] = 1;
+  }
+  auto finish = [](Vec3 n, Vec3 t, float w) -> std::array<float, 4> {
+    t = t - n * dot(n, t);
+    // No UV gradient here: any tangent orthogonal to n.
+    if (!(length_squared(t) > 1e-20f)) t = std::abs(n.x) < 0.9f ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0});
+    t = normalize(t);
+    return {t.x, t.y, t.z, w};
+  };
+  tangents.resize(n_vertices);
+  std::vector<uint32_t> split(n_vertices, 0);  // the copy's index for the negative group
+  for (size_t v = 0; v < n_vertices; ++v) {
+    const Vec3 n = normals[v];
+    if (has_pos[v]) {
+      tangents[v] = finish(n, sum_pos[v], 1.0f);
+      if (has_neg[v]) {
+        split[v] = duplicate_vertex(static_cast<uint32_t>(v));
+        tangents[split[v]] = finish(n, sum_neg[v], -1.0f);
+      }
+    } else {
+      tangents[v] = finish(n, sum_neg[v], has_neg[v] ? -1.0f : 1.0f);
+    }
+  }
+  for (size_t k = 0; k < indices.size(); ++k)
+    if (corner_sign[k] < 0 && split[indices[k]] != 0) indices[k] = split[indices[k]];
 }
 
 Vec2 Environment::to_uv(Vec3 d) const {

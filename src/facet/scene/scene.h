@@ -59,9 +59,11 @@ struct Mesh {
   int material = 0;
 
   size_t triangle_count() const { return indices.size() / 3; }
-  // Per-vertex tangents from UV gradients (Lengyel's method, accumulated per vertex and made
-  // orthogonal to the normal), where there are UVs and normals but no tangents.
+  // Per-vertex tangents where there are UVs and normals but no tangents: MikkTSpace's
+  // construction (angle-weighted, per handedness; a vertex on a mirrored UV seam is split).
   void compute_tangents();
+  // Appends a copy of vertex v (every per-vertex attribute) and returns its index.
+  uint32_t duplicate_vertex(uint32_t v);
 };
 
 struct Instance {
