@@ -8,9 +8,13 @@
 #include <cmath>
 #include <thread>
 
+#include "facet/math/frame.h"
 #include "facet/math/numeric.h"
 #include "facet/render/accel.h"
 #include "facet/render/integrator.h"
+#include "facet/render/shading_normal.h"
+#include "facet/sampling/pcg32.h"
+#include "facet/sampling/warp.h"
 
 namespace facet {
 namespace {
@@ -269,6 +273,75 @@ TEST(Integrator, NormalMapsTiltShadingWithoutLightLeaks) {
   // normal would still see it (cos 50°): nothing, no light leaks.
   const Vec3 below{std::cos(10 * kPi / 180), -std::sin(10 * kPi / 180), 0};
   EXPECT_EQ(whole(render(normal_mapped_plane(-below), st)).mean, 0.0);
+}
+
+// bend_shading_normal: the identity while the mirror reflection of wo stays above the geometric
+// surface; otherwise a normal whose reflection of wo lies exactly at the threshold above it, with
+// the viewer above its horizon. Random normals tilted up to 89° from ng, and views down to 1°.
+TEST(ShadingNormal, BendingKeepsTheMirrorReflectionAboveTheSurface) {
+  Pcg32 rng(5);
+  int bent = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 ng = square_to_uniform_sphere({rng.next_float(), rng.next_float()});
+    const Frame f = Frame::from_normal(ng);
+    auto around = [&](float max_deg) {
+      const float th = max_deg * kPi / 180 * rng.next_float(), ph = kTwoPi * rng.next_float();
+      return f.to_world({std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)});
+    };
+    const Vec3 ns = around(89), wo = around(89);
+    const Vec3 n = bend_shading_normal(ns, ng, wo);
+    EXPECT_NEAR(length(n), 1.0f, 1e-5f);
+    const Vec3 r = n * (2 * dot(n, wo)) - wo;
+    const float tau = std::min(0.01f, 0.9f * dot(ng, wo));
+    const Vec3 r_ns = ns * (2 * dot(ns, wo)) - wo;
+    if (dot(r_ns, ng) >= tau && dot(ns, wo) > 0) {
+      EXPECT_EQ(n, ns);  // nothing to fix: untouched
+    } else {
+      ++bent;
+      EXPECT_NEAR(dot(r, ng), tau, 2e-4f);  // lifted exactly to the threshold
+      // The reflection keeps its azimuth about ng where it had one.
+      const Vec3 a = r - ng * dot(r, ng), b = r_ns - ng * dot(r_ns, ng);
+      if (length(b) > 0.1f) {
+        EXPECT_GT(dot(normalize(a), normalize(b)), 0.999f);
+      }
+    }
+    EXPECT_GT(dot(n, wo), 0.0f);
+    EXPECT_GT(dot(r, ng), 0.0f);
+  }
+  EXPECT_GT(bent, 1000);  // the sweep reaches the case it is about
+}
+
+// A white mirror-like metal plane whose normal map tilts the shading normal 60° away, seen from
+// straight above in a white furnace: the view reflects 30° below the surface. Dropping those
+// paths rendered it black (0); with the bent normal the reflection grazes just above the surface
+// and the environment is seen (0.72: the part of the glossy lobe above the horizon survives).
+TEST(Integrator, NormalMappedMetalIsNotBlackWhereItsNormalFacesAway) {
+  Scene s;
+  s.environment.color = Rgb(1.0f);
+  DisneyMaterial metal;
+  metal.base_color = Rgb(1.0f), metal.metallic = 1, metal.roughness = 0.1f;
+  const int mat = s.add_material("metal", metal);
+  Texture t;
+  t.width = t.height = 1;
+  const float a = 60 * kPi / 180;
+  t.texels = {0.5f + 0.5f * std::sin(a), 0.5f, 0.5f + 0.5f * std::cos(a), 1.0f};
+  s.textures.push_back(t);
+  s.materials[size_t(mat)].normal_texture.index = 0;
+  Mesh m;
+  m.positions = {{-50, 0, -50}, {50, 0, -50}, {50, 0, 50}, {-50, 0, 50}};
+  m.normals.assign(4, Vec3{0, 1, 0});
+  m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  m.indices = {0, 2, 1, 0, 3, 2};
+  m.material = mat;
+  s.add_mesh(std::move(m));
+  top_camera(s, 2);
+  s.finalize("test");
+  RenderSettings st;
+  st.width = st.height = 16, st.spp = 16;
+  const Stat w = whole(render(s, st));
+  std::printf("furnace mean %.4f ± %.4f\n", w.mean, w.se);
+  EXPECT_GT(w.mean, 0.6);
+  EXPECT_LE(w.mean, 1.0 + 4 * w.se);
 }
 
 TEST(Accel, InstancesShareAMeshAndReportWorldSpaceAttributes) {

@@ -14,6 +14,7 @@
 #include "facet/math/numeric.h"
 #include "facet/render/accel.h"
 #include "facet/render/lights.h"
+#include "facet/render/shading_normal.h"
 #include "facet/sampling/pcg32.h"
 #include "facet/sampling/sobol.h"
 #include "facet/sampling/warp.h"
@@ -59,9 +60,9 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
     const Vec3 n = tangent * x + b * y + ns * z;
     if (length_squared(n) > 1e-12f && is_finite(n)) ns = normalize(n);
   }
-  // A shading normal that puts the viewer below its horizon (interpolation, normal maps) would
-  // make the BRDF zero or reflect into the surface: fall back to the geometric normal there.
-  if (!(dot(ns, wo_world) > 1e-4f)) ns = sh->ng;
+  // A shading normal that reflects the viewer into the surface (interpolation, normal maps) is
+  // bent towards the geometric one until it does not (shading_normal.h): no black rims.
+  ns = bend_shading_normal(ns, sh->ng, wo_world);
   const Frame frame = Frame::from_normal_tangent(ns, tangent);
 
   if (mat.measured) {
