@@ -360,8 +360,8 @@ TEST(Accel, InstancesShareAMeshAndReportWorldSpaceAttributes) {
   EXPECT_EQ(a.instance, 0);
   EXPECT_NEAR(a.t, 5, 1e-5f);
   EXPECT_NEAR(a.ns.z, 1, 1e-6f);
-  EXPECT_NEAR(a.uv.x, 0.5f, 1e-5f);
-  EXPECT_NEAR(a.uv.y, 0.25f, 1e-5f);
+  EXPECT_NEAR(a.uv.set[0].x, 0.5f, 1e-5f);
+  EXPECT_NEAR(a.uv.set[0].y, 0.25f, 1e-5f);
   // The second instance: rotated a quarter turn about +y (its normal +z becomes +x), scaled 2.
   const Hit b = accel.intersect({{10, 1.0f, -2.5f}, {-1, 0, 0}}, 0);
   ASSERT_TRUE(b.valid());
@@ -370,7 +370,7 @@ TEST(Accel, InstancesShareAMeshAndReportWorldSpaceAttributes) {
   EXPECT_NEAR(b.ng.x, 1, 1e-5f);
   EXPECT_NEAR(b.ns.x, 1, 1e-5f);
   EXPECT_NEAR(b.p.y, 1.0f, 1e-5f);
-  EXPECT_NEAR(b.uv.y, 0.25f, 1e-5f);  // y = 1 on a mesh of half-size 2 is v = 0.25
+  EXPECT_NEAR(b.uv.set[0].y, 0.25f, 1e-5f);  // y = 1 on a mesh of half-size 2 is v = 0.25
   EXPECT_FALSE(accel.intersect({{0, 0, 5}, {0, 0, -1}}, 0).valid());
 }
 

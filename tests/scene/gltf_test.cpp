@@ -7,12 +7,14 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "facet/error.h"
 #include "facet/image/image.h"
 #include "facet/math/numeric.h"
+#include "facet/render/accel.h"
 #include "facet/render/integrator.h"
 #include "facet/scene/load.h"
 #include "support/files.h"
@@ -173,6 +175,20 @@ TEST(Gltf, OrthographicCameraDefaultMaterialAndNoIndices) {
   EXPECT_FLOAT_EQ(dm.roughness, 1.0f);
 }
 
+// Strips and fans become triangles in the spec's order: a strip's odd triangles swap their first
+// two vertices (winding kept), a fan turns about vertex 0; degenerate triangles are dropped.
+TEST(Gltf, TriangleStripsAndFansBecomeTriangles) {
+  const std::string d = test::temp_dir("gltf-strip");
+  for (const int mode : {5, 6}) {
+    json g = feature_gltf();
+    g["meshes"][0]["primitives"][0].erase("indices");
+    g["meshes"][0]["primitives"][0]["mode"] = mode;
+    const LoadedScene ls = load_scene(write_gltf(d, g));
+    const std::vector<uint32_t> want = mode == 5 ? std::vector<uint32_t>{0, 1, 2, 2, 1, 3} : std::vector<uint32_t>{0, 1, 2, 0, 2, 3};
+    EXPECT_EQ(ls.scene.meshes[0].indices, want) << "mode " << mode;
+  }
+}
+
 TEST(Gltf, MalformedFilesGiveOneLineErrors) {
   const std::string d = test::temp_dir("gltf-bad");
   struct Case {
@@ -231,14 +247,21 @@ TEST(Gltf, RequiredExtensionsAreHonoured) {
   g["extensionsUsed"] = {"KHR_materials_emissive_strength"};
   g["extensionsRequired"] = {"KHR_materials_emissive_strength"};
   EXPECT_NO_THROW(load_scene(write_gltf(d, g)));
+  // An extension facet does not implement, required: refused, naming it.
+  g["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+  g["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+  try {
+    load_scene(write_gltf(d, g));
+    ADD_FAILURE() << "a required KHR_draco_mesh_compression was not refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("KHR_draco_mesh_compression"), std::string::npos) << e.what();
+  }
+  // UnlitTest requires KHR_materials_unlit, which facet implements.
   const std::string data = test::shared_data();
   if (data.empty()) return;
-  try {
-    load_scene(data + "/gltf/UnlitTest/UnlitTest.gltf");
-    ADD_FAILURE() << "UnlitTest was not refused";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("KHR_materials_unlit"), std::string::npos) << e.what();
-  }
+  const LoadedScene ls = load_scene(data + "/gltf/UnlitTest/UnlitTest.gltf");
+  ASSERT_FALSE(ls.scene.materials.empty());
+  EXPECT_TRUE(ls.scene.materials[0].unlit);
 }
 
 // Two quads side by side whose UVs mirror about their shared edge (as a symmetric model's halves):
@@ -286,6 +309,237 @@ TEST(Gltf, ComputedTangentsMatchTheSuppliedMikkTSpaceOnes) {
   ASSERT_GT(corners, 1000u);
   EXPECT_EQ(sign_agree, corners);
   EXPECT_GE(double(close), 0.99 * double(corners));
+}
+
+// ---- Generated files, one feature each, rendered noise-free: an unlit quad (KHR_materials_unlit:
+// its radiance is its base colour exactly) filling an orthographic view, in front of a uniform
+// environment of (0.1, 0.2, 0.3).
+
+// The unit quad of quad_buffer() plus TEXCOORD_1 (constant (0.75, 0.25)) and COLOR_0 (float RGBA).
+json quad_file(const json& material, bool uv1, const std::array<float, 4>& colour, bool unlit = true) {
+  std::string b = quad_buffer();  // 140 bytes: positions, normals, UV0, indices (+ 4 of padding)
+  const float uv1s[8] = {0.75f, 0.25f, 0.75f, 0.25f, 0.75f, 0.25f, 0.75f, 0.25f};
+  float col[16];
+  for (int v = 0; v < 4; ++v)
+    for (int c = 0; c < 4; ++c) col[4 * v + c] = colour[size_t(c)];
+  b.append(reinterpret_cast<const char*>(uv1s), 32);
+  b.append(reinterpret_cast<const char*>(col), 64);
+  json g;
+  g["asset"] = {{"version", "2.0"}};
+  g["extensionsUsed"] = {"KHR_materials_unlit", "KHR_texture_transform"};
+  g["buffers"] = json::array({{{"byteLength", b.size()}, {"uri", "data:application/octet-stream;base64," + test::base64(b)}}});
+  g["bufferViews"] = json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 128}},
+                                  {{"buffer", 0}, {"byteOffset", 128}, {"byteLength", 12}},
+                                  {{"buffer", 0}, {"byteOffset", 140}, {"byteLength", 96}}});
+  g["accessors"] = json::array({
+      {{"bufferView", 0}, {"byteOffset", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}, {"min", {-1, -1, 0}}, {"max", {1, 1, 0}}},
+      {{"bufferView", 0}, {"byteOffset", 48}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
+      {{"bufferView", 0}, {"byteOffset", 96}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}},
+      {{"bufferView", 1}, {"byteOffset", 0}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}},
+      {{"bufferView", 2}, {"byteOffset", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}},
+      {{"bufferView", 2}, {"byteOffset", 32}, {"componentType", 5126}, {"count", 4}, {"type", "VEC4"}},
+  });
+  json attributes = {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}, {"COLOR_0", 5}};
+  if (uv1) attributes["TEXCOORD_1"] = 4;
+  g["meshes"] = json::array({{{"primitives", json::array({{{"attributes", attributes}, {"indices", 3}, {"material", 0}}})}}});
+  g["images"] = json::array({{{"uri", "tex.png"}}});
+  g["samplers"] = json::array({{{"wrapS", 33071}, {"wrapT", 33071}, {"magFilter", 9728}, {"minFilter", 9728}}});
+  g["textures"] = json::array({{{"source", 0}, {"sampler", 0}}});
+  json m = material;
+  if (unlit) m["extensions"]["KHR_materials_unlit"] = json::object();
+  g["materials"] = json::array({m});
+  g["nodes"] = json::array({{{"mesh", 0}}});
+  g["scenes"] = json::array({{{"nodes", {0}}}});
+  return g;
+}
+
+// Renders the file 8 × 8 through an orthographic camera that sees the quad's middle 1.6 × 1.6.
+Image render_front(const std::string& file, int spp = 1) {
+  LoadedScene ls = load_scene(file);
+  Scene& s = ls.scene;
+  s.environment = Environment{};
+  s.environment.color = Rgb(0.1f, 0.2f, 0.3f);
+  s.camera.kind = Camera::Kind::orthographic;
+  s.camera.position = {0, 0, 5}, s.camera.look_at = {0, 0, 0}, s.camera.up = {0, 1, 0};
+  s.camera.ortho_height = 1.6f;
+  RenderSettings st;
+  st.width = st.height = 8, st.spp = spp;
+  return render(s, st);
+}
+
+Rgb mean(const Image& img, int y0 = 0, int y1 = -1) {
+  if (y1 < 0) y1 = img.height;
+  Rgb sum;
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < img.width; ++x) sum += img.at(x, y);
+  return sum / float((y1 - y0) * img.width);
+}
+
+void expect_rgb(Rgb got, Rgb want, float tol, const std::string& what) {
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], tol) << what << " channel " << c;
+}
+
+TEST(GltfFeatures, UnlitShowsItsBaseColourTimesTheVertexColour) {
+  const std::string d = test::temp_dir("gltf-unlit");
+  const json m = {{"pbrMetallicRoughness", {{"baseColorFactor", {0.2, 0.4, 0.6, 1.0}}}}};
+  expect_rgb(mean(render_front(write_gltf(d, quad_file(m, false, {1, 1, 1, 1})))), Rgb(0.2f, 0.4f, 0.6f), 1e-6f, "unlit");
+  // COLOR_0 multiplies the base colour.
+  expect_rgb(mean(render_front(write_gltf(d, quad_file(m, false, {0.5f, 1, 0, 1})))), Rgb(0.1f, 0.4f, 0.0f), 1e-6f, "COLOR_0");
+  // Lit (a white dielectric): COLOR_0 (1, 0, 0) leaves green and blue only the specular reflection.
+  const json white = {{"pbrMetallicRoughness", {{"baseColorFactor", {1.0, 1.0, 1.0, 1.0}}, {"metallicFactor", 0.0}}}};
+  const Rgb lit = mean(render_front(write_gltf(d, quad_file(white, false, {1, 0, 0, 1}, false)), 16));
+  EXPECT_GT(lit.r, 0.05f);
+  // Without COLOR_0, g/r and b/r would be the environment's 2 and 3; with it, ~0.04 (Fresnel).
+  EXPECT_LT(lit.g, 0.5f * lit.r);
+  EXPECT_LT(lit.b, 0.5f * lit.r);
+}
+
+// tex.png is 2 × 2: (1, 0.5 / 0.25, 0) in sRGB-encoded linear values; the quad's UVs cover it.
+TEST(GltfFeatures, TextureTransformOffsetAndScaleSelectATexel) {
+  const std::string d = test::temp_dir("gltf-transform");
+  json m = {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}};
+  const Image plain = render_front(write_gltf(d, quad_file(m, false, {1, 1, 1, 1})));
+  expect_rgb(plain.at(1, 1), Rgb(1.0f), 2e-3f, "top-left, untransformed");
+  expect_rgb(plain.at(6, 6), Rgb(0.0f), 2e-3f, "bottom-right, untransformed");
+  // u' = 0.5 u + 0.5: the right column only, 0.5 above and 0 below.
+  m["pbrMetallicRoughness"]["baseColorTexture"]["extensions"]["KHR_texture_transform"] = {{"offset", {0.5, 0.0}}, {"scale", {0.5, 1.0}}};
+  const Image shifted = render_front(write_gltf(d, quad_file(m, false, {1, 1, 1, 1})));
+  expect_rgb(mean(shifted, 0, 4), Rgb(0.5f), 4e-3f, "top half, shifted");
+  expect_rgb(mean(shifted, 4, 8), Rgb(0.0f), 2e-3f, "bottom half, shifted");
+}
+
+// TEXCOORD_1 is constant (0.75, 0.25): a texture reading it shows the top-right texel everywhere.
+TEST(GltfFeatures, TexCoordOneReadsTheSecondUvSet) {
+  const std::string d = test::temp_dir("gltf-uv1");
+  json m = {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}, {"texCoord", 1}}}}}};
+  expect_rgb(mean(render_front(write_gltf(d, quad_file(m, true, {1, 1, 1, 1})))), Rgb(0.5f), 4e-3f, "texCoord 1");
+  // KHR_texture_transform's texCoord overrides the textureInfo's.
+  m["pbrMetallicRoughness"]["baseColorTexture"]["extensions"]["KHR_texture_transform"] = {{"texCoord", 0}};
+  const Image img = render_front(write_gltf(d, quad_file(m, true, {1, 1, 1, 1})));
+  expect_rgb(img.at(1, 1), Rgb(1.0f), 2e-3f, "texCoord overridden to 0");
+  // A texCoord facet cannot read is refused, naming the material.
+  m["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}, {"texCoord", 2}};
+  try {
+    load_scene(write_gltf(d, quad_file(m, true, {1, 1, 1, 1})));
+    ADD_FAILURE() << "texCoord 2 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("materials[0]"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GltfFeatures, AlphaMaskCutsOutAndBlendMixesInExpectation) {
+  const std::string d = test::temp_dir("gltf-alpha");
+  const Rgb env(0.1f, 0.2f, 0.3f), quad(0.9f, 0.8f, 0.7f);
+  json m = {{"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.8, 0.7, 0.3}}}}, {"alphaMode", "MASK"}};
+  expect_rgb(mean(render_front(write_gltf(d, quad_file(m, false, {1, 1, 1, 1})))), env, 1e-6f, "alpha 0.3 under the default cutoff 0.5");
+  m["alphaCutoff"] = 0.2;
+  expect_rgb(mean(render_front(write_gltf(d, quad_file(m, false, {1, 1, 1, 1})))), quad, 1e-6f, "alpha 0.3 over cutoff 0.2");
+  // COLOR_0's alpha multiplies: 0.3 × 0.5 = 0.15 < 0.2.
+  expect_rgb(mean(render_front(write_gltf(d, quad_file(m, false, {1, 1, 1, 0.5f})))), env, 1e-6f, "COLOR_0 alpha");
+  // OPAQUE ignores alpha.
+  m["alphaMode"] = "OPAQUE";
+  expect_rgb(mean(render_front(write_gltf(d, quad_file(m, false, {1, 1, 1, 1})))), quad, 1e-6f, "opaque");
+  // BLEND: each ray passes with probability 1 − α; 64 pixels × 64 samples, binomial standard
+  // error √(α(1 − α)/4096) of the mixing weight.
+  m["alphaMode"] = "BLEND";
+  const Rgb got = mean(render_front(write_gltf(d, quad_file(m, false, {1, 1, 1, 1})), 64));
+  const float se = std::sqrt(0.3f * 0.7f / 4096);
+  for (int c = 0; c < 3; ++c) {
+    const float w = (got[c] - env[c]) / (quad[c] - env[c]);  // the surface's share
+    EXPECT_NEAR(w, 0.3f, 4 * se) << "blend channel " << c;
+  }
+  m["alphaMode"] = "HALF";
+  EXPECT_THROW(load_scene(write_gltf(d, quad_file(m, false, {1, 1, 1, 1}))), InputError);
+}
+
+// The spec's own example: offset (0, 1), rotation π/2, scale 0.5 uses the lower-left quadrant of
+// the image, rotated clockwise 90°: UV (0, 0) → (0, 1), (1, 0) → (0, 0.5), (0, 1) → (0.5, 1).
+TEST(GltfFeatures, TextureTransformFollowsTheSpecsExample) {
+  TextureSlot t;
+  t.index = 0;
+  t.set_transform({0, 1}, kPi / 2, {0.5f, 0.5f});
+  auto at = [&](float u, float v) { return t.uv(SurfaceUv{{{u, v}, {u, v}}}); };
+  const std::pair<Vec2, Vec2> cases[] = {{{0, 0}, {0, 1}}, {{1, 0}, {0, 0.5f}}, {{0, 1}, {0.5f, 1}}, {{1, 1}, {0.5f, 0.5f}}};
+  for (const auto& [in, want] : cases) {
+    EXPECT_NEAR(at(in.x, in.y).x, want.x, 1e-6f) << in.x << " " << in.y;
+    EXPECT_NEAR(at(in.x, in.y).y, want.y, 1e-6f) << in.x << " " << in.y;
+  }
+}
+
+// The shared feature-test models, probed where their design says what is right: a ray from the
+// front at a point of a tile returns the texel the tile must show.
+struct Probe {
+  const Scene& scene;
+  Accel accel;
+  explicit Probe(const Scene& s) : scene(s), accel(s) {}
+  std::optional<std::array<float, 4>> base_texel(Vec3 at) const {
+    const Hit h = accel.intersect({at + Vec3{0, 0, 5}, {0, 0, -1}}, 0);
+    if (!h.valid()) return std::nullopt;
+    const Material& m = scene.materials[size_t(h.material)];
+    if (!m.base_color_texture.valid()) return std::nullopt;
+    return lookup(scene, m.base_color_texture, h.uv);
+  }
+};
+
+TEST(GltfSamples, TextureTransformTestShowsTheCorrectQuadrants) {
+  const std::string data = test::shared_data();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const LoadedScene ls = load_scene(data + "/gltf/TextureTransformTest/TextureTransformTest.gltf");
+  const Probe probe(ls.scene);
+  // The top row's tiles (centres x = −1.1, 0, 1.1 at y = 0.55) offset UV.png to its green "U",
+  // blue "V" and teal "UV" quadrants; the untransformed quadrant is yellow ("not supported").
+  struct Tile {
+    float x;
+    int strongest;  // the channel that dominates the quadrant's colour
+    bool red_low;
+  };
+  for (const Tile& t : {Tile{-1.1f, 1, true}, Tile{0.0f, 2, true}, Tile{1.1f, 2, true}}) {
+    const auto texel = probe.base_texel({t.x - 0.4f, 0.55f + 0.4f, 0});  // near the tile's top-left corner
+    ASSERT_TRUE(texel) << "tile at x " << t.x;
+    const auto& c = *texel;
+    EXPECT_GT(c[size_t(t.strongest)], 0.3f) << "tile at x " << t.x;
+    EXPECT_LT(c[0], 0.1f) << "tile at x " << t.x << ": the yellow or red of a wrong quadrant";
+  }
+}
+
+TEST(GltfSamples, FeatureModelsLoadWhatTheyExercise) {
+  const std::string data = test::shared_data();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent";
+  {  // AlphaBlendModeTest: one BLEND and MASK materials with cutoffs 0.25, 0.5 (default), 0.75.
+    const LoadedScene ls = load_scene(data + "/gltf/AlphaBlendModeTest/AlphaBlendModeTest.glb");
+    int blend = 0;
+    std::vector<float> cutoffs;
+    for (const Material& m : ls.scene.materials) {
+      blend += m.alpha_mode == AlphaMode::blend;
+      if (m.alpha_mode == AlphaMode::mask) cutoffs.push_back(m.alpha_cutoff);
+    }
+    std::sort(cutoffs.begin(), cutoffs.end());
+    EXPECT_GE(blend, 1);
+    EXPECT_EQ(cutoffs, (std::vector<float>{0.25f, 0.5f, 0.75f}));
+  }
+  {  // MultiUVTest: the emissive texture reads TEXCOORD_1.
+    const LoadedScene ls = load_scene(data + "/gltf/MultiUVTest/MultiUVTest.gltf");
+    ASSERT_FALSE(ls.scene.meshes.empty());
+    EXPECT_FALSE(ls.scene.meshes[0].uvs1.empty());
+    EXPECT_EQ(ls.scene.materials[0].emission_texture.texcoord, 1);
+    EXPECT_EQ(ls.scene.materials[0].base_color_texture.texcoord, 0);
+  }
+  {  // VertexColorTest: the checks mesh carries red, green and blue vertex colours.
+    const LoadedScene ls = load_scene(data + "/gltf/VertexColorTest/VertexColorTest.gltf");
+    bool red = false, green = false, blue = false;
+    for (const Mesh& m : ls.scene.meshes)
+      for (const auto& c : m.colors) {
+        red |= c[0] > 0.9f && c[1] < 0.1f && c[2] < 0.1f;
+        green |= c[1] > 0.9f && c[0] < 0.1f && c[2] < 0.1f;
+        blue |= c[2] > 0.9f && c[0] < 0.1f && c[1] < 0.1f;
+      }
+    EXPECT_TRUE(red && green && blue);
+  }
+  {  // TwoSidedPlane: double-sided, so seen from behind it is still there.
+    LoadedScene ls = load_scene(data + "/gltf/TwoSidedPlane/TwoSidedPlane.gltf");
+    ASSERT_FALSE(ls.scene.materials.empty());
+    EXPECT_TRUE(ls.scene.materials[0].double_sided);
+  }
 }
 
 // The real Khronos sample models (../shared/data/gltf): they load, and render finite, lit images.

@@ -165,6 +165,46 @@ TEST(JsonScene, WithoutACameraTheViewIsFramedOnTheBounds) {
   EXPECT_EQ(ls.scene.environment.kind, Environment::Kind::sky);  // the default light
 }
 
+// A flat model lying in the xz plane is framed from above (from +z it is edge-on and the image
+// was empty); one standing in the xy plane from the front; either way every corner of the bounds
+// is inside the view, and a render sees the model in most of its middle.
+TEST(Framing, FlatModelsAreSeenFaceOnAndFitTheView) {
+  for (const bool lying : {true, false}) {
+    Scene s;
+    Mesh m;
+    m.positions = lying ? std::vector<Vec3>{{-3, 0, -2}, {3, 0, -2}, {3, 0, 2}, {-3, 0, 2}}
+                        : std::vector<Vec3>{{-3, -2, 0}, {3, -2, 0}, {3, 2, 0}, {-3, 2, 0}};
+    m.indices = {0, 2, 1, 0, 3, 2};
+    s.add_mesh(std::move(m));
+    frame_camera(s);
+    s.finalize("test");
+    const Vec3 dir = normalize(s.camera.position - s.camera.look_at);
+    if (lying) {
+      EXPECT_GT(dir.y, 0.8f) << "from above";
+    } else {
+      EXPECT_NEAR(dir.z, 1.0f, 1e-5f) << "from the front";
+    }
+    const Camera::Basis b = s.camera.basis(4.0f / 3.0f);
+    for (const Vec3& p : s.meshes[0].positions) {  // each corner's film coordinates within [−1, 1]
+      const Vec3 v = p - b.position;
+      const float depth = dot(v, b.forward);
+      ASSERT_GT(depth, 0);
+      EXPECT_LE(std::abs(dot(v, b.right) / length_squared(b.right)) / depth, 1.0f);
+      EXPECT_LE(std::abs(dot(v, b.up) / length_squared(b.up)) / depth, 1.0f);
+    }
+    s.environment.color = Rgb(0.0f);
+    s.environment.kind = Environment::Kind::uniform;
+    s.lights.push_back({Light::Kind::directional, {}, normalize(Vec3{0, -1, -1}), Rgb(1.0f)});
+    RenderSettings st;
+    st.width = 32, st.height = 24, st.spp = 1;
+    const Image img = render(s, st);
+    int lit = 0;
+    for (int y = 8; y < 16; ++y)
+      for (int x = 8; x < 24; ++x) lit += img.at(x, y).g > 0;
+    EXPECT_EQ(lit, 8 * 16) << (lying ? "lying" : "standing");
+  }
+}
+
 // Each bad file: its text and what the one-line error must say (besides the file name).
 struct BadCase {
   const char* name;

@@ -4,6 +4,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -16,18 +17,55 @@ namespace facet {
 
 namespace {
 
-// Single-sided meshes (glTF doubleSided false): hits on the back of a triangle are rejected, for
-// camera, bounce and shadow rays alike. Inside an instance, Embree hands the filter the ray in the
-// mesh's object space, where the winding normal is computed.
-void back_face_filter(const RTCFilterFunctionNArguments* args) {
-  const Mesh& mesh = *static_cast<const Mesh*>(args->geometryUserPtr);
+// The per-geometry data of a mesh whose hits need a test: its mesh, material and the scene.
+struct FilterData {
+  const Mesh* mesh;
+  const Material* material;
+  const Scene* scene;
+};
+
+// A uniform number in [0, 1) from the ray and the primitive (SplitMix64 of their bits): the
+// stochastic transparency of alphaMode BLEND without state, fresh for every ray of a path.
+float hash_uniform(const RTCFilterFunctionNArguments* args, unsigned i, unsigned prim) {
+  uint64_t z = prim;
+  for (float v : {RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i), RTCRayN_org_z(args->ray, args->N, i),
+                  RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i)}) {
+    uint32_t b;
+    std::memcpy(&b, &v, 4);
+    z = (z ^ b) * 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+  }
+  return float(z >> 40) * 0x1p-24f;
+}
+
+// Hits a surface's material says to pass through, for camera, bounce and shadow rays alike:
+// the back of a single-sided triangle (glTF doubleSided false), and texels whose alpha masks
+// them out (alphaMode MASK) or, with probability 1 − alpha, blends them (alphaMode BLEND).
+// Inside an instance, Embree hands the filter the ray in the mesh's object space, where the
+// winding normal is computed.
+void surface_filter(const RTCFilterFunctionNArguments* args) {
+  const FilterData& f = *static_cast<const FilterData*>(args->geometryUserPtr);
+  const Mesh& mesh = *f.mesh;
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
-    const Vec3 p0 = mesh.positions[mesh.indices[3 * size_t(prim)]], p1 = mesh.positions[mesh.indices[3 * size_t(prim) + 1]],
-               p2 = mesh.positions[mesh.indices[3 * size_t(prim) + 2]];
-    const Vec3 d{RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i)};
-    if (dot(cross(p1 - p0, p2 - p0), d) > 0) args->valid[i] = 0;
+    const uint32_t i0 = mesh.indices[3 * size_t(prim)], i1 = mesh.indices[3 * size_t(prim) + 1], i2 = mesh.indices[3 * size_t(prim) + 2];
+    if (!f.material->double_sided) {
+      const Vec3 p0 = mesh.positions[i0], p1 = mesh.positions[i1], p2 = mesh.positions[i2];
+      const Vec3 d{RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i)};
+      if (dot(cross(p1 - p0, p2 - p0), d) > 0) {
+        args->valid[i] = 0;
+        continue;
+      }
+    }
+    if (f.material->alpha_mode == AlphaMode::opaque) continue;
+    const float b1 = RTCHitN_u(args->hit, args->N, i), b2 = RTCHitN_v(args->hit, args->N, i);
+    const float alpha = surface_alpha(*f.scene, *f.material, mesh, i0, i1, i2, 1.0f - b1 - b2, b1, b2);
+    const bool through = f.material->alpha_mode == AlphaMode::mask ? alpha < f.material->alpha_cutoff
+                                                                    : hash_uniform(args, i, prim) >= alpha;
+    if (through) args->valid[i] = 0;
   }
 }
 
@@ -40,6 +78,7 @@ struct Accel::Impl {
   const Scene* source = nullptr;
   unsigned sphere_geom = RTC_INVALID_GEOMETRY_ID;
   std::vector<int> instance_of_geom;  // top-level geomID → Scene::instances index
+  std::vector<std::unique_ptr<FilterData>> filters;
 };
 
 Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
@@ -79,10 +118,12 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
       auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                                  3 * sizeof(unsigned), mesh.triangle_count()));
       std::copy(mesh.indices.begin(), mesh.indices.end(), idx);
-      if (!scene.materials[size_t(mesh.material)].double_sided) {
-        rtcSetGeometryUserData(g, const_cast<Mesh*>(&mesh));
-        rtcSetGeometryIntersectFilterFunction(g, back_face_filter);
-        rtcSetGeometryOccludedFilterFunction(g, back_face_filter);
+      const Material& mat = scene.materials[size_t(mesh.material)];
+      if (!mat.double_sided || mat.alpha_mode != AlphaMode::opaque) {
+        m.filters.push_back(std::make_unique<FilterData>(FilterData{&mesh, &mat, &scene}));
+        rtcSetGeometryUserData(g, m.filters.back().get());
+        rtcSetGeometryIntersectFilterFunction(g, surface_filter);
+        rtcSetGeometryOccludedFilterFunction(g, surface_filter);
       }
       rtcCommitGeometry(g);
       rtcAttachGeometry(ms, g);
@@ -140,8 +181,10 @@ Hit Accel::intersect(const Ray& ray, float tmin) const {
     const Vec3 t = cross(Vec3{0, 1, 0}, h.ng);  // along the parallels
     h.tangent = length_squared(t) > 1e-12f ? normalize(t) : Vec3{1, 0, 0};
     h.material = sp.material;
-    if (s.materials[size_t(sp.material)].textured())  // the inverse trigonometry only where needed
-      h.uv = {0.5f + std::atan2(h.ng.x, h.ng.z) * 0.5f * kInvPi, std::acos(std::clamp(h.ng.y, -1.0f, 1.0f)) * kInvPi};
+    if (s.materials[size_t(sp.material)].textured()) {  // the inverse trigonometry only where needed
+      h.uv.set[0] = {0.5f + std::atan2(h.ng.x, h.ng.z) * 0.5f * kInvPi, std::acos(std::clamp(h.ng.y, -1.0f, 1.0f)) * kInvPi};
+      h.uv.set[1] = h.uv.set[0];
+    }
     return h;
   }
   h.instance = impl_->instance_of_geom[rh.hit.instID[0]];
@@ -159,7 +202,9 @@ Hit Accel::intersect(const Ray& ray, float tmin) const {
     const Vec3 nw = in.to_world.normal(n);
     if (length_squared(nw) > 1e-20f) h.ns = normalize(nw);
   }
-  if (!mesh.uvs.empty()) h.uv = mesh.uvs[i0] * b0 + mesh.uvs[i1] * b1 + mesh.uvs[i2] * b2;
+  h.uv = surface_uv(mesh, i0, i1, i2, b0, b1, b2);
+  if (!mesh.colors.empty())
+    for (size_t c = 0; c < 4; ++c) h.color[c] = mesh.colors[i0][c] * b0 + mesh.colors[i1][c] * b1 + mesh.colors[i2][c] * b2;
   Vec3 t;
   if (!mesh.tangents.empty()) {
     const auto& a = mesh.tangents[i0];

@@ -22,7 +22,8 @@ struct Hit {
   Vec3 ns;            // unit interpolated shading normal (= ng without vertex normals)
   Vec3 tangent;       // unit, in the surface; bitangent = cross(ns, tangent) · tangent_sign
   float tangent_sign = 1;
-  Vec2 uv;
+  SurfaceUv uv;       // TEXCOORD_0, TEXCOORD_1
+  std::array<float, 4> color{1, 1, 1, 1};  // COLOR_0 (linear RGBA); white without
   int material = -1;
   int instance = -1;  // −1: a sphere
   int prim = -1;      // triangle or sphere index

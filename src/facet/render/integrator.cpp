@@ -54,7 +54,7 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
   Vec3 tangent = hit.tangent;
   float tangent_sign = flip ? -hit.tangent_sign : hit.tangent_sign;
   if (mat.normal_texture.valid()) {
-    const auto t = c.scene.textures[size_t(mat.normal_texture.index)].lookup(hit.uv);
+    const auto t = lookup(c.scene, mat.normal_texture, hit.uv);
     const float x = (2 * t[0] - 1) * mat.normal_scale, y = (2 * t[1] - 1) * mat.normal_scale, z = 2 * t[2] - 1;
     const Vec3 b = cross(ns, tangent) * tangent_sign;
     const Vec3 n = tangent * x + b * y + ns * z;
@@ -71,21 +71,23 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
   }
   Rgb base = mat.spec.material.base_color;
   if (mat.base_color_texture.valid()) {
-    const auto t = c.scene.textures[size_t(mat.base_color_texture.index)].lookup(hit.uv);
+    const auto t = lookup(c.scene, mat.base_color_texture, hit.uv);
     base = base * Rgb(t[0], t[1], t[2]);
   }
+  const bool vertex_colour = hit.color[0] != 1 || hit.color[1] != 1 || hit.color[2] != 1;
+  if (vertex_colour) base = base * Rgb(hit.color[0], hit.color[1], hit.color[2]);
   if (mat.lambert) {
     sh->bsdf = Bsdf(frame, AnyBrdf(LambertBrdf{base}));
     return;
   }
-  if (!mat.base_color_texture.valid() && !mat.metallic_roughness_texture.valid()) {
+  if (!mat.base_color_texture.valid() && !mat.metallic_roughness_texture.valid() && !vertex_colour) {
     sh->bsdf = Bsdf(frame, AnyBrdf(&c.brdfs[size_t(hit.material)]));
     return;
   }
   DisneyMaterial m = mat.spec.material;
   m.base_color = base;
   if (mat.metallic_roughness_texture.valid()) {
-    const auto t = c.scene.textures[size_t(mat.metallic_roughness_texture.index)].lookup(hit.uv);
+    const auto t = lookup(c.scene, mat.metallic_roughness_texture, hit.uv);
     m.roughness = std::clamp(m.roughness * t[1], 0.0f, 1.0f);
     m.metallic = std::clamp(m.metallic * t[2], 0.0f, 1.0f);
   }
@@ -120,6 +122,15 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays) {
         w = strategy == LightStrategy::light ? 0.0f : power_heuristic(brdf_pdf, c.lights.pdf_triangle(k, prev_p, hit.p, hit.ng));
       }
       if (w > 0) L += beta * surface_emission(c.scene, mat, hit.uv) * w;
+    }
+    if (mat.unlit) {  // KHR_materials_unlit: its colour, seen; nothing reflected
+      Rgb base = mat.spec.material.base_color * Rgb(hit.color[0], hit.color[1], hit.color[2]);
+      if (mat.base_color_texture.valid()) {
+        const auto t = lookup(c.scene, mat.base_color_texture, hit.uv);
+        base = base * Rgb(t[0], t[1], t[2]);
+      }
+      L += beta * base;
+      break;
     }
     if (depth == c.settings.max_depth) break;
 

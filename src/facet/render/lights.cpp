@@ -83,10 +83,10 @@ float EnvironmentSampler::pdf(Vec3 dir, Vec3 n) const {
   return dist_.density(uv) / (2.0f * kPi * kPi * s);
 }
 
-Rgb surface_emission(const Scene& scene, const Material& m, Vec2 uv) {
+Rgb surface_emission(const Scene& scene, const Material& m, const SurfaceUv& uv) {
   if (!m.emissive()) return {};
   if (!m.emission_texture.valid()) return m.emission;
-  const auto t = scene.textures[size_t(m.emission_texture.index)].lookup(uv);
+  const auto t = lookup(scene, m.emission_texture, uv);
   return m.emission * Rgb(t[0], t[1], t[2]);
 }
 
@@ -135,7 +135,7 @@ LightSampler::LightSampler(const Scene& scene, const Accel& accel, bool env_impo
       const Vec3 c = cross(tri.e1, tri.e2);
       tri.area = 0.5f * length(c);
       tri.n = tri.area > 0 ? normalize(c) : Vec3{0, 0, 1};
-      if (!mesh.uvs.empty()) tri.uv0 = mesh.uvs[i0], tri.uv1 = mesh.uvs[i1], tri.uv2 = mesh.uvs[i2];
+      tri.mesh = &mesh, tri.i0 = i0, tri.i1 = i1, tri.i2 = i2;
       tri.material = mesh.material;
       triangles_.push_back(tri);
       // Two-sided emitters: π L A per side.
@@ -195,7 +195,7 @@ bool LightSampler::sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* o
     if (!(cos_l > 0) || !(t.area > 0)) return false;
     out->distance = dist;
     out->pdf = sel * d2 / (cos_l * t.area);
-    out->L = surface_emission(scene_, scene_.materials[size_t(t.material)], t.uv0 * b0 + t.uv1 * b1 + t.uv2 * b2);
+    out->L = surface_emission(scene_, scene_.materials[size_t(t.material)], surface_uv(*t.mesh, t.i0, t.i1, t.i2, b0, b1, b2));
     return std::isfinite(out->pdf);
   }
   const Light& l = scene_.lights[size_t(k - punctual_begin_)];

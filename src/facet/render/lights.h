@@ -48,7 +48,8 @@ struct EmissiveTriangle {
   Vec3 p0, e1, e2;      // p0 and the two edges, world space
   Vec3 n;               // unit normal
   float area = 0;
-  Vec2 uv0, uv1, uv2;
+  uint32_t i0 = 0, i1 = 0, i2 = 0;  // its vertices in its mesh (for the emission texture's UVs)
+  const Mesh* mesh = nullptr;
   int material = 0;
 };
 
@@ -61,7 +62,7 @@ struct LightSample {
   bool delta() const { return pdf == 0; }
 };
 
-Rgb surface_emission(const Scene& scene, const Material& m, Vec2 uv);
+Rgb surface_emission(const Scene& scene, const Material& m, const SurfaceUv& uv);
 
 class LightSampler {
  public:

@@ -9,7 +9,8 @@
 //                             materials, textures; its first camera and KHR_lights_punctual
 //                             lights when `take_camera_and_lights`)
 //   append_obj(path, T, s)    an OBJ's triangles and MTL materials, placed by T, into s
-//   frame_camera(s)           a perspective camera looking at the bounds from +z
+//   frame_camera(s)           a perspective camera fitting the bounds, from +z (the front), or from
+//                             above or +x where the front sees the model edge-on
 #pragma once
 
 #include <string>

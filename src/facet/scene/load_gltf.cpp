@@ -178,6 +178,31 @@ struct GltfLoader {
     return id;
   }
 
+  // A material's texture reference: the texture, its UV set, and KHR_texture_transform.
+  template <typename Info>
+  TextureSlot slot(const Info& info, bool srgb, const std::string& where) {
+    TextureSlot s;
+    s.index = texture(info.index, srgb, where);
+    if (s.index < 0) return s;
+    int texcoord = info.texCoord;
+    if (const auto it = info.extensions.find("KHR_texture_transform"); it != info.extensions.end()) {
+      const tinygltf::Value& x = it->second;
+      const auto offset = numbers(x, "offset"), scale = numbers(x, "scale");
+      const double rotation = number(x, "rotation", 0.0);
+      if ((!offset.empty() && offset.size() != 2) || (!scale.empty() && scale.size() != 2))
+        fail(where, "KHR_texture_transform: offset and scale have two components");
+      const Vec2 o = offset.empty() ? Vec2{0, 0} : Vec2{float(offset[0]), float(offset[1])};
+      const Vec2 sc = scale.empty() ? Vec2{1, 1} : Vec2{float(scale[0]), float(scale[1])};
+      if (!std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(sc.x) || !std::isfinite(sc.y) || !std::isfinite(rotation))
+        fail(where, "KHR_texture_transform: a NaN or infinite value");
+      s.set_transform(o, float(rotation), sc);
+      if (x.Has("texCoord")) texcoord = int(number(x, "texCoord", 0.0));
+    }
+    if (texcoord < 0 || texcoord > 1) fail(where, fmt::format("texCoord {}: facet reads TEXCOORD_0 and TEXCOORD_1", texcoord));
+    s.texcoord = texcoord;
+    return s;
+  }
+
   static double number(const tinygltf::Value& obj, const char* key, double fallback) {
     if (!obj.IsObject() || !obj.Has(key)) return fallback;
     const tinygltf::Value& v = obj.Get(key);
@@ -209,12 +234,23 @@ struct GltfLoader {
                         unit(pbr.baseColorFactor[2], "baseColorFactor")};
       d.metallic = unit(pbr.metallicFactor, "metallicFactor");
       d.roughness = unit(pbr.roughnessFactor, "roughnessFactor");  // α = r² in both
-      m.base_color_texture.index = texture(pbr.baseColorTexture.index, true, at);
-      m.metallic_roughness_texture.index = texture(pbr.metallicRoughnessTexture.index, false, at);
-      m.normal_texture.index = texture(g.normalTexture.index, false, at);
+      m.base_color_texture = slot(pbr.baseColorTexture, true, at + ".baseColorTexture");
+      m.metallic_roughness_texture = slot(pbr.metallicRoughnessTexture, false, at + ".metallicRoughnessTexture");
+      m.normal_texture = slot(g.normalTexture, false, at + ".normalTexture");
       m.normal_scale = float(g.normalTexture.scale);
       m.double_sided = g.doubleSided;
-      m.emission_texture.index = texture(g.emissiveTexture.index, true, at);
+      m.emission_texture = slot(g.emissiveTexture, true, at + ".emissiveTexture");
+      if (pbr.baseColorFactor.size() == 4) m.alpha = unit(pbr.baseColorFactor[3], "baseColorFactor");
+      if (g.alphaMode == "MASK") {
+        m.alpha_mode = AlphaMode::mask;
+        if (!std::isfinite(g.alphaCutoff) || g.alphaCutoff < 0) fail(at, fmt::format("alphaCutoff {} is not a number ≥ 0", g.alphaCutoff));
+        m.alpha_cutoff = float(g.alphaCutoff);
+      } else if (g.alphaMode == "BLEND") {
+        m.alpha_mode = AlphaMode::blend;
+      } else if (!g.alphaMode.empty() && g.alphaMode != "OPAQUE") {
+        fail(at, fmt::format("alphaMode '{}' is not OPAQUE, MASK or BLEND", g.alphaMode));
+      }
+      m.unlit = g.extensions.count("KHR_materials_unlit") > 0;
       if (g.emissiveFactor.size() == 3) m.emission = Rgb(float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2]));
       const auto ext = [&](const char* name) -> const tinygltf::Value* {
         const auto it = g.extensions.find(name);
@@ -261,7 +297,8 @@ struct GltfLoader {
     if (const auto it = primitive_meshes.find(key); it != primitive_meshes.end()) return it->second;
     const tinygltf::Primitive& p = model.meshes[size_t(mesh_index)].primitives[size_t(prim_index)];
     const std::string at = fmt::format("meshes[{}].primitives[{}]", mesh_index, prim_index);
-    if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) return primitive_meshes[key] = -1;  // points, lines, strips: not surfaces facet renders
+    const bool strip = p.mode == TINYGLTF_MODE_TRIANGLE_STRIP, fan = p.mode == TINYGLTF_MODE_TRIANGLE_FAN;
+    if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1 && !strip && !fan) return primitive_meshes[key] = -1;  // points, lines: not surfaces
     const auto attr = [&](const char* name) {
       const auto it = p.attributes.find(name);
       return it == p.attributes.end() ? -1 : it->second;
@@ -281,6 +318,20 @@ struct GltfLoader {
       for (const auto& v : read_floats(attr("TEXCOORD_0"), 2, at + ".TEXCOORD_0")) m.uvs.push_back({v[0], v[1]});
       same_count(m.uvs.size(), "TEXCOORD_0");
     }
+    if (attr("TEXCOORD_1") >= 0) {
+      for (const auto& v : read_floats(attr("TEXCOORD_1"), 2, at + ".TEXCOORD_1")) m.uvs1.push_back({v[0], v[1]});
+      same_count(m.uvs1.size(), "TEXCOORD_1");
+      if (m.uvs.empty()) fail(at, "has TEXCOORD_1 without TEXCOORD_0");
+    }
+    if (const int c = attr("COLOR_0"); c >= 0) {
+      if (c >= int(model.accessors.size())) fail(at + ".COLOR_0", fmt::format("accessor {} does not exist", c));
+      const int n = tinygltf::GetNumComponentsInType(uint32_t(model.accessors[size_t(c)].type));
+      if (n != 3 && n != 4) fail(at + ".COLOR_0", fmt::format("a colour has 3 or 4 components, not {}", n));
+      m.colors = read_floats(c, n, at + ".COLOR_0");
+      if (n == 3)
+        for (auto& v : m.colors) v[3] = 1;
+      same_count(m.colors.size(), "COLOR_0");
+    }
     if (attr("TANGENT") >= 0 && !m.normals.empty()) {
       m.tangents = read_floats(attr("TANGENT"), 4, at + ".TANGENT");
       same_count(m.tangents.size(), "TANGENT");
@@ -289,6 +340,17 @@ struct GltfLoader {
       m.indices = read_indices(p.indices, m.positions.size(), at + ".indices");
     } else {
       for (uint32_t i = 0; i < m.positions.size(); ++i) m.indices.push_back(i);
+    }
+    if (strip || fan) {
+      // The spec's orders: a strip's odd triangles swap their first two vertices to keep the
+      // winding; a fan turns about its first vertex. Degenerate triangles (a repeated index) go.
+      std::vector<uint32_t> tri;
+      for (size_t i = 0; i + 2 < m.indices.size(); ++i) {
+        const uint32_t a = fan ? m.indices[0] : m.indices[i + (i & 1)], b = fan ? m.indices[i + 1] : m.indices[i + 1 - (i & 1)],
+                       c = m.indices[i + 2];
+        if (a != b && b != c && a != c) tri.insert(tri.end(), {a, b, c});
+      }
+      m.indices = std::move(tri);
     }
     if (m.indices.size() % 3 != 0) fail(at, fmt::format("{} indices is not a whole number of triangles", m.indices.size()));
     if (p.material >= int(model.materials.size())) fail(at, fmt::format("material {} does not exist", p.material));
@@ -480,7 +542,8 @@ bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, 
   // The spec: a loader must refuse an asset that requires an extension it does not implement.
   static constexpr std::string_view kImplemented[] = {
       "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular",
-      "KHR_materials_clearcoat", "KHR_materials_sheen", "KHR_materials_anisotropy"};
+      "KHR_materials_clearcoat", "KHR_materials_sheen", "KHR_materials_anisotropy", "KHR_texture_transform",
+      "KHR_materials_unlit"};
   for (const std::string& e : model.extensionsRequired)
     if (std::find(std::begin(kImplemented), std::end(kImplemented), e) == std::end(kImplemented))
       throw InputError(fmt::format("{}: extensionsRequired: {} is not implemented by facet (it implements {})", path, e,

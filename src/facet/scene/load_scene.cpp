@@ -24,13 +24,28 @@ void frame_camera(Scene& s) {
     for (const Vec3& p : s.meshes[size_t(in.mesh)].positions) grow(in.to_world.point(p));
   for (const Sphere& sp : s.spheres) grow(sp.center - Vec3{sp.radius, sp.radius, sp.radius}), grow(sp.center + Vec3{sp.radius, sp.radius, sp.radius});
   if (!(lo.x <= hi.x)) return;
-  const Vec3 c = (lo + hi) * 0.5f;
-  const float r = std::max(1e-3f, 0.5f * length(hi - lo));
+  const Vec3 c = (lo + hi) * 0.5f, e = hi - lo;
+  // From the front (+z, glTF's front) unless that sees the model nearly edge-on: then from
+  // 60° above the front (a model lying in the xz plane) or from +x (one standing in the yz plane),
+  // whichever shows the largest projected area of the bounds.
+  const float front = e.x * e.y, top = e.x * e.z, side = e.y * e.z;
+  Vec3 dir{0, 0, 1};
+  if (front < 0.25f * std::max(top, side)) dir = top >= side ? Vec3{0, std::sin(kPi / 3), std::cos(kPi / 3)} : Vec3{1, 0, 0};
   s.camera = Camera{};
   s.camera.fov_deg = 40;
-  const float d = r / std::sin(0.5f * s.camera.fov_deg * kPi / 180.0f);
+  // The distance at which all eight corners of the bounds fit the view: vertically in the field
+  // of view, horizontally for a 4:3 image (wider images have room to spare), with a 10 % margin.
+  const Vec3 up{0, 1, 0};
+  const Vec3 right = normalize(cross(up, dir)), cam_up = cross(dir, right);
+  const float tan_v = std::tan(0.5f * s.camera.fov_deg * kPi / 180.0f), tan_h = tan_v * 4.0f / 3.0f;
+  float d = 1e-3f;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 p = Vec3{k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z} - c;
+    const float z = dot(p, dir);  // towards the camera
+    d = std::max({d, z + std::abs(dot(p, cam_up)) / tan_v, z + std::abs(dot(p, right)) / tan_h});
+  }
   s.camera.look_at = c;
-  s.camera.position = c + Vec3{0, 0, d * 1.05f};
+  s.camera.position = c + dir * (d * 1.1f);
 }
 
 LoadedScene load_scene(const std::string& path) {

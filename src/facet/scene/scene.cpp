@@ -35,12 +35,14 @@ uint32_t Mesh::duplicate_vertex(uint32_t v) {
   auto copy = [v](auto& attribute) {
     if (!attribute.empty()) attribute.push_back(attribute[v]);
   };
-  copy(positions), copy(normals), copy(uvs), copy(tangents);
+  copy(positions), copy(normals), copy(uvs), copy(uvs1), copy(colors), copy(tangents);
   return static_cast<uint32_t>(positions.size() - 1);
 }
 
-void Mesh::compute_tangents() {
+void Mesh::compute_tangents(int uv_set) {
   if (!tangents.empty() || uvs.empty() || normals.empty()) return;
+  // A copy: duplicate_vertex below appends to the set itself.
+  const std::vector<Vec2> uv = uv_set == 1 && !uvs1.empty() ? uvs1 : uvs;
   const size_t n_vertices = positions.size();
   // Per corner: its face's handedness (+1, −1; 0 where the UVs are degenerate).
   std::vector<signed char> corner_sign(indices.size(), 0);
@@ -48,8 +50,8 @@ void Mesh::compute_tangents() {
   for (size_t t = 0; t + 2 < indices.size(); t += 3) {
     const uint32_t v[3] = {indices[t], indices[t + 1], indices[t + 2]};
     const Vec3 e1 = positions[v[1]] - positions[v[0]], e2 = positions[v[2]] - positions[v[0]];
-    const float du1 = uvs[v[1]].x - uvs[v[0]].x, dv1 = uvs[v[1]].y - uvs[v[0]].y;
-    const float du2 = uvs[v[2]].x - uvs[v[0]].x, dv2 = uvs[v[2]].y - uvs[v[0]].y;
+    const float du1 = uv[v[1]].x - uv[v[0]].x, dv1 = uv[v[1]].y - uv[v[0]].y;
+    const float du2 = uv[v[2]].x - uv[v[0]].x, dv2 = uv[v[2]].y - uv[v[0]].y;
     const float det = du1 * dv2 - du2 * dv1;
     if (!(std::abs(det) > 1e-20f)) continue;
     const Vec3 dp_du = (e1 * dv2 - e2 * dv1) * (1.0f / det), dp_dv = (e2 * du1 - e1 * du2) * (1.0f / det);
@@ -98,6 +100,25 @@ void Mesh::compute_tangents() {
   }
   for (size_t k = 0; k < indices.size(); ++k)
     if (corner_sign[k] < 0 && split[indices[k]] != 0) indices[k] = split[indices[k]];
+}
+
+SurfaceUv surface_uv(const Mesh& m, uint32_t i0, uint32_t i1, uint32_t i2, float b0, float b1, float b2) {
+  SurfaceUv s;
+  if (!m.uvs.empty()) s.set[0] = m.uvs[i0] * b0 + m.uvs[i1] * b1 + m.uvs[i2] * b2;
+  s.set[1] = m.uvs1.empty() ? s.set[0] : m.uvs1[i0] * b0 + m.uvs1[i1] * b1 + m.uvs1[i2] * b2;
+  return s;
+}
+
+std::array<float, 4> lookup(const Scene& scene, const TextureSlot& slot, const SurfaceUv& uv) {
+  return scene.textures[size_t(slot.index)].lookup(slot.uv(uv));
+}
+
+float surface_alpha(const Scene& scene, const Material& mat, const Mesh& m, uint32_t i0, uint32_t i1, uint32_t i2, float b0,
+                    float b1, float b2) {
+  float a = mat.alpha;
+  if (mat.base_color_texture.valid()) a *= lookup(scene, mat.base_color_texture, surface_uv(m, i0, i1, i2, b0, b1, b2))[3];
+  if (!m.colors.empty()) a *= m.colors[i0][3] * b0 + m.colors[i1][3] * b1 + m.colors[i2][3] * b2;
+  return a;
 }
 
 Vec2 Environment::to_uv(Vec3 d) const {
@@ -168,12 +189,15 @@ void Scene::finalize(const std::string& source) {
       if (!is_finite(p)) throw InputError(fmt::format("{}: {} has a NaN or infinite vertex position", source, what));
     if (!m.normals.empty() && m.normals.size() != m.positions.size()) throw InputError(fmt::format("{}: {} has {} normals for {} vertices", source, what, m.normals.size(), m.positions.size()));
     if (!m.uvs.empty() && m.uvs.size() != m.positions.size()) throw InputError(fmt::format("{}: {} has {} UVs for {} vertices", source, what, m.uvs.size(), m.positions.size()));
+    if (!m.uvs1.empty() && m.uvs1.size() != m.positions.size()) throw InputError(fmt::format("{}: {} has {} TEXCOORD_1 UVs for {} vertices", source, what, m.uvs1.size(), m.positions.size()));
+    if (!m.uvs1.empty() && m.uvs.empty()) throw InputError(fmt::format("{}: {} has TEXCOORD_1 without TEXCOORD_0", source, what));
+    if (!m.colors.empty() && m.colors.size() != m.positions.size()) throw InputError(fmt::format("{}: {} has {} colours for {} vertices", source, what, m.colors.size(), m.positions.size()));
     if (!m.tangents.empty() && m.tangents.size() != m.positions.size()) throw InputError(fmt::format("{}: {} has {} tangents for {} vertices", source, what, m.tangents.size(), m.positions.size()));
     for (Vec3& n : m.normals) {
       const float l = length(n);
       n = l > 0 && std::isfinite(l) ? n / l : Vec3{0, 0, 0};  // zero: use the geometric normal there
     }
-    m.compute_tangents();
+    m.compute_tangents(materials[size_t(m.material)].normal_texture.texcoord);
   }
   for (size_t i = 0; i < instances.size(); ++i) {
     const Instance& in = instances[i];

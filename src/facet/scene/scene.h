@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -53,15 +54,18 @@ struct Mesh {
   std::string name;
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;                   // empty: flat (geometric) normals
-  std::vector<Vec2> uvs;                       // empty: no textures apply
+  std::vector<Vec2> uvs;                       // TEXCOORD_0; empty: no textures apply
+  std::vector<Vec2> uvs1;                      // TEXCOORD_1; empty: TEXCOORD_0 stands in
+  std::vector<std::array<float, 4>> colors;    // COLOR_0, linear RGBA; empty: white
   std::vector<std::array<float, 4>> tangents;  // empty: computed from UVs, or a fixed frame
   std::vector<uint32_t> indices;               // three per triangle
   int material = 0;
 
   size_t triangle_count() const { return indices.size() / 3; }
   // Per-vertex tangents where there are UVs and normals but no tangents: MikkTSpace's
-  // construction (angle-weighted, per handedness; a vertex on a mirrored UV seam is split).
-  void compute_tangents();
+  // construction (angle-weighted, per handedness; a vertex on a mirrored UV seam is split), from
+  // UV set `uv_set` (the one the normal texture reads).
+  void compute_tangents(int uv_set = 0);
   // Appends a copy of vertex v (every per-vertex attribute) and returns its index.
   uint32_t duplicate_vertex(uint32_t v);
 };
@@ -77,22 +81,51 @@ struct Sphere {
   int material = 0;
 };
 
-struct TextureSlot {
-  int index = -1;  // into Scene::textures; −1: none
-  bool valid() const { return index >= 0; }
+// A surface point's texture coordinates: TEXCOORD_0 and TEXCOORD_1 (TEXCOORD_0 where a mesh has
+// no second set).
+struct SurfaceUv {
+  Vec2 set[2];
 };
+
+struct TextureSlot {
+  int index = -1;    // into Scene::textures; −1: none
+  int texcoord = 0;  // which UV set: 0 or 1
+  // KHR_texture_transform as uv' = (t[0] u + t[1] v + t[2], t[3] u + t[4] v + t[5]).
+  std::array<float, 6> transform{1, 0, 0, 0, 1, 0};
+  bool valid() const { return index >= 0; }
+  Vec2 uv(const SurfaceUv& s) const {
+    const Vec2 p = s.set[texcoord == 1 ? 1 : 0];
+    return {transform[0] * p.x + transform[1] * p.y + transform[2], transform[3] * p.x + transform[4] * p.y + transform[5]};
+  }
+  // offset, rotation (radians, counter-clockwise in UV space), scale, in glTF's order T·R·S.
+  void set_transform(Vec2 offset, float rotation, Vec2 scale) {
+    const float c = std::cos(rotation), s = std::sin(rotation);
+    transform = {c * scale.x, s * scale.y, offset.x, -s * scale.x, c * scale.y, offset.y};
+  }
+};
+
+enum class AlphaMode { opaque, mask, blend };
 
 struct Material {
   MaterialSpec spec;      // name, Disney parameters, model options
   bool lambert = false;   // a Lambertian reflector of albedo base_color (analytic tests)
   bool double_sided = true;  // false (glTF doubleSided false): rays pass through the back face
+  // KHR_materials_unlit: the surface shows its base colour (× texture × vertex colour) as
+  // radiance and reflects nothing; it is not sampled as a light.
+  bool unlit = false;
   std::shared_ptr<const MerlBrdf> measured;  // a measured BRDF replaces the Disney one
   Rgb emission{0.0f};     // emitted radiance (glTF emissiveFactor × emissive_strength)
-  TextureSlot base_color_texture;          // RGB multiplies base_color (sRGB-decoded)
+  TextureSlot base_color_texture;          // RGB multiplies base_color (sRGB-decoded), A the alpha
   TextureSlot metallic_roughness_texture;  // glTF packing: G × roughness, B × metallic
   TextureSlot normal_texture;              // tangent space, glTF convention (+y up in the image)
   float normal_scale = 1;
   TextureSlot emission_texture;            // RGB multiplies emission (sRGB-decoded)
+  // glTF alphaMode: opaque ignores alpha; mask lets rays through where alpha < alpha_cutoff;
+  // blend lets each ray through with probability 1 − alpha (stochastic transparency, exact in
+  // expectation). alpha = baseColorFactor[3] × texture A × COLOR_0 A.
+  AlphaMode alpha_mode = AlphaMode::opaque;
+  float alpha = 1;
+  float alpha_cutoff = 0.5f;
 
   bool emissive() const { return max_component(emission) > 0; }
   bool textured() const {
@@ -143,6 +176,14 @@ struct Scene {
   // when there is none; throws InputError naming `source` and the offending item.
   void finalize(const std::string& source);
 };
+
+// The texture coordinates of a point of triangle (i0, i1, i2) of m at barycentrics (b0, b1, b2).
+SurfaceUv surface_uv(const Mesh& m, uint32_t i0, uint32_t i1, uint32_t i2, float b0, float b1, float b2);
+// A valid slot's texel at a surface point: its UV set, its transform, its texture's sampler.
+std::array<float, 4> lookup(const Scene& scene, const TextureSlot& slot, const SurfaceUv& uv);
+// The material's alpha at that point: factor × base colour texture A × COLOR_0 A.
+float surface_alpha(const Scene& scene, const Material& mat, const Mesh& m, uint32_t i0, uint32_t i1, uint32_t i2, float b0,
+                    float b1, float b2);
 
 Scene default_scene();
 Scene grid_scene();
