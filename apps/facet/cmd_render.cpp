@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "facet/error.h"
 #include "facet/render/job.h"
+#include "facet/scene/load.h"
 
 namespace facet::cli {
 
@@ -30,7 +31,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     uint64_t seed = 1;
     float exposure = 0, env_strength = 1, env_rotation = 0;
     double film_limit_gb = 4;
-    bool quiet = false, force = false;
+    bool quiet = false, force = false, info = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* sub = root.add_subcommand("render", "Path-trace a scene: a facet JSON scene, glTF 2.0 (.gltf/.glb) or OBJ; default: the built-in material grid");
@@ -57,6 +58,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
   sub->add_option("--film-limit-gb", a->film_limit_gb, "refuse films needing more memory than this (GiB)")->capture_default_str()->check(CLI::Range(0.0, 1e6));
   sub->add_flag("--force", a->force, "render even past --film-limit-gb");
   sub->add_flag("-q,--quiet", a->quiet, "print nothing (no progress, no statistics)");
+  sub->add_flag("--info", a->info, "print what the scene file loads, approximates and ignores, and render nothing");
   sub->footer("Ctrl-C stops the render at the end of the current pass and writes the image so far (its true spp in the\n"
               "EXR metadata); the exit status is then 130.\n\n"
               "Examples:\n  facet render\n  facet render scenes/cornell.json --spp 256 --out cornell.png\n"
@@ -64,6 +66,11 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
               "  facet render --model disney2012 --out disney.png\n"
               "  facet render --builtin grid --width 256 --height 256 --max-depth 64 --out grid.png");
   commands.push_back({sub, [=] {
+    if (a->info) {
+      if (a->scene.empty()) throw InputError("--info: give a scene file");
+      fmt::print(std::cout, "{}", scene_info(a->scene, load_scene(a->scene)));
+      return 0;
+    }
     RenderJob job;
     job.scene_path = a->scene;
     job.builtin = a->builtin;

@@ -141,6 +141,14 @@ for args, what in [(["render", os.path.join(tmp, "scene.json")], "no such scene 
 check("render --spp 0 is refused", run("render", "--spp", "0").returncode == 2)
 r = run("render", "--builtin", "grid", "--width", "16", "--height", "16", "--spp", "1", "--out", png_out)
 check("render --builtin grid", r.returncode == 0 and os.path.exists(png_out), r.stderr)
+scene_json = os.path.join(tmp, "info.json")
+with open(scene_json, "w") as f:
+    f.write('{"shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}]}')
+r = run("render", "--info", scene_json)
+check("render --info prints what was loaded and renders nothing",
+      r.returncode == 0 and "geometry: 0 meshes, 0 instances, 0 triangles, 1 spheres" in r.stdout and "framed on the bounds" in r.stdout, r.stdout + r.stderr)
+r = run("render", "--info")
+check("render --info without a scene is refused", r.returncode == 2 and one_line_error(r) and "--info" in r.stderr, r.stderr)
 r = run("render", "--builtin", "cornell", "--out", png_out)
 check("render --builtin cornell is refused", r.returncode == 2 and one_line_error(r), r.stderr)
 for f in ("r.png", "r.exr"):

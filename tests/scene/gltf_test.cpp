@@ -189,6 +189,23 @@ TEST(Gltf, TriangleStripsAndFansBecomeTriangles) {
   }
 }
 
+// What --info prints: the counts, and every approximation and omission, one line each.
+TEST(Gltf, InfoListsWhatWasApproximatedAndIgnored) {
+  const std::string d = test::temp_dir("gltf-info");
+  json g = feature_gltf();
+  g["extensionsUsed"].push_back("KHR_materials_iridescence");
+  g["materials"][0]["extensions"]["KHR_materials_iridescence"] = {{"iridescenceFactor", 1.0}};
+  g["materials"][0]["occlusionTexture"] = {{"index", 0}};
+  g["animations"] = json::array({{{"channels", json::array()}, {"samplers", json::array()}}});
+  const LoadedScene ls = load_scene(write_gltf(d, g));
+  const std::string info = scene_info("test.gltf", ls);
+  for (const char* want : {"geometry: 1 meshes, 2 instances, 4 triangles", "approximated: materials[0] ('everything'): KHR_materials_clearcoat",
+                           "approximated: materials[0] ('everything'): KHR_materials_sheen", "approximated: materials[0] ('everything'): KHR_materials_anisotropy",
+                           "ignored: materials[0] ('everything'): KHR_materials_iridescence", "ignored: extension KHR_materials_iridescence",
+                           "ignored: materials[0] ('everything'): occlusionTexture", "ignored: 1 animations"})
+    EXPECT_NE(info.find(want), std::string::npos) << "missing: " << want << "\n" << info;
+}
+
 TEST(Gltf, MalformedFilesGiveOneLineErrors) {
   const std::string d = test::temp_dir("gltf-bad");
   struct Case {

@@ -9,11 +9,13 @@
 //                             materials, textures; its first camera and KHR_lights_punctual
 //                             lights when `take_camera_and_lights`)
 //   append_obj(path, T, s)    an OBJ's triangles and MTL materials, placed by T, into s
+//   scene_info(name, ls)     what `facet render --info` prints
 //   frame_camera(s)           a perspective camera fitting the bounds, from +z (the front), or from
 //                             above or +x where the front sees the model edge-on
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "facet/math/transform.h"
 #include "facet/scene/scene.h"
@@ -30,13 +32,19 @@ struct LoadedScene {
   Scene scene;
   RenderHints hints;
   bool has_camera = false;
+  // What the loader approximated, ignored or skipped, one line each ("approximated: ...",
+  // "ignored: ...", "skipped: ..."): what `facet render --info` prints.
+  std::vector<std::string> notes;
 };
 
 LoadedScene load_scene(const std::string& path);
 LoadedScene load_json_scene(const std::string& path);
 // Returns whether the glTF supplied a camera.
-bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, bool take_camera_and_lights);
+bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, bool take_camera_and_lights,
+                 std::vector<std::string>* notes = nullptr);
 void append_obj(const std::string& path, const Affine& to_world, Scene& scene);
 void frame_camera(Scene& scene);
+// A few lines on what was loaded (camera, geometry, materials, textures, lights), then the notes.
+std::string scene_info(const std::string& name, const LoadedScene& ls);
 
 }  // namespace facet

@@ -38,6 +38,10 @@ struct GltfLoader {
   std::map<std::pair<int, int>, int> primitive_meshes;  // (mesh, primitive) → Scene::meshes
   bool camera_found = false;
   bool take_camera_and_lights = false;
+  std::vector<std::string>* notes = nullptr;
+  void note(std::string line) const {
+    if (notes && std::find(notes->begin(), notes->end(), line) == notes->end()) notes->push_back(std::move(line));
+  }
   size_t node_visits = 0;
   // Limits that bound memory before it is allocated: one accessor, and all accessors of a file
   // (256 MiB and 1 GiB as float4; a mesh's vertices take as much again).
@@ -288,8 +292,36 @@ struct GltfLoader {
       if (const auto* e = ext("KHR_materials_anisotropy"))
         d.anisotropic = std::clamp(float(number(*e, "anisotropyStrength", 0.0)), 0.0f, 1.0f);
       if (!is_finite(m.emission) || min_component(m.emission) < 0) fail(at, "emission is negative or NaN");
+      material_notes(g, at);
       scene.materials.push_back(std::move(m));
     }
+  }
+
+  // What the mapping onto the Disney parameters approximates or ignores (docs/scene-format.md).
+  void material_notes(const tinygltf::Material& g, const std::string& at) const {
+    static constexpr std::string_view kRead[] = {"KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular",
+                                                 "KHR_materials_clearcoat", "KHR_materials_sheen", "KHR_materials_anisotropy",
+                                                 "KHR_materials_unlit"};
+    for (const auto& [name, value] : g.extensions) {
+      const auto has = [&](const char* key) { return value.IsObject() && value.Has(key); };
+      if (std::find(std::begin(kRead), std::end(kRead), name) == std::end(kRead)) {
+        note(fmt::format("ignored: {}: {}", at, name));
+      } else if (name == "KHR_materials_clearcoat") {
+        note(fmt::format("approximated: {}: KHR_materials_clearcoat as Disney's GTR1 coat (0.25 x clearcoat, alpha = roughness^2){}", at,
+                         has("clearcoatTexture") || has("clearcoatRoughnessTexture") || has("clearcoatNormalTexture") ? "; its textures ignored" : ""));
+      } else if (name == "KHR_materials_sheen") {
+        note(fmt::format("approximated: {}: KHR_materials_sheen as Disney's sheen (sheenRoughnessFactor{} ignored)", at,
+                         has("sheenColorTexture") || has("sheenRoughnessTexture") ? " and textures" : ""));
+      } else if (name == "KHR_materials_anisotropy") {
+        note(fmt::format("approximated: {}: KHR_materials_anisotropy as Disney's anisotropic{}", at,
+                         has("anisotropyRotation") || has("anisotropyTexture") ? " (rotation and texture ignored)" : ""));
+      } else if (name == "KHR_materials_specular") {
+        const auto c = numbers(value, "specularColorFactor");
+        if (c.size() == 3 && (c[0] != c[1] || c[1] != c[2])) note(fmt::format("approximated: {}: specularColorFactor reduced to its luminance", at));
+        if (has("specularTexture") || has("specularColorTexture")) note(fmt::format("ignored: {}: KHR_materials_specular textures", at));
+      }
+    }
+    if (g.occlusionTexture.index >= 0) note(fmt::format("ignored: {}: occlusionTexture (a path tracer computes occlusion)", at));
   }
 
   int primitive_mesh(int mesh_index, int prim_index) {
@@ -298,7 +330,11 @@ struct GltfLoader {
     const tinygltf::Primitive& p = model.meshes[size_t(mesh_index)].primitives[size_t(prim_index)];
     const std::string at = fmt::format("meshes[{}].primitives[{}]", mesh_index, prim_index);
     const bool strip = p.mode == TINYGLTF_MODE_TRIANGLE_STRIP, fan = p.mode == TINYGLTF_MODE_TRIANGLE_FAN;
-    if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1 && !strip && !fan) return primitive_meshes[key] = -1;  // points, lines: not surfaces
+    if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1 && !strip && !fan) {  // points, lines: not surfaces
+      note(fmt::format("skipped: {}: mode {} (points or lines)", at, p.mode));
+      return primitive_meshes[key] = -1;
+    }
+    if (!p.targets.empty()) note(fmt::format("ignored: {}: {} morph targets (the base shape is rendered)", at, p.targets.size()));
     const auto attr = [&](const char* name) {
       const auto it = p.attributes.find(name);
       return it == p.attributes.end() ? -1 : it->second;
@@ -503,7 +539,8 @@ bool gltf_decode_image(tinygltf::Image* image, const int index, std::string* err
 
 }  // namespace
 
-bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, bool take_camera_and_lights) {
+bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, bool take_camera_and_lights,
+                 std::vector<std::string>* notes) {
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   loader.SetFsCallbacks({gltf_file_exists, gltf_expand_path, gltf_read_file, gltf_write_file, nullptr});
@@ -550,6 +587,12 @@ bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, 
                                    fmt::join(kImplemented, ", ")));
   GltfLoader g{path, model, scene, 0, {}, {}};
   g.take_camera_and_lights = take_camera_and_lights;
+  g.notes = notes;
+  for (const std::string& e : model.extensionsUsed)
+    if (std::find(std::begin(kImplemented), std::end(kImplemented), e) == std::end(kImplemented))
+      g.note(fmt::format("ignored: extension {} (used, not required)", e));
+  if (!model.animations.empty()) g.note(fmt::format("ignored: {} animations (the rest pose is rendered)", model.animations.size()));
+  if (!model.skins.empty()) g.note(fmt::format("ignored: {} skins (the rest pose is rendered)", model.skins.size()));
   g.materials();
   const int scene_index = model.defaultScene >= 0 ? model.defaultScene : 0;
   if (model.scenes.empty()) {

@@ -48,6 +48,34 @@ void frame_camera(Scene& s) {
   s.camera.position = c + dir * (d * 1.1f);
 }
 
+std::string scene_info(const std::string& name, const LoadedScene& ls) {
+  const Scene& s = ls.scene;
+  size_t triangles = 0, texels = 0, emissive = 0, unlit = 0, masked = 0, blended = 0, measured = 0;
+  for (const Instance& in : s.instances) triangles += s.meshes[size_t(in.mesh)].triangle_count();
+  for (const Texture& t : s.textures) texels += size_t(t.width) * size_t(t.height);
+  for (const Material& m : s.materials) {
+    emissive += m.emissive(), unlit += m.unlit, measured += bool(m.measured);
+    masked += m.alpha_mode == AlphaMode::mask, blended += m.alpha_mode == AlphaMode::blend;
+  }
+  const Camera& c = s.camera;
+  std::string out = fmt::format("scene: {}\n", name);
+  out += fmt::format("camera: {} ({}), from ({:.3g}, {:.3g}, {:.3g}) towards ({:.3g}, {:.3g}, {:.3g})\n",
+                     c.kind == Camera::Kind::orthographic ? fmt::format("orthographic, height {:.3g}", c.ortho_height)
+                                                          : fmt::format("perspective, {:.3g} deg vertical", c.fov_deg),
+                     ls.has_camera ? "the file's" : "framed on the bounds", c.position.x, c.position.y, c.position.z, c.look_at.x,
+                     c.look_at.y, c.look_at.z);
+  out += fmt::format("geometry: {} meshes, {} instances, {} triangles, {} spheres\n", s.meshes.size(), s.instances.size(), triangles,
+                     s.spheres.size());
+  out += fmt::format("materials: {} ({} emissive, {} unlit, {} alpha mask, {} alpha blend, {} measured)\n", s.materials.size(), emissive,
+                     unlit, masked, blended, measured);
+  out += fmt::format("textures: {} ({:.3g} Mtexels)\n", s.textures.size(), double(texels) / 1e6);
+  const char* env = s.environment.kind == Environment::Kind::map ? "map" : s.environment.kind == Environment::Kind::sky ? "sky" : "uniform";
+  out += fmt::format("lights: {} punctual; environment: {}\n", s.lights.size(), env);
+  for (const std::string& n : ls.notes) out += n + "\n";
+  if (ls.notes.empty()) out += "nothing approximated or ignored\n";
+  return out;
+}
+
 LoadedScene load_scene(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(fmt::format("{}: no such scene file", path));
@@ -56,7 +84,7 @@ LoadedScene load_scene(const std::string& path) {
   if (ext == ".json") {
     out = load_json_scene(path);
   } else if (ext == ".gltf" || ext == ".glb") {
-    out.has_camera = append_gltf(path, Affine::identity(), out.scene, true);
+    out.has_camera = append_gltf(path, Affine::identity(), out.scene, true, &out.notes);
     out.scene.environment.kind = Environment::Kind::sky;
   } else if (ext == ".obj") {
     append_obj(path, Affine::identity(), out.scene);
