@@ -259,7 +259,11 @@ TEST(ObjScene, BadFilesAreRefused) {
       {"index out of range", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "out of range"},
       {"missing mtl", "mtllib nope.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "nope.mtl"},
       {"no faces", "v 0 0 0\n", "no geometry"},
+      // A missing texture names the OBJ, the MTL file and line, the material and the statement.
+      {"missing texture", "mtllib notex.mtl\nusemtl shiny\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+       "notex.mtl:1: material 'shiny', map_Kd: "},
   };
+  write_text(d + "notex.mtl", "newmtl shiny\nmap_Kd gone.png\n");
   for (const BadCase& c : cases) {
     const std::string path = write_text(d + "bad.obj", c.text);
     try {

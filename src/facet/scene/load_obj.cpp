@@ -91,6 +91,7 @@ struct ObjMaterial {
   std::optional<float> ns, pr, pm, ps, pc, pcr, aniso;
   std::string map_kd, map_ke, norm;
   int64_t line = 0;
+  std::string file;  // the MTL file
 };
 
 // A texture statement's file: the tokens after its options (-bm 1, -o u v w, -clamp on, ...).
@@ -123,6 +124,7 @@ void read_mtl(const std::string& path, std::vector<ObjMaterial>& out) {
       m = &out.back();
       m->name = r.rest(1);
       m->line = r.line_no;
+      m->file = path;
       continue;
     }
     if (!m) {
@@ -220,7 +222,7 @@ void append_obj(const std::string& path, const Affine& to_world, Scene& scene) {
 
   const int material_base = int(scene.materials.size());
   std::map<std::string, int> tex_cache;
-  const auto texture = [&](const std::string& name, bool srgb, const ObjMaterial& t) {
+  const auto texture = [&](const std::string& name, bool srgb, const ObjMaterial& t, const char* statement) {
     if (name.empty()) return -1;
     const std::string full = (dir / name).string();
     const std::string key = full + (srgb ? "#srgb" : "");
@@ -228,7 +230,8 @@ void append_obj(const std::string& path, const Affine& to_world, Scene& scene) {
     try {
       scene.textures.push_back(read_image(full, srgb));
     } catch (const InputError& e) {
-      throw InputError(fmt::format("{}: material '{}' (MTL line {}): {}", path, t.name, t.line, e.what()));
+      // The OBJ, the MTL and its material, the statement, and what is wrong with the image file.
+      throw InputError(fmt::format("{}: {}:{}: material '{}', {}: {}", path, t.file, t.line, t.name, statement, e.what()));
     }
     return tex_cache[key] = int(scene.textures.size()) - 1;
   };
@@ -254,9 +257,9 @@ void append_obj(const std::string& path, const Affine& to_world, Scene& scene) {
     }
     const Vec3 ke = t.ke.value_or(Vec3{0, 0, 0});
     m.emission = Rgb(std::max(0.0f, ke.x), std::max(0.0f, ke.y), std::max(0.0f, ke.z));
-    m.base_color_texture.index = texture(t.map_kd, true, t);
-    m.emission_texture.index = texture(t.map_ke, true, t);
-    m.normal_texture.index = texture(t.norm, false, t);
+    m.base_color_texture.index = texture(t.map_kd, true, t, "map_Kd");
+    m.emission_texture.index = texture(t.map_ke, true, t, "map_Ke");
+    m.normal_texture.index = texture(t.norm, false, t, "norm");
     scene.materials.push_back(std::move(m));
   }
   int default_material = -1;
