@@ -206,6 +206,39 @@ TEST(Gltf, InfoListsWhatWasApproximatedAndIgnored) {
     EXPECT_NE(info.find(want), std::string::npos) << "missing: " << want << "\n" << info;
 }
 
+// EXT_mesh_gpu_instancing: a node's mesh once per TRANSLATION/ROTATION/SCALE element, each T·R·S
+// and then the node's transform; attributes of different counts are refused.
+TEST(Gltf, GpuInstancingPlacesOneInstancePerElement) {
+  const std::string d = test::temp_dir("gltf-gpu-instancing");
+  json g = feature_gltf();
+  const float t[9] = {0, 0, 0, 10, 0, 0, 0, 20, 0};
+  const float sc[9] = {1, 1, 1, 2, 2, 2, 1, 1, 3};
+  std::string b(reinterpret_cast<const char*>(t), 36);
+  b.append(reinterpret_cast<const char*>(sc), 36);
+  g["buffers"].push_back({{"byteLength", 72}, {"uri", "data:application/octet-stream;base64," + test::base64(b)}});
+  g["bufferViews"].push_back({{"buffer", 1}, {"byteOffset", 0}, {"byteLength", 72}});
+  g["accessors"].push_back({{"bufferView", 2}, {"byteOffset", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}});
+  g["accessors"].push_back({{"bufferView", 2}, {"byteOffset", 36}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}});
+  g["extensionsUsed"].push_back("EXT_mesh_gpu_instancing");
+  g["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"] = {{"attributes", {{"TRANSLATION", 4}, {"SCALE", 5}}}};
+  const LoadedScene ls = load_scene(write_gltf(d, g));
+  ASSERT_EQ(ls.scene.instances.size(), 4u);  // three from the instanced parent, one from its child
+  // The parent node translates by (2, 0, 0): element 1 puts the quad's corner (1, 1, 0) at 2 + 10 + 2·1.
+  const Vec3 p1 = ls.scene.instances[1].to_world.point({1, 1, 0});
+  EXPECT_NEAR(p1.x, 14, 1e-5f);
+  EXPECT_NEAR(p1.y, 2, 1e-5f);
+  const Vec3 p2 = ls.scene.instances[2].to_world.point({1, 1, 1});
+  EXPECT_NEAR(p2.y, 21, 1e-5f);
+  EXPECT_NEAR(p2.z, 3, 1e-5f);
+  g["accessors"][5]["count"] = 2;
+  try {
+    load_scene(write_gltf(d, g));
+    ADD_FAILURE() << "mismatched instancing attributes were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("EXT_mesh_gpu_instancing"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Gltf, MalformedFilesGiveOneLineErrors) {
   const std::string d = test::temp_dir("gltf-bad");
   struct Case {

@@ -419,6 +419,38 @@ struct GltfLoader {
     return t;
   }
 
+  // EXT_mesh_gpu_instancing: the node's mesh drawn once per element of its TRANSLATION, ROTATION
+  // and SCALE accessors (each T·R·S, then the node's own transform); without it, once.
+  std::vector<Affine> gpu_instances(const tinygltf::Node& n, int index, const Affine& world) {
+    const auto it = n.extensions.find("EXT_mesh_gpu_instancing");
+    if (it == n.extensions.end() || !it->second.IsObject() || !it->second.Has("attributes")) return {world};
+    const tinygltf::Value& attributes = it->second.Get("attributes");
+    const std::string at = fmt::format("nodes[{}].EXT_mesh_gpu_instancing", index);
+    const auto read = [&](const char* name, int components) -> std::vector<std::array<float, 4>> {
+      if (!attributes.Has(name)) return {};
+      return read_floats(attributes.Get(name).GetNumberAsInt(), components, at + "." + name);
+    };
+    const auto t = read("TRANSLATION", 3), r = read("ROTATION", 4), s = read("SCALE", 3);
+    const size_t count = std::max({t.size(), r.size(), s.size()});
+    for (const auto* a : {&t, &r, &s})
+      if (!a->empty() && a->size() != count) fail(at, fmt::format("its attributes have different counts ({}, {}, {})", t.size(), r.size(), s.size()));
+    if ((gpu_instance_count += count) > kMaxNodeVisits) fail(at, fmt::format("more than {} instances in the file", kMaxNodeVisits));
+    std::vector<Affine> out;
+    out.reserve(count);
+    for (size_t i = 0; i < count; ++i) {
+      Affine a;
+      if (!s.empty()) a = Affine::scale({s[i][0], s[i][1], s[i][2]});
+      if (!r.empty()) {
+        const float len = std::sqrt(r[i][0] * r[i][0] + r[i][1] * r[i][1] + r[i][2] * r[i][2] + r[i][3] * r[i][3]);
+        if (len > 0) a = Affine::from_quaternion(r[i][0] / len, r[i][1] / len, r[i][2] / len, r[i][3] / len) * a;
+      }
+      if (!t.empty()) a = Affine::translate({t[i][0], t[i][1], t[i][2]}) * a;
+      out.push_back(world * a);
+    }
+    return out;
+  }
+  size_t gpu_instance_count = 0;
+
   void node(int index, const Affine& parent, int depth) {
     if (index < 0 || index >= int(model.nodes.size())) fail("nodes", fmt::format("node {} does not exist", index));
     if (depth > 256) fail(fmt::format("nodes[{}]", index), "the node hierarchy is deeper than 256 (a cycle?)");
@@ -429,9 +461,11 @@ struct GltfLoader {
     const Affine world = parent * local_transform(n);
     if (n.mesh >= 0) {
       if (n.mesh >= int(model.meshes.size())) fail(fmt::format("nodes[{}]", index), fmt::format("mesh {} does not exist", n.mesh));
+      const std::vector<Affine> placements = gpu_instances(n, index, world);
       for (size_t p = 0; p < model.meshes[size_t(n.mesh)].primitives.size(); ++p) {
         const int m = primitive_mesh(n.mesh, int(p));
-        if (m >= 0) scene.instances.push_back({m, world});
+        if (m >= 0)
+          for (const Affine& a : placements) scene.instances.push_back({m, a});
       }
     }
     if (take_camera_and_lights && n.camera >= 0 && !camera_found && n.camera < int(model.cameras.size())) {
@@ -580,7 +614,7 @@ bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, 
   static constexpr std::string_view kImplemented[] = {
       "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular",
       "KHR_materials_clearcoat", "KHR_materials_sheen", "KHR_materials_anisotropy", "KHR_texture_transform",
-      "KHR_materials_unlit"};
+      "KHR_materials_unlit", "EXT_mesh_gpu_instancing"};
   for (const std::string& e : model.extensionsRequired)
     if (std::find(std::begin(kImplemented), std::end(kImplemented), e) == std::end(kImplemented))
       throw InputError(fmt::format("{}: extensionsRequired: {} is not implemented by facet (it implements {})", path, e,
