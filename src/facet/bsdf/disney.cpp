@@ -328,6 +328,9 @@ void DisneyBrdf::init_energy() {
   const AlphaXY a = specular_.alpha, ag = specular_.alpha_g;
   e.d_inv_ax2 = 1.0f / (a.x * a.x), e.d_inv_ay2 = 1.0f / (a.y * a.y), e.d_norm = 1.0f / (kPi * a.x * a.y);
   e.g_ax2 = ag.x * ag.x, e.g_ay2 = ag.y * ag.y;
+  e.c4 = float4(c), e.one_minus_c4 = float4(1.0f - c), e.ms_metal4 = float4(e.ms_metal);
+  e.f04 = float4(f0), e.one_minus_f04 = float4(1.0f - f0), e.fms4 = float4(fms), e.a14 = float4(a1), e.ae4 = float4(ae);
+  e.base4 = float4(c), e.sheen_w4 = float4(sw), e.sub_max4 = float4(sub_max), e.diel_g_scale4 = float4(e.diel_g_scale);
   const float coat_spread = (1.0f - wcc * coat_e.average) - e.coat_c;  // T̄_cc − c
   if (wcc > 0 && coat_spread > 1e-7f) {
     // ρ̄: the base's hemispherical mean albedo (an upper bound on the dielectric's), 1 when white.
@@ -339,6 +342,7 @@ void DisneyBrdf::init_energy() {
   } else {
     e.coat_g_scale = Rgb(0.0f);
   }
+  e.coat_g_scale4 = float4(e.coat_g_scale);
 }
 
 SpecAlbedo DisneyBrdf::spec_albedo(Vec3 w) const {
@@ -381,31 +385,25 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   }
   const float ms = (1.0f - ao.e) * (1.0f - ai.e) * e.ms_scale;
   const float metallic = material_.metallic;
-  Rgb f;
-  if (metallic > 0) {
-    const Rgb c = material_.base_color;
-    f = (c + (1.0f - c) * s) * (dv * metallic) + e.ms_metal * (ms * metallic);
-  }
+  Float4 f{};
+  if (metallic > 0) f = (e.c4 + e.one_minus_c4 * s) * (dv * metallic) + e.ms_metal4 * (ms * metallic);
   if (metallic < 1) {
-    const Rgb f0 = e.f0_dielectric, fms = e.ms_dielectric;
     // The substrate: fon_factor and the subsurface shape, their normalisations and 1/π folded in.
     const float sd = dot(wi, wo) - wi.z * wo.z;
     float on = e.on_a + e.on_b * sd / (sd > 0 ? std::max(wi.z, wo.z) : 1.0f);
     if (e.ss_scale > 0) on += e.ss_scale * hk_subsurface_factor(wi.z, wo.z, hv.cos_d, e.sigma);
     // The dielectric layer over it: T(μo) T(μi) f_sub with the couplings multiplied in.
-    Rgb diel = (f0 + (1.0f - f0) * s) * dv + fms * ms +
-               diffuse_.base_color * (N::rgb(no, N::kCoupleOn) * N::rgb(ni, N::kCoupleOn) * on +
-                                      N::rgb(no, N::kCoupleG) * N::rgb(ni, N::kCoupleG));
-    if (material_.sheen > 0) diel += N::rgb(no, N::kDielT) * N::rgb(ni, N::kDielT) * e.sheen_w * s;
+    Float4 diel = (e.f04 + e.one_minus_f04 * s) * dv + e.fms4 * ms +
+                  e.base4 * (N::rgb(no, N::kCoupleOn) * N::rgb(ni, N::kCoupleOn) * on + N::rgb(no, N::kCoupleG) * N::rgb(ni, N::kCoupleG));
+    if (material_.sheen > 0) diel += N::rgb(no, N::kDielT) * N::rgb(ni, N::kDielT) * e.sheen_w4 * s;
     if (e.anisotropic) {
+      // s T(w) − diel_p(μ), T = (1 − F_ms) − (F0 − F_ms) E − (1 − F0) E_S, clamped at 0.
       auto g_d = [&](const SpecAlbedo& a, const float* n) {
-        const Rgb t = (1.0f - fms) - (f0 - fms) * a.e - (1.0f - f0) * a.es;
-        const Rgb g = e.sub_max * t - N::rgb(n, N::kDielX);
-        return Rgb(std::max(0.0f, g.r), std::max(0.0f, g.g), std::max(0.0f, g.b));
+        return max0(e.sub_max4 * (e.a14 - e.ae4 * a.e - e.one_minus_f04 * a.es) - N::rgb(n, N::kDielX));
       };
-      diel += g_d(ao, no) * g_d(ai, ni) * e.diel_g_scale;
+      diel += g_d(ao, no) * g_d(ai, ni) * e.diel_g_scale4;
     } else {
-      diel += N::rgb(no, N::kDielX) * N::rgb(ni, N::kDielX) * e.diel_g_scale;
+      diel += N::rgb(no, N::kDielX) * N::rgb(ni, N::kDielX) * e.diel_g_scale4;
     }
     f += diel * (1.0f - metallic);
   }
@@ -414,9 +412,9 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
     // 1 + (α² − 1) cos²θh = (sx² + sy² + α² sz²)/|s|²: without the cancellation of 1 − cos²θh.
     const float d = e.coat_d_scale * len2 / (sum.x * sum.x + sum.y * sum.y + e.coat_d_a2 * sum.z * sum.z);
     const float cc = d * mix(0.04f, 1.0f, s) * 0.5f / (wi.z * root[4] + wo.z * root[5]);
-    f = f * e.coat_c + e.coat_g_scale * (std::max(0.0f, no[N::kCoatG]) * std::max(0.0f, ni[N::kCoatG])) + Rgb(cc);
+    f = f * e.coat_c + e.coat_g_scale4 * (std::max(0.0f, no[N::kCoatG]) * std::max(0.0f, ni[N::kCoatG])) + cc;
   }
-  return f;
+  return rgb(f);
 }
 
 Rgb DisneyBrdf::eval(Vec3 wo, Vec3 wi) const {

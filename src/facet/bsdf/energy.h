@@ -13,7 +13,10 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
+#include <cstring>
 
 #include "facet/bsdf/energy_tables.h"
 
@@ -131,19 +134,33 @@ inline Rgb rgb_average_product(const Rgb* x, const Rgb* y) {
   return out;
 }
 
-// Several curves of one material packed node by node, so that a direction reads all of them
-// with one position and one lerp of kWidth floats (which the compiler vectorises).
+// Four floats in one vector register (GCC/Clang vector extension): what eval_principled computes
+// its colours in, one instruction per operation for three channels (the fourth is padding).
+using Float4 = float __attribute__((vector_size(16)));
+inline Float4 float4(Rgb c) { return Float4{c.r, c.g, c.b, 0.0f}; }
+inline Rgb rgb(Float4 v) { return {v[0], v[1], v[2]}; }
+inline Float4 max0(Float4 v) {
+  const Float4 zero{};
+  return v > zero ? v : zero;
+}
+
+// Several curves of one material packed node by node, so that a direction reads all of them with
+// one position and one lerp of kWidth floats (five vector operations); each colour curve sits in
+// its own group of four floats, so that it loads as one Float4.
 struct LayerNodes {
-  static constexpr int kSpecE = 0, kCoatG = 1, kCoupleOn = 2, kCoupleG = 5, kDielT = 8, kDielX = 11, kWidth = 16;
+  static constexpr int kSpecE = 0, kCoatG = 1, kCoupleOn = 4, kCoupleG = 8, kDielT = 12, kDielX = 16, kWidth = 20;
   alignas(16) float v[energy::kEnergyMu][kWidth] = {};
 
-  void set(int k, int field, Rgb c) { v[k][field] = c.r, v[k][field + 1] = c.g, v[k][field + 2] = c.b; }
   void at(const CurvePosition& p, float* out) const {
     const float* a = v[p.i];
     const float* b = v[p.i + 1];
     for (int j = 0; j < kWidth; ++j) out[j] = a[j] + (b[j] - a[j]) * p.t;
   }
-  static Rgb rgb(const float* x, int field) { return {x[field], x[field + 1], x[field + 2]}; }
+  static Float4 rgb(const float* x, int field) {
+    Float4 r;
+    std::memcpy(&r, x + field, sizeof r);
+    return r;
+  }
 };
 
 struct AlbedoCurve {
@@ -188,6 +205,16 @@ struct SpecAlbedo {
   float e = 1, es = 0;
 };
 
+// log2(x) for finite x ≥ 1 to 1.6·10⁻⁵ (absolute): the exponent, plus a degree-5 polynomial in the
+// mantissa fitted (minimax, exact at 1 and 2 so that it is continuous) to log2 on [1, 2]. Inline
+// and short, unlike a call to logf, which clobbers every vector register of its caller.
+inline float log2_approx(float x) {
+  const auto bits = std::bit_cast<std::uint32_t>(x);
+  const float e = float(int(bits >> 23) - 127);
+  const float t = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u) - 1.0f;
+  return e + t * (1.44191691f + t * (-0.709095241f + t * (0.415602609f + t * (-0.193571785f + t * 0.0451475099f))));
+}
+
 // E(wo), E_S(wo) of anisotropic GGX for one material: the four (anisotropic, roughness) corner
 // slices of kSpecAniso are blended once into the material's slice (3.3 KB); a lookup is bilinear
 // in (√μ, q) on it. The hemispherical averages blend the same way, so they are exact for the
@@ -202,7 +229,7 @@ class AnisoAlbedo {
     const int r0 = std::min(static_cast<int>(xr), kEnergyRows - 2), a0 = std::min(static_cast<int>(xa), kAnisoRows - 2);
     const float wr = xr - float(r0), wa = xa - float(a0);
     rho_ = 1.0f - 0.9f * std::clamp(anisotropic, 0.0f, 1.0f);  // αy/αx = aspect²
-    inv_log_rho_ = rho_ < 1 ? 1.0f / std::log(1.0f / rho_) : 0.0f;
+    inv_log2_rho_ = rho_ < 1 ? 1.0f / std::log2(1.0f / rho_) : 0.0f;
     inv_rho2_ = 1.0f / (rho_ * rho_);
     // The material's slice, blended once from the four (anisotropic, roughness) corners.
     const float* corner[4];
@@ -229,7 +256,7 @@ class AnisoAlbedo {
     if (!(s2 > 0) || rho_ >= 1) return 1.0f;
     const float c2 = std::clamp(w.x * w.x / s2, 0.0f, 1.0f);
     const float ratio = c2 * inv_rho2_ + (1 - c2);  // A²/ρ² ≥ 1
-    return std::clamp(std::log(ratio) * 0.5f * inv_log_rho_, 0.0f, 1.0f);
+    return std::clamp(log2_approx(ratio) * 0.5f * inv_log2_rho_, 0.0f, 1.0f);
   }
 
 
@@ -262,7 +289,7 @@ class AnisoAlbedo {
 
  private:
   float slice_[energy::kEnergyMu * energy::kAnisoT * 2];  // [x][q][E, E_S]; filled by the constructor
-  float rho_ = 1, inv_log_rho_ = 0, inv_rho2_ = 1;
+  float rho_ = 1, inv_log2_rho_ = 0, inv_rho2_ = 1;
   SpecAlbedo average_{0, 0};
 };
 

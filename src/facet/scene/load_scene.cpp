@@ -59,11 +59,12 @@ std::string scene_info(const std::string& name, const LoadedScene& ls) {
   }
   const Camera& c = s.camera;
   std::string out = fmt::format("scene: {}\n", name);
-  out += fmt::format("camera: {} ({}), from ({:.3g}, {:.3g}, {:.3g}) towards ({:.3g}, {:.3g}, {:.3g})\n",
-                     c.kind == Camera::Kind::orthographic ? fmt::format("orthographic, height {:.3g}", c.ortho_height)
-                                                          : fmt::format("perspective, {:.3g} deg vertical", c.fov_deg),
+  // Full precision: scripts (bench/compare_gltf.py) read the camera from here.
+  out += fmt::format("camera: {} ({}), position {} {} {}, lookAt {} {} {}, up {} {} {}\n",
+                     c.kind == Camera::Kind::orthographic ? fmt::format("orthographic, height {}", c.ortho_height)
+                                                          : fmt::format("perspective, fov {}", c.fov_deg),
                      ls.has_camera ? "the file's" : "framed on the bounds", c.position.x, c.position.y, c.position.z, c.look_at.x,
-                     c.look_at.y, c.look_at.z);
+                     c.look_at.y, c.look_at.z, c.up.x, c.up.y, c.up.z);
   out += fmt::format("geometry: {} meshes, {} instances, {} triangles, {} spheres\n", s.meshes.size(), s.instances.size(), triangles,
                      s.spheres.size());
   out += fmt::format("materials: {} ({} emissive, {} unlit, {} alpha mask, {} alpha blend, {} measured)\n", s.materials.size(), emissive,

@@ -1,0 +1,145 @@
+"""One glTF asset in Blender 3.4 Cycles, with facet's camera and environment, run headless by
+bench/compare_gltf.py:
+
+    blender -b --factory-startup -noaudio --python-exit-code 1 -P bench/gltf_cycles.py -- \
+        --gltf FILE --env MAP --camera px py pz lx ly lz ux uy uz --fov DEG \
+        --width W --height H --spp N --out OUT.pfm
+
+Two workarounds, both for Debian's Blender 3.4 with Debian 12's numpy 1.24:
+  * the glTF importer uses `np.bool`, removed in numpy 1.24: `numpy.bool = bool` is restored
+    before the importer is imported (it is only an alias of the builtin);
+  * the OBJ importer reads normal maps as sRGB; OBJ assets are not compared here (glTF only), and
+    the glTF importer marks normal, metallic-roughness and occlusion images Non-Color itself.
+What is matched: facet's camera (position, look-at, up, vertical field of view, facet's y up ->
+Blender's z up, as the glTF importer converts the asset), the equirectangular environment (facet's
+u = 1/2 + atan2(x, -z)/(2 pi) is Blender's with the direction turned 90 degrees about the vertical:
+a Mapping node), Principled BSDFs switched to Multiscatter GGX (facet's `principled` compensates
+multiple scattering too), box filter 1 px, no denoising, no adaptive sampling, no clamping,
+Standard view transform, depth 64, caustics on. Imported lights and cameras are removed (the
+compared assets have none). The linear result is written as PFM.
+"""
+import argparse
+import math
+import struct
+import sys
+import time
+
+import numpy
+
+if not hasattr(numpy, "bool"):
+    numpy.bool = bool  # numpy 1.24 removed the alias Blender 3.4's glTF importer still uses
+
+import bpy
+from mathutils import Matrix, Vector
+
+argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+ap = argparse.ArgumentParser()
+ap.add_argument("--gltf", default="")
+ap.add_argument("--env", required=True)
+ap.add_argument("--camera", type=float, nargs=9, required=True)
+ap.add_argument("--fov", type=float, required=True)
+ap.add_argument("--width", type=int, default=256)
+ap.add_argument("--height", type=int, default=256)
+ap.add_argument("--spp", type=int, default=64)
+ap.add_argument("--threads", type=int, default=0)
+ap.add_argument("--seed", type=int, default=1)
+ap.add_argument("--env-turn", type=float, default=-90.0, help="degrees about the vertical (see above)")
+ap.add_argument("--out", required=True)
+args = ap.parse_args(argv)
+
+for obj in list(bpy.data.objects):
+    bpy.data.objects.remove(obj, do_unlink=True)
+scene = bpy.context.scene
+
+if args.gltf:
+    bpy.ops.import_scene.gltf(filepath=args.gltf)
+    for obj in list(bpy.data.objects):
+        if obj.type in ("LIGHT", "CAMERA"):
+            bpy.data.objects.remove(obj, do_unlink=True)
+    for mat in bpy.data.materials:
+        if mat.use_nodes:
+            for node in mat.node_tree.nodes:
+                if node.type == "BSDF_PRINCIPLED":
+                    node.distribution = "MULTI_GGX"
+
+
+def to_blender(v):  # facet (x, y, z), y up  ->  Blender (x, -z, y), z up
+    return Vector((v[0], -v[2], v[1]))
+
+
+pos, look, up = to_blender(args.camera[0:3]), to_blender(args.camera[3:6]), to_blender(args.camera[6:9])
+forward = (look - pos).normalized()
+right = forward.cross(up).normalized()
+true_up = right.cross(forward)
+# A Blender camera looks down its local -z with +y up: its columns are right, up, -forward.
+rot = Matrix((right, true_up, -forward)).transposed()
+cam_data = bpy.data.cameras.new("camera")
+cam_data.sensor_fit = "VERTICAL"
+cam_data.angle_y = math.radians(args.fov)
+cam = bpy.data.objects.new("camera", cam_data)
+cam.matrix_world = Matrix.Translation(pos) @ rot.to_4x4()
+scene.collection.objects.link(cam)
+scene.camera = cam
+
+world = bpy.data.worlds.new("env")
+world.use_nodes = True
+nt = world.node_tree
+bg = nt.nodes["Background"]
+tex = nt.nodes.new("ShaderNodeTexEnvironment")
+tex.image = bpy.data.images.load(args.env)
+tex.image.colorspace_settings.name = "Linear"
+tex.interpolation = "Linear"
+coord = nt.nodes.new("ShaderNodeTexCoord")
+mapping = nt.nodes.new("ShaderNodeMapping")
+mapping.inputs["Rotation"].default_value = (0.0, 0.0, math.radians(args.env_turn))
+nt.links.new(coord.outputs["Generated"], mapping.inputs["Vector"])
+nt.links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
+nt.links.new(tex.outputs["Color"], bg.inputs["Color"])
+bg.inputs["Strength"].default_value = 1.0
+scene.world = world
+
+scene.render.engine = "CYCLES"
+c = scene.cycles
+c.device = "CPU"
+c.samples = args.spp
+c.use_adaptive_sampling = False
+c.use_denoising = False
+c.seed = args.seed
+c.pixel_filter_type = "BOX"
+c.filter_width = 1.0
+c.sample_clamp_direct = 0.0
+c.sample_clamp_indirect = 0.0
+c.max_bounces = 64
+c.diffuse_bounces = 64
+c.glossy_bounces = 64
+c.transmission_bounces = 64
+c.transparent_max_bounces = 64
+c.volume_bounces = 0
+c.caustics_reflective = True
+c.caustics_refractive = True
+c.blur_glossy = 0.0
+scene.render.resolution_x = args.width
+scene.render.resolution_y = args.height
+scene.render.resolution_percentage = 100
+scene.view_settings.view_transform = "Standard"
+scene.view_settings.look = "None"
+scene.view_settings.exposure = 0.0
+scene.view_settings.gamma = 1.0
+if args.threads > 0:
+    scene.render.threads_mode = "FIXED"
+    scene.render.threads = args.threads
+exr = args.out + ".exr"
+scene.render.image_settings.file_format = "OPEN_EXR"
+scene.render.image_settings.color_depth = "32"
+scene.render.filepath = exr
+
+t0 = time.perf_counter()
+bpy.ops.render.render(write_still=True)
+print("CYCLES_RENDER_SECONDS %.4f" % (time.perf_counter() - t0))
+
+img = bpy.data.images.load(exr)
+w, h = img.size
+px = numpy.array(img.pixels[:], dtype=numpy.float32).reshape(h, w, 4)[:, :, :3]
+with open(args.out, "wb") as f:  # PFM: bottom-up rows, as Blender stores them
+    f.write(b"PF\n%d %d\n-1.0\n" % (w, h))
+    f.write(px.astype("<f4").tobytes())
