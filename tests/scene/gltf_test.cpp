@@ -502,6 +502,37 @@ TEST(GltfFeatures, AlphaMaskCutsOutAndBlendMixesInExpectation) {
   EXPECT_THROW(load_scene(write_gltf(d, quad_file(m, false, {1, 1, 1, 1}))), InputError);
 }
 
+// clearcoatTexture (R) and sheenColorTexture (RGB) scale their factors per shading point: a
+// texture transform picks tex.png's black texel (0) or its white one (1). The black texel renders
+// bit-identically to the factor 0 without a texture (the same BRDF, the same random numbers);
+// the white one to the factor alone.
+TEST(GltfFeatures, ClearcoatAndSheenTexturesScaleTheirFactors) {
+  const std::string d = test::temp_dir("gltf-lobe-textures");
+  const auto picked = [](double u, double v) {
+    return json{{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"offset", {u, v}}, {"scale", {0.0, 0.0}}}}}}};
+  };
+  const json white_texel = picked(0.25, 0.25), black_texel = picked(0.75, 0.75);
+  for (const char* ext : {"KHR_materials_clearcoat", "KHR_materials_sheen"}) {
+    const bool coat = std::string(ext) == "KHR_materials_clearcoat";
+    const auto material = [&](double factor, const json* texture) {
+      json e = coat ? json{{"clearcoatFactor", factor}, {"clearcoatRoughnessFactor", 0.1}} : json{{"sheenColorFactor", {factor, factor, factor}}};
+      if (texture) e[coat ? "clearcoatTexture" : "sheenColorTexture"] = *texture;
+      return json{{"pbrMetallicRoughness", {{"baseColorFactor", {0.3, 0.3, 0.3, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.5}}},
+                  {"extensions", {{ext, e}}}};
+    };
+    const auto image = [&](const json& m) {
+      json g = quad_file(m, false, {1, 1, 1, 1}, false);
+      g["extensionsUsed"].push_back(ext);
+      return render_front(write_gltf(d, g), 4);
+    };
+    const Image off = image(material(0.0, nullptr)), on = image(material(1.0, nullptr));
+    const Image black = image(material(1.0, &black_texel)), white = image(material(1.0, &white_texel));
+    EXPECT_EQ(black.pixels, off.pixels) << ext;
+    EXPECT_EQ(white.pixels, on.pixels) << ext;
+    EXPECT_NE(on.pixels, off.pixels) << ext << ": the lobe changes the image";
+  }
+}
+
 // The spec's own example: offset (0, 1), rotation π/2, scale 0.5 uses the lower-left quadrant of
 // the image, rotated clockwise 90°: UV (0, 0) → (0, 1), (1, 0) → (0, 0.5), (0, 1) → (0.5, 1).
 TEST(GltfFeatures, TextureTransformFollowsTheSpecsExample) {

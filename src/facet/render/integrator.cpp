@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "facet/bsdf/bsdf.h"
+#include "facet/bsdf/conversions.h"
 #include "facet/math/frame.h"
 #include "facet/math/numeric.h"
 #include "facet/render/accel.h"
@@ -80,7 +81,7 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
     sh->bsdf = Bsdf(frame, AnyBrdf(LambertBrdf{base}));
     return;
   }
-  if (!mat.base_color_texture.valid() && !mat.metallic_roughness_texture.valid() && !vertex_colour) {
+  if (!mat.base_color_texture.valid() && !mat.metallic_roughness_texture.valid() && !vertex_colour && !mat.lobe_textured()) {
     sh->bsdf = Bsdf(frame, AnyBrdf(&c.brdfs[size_t(hit.material)]));
     return;
   }
@@ -90,6 +91,16 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
     const auto t = lookup(c.scene, mat.metallic_roughness_texture, hit.uv);
     m.roughness = std::clamp(m.roughness * t[1], 0.0f, 1.0f);
     m.metallic = std::clamp(m.metallic * t[2], 0.0f, 1.0f);
+  }
+  if (mat.clearcoat_texture.valid()) m.clearcoat = std::clamp(m.clearcoat * lookup(c.scene, mat.clearcoat_texture, hit.uv)[0], 0.0f, 1.0f);
+  if (mat.clearcoat_roughness_texture.valid()) {
+    const float r = mat.clearcoat_roughness * lookup(c.scene, mat.clearcoat_roughness_texture, hit.uv)[1];
+    m.clearcoat_gloss = clearcoat_gloss_from_roughness(std::clamp(r, 0.0f, 1.0f));
+  }
+  if (mat.sheen_color_texture.valid()) {
+    const auto t = lookup(c.scene, mat.sheen_color_texture, hit.uv);
+    const SheenFromColour sc = sheen_from_colour(mat.sheen_color * Rgb(t[0], t[1], t[2]));
+    m.sheen = sc.sheen, m.sheen_tint = sc.tint;
   }
   BrdfOptions o = mat.spec.options;
   if (c.settings.model) o.model = *c.settings.model;

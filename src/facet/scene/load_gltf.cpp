@@ -207,6 +207,23 @@ struct GltfLoader {
     return s;
   }
 
+  // A textureInfo inside a material extension (tinygltf leaves those as JSON values).
+  TextureSlot extension_slot(const tinygltf::Value& ext, const char* key, const std::string& at) {
+    if (!ext.IsObject() || !ext.Has(key)) return {};
+    const tinygltf::Value& v = ext.Get(key);
+    const std::string where = at + "." + key;
+    if (!v.IsObject() || !v.Has("index")) fail(where, "a textureInfo needs an index");
+    struct Info {
+      int index = -1, texCoord = 0;
+      tinygltf::ExtensionMap extensions;
+    } info;
+    info.index = int(number(v, "index", -1.0));
+    info.texCoord = int(number(v, "texCoord", 0.0));
+    if (v.Has("extensions") && v.Get("extensions").IsObject() && v.Get("extensions").Has("KHR_texture_transform"))
+      info.extensions["KHR_texture_transform"] = v.Get("extensions").Get("KHR_texture_transform");
+    return slot(info, key == std::string_view("sheenColorTexture"), where);
+  }
+
   static double number(const tinygltf::Value& obj, const char* key, double fallback) {
     if (!obj.IsObject() || !obj.Has(key)) return fallback;
     const tinygltf::Value& v = obj.Get(key);
@@ -279,15 +296,18 @@ struct GltfLoader {
         // by 0.25 with α = mix(0.1, 0.001, gloss). Gloss is set so the two α agree.
         d.clearcoat = std::clamp(float(number(*e, "clearcoatFactor", 0.0)), 0.0f, 1.0f);
         const double r = number(*e, "clearcoatRoughnessFactor", 0.0);
-        d.clearcoat_gloss = clearcoat_gloss_from_roughness(float(std::clamp(r, 0.0, 1.0)));
+        m.clearcoat_roughness = float(std::clamp(r, 0.0, 1.0));
+        d.clearcoat_gloss = clearcoat_gloss_from_roughness(m.clearcoat_roughness);
+        m.clearcoat_texture = extension_slot(*e, "clearcoatTexture", at);
+        m.clearcoat_roughness_texture = extension_slot(*e, "clearcoatRoughnessTexture", at);
       }
       if (const auto* e = ext("KHR_materials_sheen")) {
         const auto c = numbers(*e, "sheenColorFactor");
-        if (c.size() == 3) {
-          const double mx = std::max({c[0], c[1], c[2]}), mn = std::min({c[0], c[1], c[2]});
-          d.sheen = float(std::clamp(mx, 0.0, 1.0));
-          d.sheen_tint = mx > 0 ? float(std::clamp((mx - mn) / mx, 0.0, 1.0)) : 0.0f;  // chroma → tint
-        }
+        if (c.size() == 3) m.sheen_color = Rgb(float(c[0]), float(c[1]), float(c[2]));
+        if (!is_finite(m.sheen_color)) fail(at, "sheenColorFactor is NaN or infinite");
+        const SheenFromColour sh = sheen_from_colour(m.sheen_color);  // chroma → tint
+        d.sheen = sh.sheen, d.sheen_tint = sh.tint;
+        m.sheen_color_texture = extension_slot(*e, "sheenColorTexture", at);
       }
       if (const auto* e = ext("KHR_materials_anisotropy"))
         d.anisotropic = std::clamp(float(number(*e, "anisotropyStrength", 0.0)), 0.0f, 1.0f);
@@ -308,10 +328,10 @@ struct GltfLoader {
         note(fmt::format("ignored: {}: {}", at, name));
       } else if (name == "KHR_materials_clearcoat") {
         note(fmt::format("approximated: {}: KHR_materials_clearcoat as Disney's GTR1 coat (0.25 x clearcoat, alpha = roughness^2){}", at,
-                         has("clearcoatTexture") || has("clearcoatRoughnessTexture") || has("clearcoatNormalTexture") ? "; its textures ignored" : ""));
+                         has("clearcoatNormalTexture") ? "; clearcoatNormalTexture ignored (the coat shares the base's normal)" : ""));
       } else if (name == "KHR_materials_sheen") {
         note(fmt::format("approximated: {}: KHR_materials_sheen as Disney's sheen (sheenRoughnessFactor{} ignored)", at,
-                         has("sheenColorTexture") || has("sheenRoughnessTexture") ? " and textures" : ""));
+                         has("sheenRoughnessTexture") ? " and sheenRoughnessTexture" : ""));
       } else if (name == "KHR_materials_anisotropy") {
         note(fmt::format("approximated: {}: KHR_materials_anisotropy as Disney's anisotropic{}", at,
                          has("anisotropyRotation") || has("anisotropyTexture") ? " (rotation and texture ignored)" : ""));

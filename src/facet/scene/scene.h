@@ -120,6 +120,11 @@ struct Material {
   TextureSlot normal_texture;              // tangent space, glTF convention (+y up in the image)
   float normal_scale = 1;
   TextureSlot emission_texture;            // RGB multiplies emission (sRGB-decoded)
+  // KHR_materials_clearcoat / _sheen textures: R × clearcoat, G × the coat's roughness (then
+  // clearcoatGloss from it), RGB × the sheen colour (then sheen and sheenTint from it).
+  TextureSlot clearcoat_texture, clearcoat_roughness_texture, sheen_color_texture;
+  float clearcoat_roughness = 0;  // the factor the roughness texture multiplies
+  Rgb sheen_color{0.0f};          // the factor the sheen colour texture multiplies
   // glTF alphaMode: opaque ignores alpha; mask lets rays through where alpha < alpha_cutoff;
   // blend lets each ray through with probability 1 − alpha (stochastic transparency, exact in
   // expectation). alpha = baseColorFactor[3] × texture A × COLOR_0 A.
@@ -130,7 +135,11 @@ struct Material {
   bool emissive() const { return max_component(emission) > 0; }
   bool textured() const {
     return base_color_texture.valid() || metallic_roughness_texture.valid() || normal_texture.valid() ||
-           emission_texture.valid();
+           emission_texture.valid() || lobe_textured();
+  }
+  // Whether a texture changes a Disney parameter other than the base colour and metallic-roughness.
+  bool lobe_textured() const {
+    return clearcoat_texture.valid() || clearcoat_roughness_texture.valid() || sheen_color_texture.valid();
   }
 };
 
