@@ -76,6 +76,11 @@ rot = Matrix((right, true_up, -forward)).transposed()
 cam_data = bpy.data.cameras.new("camera")
 cam_data.sensor_fit = "VERTICAL"
 cam_data.angle_y = math.radians(args.fov)
+# A path tracer has no clipping planes; Blender's default near plane (0.1 m) would clip millimetre
+# models such as MetalRoughSpheresNoTextures: both planes follow the camera's distance.
+dist = (look - pos).length
+cam_data.clip_start = 1e-4 * dist
+cam_data.clip_end = 1e4 * dist
 cam = bpy.data.objects.new("camera", cam_data)
 cam.matrix_world = Matrix.Translation(pos) @ rot.to_4x4()
 scene.collection.objects.link(cam)

@@ -17,6 +17,9 @@ namespace facet {
 
 namespace {
 
+// The largest expansion each format's coding allows (see decode_png, decode_jpeg).
+constexpr size_t kMaxDeflateRatio = 1032, kMaxJpegRatio = 4096;
+
 bool image_size_ok(long long width, long long height) {
   return width > 0 && height > 0 && width <= 65536 && height <= 65536 && size_t(width) * size_t(height) <= kMaxImagePixels;
 }
@@ -73,6 +76,15 @@ bool decode_png(PngSource* source, DecodedImage* out) {
   const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
   out->width = int(w), out->height = int(h);  // at most 65536 (png_set_user_limits)
   if (!image_size_ok(w, h)) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return false;
+  }
+  // Deflate expands at most 1032:1: a file too short to hold its rows (each one filter byte plus
+  // its packed pixels, 7 more per row for Adam7's passes) is refused before anything is allocated.
+  const size_t packed_row = (size_t(w) * png_get_bit_depth(png, info) * png_get_channels(png, info) + 7) / 8;
+  if (size_t(h) * (packed_row + 8) > kMaxDeflateRatio * source->size + 4096) {  // png_short_8192.png
+    std::snprintf(source->message, sizeof source->message, "%zu bytes cannot hold a %ux%u image (truncated)", source->size, unsigned(w),
+                  unsigned(h));
     png_destroy_read_struct(&png, &info, nullptr);
     return false;
   }
@@ -137,6 +149,14 @@ bool decode_jpeg(const uint8_t* bytes, size_t size, DecodedImage* out, JpegError
   jpeg_read_header(&cinfo, TRUE);
   out->width = int(cinfo.image_width), out->height = int(cinfo.image_height);  // at most 65500
   if (!image_size_ok(cinfo.image_width, cinfo.image_height)) {  // reported by the caller
+    jpeg_destroy_decompress(&cinfo);
+    return false;
+  }
+  // Every 8×8 block of every component costs at least one bit (its DC code), so a JPEG expands at
+  // most 64·8 output bytes per component bit, less with chroma subsampling: 4096:1 bounds them all.
+  if (size_t(cinfo.image_width) * cinfo.image_height * size_t(cinfo.num_components) > kMaxJpegRatio * size + 4096) {
+    std::snprintf(err->message, sizeof err->message, "%zu bytes cannot hold a %ux%u image (truncated)", size, unsigned(cinfo.image_width),
+                  unsigned(cinfo.image_height));
     jpeg_destroy_decompress(&cinfo);
     return false;
   }

@@ -199,6 +199,11 @@ Texture read_exr(const std::string& path) {
     const Imath::Box2i dw = file.dataWindow();
     const long long wl = (long long)dw.max.x - dw.min.x + 1, hl = (long long)dw.max.y - dw.min.y + 1;
     check_image_size(path, wl, hl);
+    // No OpenEXR compression expands more than DWAB on a constant image (8×8 blocks to one DC
+    // value, then deflate, ~66 000:1): a file too short for its data window even at 10⁵:1 is
+    // refused before the frame buffer is allocated and zero-filled.
+    if (double(wl) * double(hl) * 8.0 > 1e5 * double(bytes.size()) + 65536.0)  // exr_short_8192.exr
+        throw InputError(fmt::format("{}: {} bytes cannot hold a {}x{} image (truncated)", path, bytes.size(), wl, hl));
     const int w = int(wl), h = int(hl);
     Imf::Array2D<Imf::Rgba> px(h, w);
     file.setFrameBuffer(&px[0][0] - dw.min.x - ptrdiff_t(dw.min.y) * w, 1, size_t(w));

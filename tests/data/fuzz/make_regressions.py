@@ -61,3 +61,23 @@ w("obj_index_overflow.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -99999999999999999
 chl = b"".join(c + b"\0" + struct.pack("<iBBBBii", 1, 0, 0, 0, 0, 1, 1) for c in (b"B", b"G", b"R")) + b"\0"
 w("exr_chlist_mismatch.exr", b"\x76\x2f\x31\x01\x02\x00\x00\x00" + b"channels\0chlist\0" + struct.pack("<i", 52) + chl +
   b"comments\0string\0" + struct.pack("<i", 0x653f0001) + b"x" * 64)
+# PNG: a valid header claiming 8192 × 8192 (within the pixel limit) over a few hundred bytes: deflate
+# cannot expand that far (1032:1), so it is refused before 200 MB are allocated and zero-filled.
+w("png_short_8192.png", b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 8192, 8192, 8, 2, 0, 0, 0)) +
+  chunk(b"IDAT", zlib.compress(b"\0" * 1000)) + chunk(b"IEND", b""))
+
+
+# EXR: a complete scanline header with a data window of 8192 × 8192 (ZIP, 512 chunks of 16 lines)
+# and its offset table, the chunks themselves missing: refused before the 512 MB frame buffer.
+def attr(name, kind, value):
+    return name + b"\0" + kind + b"\0" + struct.pack("<i", len(value)) + value
+
+
+chl = b"".join(c + b"\0" + struct.pack("<iBBBBii", 1, 0, 0, 0, 0, 1, 1) for c in (b"B", b"G", b"R")) + b"\0"
+head = (attr(b"channels", b"chlist", chl) + attr(b"compression", b"compression", b"\3") +
+        attr(b"dataWindow", b"box2i", struct.pack("<iiii", 0, 0, 8191, 8191)) +
+        attr(b"displayWindow", b"box2i", struct.pack("<iiii", 0, 0, 8191, 8191)) + attr(b"lineOrder", b"lineOrder", b"\0") +
+        attr(b"pixelAspectRatio", b"float", struct.pack("<f", 1)) + attr(b"screenWindowCenter", b"v2f", struct.pack("<ff", 0, 0)) +
+        attr(b"screenWindowWidth", b"float", struct.pack("<f", 1)) + b"\0")
+start = 8 + len(head) + 512 * 8
+w("exr_short_8192.exr", b"\x76\x2f\x31\x01\x02\x00\x00\x00" + head + b"".join(struct.pack("<Q", start + 16 * i) for i in range(512)))
