@@ -357,7 +357,7 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   const EnergyTerms& e = energy_;
   // The anisotropic columns first: their logarithms are the longest chain, the rest overlaps them.
   float qo = 1, qi = 1;
-  if (e.anisotropic) qo = e.aniso.column(wo), qi = e.aniso.column(wi);
+  if (e.anisotropic) e.aniso.columns(wo, wi, &qo, &qi);
   // Every square root of both directions in one batch (the compiler packs it into one vector
   // instruction): √μ for the curves, the specular and the clearcoat Smith roots (smith.h).
   const float mo = std::min(wo.z, 1.0f), mi = std::min(wi.z, 1.0f);

@@ -208,11 +208,21 @@ struct SpecAlbedo {
 // log2(x) for finite x ≥ 1 to 1.6·10⁻⁵ (absolute): the exponent, plus a degree-5 polynomial in the
 // mantissa fitted (minimax, exact at 1 and 2 so that it is continuous) to log2 on [1, 2]. Inline
 // and short, unlike a call to logf, which clobbers every vector register of its caller.
+// The polynomial is evaluated in Estrin's scheme (a shorter dependency chain than Horner's).
+inline constexpr float kLog2C[5] = {1.44191691f, -0.709095241f, 0.415602609f, -0.193571785f, 0.0451475099f};
 inline float log2_approx(float x) {
   const auto bits = std::bit_cast<std::uint32_t>(x);
   const float e = float(int(bits >> 23) - 127);
-  const float t = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u) - 1.0f;
-  return e + t * (1.44191691f + t * (-0.709095241f + t * (0.415602609f + t * (-0.193571785f + t * 0.0451475099f))));
+  const float t = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u) - 1.0f, t2 = t * t;
+  return e + t * ((kLog2C[0] + kLog2C[1] * t) + t2 * ((kLog2C[2] + kLog2C[3] * t) + t2 * kLog2C[4]));
+}
+// The same on four lanes at once.
+inline Float4 log2_approx(Float4 x) {
+  using Int4 = std::int32_t __attribute__((vector_size(16)));
+  const Int4 bits = std::bit_cast<Int4>(x);
+  const Float4 e = __builtin_convertvector((bits >> 23) - 127, Float4);
+  const Float4 t = std::bit_cast<Float4>((bits & 0x007fffff) | 0x3f800000) - 1.0f, t2 = t * t;
+  return e + t * ((kLog2C[0] + kLog2C[1] * t) + t2 * ((kLog2C[2] + kLog2C[3] * t) + t2 * kLog2C[4]));
 }
 
 // E(wo), E_S(wo) of anisotropic GGX for one material: the four (anisotropic, roughness) corner
@@ -259,6 +269,22 @@ class AnisoAlbedo {
     return std::clamp(log2_approx(ratio) * 0.5f * inv_log2_rho_, 0.0f, 1.0f);
   }
 
+
+  // column() of two directions at once, on two lanes of a Float4 (eval reads both).
+  void columns(Vec3 wo, Vec3 wi, float* qo, float* qi) const {
+    if (rho_ >= 1) {
+      *qo = *qi = 1.0f;
+      return;
+    }
+    const Float4 x2{wo.x * wo.x, wi.x * wi.x, 1.0f, 1.0f}, y2{wo.y * wo.y, wi.y * wi.y, 0.0f, 0.0f};
+    const Float4 s2 = x2 + y2, one{1.0f, 1.0f, 1.0f, 1.0f};
+    const Float4 ratio = (x2 * inv_rho2_ + y2) / (s2 > 0.0f ? s2 : one);  // A²/ρ² ≥ 1 (w along z: any)
+    Float4 q = log2_approx(ratio) * (0.5f * inv_log2_rho_);
+    q = q < 0.0f ? Float4{} : q;
+    q = q > 1.0f ? one : q;
+    q = s2 > 0.0f ? q : one;
+    *qo = q[0], *qi = q[1];
+  }
 
   SpecAlbedo at(Vec3 w) const { return at(w, CurvePosition(w.z)); }
   // With the direction's place on the √μ nodes already found (CurvePosition).

@@ -322,7 +322,10 @@ struct GltfLoader {
     static constexpr std::string_view kRead[] = {"KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular",
                                                  "KHR_materials_clearcoat", "KHR_materials_sheen", "KHR_materials_anisotropy",
                                                  "KHR_materials_unlit"};
-    for (const auto& [name, value] : g.extensions) {
+    for (const auto& entry : g.extensions) {
+      // Not a structured binding: a lambda cannot capture one before C++20 in Clang 14.
+      const std::string& name = entry.first;
+      const tinygltf::Value& value = entry.second;
       const auto has = [&](const char* key) { return value.IsObject() && value.Has(key); };
       if (std::find(std::begin(kRead), std::end(kRead), name) == std::end(kRead)) {
         note(fmt::format("ignored: {}: {}", at, name));
