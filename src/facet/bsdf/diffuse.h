@@ -29,10 +29,15 @@ inline float Fd_burley(float cos_i, float cos_o, float cos_d, float roughness) {
 // The 1.25 and the −0.5 (Disney BRDF Explorer shader) make the term 1 at normal incidence for a
 // rough surface and let it rise towards grazing, as the Hanrahan–Krueger single-scattering model
 // of a semi-infinite slab does. It is symmetric in (θi, θo), hence reciprocal.
-inline float hk_subsurface_factor(float cos_i, float cos_o, float cos_d, float roughness) {
+// The same from its parts: the Schlick weights of θi and θo and 1/(cosθi + cosθo), for callers
+// that have them (eval_principled computes them with others at once).
+inline float hk_subsurface_from(float weight_i, float weight_o, float inv_cos_sum, float cos_d, float roughness) {
   const float fss90 = roughness * cos_d * cos_d;
-  const float fss = mix(1.0f, fss90, schlick_weight(cos_i)) * mix(1.0f, fss90, schlick_weight(cos_o));
-  return 1.25f * (fss * (1.0f / (cos_i + cos_o) - 0.5f) + 0.5f);
+  const float fss = mix(1.0f, fss90, weight_i) * mix(1.0f, fss90, weight_o);
+  return 1.25f * (fss * (inv_cos_sum - 0.5f) + 0.5f);
+}
+inline float hk_subsurface_factor(float cos_i, float cos_o, float cos_d, float roughness) {
+  return hk_subsurface_from(schlick_weight(cos_i), schlick_weight(cos_o), 1.0f / (cos_i + cos_o), cos_d, roughness);
 }
 
 inline Rgb sheen_term(float cos_d, float sheen, Rgb c_sheen) {

@@ -371,8 +371,20 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   const Vec3 sum = wo + wi;
   const float len2 = dot(sum, sum);
   const float dt = sum.x * sum.x * e.d_inv_ax2 + sum.y * sum.y * e.d_inv_ay2 + sum.z * sum.z;
-  const float dv = e.d_norm * len2 * len2 * 0.5f / (dt * dt * (wi.z * root[2] + wo.z * root[3]));
-  const float s = schlick_weight(hv.cos_d);
+  // The four quotients of a pair in one vector division: D·V of the specular lobe, the Oren–Nayar
+  // term's s/t, 1/(cosθi + cosθo) of the subsurface shape, and the clearcoat's D·V (GTR1's
+  // 1 + (α² − 1) cos²θh = (sx² + sy² + α² sz²)/|s|², without the cancellation of 1 − cos²θh).
+  const float sd = dot(wi, wo) - wi.z * wo.z;
+  const Float4 num{e.d_norm * len2 * len2 * 0.5f, e.on_b * sd, 1.0f, e.coat_d_scale * len2 * 0.5f};
+  const Float4 den{dt * dt * (wi.z * root[2] + wo.z * root[3]), sd > 0 ? std::max(wi.z, wo.z) : 1.0f, wi.z + wo.z,
+                   (sum.x * sum.x + sum.y * sum.y + e.coat_d_a2 * sum.z * sum.z) * (wi.z * root[4] + wo.z * root[5])};
+  const Float4 quot = num / den;
+  const float dv = quot[0];
+  // Schlick weights (1 − cos)⁵ of θd, θi and θo at once.
+  Float4 w = Float4{1.0f, 1.0f, 1.0f, 1.0f} - Float4{hv.cos_d, wi.z, wo.z, 1.0f};
+  w = w < 0.0f ? Float4{} : w;
+  const Float4 w2 = w * w, w5 = w2 * w2 * w;
+  const float s = w5[0];
   const CurvePosition po = CurvePosition::from_root(root[0]), pi = CurvePosition::from_root(root[1]);
   alignas(16) float no[N::kWidth], ni[N::kWidth];  // every curve at μo and at μi
   e.nodes.at(po, no);
@@ -389,9 +401,8 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   if (metallic > 0) f = (e.c4 + e.one_minus_c4 * s) * (dv * metallic) + e.ms_metal4 * (ms * metallic);
   if (metallic < 1) {
     // The substrate: fon_factor and the subsurface shape, their normalisations and 1/π folded in.
-    const float sd = dot(wi, wo) - wi.z * wo.z;
-    float on = e.on_a + e.on_b * sd / (sd > 0 ? std::max(wi.z, wo.z) : 1.0f);
-    if (e.ss_scale > 0) on += e.ss_scale * hk_subsurface_factor(wi.z, wo.z, hv.cos_d, e.sigma);
+    float on = e.on_a + quot[1];
+    if (e.ss_scale > 0) on += e.ss_scale * hk_subsurface_from(w5[1], w5[2], quot[2], hv.cos_d, e.sigma);
     // The dielectric layer over it: T(μo) T(μi) f_sub with the couplings multiplied in.
     Float4 diel = (e.f04 + e.one_minus_f04 * s) * dv + e.fms4 * ms +
                   e.base4 * (N::rgb(no, N::kCoupleOn) * N::rgb(ni, N::kCoupleOn) * on + N::rgb(no, N::kCoupleG) * N::rgb(ni, N::kCoupleG));
@@ -409,9 +420,7 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   }
   if (clearcoat_.weight > 0) {
     // ClearcoatLobe::eval with GTR1's constant precomputed: w D_gtr1 F_schlick(0.04) V.
-    // 1 + (α² − 1) cos²θh = (sx² + sy² + α² sz²)/|s|²: without the cancellation of 1 − cos²θh.
-    const float d = e.coat_d_scale * len2 / (sum.x * sum.x + sum.y * sum.y + e.coat_d_a2 * sum.z * sum.z);
-    const float cc = d * mix(0.04f, 1.0f, s) * 0.5f / (wi.z * root[4] + wo.z * root[5]);
+    const float cc = quot[3] * mix(0.04f, 1.0f, s);
     f = f * e.coat_c + e.coat_g_scale4 * (std::max(0.0f, no[N::kCoatG]) * std::max(0.0f, ni[N::kCoatG])) + cc;
   }
   return rgb(f);
