@@ -20,9 +20,8 @@ compared assets have none). The linear result is written as PFM.
 """
 import argparse
 import math
-import struct
+import os
 import sys
-import time
 
 import numpy
 
@@ -30,6 +29,9 @@ if not hasattr(numpy, "bool"):
     numpy.bool = bool  # numpy 1.24 removed the alias Blender 3.4's glTF importer still uses
 
 import bpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cycles_render import render_to_pfm  # noqa: E402  (the shared settings and PFM output)
 from mathutils import Matrix, Vector
 
 argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
@@ -103,48 +105,4 @@ nt.links.new(tex.outputs["Color"], bg.inputs["Color"])
 bg.inputs["Strength"].default_value = 1.0
 scene.world = world
 
-scene.render.engine = "CYCLES"
-c = scene.cycles
-c.device = "CPU"
-c.samples = args.spp
-c.use_adaptive_sampling = False
-c.use_denoising = False
-c.seed = args.seed
-c.pixel_filter_type = "BOX"
-c.filter_width = 1.0
-c.sample_clamp_direct = 0.0
-c.sample_clamp_indirect = 0.0
-c.max_bounces = 64
-c.diffuse_bounces = 64
-c.glossy_bounces = 64
-c.transmission_bounces = 64
-c.transparent_max_bounces = 64
-c.volume_bounces = 0
-c.caustics_reflective = True
-c.caustics_refractive = True
-c.blur_glossy = 0.0
-scene.render.resolution_x = args.width
-scene.render.resolution_y = args.height
-scene.render.resolution_percentage = 100
-scene.view_settings.view_transform = "Standard"
-scene.view_settings.look = "None"
-scene.view_settings.exposure = 0.0
-scene.view_settings.gamma = 1.0
-if args.threads > 0:
-    scene.render.threads_mode = "FIXED"
-    scene.render.threads = args.threads
-exr = args.out + ".exr"
-scene.render.image_settings.file_format = "OPEN_EXR"
-scene.render.image_settings.color_depth = "32"
-scene.render.filepath = exr
-
-t0 = time.perf_counter()
-bpy.ops.render.render(write_still=True)
-print("CYCLES_RENDER_SECONDS %.4f" % (time.perf_counter() - t0))
-
-img = bpy.data.images.load(exr)
-w, h = img.size
-px = numpy.array(img.pixels[:], dtype=numpy.float32).reshape(h, w, 4)[:, :, :3]
-with open(args.out, "wb") as f:  # PFM: bottom-up rows, as Blender stores them
-    f.write(b"PF\n%d %d\n-1.0\n" % (w, h))
-    f.write(px.astype("<f4").tobytes())
+render_to_pfm(scene, spp=args.spp, seed=args.seed, threads=args.threads, width=args.width, height=args.height, out=args.out)

@@ -14,11 +14,13 @@ writes the linear result as PFM.
 """
 import argparse
 import math
-import struct
+import os
 import sys
-import time
 
 import bpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cycles_render import render_to_pfm  # noqa: E402  (the shared settings and PFM output)
 
 argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 ap = argparse.ArgumentParser()
@@ -69,51 +71,4 @@ bg.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
 bg.inputs["Strength"].default_value = 1.0
 scene.world = world
 
-scene.render.engine = "CYCLES"
-c = scene.cycles
-c.device = "CPU"
-c.samples = args.spp
-c.use_adaptive_sampling = False
-c.use_denoising = False
-c.seed = args.seed
-c.pixel_filter_type = "BOX"
-c.filter_width = 1.0
-c.sample_clamp_direct = 0.0
-c.sample_clamp_indirect = 0.0
-c.max_bounces = 64
-c.diffuse_bounces = 64
-c.glossy_bounces = 64
-c.transmission_bounces = 64
-c.transparent_max_bounces = 64
-c.volume_bounces = 0
-c.caustics_reflective = True
-c.caustics_refractive = True
-c.blur_glossy = 0.0
-scene.render.resolution_x = args.size
-scene.render.resolution_y = args.size
-scene.render.resolution_percentage = 100
-scene.view_settings.view_transform = "Standard"
-scene.view_settings.look = "None"
-scene.view_settings.exposure = 0.0
-scene.view_settings.gamma = 1.0
-if args.threads > 0:
-    scene.render.threads_mode = "FIXED"
-    scene.render.threads = args.threads
-exr = args.out + ".exr"
-scene.render.image_settings.file_format = "OPEN_EXR"
-scene.render.image_settings.color_depth = "32"
-scene.render.filepath = exr
-
-t0 = time.perf_counter()
-bpy.ops.render.render(write_still=True)
-seconds = time.perf_counter() - t0
-print("CYCLES_RENDER_SECONDS %.4f" % seconds)
-
-# The linear EXR back in, written as PFM (bottom-up rows, as PFM and Blender both store them).
-img = bpy.data.images.load(exr)
-w, h = img.size
-px = list(img.pixels[:])
-with open(args.out, "wb") as f:
-    f.write(b"PF\n%d %d\n-1.0\n" % (w, h))
-    rgb = [px[i] for i in range(len(px)) if i % 4 != 3]
-    f.write(struct.pack("<%df" % len(rgb), *rgb))
+render_to_pfm(scene, spp=args.spp, seed=args.seed, threads=args.threads, width=args.size, height=args.size, out=args.out)

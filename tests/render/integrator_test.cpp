@@ -237,26 +237,32 @@ TEST(Integrator, EnvironmentImportanceAndUniformSamplingAndAllStrategiesAgree) {
   }
 }
 
-// A plane whose normal map tilts the shading normal by 30° towards +x, lit by a directional light.
-Scene normal_mapped_plane(Vec3 light_dir) {
-  Scene s;
-  s.environment.color = Rgb(0.0f);
-  const int mat = lambert(s, Rgb(1.0f));
+// A 100 × 100 plane at y = 0 of material `mat` whose normal map tilts the shading normal by
+// `tilt_deg` towards +x (u runs along +x: the tangent is +x), seen by top_camera.
+void add_normal_mapped_plane(Scene& s, int mat, float tilt_deg) {
   Texture t;
   t.width = t.height = 1;
-  const float a = 30 * kPi / 180;
+  const float a = tilt_deg * kPi / 180;
   t.texels = {0.5f + 0.5f * std::sin(a), 0.5f, 0.5f + 0.5f * std::cos(a), 1.0f};
   s.textures.push_back(t);
-  s.materials[size_t(mat)].normal_texture.index = 0;
+  s.materials[size_t(mat)].normal_texture.index = int(s.textures.size()) - 1;
   Mesh m;
   m.positions = {{-50, 0, -50}, {50, 0, -50}, {50, 0, 50}, {-50, 0, 50}};
-  m.normals = {{0, 1, 0}, {0, 1, 0}, {0, 1, 0}, {0, 1, 0}};
-  m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};  // u along +x: the tangent is +x
+  m.normals.assign(4, Vec3{0, 1, 0});
+  m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   m.indices = {0, 2, 1, 0, 3, 2};
   m.material = mat;
   s.add_mesh(std::move(m));
-  s.lights.push_back({Light::Kind::directional, {}, light_dir, Rgb(1.0f)});
   top_camera(s, 2);
+}
+
+// A white Lambertian plane whose normal map tilts the shading normal by 30° towards +x, lit by a
+// directional light.
+Scene normal_mapped_plane(Vec3 light_dir) {
+  Scene s;
+  s.environment.color = Rgb(0.0f);
+  add_normal_mapped_plane(s, lambert(s, Rgb(1.0f)), 30);
+  s.lights.push_back({Light::Kind::directional, {}, light_dir, Rgb(1.0f)});
   s.finalize("test");
   return s;
 }
@@ -320,21 +326,7 @@ TEST(Integrator, NormalMappedMetalIsNotBlackWhereItsNormalFacesAway) {
   s.environment.color = Rgb(1.0f);
   DisneyMaterial metal;
   metal.base_color = Rgb(1.0f), metal.metallic = 1, metal.roughness = 0.1f;
-  const int mat = s.add_material("metal", metal);
-  Texture t;
-  t.width = t.height = 1;
-  const float a = 60 * kPi / 180;
-  t.texels = {0.5f + 0.5f * std::sin(a), 0.5f, 0.5f + 0.5f * std::cos(a), 1.0f};
-  s.textures.push_back(t);
-  s.materials[size_t(mat)].normal_texture.index = 0;
-  Mesh m;
-  m.positions = {{-50, 0, -50}, {50, 0, -50}, {50, 0, 50}, {-50, 0, 50}};
-  m.normals.assign(4, Vec3{0, 1, 0});
-  m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  m.indices = {0, 2, 1, 0, 3, 2};
-  m.material = mat;
-  s.add_mesh(std::move(m));
-  top_camera(s, 2);
+  add_normal_mapped_plane(s, s.add_material("metal", metal), 60);
   s.finalize("test");
   RenderSettings st;
   st.width = st.height = 16, st.spp = 16;

@@ -330,7 +330,7 @@ void DisneyBrdf::init_energy() {
   e.g_ax2 = ag.x * ag.x, e.g_ay2 = ag.y * ag.y;
   e.c4 = float4(c), e.one_minus_c4 = float4(1.0f - c), e.ms_metal4 = float4(e.ms_metal);
   e.f04 = float4(f0), e.one_minus_f04 = float4(1.0f - f0), e.fms4 = float4(fms), e.a14 = float4(a1), e.ae4 = float4(ae);
-  e.base4 = float4(c), e.sheen_w4 = float4(sw), e.sub_max4 = float4(sub_max), e.diel_g_scale4 = float4(e.diel_g_scale);
+  e.sheen_w4 = float4(sw), e.sub_max4 = float4(sub_max), e.diel_g_scale4 = float4(e.diel_g_scale);
   const float coat_spread = (1.0f - wcc * coat_e.average) - e.coat_c;  // T̄_cc − c
   if (wcc > 0 && coat_spread > 1e-7f) {
     // ρ̄: the base's hemispherical mean albedo (an upper bound on the dielectric's), 1 when white.
@@ -405,7 +405,7 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
     if (e.ss_scale > 0) on += e.ss_scale * hk_subsurface_from(w5[1], w5[2], quot[2], hv.cos_d, e.sigma);
     // The dielectric layer over it: T(μo) T(μi) f_sub with the couplings multiplied in.
     Float4 diel = (e.f04 + e.one_minus_f04 * s) * dv + e.fms4 * ms +
-                  e.base4 * (N::rgb(no, N::kCoupleOn) * N::rgb(ni, N::kCoupleOn) * on + N::rgb(no, N::kCoupleG) * N::rgb(ni, N::kCoupleG));
+                  e.c4 * (N::rgb(no, N::kCoupleOn) * N::rgb(ni, N::kCoupleOn) * on + N::rgb(no, N::kCoupleG) * N::rgb(ni, N::kCoupleG));
     if (material_.sheen > 0) diel += N::rgb(no, N::kDielT) * N::rgb(ni, N::kDielT) * e.sheen_w4 * s;
     if (e.anisotropic) {
       // s T(w) − diel_p(μ), T = (1 − F_ms) − (F0 − F_ms) E − (1 − F0) E_S, clamped at 0.

@@ -152,8 +152,8 @@ class DisneyBrdf {
     // D_gtr2_aniso and the Smith root in multiplications: 1/αx², 1/αy², 1/(π αx αy); αgx², αgy².
     float d_inv_ax2 = 1, d_inv_ay2 = 1, d_norm = 0, g_ax2 = 0, g_ay2 = 0;
     // The colours eval_principled reads, as Float4: the metal's C and 1 − C, the dielectric's
-    // F0, 1 − F0 and F_ms, T's coefficients 1 − F_ms and F0 − F_ms, the base colour, ...
-    Float4 c4, one_minus_c4, ms_metal4, f04, one_minus_f04, fms4, a14, ae4, base4, sheen_w4, sub_max4, diel_g_scale4, coat_g_scale4;
+    // F0, 1 − F0 and F_ms, T's coefficients 1 − F_ms and F0 − F_ms, ... (C is the diffuse colour too)
+    Float4 c4, one_minus_c4, ms_metal4, f04, one_minus_f04, fms4, a14, ae4, sheen_w4, sub_max4, diel_g_scale4, coat_g_scale4;
   };
 
   SpecAlbedo spec_albedo(Vec3 w) const;

@@ -205,18 +205,11 @@ struct SpecAlbedo {
   float e = 1, es = 0;
 };
 
-// log2(x) for finite x ≥ 1 to 1.6·10⁻⁵ (absolute): the exponent, plus a degree-5 polynomial in the
+// log2 of each lane (finite, ≥ 1) to 1.6·10⁻⁵ (absolute): the exponent, plus a degree-5 polynomial in the
 // mantissa fitted (minimax, exact at 1 and 2 so that it is continuous) to log2 on [1, 2]. Inline
 // and short, unlike a call to logf, which clobbers every vector register of its caller.
 // The polynomial is evaluated in Estrin's scheme (a shorter dependency chain than Horner's).
 inline constexpr float kLog2C[5] = {1.44191691f, -0.709095241f, 0.415602609f, -0.193571785f, 0.0451475099f};
-inline float log2_approx(float x) {
-  const auto bits = std::bit_cast<std::uint32_t>(x);
-  const float e = float(int(bits >> 23) - 127);
-  const float t = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u) - 1.0f, t2 = t * t;
-  return e + t * ((kLog2C[0] + kLog2C[1] * t) + t2 * ((kLog2C[2] + kLog2C[3] * t) + t2 * kLog2C[4]));
-}
-// The same on four lanes at once.
 inline Float4 log2_approx(Float4 x) {
   using Int4 = std::int32_t __attribute__((vector_size(16)));
   const Int4 bits = std::bit_cast<Int4>(x);
@@ -262,13 +255,10 @@ class AnisoAlbedo {
   // The column coordinate q of direction w (energy_tables.h): q = ln(A²/ρ²) / (2 ln(1/ρ)) with
   // A² = c² + ρ²(1 − c²).
   float column(Vec3 w) const {
-    const float s2 = w.x * w.x + w.y * w.y;
-    if (!(s2 > 0) || rho_ >= 1) return 1.0f;
-    const float c2 = std::clamp(w.x * w.x / s2, 0.0f, 1.0f);
-    const float ratio = c2 * inv_rho2_ + (1 - c2);  // A²/ρ² ≥ 1
-    return std::clamp(log2_approx(ratio) * 0.5f * inv_log2_rho_, 0.0f, 1.0f);
+    float q, unused;
+    columns(w, w, &q, &unused);
+    return q;
   }
-
 
   // column() of two directions at once, on two lanes of a Float4 (eval reads both).
   void columns(Vec3 wo, Vec3 wi, float* qo, float* qi) const {

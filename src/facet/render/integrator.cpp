@@ -46,6 +46,16 @@ struct Shading {
   Vec3 ng;  // geometric normal on the side of wo
 };
 
+// The base colour at a hit: the material's × its texture × COLOR_0.
+Rgb base_colour(const Scene& scene, const Material& mat, const Hit& hit) {
+  Rgb base = mat.spec.material.base_color * Rgb(hit.color[0], hit.color[1], hit.color[2]);
+  if (mat.base_color_texture.valid()) {
+    const auto t = lookup(scene, mat.base_color_texture, hit.uv);
+    base = base * Rgb(t[0], t[1], t[2]);
+  }
+  return base;
+}
+
 void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
   const Material& mat = c.scene.materials[size_t(hit.material)];
   // Two-sided surfaces: both normals turn to the side the ray comes from.
@@ -70,13 +80,8 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
     sh->bsdf = Bsdf(frame, AnyBrdf(mat.measured.get()));
     return;
   }
-  Rgb base = mat.spec.material.base_color;
-  if (mat.base_color_texture.valid()) {
-    const auto t = lookup(c.scene, mat.base_color_texture, hit.uv);
-    base = base * Rgb(t[0], t[1], t[2]);
-  }
+  const Rgb base = base_colour(c.scene, mat, hit);
   const bool vertex_colour = hit.color[0] != 1 || hit.color[1] != 1 || hit.color[2] != 1;
-  if (vertex_colour) base = base * Rgb(hit.color[0], hit.color[1], hit.color[2]);
   if (mat.lambert) {
     sh->bsdf = Bsdf(frame, AnyBrdf(LambertBrdf{base}));
     return;
@@ -135,12 +140,7 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays) {
       if (w > 0) L += beta * surface_emission(c.scene, mat, hit.uv) * w;
     }
     if (mat.unlit) {  // KHR_materials_unlit: its colour, seen; nothing reflected
-      Rgb base = mat.spec.material.base_color * Rgb(hit.color[0], hit.color[1], hit.color[2]);
-      if (mat.base_color_texture.valid()) {
-        const auto t = lookup(c.scene, mat.base_color_texture, hit.uv);
-        base = base * Rgb(t[0], t[1], t[2]);
-      }
-      L += beta * base;
+      L += beta * base_colour(c.scene, mat, hit);
       break;
     }
     if (depth == c.settings.max_depth) break;

@@ -1,0 +1,64 @@
+"""The Cycles settings facet is compared under, and the render to PFM, shared by the Blender-side
+scripts (bench/grid_cycles.py, bench/gltf_cycles.py), which import it from their own folder.
+
+    render_to_pfm(scene, spp=..., seed=..., threads=..., width=..., height=..., out=...)
+
+Principled BSDFs as each script sets them; CPU, box filter 1 px, no adaptive sampling, no
+denoising, no clamping, depth 64 for every bounce kind but volumes, caustics on, no glossy blur,
+Standard view transform. Prints "CYCLES_RENDER_SECONDS t" (bpy.ops.render.render only, not
+Blender's start) and writes the linear result as PFM (bottom-up rows, as PFM and Blender both
+store them), by way of a 32-bit EXR beside it.
+"""
+import struct
+import time
+
+import bpy
+
+
+def render_to_pfm(scene, spp, seed, threads, width, height, out):
+    scene.render.engine = "CYCLES"
+    c = scene.cycles
+    c.device = "CPU"
+    c.samples = spp
+    c.use_adaptive_sampling = False
+    c.use_denoising = False
+    c.seed = seed
+    c.pixel_filter_type = "BOX"
+    c.filter_width = 1.0
+    c.sample_clamp_direct = 0.0
+    c.sample_clamp_indirect = 0.0
+    c.max_bounces = 64
+    c.diffuse_bounces = 64
+    c.glossy_bounces = 64
+    c.transmission_bounces = 64
+    c.transparent_max_bounces = 64
+    c.volume_bounces = 0
+    c.caustics_reflective = True
+    c.caustics_refractive = True
+    c.blur_glossy = 0.0
+    scene.render.resolution_x = width
+    scene.render.resolution_y = height
+    scene.render.resolution_percentage = 100
+    scene.view_settings.view_transform = "Standard"
+    scene.view_settings.look = "None"
+    scene.view_settings.exposure = 0.0
+    scene.view_settings.gamma = 1.0
+    if threads > 0:
+        scene.render.threads_mode = "FIXED"
+        scene.render.threads = threads
+    exr = out + ".exr"
+    scene.render.image_settings.file_format = "OPEN_EXR"
+    scene.render.image_settings.color_depth = "32"
+    scene.render.filepath = exr
+
+    t0 = time.perf_counter()
+    bpy.ops.render.render(write_still=True)
+    print("CYCLES_RENDER_SECONDS %.4f" % (time.perf_counter() - t0))
+
+    img = bpy.data.images.load(exr)
+    w, h = img.size
+    px = img.pixels[:]
+    rgb = [px[i] for i in range(len(px)) if i % 4 != 3]
+    with open(out, "wb") as f:
+        f.write(b"PF\n%d %d\n-1.0\n" % (w, h))
+        f.write(struct.pack("<%df" % len(rgb), *rgb))
