@@ -67,7 +67,9 @@ add_library(facet
   src/facet/file.cpp
   src/facet/sampling/warp.cpp
   src/facet/bsdf/material.cpp
+  src/facet/bsdf/dielectric.cpp
   src/facet/bsdf/disney.cpp
+  src/facet/bsdf/transmissive.cpp
   src/facet/bsdf/merl.cpp
   src/facet/bsdf/bsdf.cpp
   src/facet/analysis/chi2.cpp

@@ -20,6 +20,7 @@
 
 #include "facet/bsdf/brdf.h"
 #include "facet/bsdf/conversions.h"
+#include "facet/bsdf/dielectric.h"
 #include "facet/bsdf/diffuse.h"
 #include "facet/bsdf/energy.h"
 #include "facet/bsdf/fresnel.h"
@@ -345,6 +346,57 @@ AnisoTables compute_aniso(int order) {
   return t;
 }
 
+// The rough dielectric's single-scattering flux albedo at wo (dielectric.h): Gauss–Legendre over
+// the visible-normal sampler's unit square, where the integrand is bounded (it is the sample's
+// flux weight) and smooth but for the kinks of total internal reflection and the horizon.
+double dielectric_albedo(Vec3 wo, float alpha, float eta, const GaussLegendre& q) {
+  double sum = 0;
+  const int n = int(q.x.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const Vec3 m = sample_vndf_ggx(wo, alpha, alpha, {float(q.x[i]), float(q.x[j])});
+      sum += q.w[i] * q.w[j] * dielectric_albedo_sample(wo, m, alpha, eta, false);
+    }
+  return sum;
+}
+
+struct DielectricTables {
+  std::vector<double> e;    // [r][ior][side][k]
+  std::vector<double> avg;  // [r][ior][side]
+  double error = 0;
+};
+
+DielectricTables compute_dielectric(int order) {
+  using energy::kDielEta;
+  DielectricTables t;
+  t.e.resize(size_t(kEnergyRows) * kDielEta * 2 * kEnergyMu);
+  t.avg.resize(size_t(kEnergyRows) * kDielEta * 2);
+  const GaussLegendre q(order), q2(2 * order);
+  const unsigned nthreads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<double> errors(nthreads, 0.0);
+  std::vector<std::thread> pool;
+  for (unsigned tid = 0; tid < nthreads; ++tid)
+    pool.emplace_back([&, tid] {
+      for (int row = int(tid); row < kEnergyRows * kDielEta * 2; row += int(nthreads)) {
+        const int r = row / (kDielEta * 2), ei = (row / 2) % kDielEta, side = row % 2;
+        const float alpha = alpha_from_roughness(float(energy::roughness_of_row(r)));
+        const float ior = float(energy::ior_of_row(ei)), eta = side ? 1 / ior : ior;
+        double* e = &t.e[size_t(row) * kEnergyMu];
+        for (int k = 0; k < kEnergyMu; ++k) {
+          const double mu = node_mu(k);
+          const Vec3 wo{float(std::sqrt(1 - mu * mu)), 0.0f, float(mu)};
+          e[k] = dielectric_albedo(wo, alpha, eta, q);
+          if (k % 6 == 3 && ei % 5 == 1 && r % 4 == 0)
+            errors[tid] = std::max(errors[tid], std::abs(dielectric_albedo(wo, alpha, eta, q2) - e[k]));
+        }
+        t.avg[size_t(row)] = exact_average(e);
+      }
+    });
+  for (auto& th : pool) th.join();
+  t.error = *std::max_element(errors.begin(), errors.end());
+  return t;
+}
+
 void print_row(std::FILE* f, const double* v, int n) {
   for (int i = 0; i < n; ++i) std::fprintf(f, "%s%#.9gf", i ? ", " : "", v[i]);
 }
@@ -386,6 +438,7 @@ int main(int argc, char** argv) {
       for (int i = 0; i < 2; ++i) err = std::max(err, std::abs(fine.sheenw[r][k][i] - coarse.sheenw[r][k][i]));
     }
   const AnisoTables aniso = compute_aniso(64);
+  const DielectricTables diel = compute_dielectric(64);
 
   const std::string tmp = std::string(argv[1]) + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "w");
@@ -397,7 +450,8 @@ int main(int argc, char** argv) {
   std::fprintf(f, "// Largest difference between quadrature at two resolutions: %.3g.\n", err);
   std::fprintf(f, "#include \"facet/bsdf/energy_tables.h\"\n\nnamespace facet::energy {\n\n");
   std::fprintf(f, "const double kQuadratureError = %.3g;\n", err);
-  std::fprintf(f, "const double kAnisoQuadratureError = %.3g;\n\n", aniso.error);
+  std::fprintf(f, "const double kAnisoQuadratureError = %.3g;\n", aniso.error);
+  std::fprintf(f, "const double kDielectricQuadratureError = %.3g;\n\n", diel.error);
   std::fprintf(f, "const float kSpec[kEnergyRows][kEnergyMu][2] = {\n");
   for (int r = 0; r < kEnergyRows; ++r) {
     std::fprintf(f, "  {");
@@ -504,11 +558,35 @@ int main(int argc, char** argv) {
     }
     std::fprintf(f, " },\n");
   }
+  std::fprintf(f, "};\n\nconst float kDielectric[kEnergyRows][kDielEta][2][kEnergyMu] = {\n");
+  for (int r = 0; r < kEnergyRows; ++r) {
+    std::fprintf(f, " {");
+    for (int ei = 0; ei < energy::kDielEta; ++ei) {
+      std::fprintf(f, "%s{", ei ? ",\n  " : "");
+      for (int side = 0; side < 2; ++side) {
+        std::fprintf(f, "%s{", side ? ", " : "");
+        print_row(f, &diel.e[((size_t(r) * energy::kDielEta + ei) * 2 + side) * kEnergyMu], kEnergyMu);
+        std::fprintf(f, "}");
+      }
+      std::fprintf(f, "}");
+    }
+    std::fprintf(f, "},\n");
+  }
+  std::fprintf(f, "};\n\nconst float kDielectricAvg[kEnergyRows][kDielEta][2] = {\n");
+  for (int r = 0; r < kEnergyRows; ++r) {
+    std::fprintf(f, "  {");
+    for (int ei = 0; ei < energy::kDielEta; ++ei) {
+      const size_t i = (size_t(r) * energy::kDielEta + ei) * 2;
+      std::fprintf(f, "%s{%#.9gf, %#.9gf}", ei ? ", " : "", diel.avg[i], diel.avg[i + 1]);
+    }
+    std::fprintf(f, "},\n");
+  }
   std::fprintf(f, "};\n\n}  // namespace facet::energy\n");
   if (std::fclose(f) != 0 || std::rename(tmp.c_str(), argv[1]) != 0) {
     std::fprintf(stderr, "gen_energy_tables: cannot write %s\n", argv[1]);
     return 1;
   }
-  std::fprintf(stderr, "gen_energy_tables: %s (quadrature error %.3g, anisotropic %.3g)\n", argv[1], err, aniso.error);
+  std::fprintf(stderr, "gen_energy_tables: %s (quadrature error %.3g, anisotropic %.3g, dielectric %.3g)\n", argv[1], err, aniso.error,
+               diel.error);
   return 0;
 }

@@ -82,5 +82,27 @@ TEST(MaterialSpec, FileNameIsTheDefaultName) {
   std::remove(path.c_str());
 }
 
+TEST(MaterialSpec, TransmissionKeys) {
+  using nlohmann::json;
+  const MaterialSpec a = parse_material_inline("specTrans=1,ior=2.4,roughness=0.2,thin=true,diffTrans=0.3");
+  EXPECT_FLOAT_EQ(a.material.spec_trans, 1.0f);
+  EXPECT_FLOAT_EQ(a.material.ior, 2.4f);
+  EXPECT_FLOAT_EQ(a.material.diff_trans, 0.3f);
+  EXPECT_TRUE(a.material.thin);
+  const MaterialSpec b = parse_material_json(json::parse(R"({"specTrans": 0.5, "ior": 1.33, "thin": false})"), "m.json");
+  EXPECT_FLOAT_EQ(b.material.spec_trans, 0.5f);
+  EXPECT_FLOAT_EQ(b.material.ior, 1.33f);
+  // The brdf of a transmissive spec is the transmissive kind, and it prints back.
+  EXPECT_NE(brdf_of(a).transmissive(), nullptr);
+  EXPECT_EQ(brdf_of(parse_material_inline("roughness=0.2")).transmissive(), nullptr);
+  EXPECT_FLOAT_EQ(material_to_json(b)["ior"].get<float>(), 1.33f);
+  // Out of range, and disney2012 (no transmission), are errors naming the key.
+  EXPECT_NE(error_of([] { parse_material_inline("ior=3.5"); }).find("ior = 3.5 is out of range [1, 3]"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_material_inline("specTrans=1.5"); }).find("specTrans = 1.5 is out of range"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_material_inline("thin=maybe"); }).find("thin = 'maybe' must be true or false"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_material_inline("specTrans=1,model=disney2012"); }).find("need model principled"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_material_json(json::parse(R"({"ior": "glass"})"), "m.json"); }).find("\"ior\" must be a number"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace facet

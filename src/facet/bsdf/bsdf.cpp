@@ -23,7 +23,20 @@ BrdfSample LambertBrdf::sample(Vec3 wo, Vec2 u, float) const {
 
 bool AnyBrdf::energy_conserving() const {
   if (const DisneyBrdf* d = disney()) return d->energy_conserving();
+  if (const TransmissiveBsdf* t = transmissive()) return t->opaque().energy_conserving();
   return true;  // Lambert with albedo ≤ 1, and measured data, cannot reflect more than arrives
+}
+
+const TransmissiveBsdf* AnyBrdf::transmissive() const {
+  if (const auto* v = std::get_if<TransmissiveView>(&kind_)) return v->bsdf;
+  if (const auto* o = std::get_if<OwnedTransmissive>(&kind_)) return o->bsdf.get();
+  return nullptr;
+}
+
+float AnyBrdf::flux_scale(Vec3 wo, Vec3 wi) const {
+  if (const auto* v = std::get_if<TransmissiveView>(&kind_)) return v->bsdf->flux_scale(wo, wi, v->inside);
+  if (const auto* o = std::get_if<OwnedTransmissive>(&kind_)) return o->bsdf->flux_scale(wo, wi, o->inside);
+  return 1.0f;
 }
 
 const DisneyBrdf* AnyBrdf::disney() const {

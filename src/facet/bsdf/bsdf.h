@@ -11,11 +11,13 @@
 //                      place that converts between world and local directions
 #pragma once
 
+#include <memory>
 #include <variant>
 
 #include "facet/bsdf/brdf.h"
 #include "facet/bsdf/disney.h"
 #include "facet/bsdf/merl.h"
+#include "facet/bsdf/transmissive.h"
 #include "facet/math/frame.h"
 
 namespace facet {
@@ -53,6 +55,10 @@ class AnyBrdf {
   // By value: owns a BRDF built for one shading point (a textured hit) or one query.
   explicit AnyBrdf(DisneyBrdf own) : kind_(std::move(own)) {}
   explicit AnyBrdf(LambertBrdf own) : kind_(own) {}
+  // A transmissive material at one hit (the renderer keeps the TransmissiveBsdf), or owned.
+  explicit AnyBrdf(TransmissiveView view) : kind_(view) {}
+  explicit AnyBrdf(std::shared_ptr<const TransmissiveBsdf> own, bool inside = false)
+      : kind_(OwnedTransmissive{std::move(own), inside}) {}
 
   Rgb eval(Vec3 wo, Vec3 wi) const {
     return visit([&](const auto& b) { return b.eval(wo, wi); });
@@ -69,13 +75,27 @@ class AnyBrdf {
     return visit([&](const auto& b) { return b.eval_pdf(wo, wi); });
   }
 
+  // (η_i/η_o)²: what turns f into the flux a direction pair carries; 1 but through a dielectric.
+  float flux_scale(Vec3 wo, Vec3 wi) const;
+  // The transmissive BSDF, or null.
+  const TransmissiveBsdf* transmissive() const;
+
   // Whether it promises albedo ≤ 1 (`facet verify` fails it on a gain or, white, on a loss).
   bool energy_conserving() const;
   // The Disney BRDF, or null for the other kinds.
   const DisneyBrdf* disney() const;
 
  private:
-  std::variant<const DisneyBrdf*, DisneyBrdf, LambertBrdf, const MerlBrdf*> kind_;
+  struct OwnedTransmissive {
+    std::shared_ptr<const TransmissiveBsdf> bsdf;
+    bool inside = false;
+    Rgb eval(Vec3 wo, Vec3 wi) const { return view().eval(wo, wi); }
+    float pdf(Vec3 wo, Vec3 wi) const { return view().pdf(wo, wi); }
+    EvalPdf eval_pdf(Vec3 wo, Vec3 wi) const { return view().eval_pdf(wo, wi); }
+    BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const { return view().sample(wo, u, u_lobe); }
+    TransmissiveView view() const { return {bsdf.get(), inside}; }
+  };
+  std::variant<const DisneyBrdf*, DisneyBrdf, LambertBrdf, const MerlBrdf*, TransmissiveView, OwnedTransmissive> kind_;
 };
 
 // The same, in world space: the shading frame is applied here and nowhere else.
@@ -107,6 +127,9 @@ class Bsdf {
     const Vec3 wo = frame_.to_local(wo_world), wi = frame_.to_local(wi_world);
     const EvalPdf e = brdf_.eval_pdf(wo, wi);
     return {e.f, e.pdf, wi.z};
+  }
+  float flux_scale(Vec3 wo_world, Vec3 wi_world) const {
+    return brdf_.flux_scale(frame_.to_local(wo_world), frame_.to_local(wi_world));
   }
   Rgb eval(Vec3 wo_world, Vec3 wi_world) const { return brdf_.eval(frame_.to_local(wo_world), frame_.to_local(wi_world)); }
   float pdf(Vec3 wo_world, Vec3 wi_world) const { return brdf_.pdf(frame_.to_local(wo_world), frame_.to_local(wi_world)); }

@@ -12,6 +12,8 @@
 //   roughness_from_phong(Ns)                            Blinn–Phong exponent → roughness, α² = 2/(Ns + 2)
 //   sheen_from_colour(c)                                glTF's sheen colour → sheen = max component,
 //                                                       sheenTint = its chroma (max − min)/max
+//   absorption_from_attenuation(c, d)                   KHR_materials_volume's attenuation colour
+//                                                       and distance → Beer–Lambert σ = −ln(c)/d
 // Out-of-range inputs are clamped to the parameter's range: the callers validate first.
 #pragma once
 
@@ -54,6 +56,12 @@ struct SheenFromColour {
 inline SheenFromColour sheen_from_colour(Rgb c) {
   const float mx = std::max({c.r, c.g, c.b}), mn = std::min({c.r, c.g, c.b});
   return {std::clamp(mx, 0.0f, 1.0f), mx > 0 ? std::clamp((mx - mn) / mx, 0.0f, 1.0f) : 0.0f};
+}
+
+// The transmittance after distance d is c: exp(−σ d) = c, per channel (c clamped to [10⁻⁶, 1]).
+inline Rgb absorption_from_attenuation(Rgb c, float d) {
+  const auto s = [d](float v) { return -std::log(std::clamp(v, 1e-6f, 1.0f)) / d; };
+  return {s(c.r), s(c.g), s(c.b)};
 }
 
 }  // namespace facet

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 
 #include "facet/bsdf/energy_tables.h"
 

@@ -33,6 +33,10 @@
 //          kSpecAnisoColumnAvg holds each column's average over μ (exact_average); with the
 //          column weights w_j = (2/π)∫hat_j(q(φ)) dφ of kAnisoColumnWeight (per anisotropic row,
 //          as they depend on the aspect only) they give the hemispherical average.
+//   dielectric  the rough dielectric's single-scattering flux albedo (dielectric.h,
+//          dielectric_albedo_sample): [r][ior][side][x = √μ], side 0 seen from the index-1 side
+//          (relative index η = ior), side 1 from inside (1/ior); ior rows uniform in
+//          [kDielIorMin, kDielIorMax]. kDielectricAvg holds their averages.
 #pragma once
 
 #include <cmath>
@@ -44,6 +48,13 @@ inline constexpr int kEnergyRows = 48;
 inline constexpr double kRowBend = 0.1;
 inline constexpr int kAnisoRows = 16;  // uniform in ln(αy/αx) (anisotropic_of_row)
 inline constexpr int kAnisoT = 13;     // q = 0, 1/12, …, 1
+inline constexpr int kDielEta = 32;    // ior rows
+inline constexpr double kDielIorMin = 1.01, kDielIorMax = 3.0;
+inline double ior_of_row(int row) { return kDielIorMin + (kDielIorMax - kDielIorMin) * row / (kDielEta - 1); }
+inline float ior_row(float ior) {
+  const double r = (double(ior) - kDielIorMin) / (kDielIorMax - kDielIorMin) * (kDielEta - 1);
+  return float(r < 0 ? 0 : r > kDielEta - 1 ? kDielEta - 1 : r);
+}
 
 // The roughness of a row, and the (continuous) row of a roughness.
 inline double roughness_of_row(int row) {
@@ -81,6 +92,9 @@ extern const float kSSWSh[kEnergyRows][kEnergyMu][3];
 extern const float kAnisoColumnWeight[kAnisoRows][kAnisoT];  // the φ-average: Σ_j w_j E_j
 extern const float kSpecAniso[kAnisoRows][kEnergyRows][kEnergyMu][kAnisoT][2];
 extern const float kSpecAnisoColumnAvg[kAnisoRows][kEnergyRows][kAnisoT][2];
+extern const float kDielectric[kEnergyRows][kDielEta][2][kEnergyMu];
+extern const float kDielectricAvg[kEnergyRows][kDielEta][2];
+extern const double kDielectricQuadratureError;  // Gauss–Legendre 64² vs 128², sampled entries
 extern const double kQuadratureError;  // largest change between two quadrature resolutions
 extern const double kAnisoQuadratureError;  // the same for kSpecAniso (Gauss–Legendre 64² vs 128², sampled entries)
 

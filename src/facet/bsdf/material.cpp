@@ -2,6 +2,7 @@
 #include "facet/bsdf/material.h"
 
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -62,6 +63,11 @@ std::string validate_material(const DisneyMaterial& m) {
     if (!std::isfinite(v)) return fmt::format("{} is {} (must be a finite number)", param_name(p), v);
     if (v < 0.0f || v > 1.0f) return fmt::format("{} = {} is out of range [0, 1]", param_name(p), v);
   }
+  for (const auto& [name, v] : {std::pair{"specTrans", m.spec_trans}, std::pair{"diffTrans", m.diff_trans}}) {
+    if (!std::isfinite(v)) return fmt::format("{} is {} (must be a finite number)", name, v);
+    if (v < 0.0f || v > 1.0f) return fmt::format("{} = {} is out of range [0, 1]", name, v);
+  }
+  if (!(m.ior >= 1.0f && m.ior <= 3.0f)) return fmt::format("ior = {} is out of range [1, 3]", m.ior);
   return {};
 }
 

@@ -33,6 +33,12 @@ struct DisneyMaterial {
   float sheen_tint = 0.5f;
   float clearcoat = 0.0f;
   float clearcoat_gloss = 1.0f;
+  // Transmission (Burley 2015; `principled` only, transmissive.h). Not among the MaterialParams:
+  // the CSV contract and the fits are about the opaque BRDF.
+  float spec_trans = 0.0f;  // weight of the rough dielectric against the opaque base
+  float diff_trans = 0.0f;  // thin sheets: Lambertian transmission in place of diffuse
+  float ior = 1.5f;         // [1, 3]; the dielectric's index (its F0 replaces `specular`'s there)
+  bool thin = false;        // thin-walled: transmission without refraction or volume
 };
 
 inline float disney_luminance(Rgb c) { return 0.3f * c.r + 0.6f * c.g + 0.1f * c.b; }

@@ -4,6 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <optional>
+
+#include <fmt/format.h>
 
 #include <tbb/blocked_range2d.h>
 #include <tbb/global_control.h>
@@ -11,6 +15,7 @@
 
 #include "facet/bsdf/bsdf.h"
 #include "facet/bsdf/conversions.h"
+#include "facet/error.h"
 #include "facet/math/frame.h"
 #include "facet/math/numeric.h"
 #include "facet/render/accel.h"
@@ -37,13 +42,20 @@ struct Context {
   const Accel& accel;
   const LightSampler& lights;
   const std::vector<DisneyBrdf>& brdfs;
+  const std::vector<std::unique_ptr<TransmissiveBsdf>>& transmissive;  // null for opaque materials
   const RenderSettings& settings;
 };
 
 // The BSDF (shading frame and BRDF) and the geometric normal at a hit seen from direction wo_world.
+// A transmissive hit also knows the side it is seen from; a textured one owns its BSDF here.
 struct Shading {
   Bsdf bsdf;
   Vec3 ng;  // geometric normal on the side of wo
+  bool transmissive = false;
+  bool inside = false;  // wo is on the side opposite the geometric normal (inside a closed object)
+  std::optional<TransmissiveBsdf> own;
+  Shading() = default;
+  Shading(const Shading&) = delete;  // bsdf may point at own
 };
 
 // The base colour at a hit: the material's × its texture × COLOR_0.
@@ -86,8 +98,11 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
     sh->bsdf = Bsdf(frame, AnyBrdf(LambertBrdf{base}));
     return;
   }
+  const TransmissiveBsdf* trans = c.transmissive[size_t(hit.material)].get();
+  sh->transmissive = trans != nullptr;
+  sh->inside = flip;
   if (!mat.base_color_texture.valid() && !mat.metallic_roughness_texture.valid() && !vertex_colour && !mat.lobe_textured()) {
-    sh->bsdf = Bsdf(frame, AnyBrdf(&c.brdfs[size_t(hit.material)]));
+    sh->bsdf = trans ? Bsdf(frame, AnyBrdf(TransmissiveView{trans, flip})) : Bsdf(frame, AnyBrdf(&c.brdfs[size_t(hit.material)]));
     return;
   }
   DisneyMaterial m = mat.spec.material;
@@ -107,9 +122,28 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
     const SheenFromColour sc = sheen_from_colour(mat.sheen_color * Rgb(t[0], t[1], t[2]));
     m.sheen = sc.sheen, m.sheen_tint = sc.tint;
   }
+  if (mat.transmission_texture.valid())
+    m.spec_trans = std::clamp(m.spec_trans * lookup(c.scene, mat.transmission_texture, hit.uv)[0], 0.0f, 1.0f);
   BrdfOptions o = mat.spec.options;
   if (c.settings.model) o.model = *c.settings.model;
+  if (trans) {
+    sh->own.emplace(m, o);
+    sh->bsdf = Bsdf(frame, AnyBrdf(TransmissiveView{&*sh->own, flip}));
+    return;
+  }
   sh->bsdf = Bsdf(frame, AnyBrdf(DisneyBrdf(m, o)));
+}
+
+// Which side of the geometric surface a direction leaves on, as the local frame sees it: a BSDF
+// sample or a light direction is used only where the shading and geometric normals agree.
+bool same_side(const Shading& sh, Vec3 wi_world, float cos_local) {
+  const float g = dot(wi_world, sh.ng);
+  if (!sh.transmissive) return g > 0 && cos_local > 0;
+  return (g > 0 && cos_local > 0) || (g < 0 && cos_local < 0);
+}
+
+Rgb beer_lambert(Rgb sigma, float distance) {
+  return {std::exp(-sigma.r * distance), std::exp(-sigma.g * distance), std::exp(-sigma.b * distance)};
 }
 
 // One camera path: L = Σ β Le w, with β the product of f cos / pdf and w the MIS weight.
@@ -119,9 +153,14 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays) {
   Rgb L, beta(1.0f);
   float brdf_pdf = 0;  // density of the direction that produced `ray`; 0 for the camera ray
   Vec3 prev_p, prev_n;  // the vertex that produced `ray`, and its shading normal
+  Rgb medium;           // absorption σ of the volume `ray` travels in (0: air, clear glass)
+  // (η_inside/η_outside)² of the interfaces crossed: radiance inside glass is β/η² of what it
+  // carries, so Russian roulette weighs β·eta_scale (the flux), not β (pbrt-v4's etaScale).
+  float eta_scale = 1;
   for (int depth = 0; depth <= c.settings.max_depth; ++depth) {
     ++*rays;
     const Hit hit = c.accel.intersect(ray, 0.0f);  // origins are already offset off the surface
+    if (hit.valid() && max_component(medium) > 0) beta = beta * beer_lambert(medium, hit.t);
     if (!hit.valid()) {
       float w = 1;
       if (brdf_pdf > 0 && use_lights) {
@@ -148,25 +187,30 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays) {
     const Vec3 wo_world = -ray.dir;
     Shading sh;
     shade(c, hit, wo_world, &sh);
-    const Vec3 origin = hit.p + sh.ng * ray_epsilon(hit.p);
+    const float eps = ray_epsilon(hit.p);
+    const Vec3 origin = hit.p + sh.ng * eps;
+    const Vec3 origin_below = hit.p - sh.ng * eps;  // for directions through a transmissive surface
 
     // Next-event estimation: one light, one point or direction on it.
     if (use_lights) {
       LightSample ls;
       const float u_sel = rng.next_1d();
       const Vec2 u_l = rng.next_2d();
-      if (c.lights.sample(origin, sh.bsdf.normal(), u_sel, u_l, &ls) && dot(ls.wi, sh.ng) > 0) {
+      if (c.lights.sample(origin, sh.bsdf.normal(), u_sel, u_l, &ls) && (sh.transmissive || dot(ls.wi, sh.ng) > 0)) {
         const WorldEval e = sh.bsdf.eval_pdf(wo_world, ls.wi);
         const Rgb f = e.f;
-        if (e.cos_i > 0 && max_component(f) > 0 && max_component(ls.L) > 0) {
+        if (same_side(sh, ls.wi, e.cos_i) && max_component(f) > 0 && max_component(ls.L) > 0) {
           ++*rays;
           const float tmax = std::isinf(ls.distance) ? ls.distance : ls.distance * (1.0f - 1e-4f);
-          if (!c.accel.occluded(origin, ls.wi, 0.0f, tmax)) {
+          // Transmissive surfaces block shadow rays: light reaches through them only along sampled
+          // paths (refraction moves it; a straight shadow ray would be wrong), docs/renderer.md.
+          const float cos_i = std::abs(e.cos_i);
+          if (!c.accel.occluded(e.cos_i > 0 ? origin : origin_below, ls.wi, 0.0f, tmax)) {
             if (ls.delta()) {
-              L += beta * f * ls.L * e.cos_i;
+              L += beta * f * ls.L * cos_i;
             } else {
               const float w = strategy == LightStrategy::light ? 1.0f : power_heuristic(ls.pdf, e.pdf);
-              L += beta * f * ls.L * (e.cos_i * w / ls.pdf);
+              L += beta * f * ls.L * (cos_i * w / ls.pdf);
             }
           }
         }
@@ -178,14 +222,19 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays) {
     const WorldSample s = sh.bsdf.sample(wo_world, u, rng.next_1d());
     if (!s.valid()) break;
     const Vec3 wi_world = s.wi;
-    if (!(dot(wi_world, sh.ng) > 0)) break;  // below the geometric surface: no light leaks
+    if (!same_side(sh, wi_world, s.cos_i)) break;  // the shading and geometric normals disagree: no light leaks
     beta = beta * s.weight;
     brdf_pdf = s.pdf;
-    prev_p = origin;
+    const bool through = s.cos_i < 0;
+    if (through && !mat.spec.material.thin) {
+      medium = sh.inside ? Rgb() : mat.absorption;  // nested media: not tracked
+      eta_scale *= sh.bsdf.flux_scale(wo_world, wi_world);
+    }
+    prev_p = through ? origin_below : origin;
     prev_n = sh.bsdf.normal();
-    ray = {origin, wi_world};
+    ray = {prev_p, wi_world};
     if (depth + 1 >= c.settings.rr_depth) {
-      const float survive = std::min(0.95f, max_component(beta));
+      const float survive = std::min(0.95f, max_component(beta) * eta_scale);
       if (!(rng.next_1d() < survive)) break;
       beta = beta / survive;
     }
@@ -226,9 +275,19 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
     if (st.model) o.model = *st.model;
     brdfs.emplace_back(m.spec.material, o);
   }
+  std::vector<std::unique_ptr<TransmissiveBsdf>> transmissive(scene.materials.size());
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
+    if (m.measured || m.lambert || !is_transmissive(m.spec.material)) continue;
+    BrdfOptions o = m.spec.options;
+    if (st.model) o.model = *st.model;
+    if (o.model == Model::disney2012)
+      throw InputError(fmt::format("material '{}' is transmissive: --model disney2012 has no transmission (use principled)", m.spec.name));
+    transmissive[i] = std::make_unique<TransmissiveBsdf>(m.spec.material, o);
+  }
   const Accel accel(scene);
   const LightSampler lights(scene, accel, st.env_importance);
-  const Context ctx{scene, accel, lights, brdfs, st};
+  const Context ctx{scene, accel, lights, brdfs, transmissive, st};
   const size_t pixels = size_t(st.width) * size_t(st.height);
   std::vector<double> accum(pixels * 3, 0.0);
   std::vector<float> pass(pixels * 3, 0.0f);

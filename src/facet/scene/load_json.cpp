@@ -5,12 +5,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "facet/bsdf/conversions.h"
 #include "facet/error.h"
 #include "facet/file.h"
 #include "facet/math/numeric.h"
@@ -184,6 +186,8 @@ struct Loader {
     if (!n.j.is_object()) n.fail("a material must be an object");
     Material m;
     bool trilinear = false;
+    std::optional<Rgb> attenuation_colour;
+    float attenuation_distance = 0;
     json disney = json::object();
     for (const auto& [k, v] : n.j.items()) {
       const Node c{v, file, n.ptr + "/" + k};
@@ -195,6 +199,8 @@ struct Loader {
       else if (k == "normalTexture") m.normal_texture.index = texture(c, false);
       else if (k == "normalScale") m.normal_scale = c.number(-10, 10);
       else if (k == "emissionTexture") m.emission_texture.index = texture(c, true);
+      else if (k == "attenuationColor") attenuation_colour = c.color();
+      else if (k == "attenuationDistance") attenuation_distance = c.number(1e-6, 1e30);
       else if (k == "measured") {
         const std::string path = resolve(c.string());
         m.measured = nested(c, [&] { return std::make_shared<const MerlBrdf>(MerlBrdf::load(path)); });
@@ -206,6 +212,9 @@ struct Loader {
       else disney[k] = v;
     }
     if (n.has("emissionStrength") && !n.has("emission")) n.fail("\"emissionStrength\" needs \"emission\"");
+    if (attenuation_colour.has_value() != n.has("attenuationDistance"))
+      n.fail("\"attenuationColor\" and \"attenuationDistance\" go together");
+    if (attenuation_colour) m.absorption = absorption_from_attenuation(*attenuation_colour, attenuation_distance);
     if (n.has("lookup") && !n.has("measured")) n.fail("\"lookup\" needs \"measured\"");
     if (m.measured && trilinear) {
       auto copy = std::make_shared<MerlBrdf>(*m.measured);
@@ -219,7 +228,7 @@ struct Loader {
       // parse_material_json names the key; add the list of scene-only keys for unknown ones.
       std::string msg = e.what();
       if (msg.find("unknown key") != std::string::npos)
-        msg += ", emission, emissionStrength, baseColorTexture, metallicRoughnessTexture, normalTexture, normalScale, emissionTexture, measured, lookup; model may also be lambert";
+        msg += ", emission, emissionStrength, baseColorTexture, metallicRoughnessTexture, normalTexture, normalScale, emissionTexture, attenuationColor, attenuationDistance, measured, lookup; model may also be lambert";
       throw InputError(msg);
     }
     m.spec.name = name;

@@ -20,7 +20,7 @@ namespace {
 std::string scalar_names() {
   std::string s;
   for (MaterialParam p : all_params()) s += fmt::format("{}{}", s.empty() ? "" : ", ", param_name(p));
-  return s + ", baseColor, model, gRemap, name";
+  return s + ", specTrans, diffTrans, ior, thin, baseColor, model, gRemap, name";
 }
 
 float checked_value(double v, const std::string& key, const std::string& where) {
@@ -37,6 +37,26 @@ double parse_double(std::string_view text, const std::string& key, const std::st
   if (text.empty() || ec != std::errc() || ptr != text.data() + text.size())
     throw InputError(fmt::format("{}: {} = '{}' is not a number", where, key, text));
   return v;
+}
+
+// The transmission keys (Burley 2015): specTrans, diffTrans in [0, 1], ior in [1, 3]; thin is
+// a flag. False for any other key.
+bool set_transmission(MaterialSpec& spec, const std::string& key, double v, const std::string& where) {
+  DisneyMaterial& m = spec.material;
+  if (key == "specTrans") m.spec_trans = checked_value(v, key, where);
+  else if (key == "diffTrans") m.diff_trans = checked_value(v, key, where);
+  else if (key == "ior") {
+    if (!std::isfinite(v) || v < 1.0 || v > 3.0) throw InputError(fmt::format("{}: ior = {} is out of range [1, 3]", where, v));
+    m.ior = float(v);
+  } else return false;
+  return true;
+}
+
+// disney2012 has no transmission: a transmissive material with it is an error, not a silent
+// opaque surface.
+void check_model(const MaterialSpec& spec, const std::string& where) {
+  if (spec.options.model == Model::disney2012 && (spec.material.spec_trans > 0 || (spec.material.thin && spec.material.diff_trans > 0)))
+    throw InputError(fmt::format("{}: specTrans/diffTrans need model principled (disney2012 has no transmission)", where));
 }
 
 void set_model(MaterialSpec& spec, const std::string& value, const std::string& where) {
@@ -80,12 +100,19 @@ MaterialSpec parse_material_inline(std::string_view text) {
       if (c.size() == 1) c = {c[0], c[0], c[0]};
       if (c.size() != 3) throw InputError(fmt::format("{}: baseColor = '{}' must be r/g/b or one value", where, value));
       spec.material.base_color = {c[0], c[1], c[2]};
+    } else if (key == "thin") {
+      if (value != "0" && value != "1" && value != "true" && value != "false")
+        throw InputError(fmt::format("{}: thin = '{}' must be true or false", where, value));
+      spec.material.thin = value == "1" || value == "true";
     } else if (const auto param = param_from_name(key)) {
       set_param(spec.material, *param, checked_value(parse_double(value, key, where), key, where));
+    } else if (key == "specTrans" || key == "diffTrans" || key == "ior") {
+      set_transmission(spec, key, parse_double(value, key, where), where);
     } else {
       throw InputError(fmt::format("{}: unknown key '{}' (known: {})", where, key, scalar_names()));
     }
   }
+  check_model(spec, where);
   return spec;
 }
 
@@ -109,13 +136,20 @@ MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& whe
       spec.material.base_color = {checked_value(value[0].get<double>(), key, where),
                                   checked_value(value[1].get<double>(), key, where),
                                   checked_value(value[2].get<double>(), key, where)};
+    } else if (key == "thin") {
+      if (!value.is_boolean()) throw InputError(at + " must be true or false");
+      spec.material.thin = value.get<bool>();
     } else if (const auto param = param_from_name(key)) {
       if (!value.is_number()) throw InputError(at + " must be a number");
       set_param(spec.material, *param, checked_value(value.get<double>(), key, where));
+    } else if (key == "specTrans" || key == "diffTrans" || key == "ior") {
+      if (!value.is_number()) throw InputError(at + " must be a number");
+      set_transmission(spec, key, value.get<double>(), where);
     } else {
       throw InputError(fmt::format("{}: unknown key \"{}\" (known: {})", where, key, scalar_names()));
     }
   }
+  check_model(spec, where);
   return spec;
 }
 
@@ -157,11 +191,16 @@ nlohmann::json material_to_json(const MaterialSpec& spec) {
     if (p == MaterialParam::base_color_r || p == MaterialParam::base_color_g || p == MaterialParam::base_color_b) continue;
     j[std::string(param_name(p))] = get_param(m, p);
   }
+  if (is_transmissive(m)) {
+    j["specTrans"] = m.spec_trans, j["diffTrans"] = m.diff_trans, j["ior"] = m.ior;
+    if (m.thin) j["thin"] = true;
+  }
   return j;
 }
 
 AnyBrdf brdf_of(const MaterialSpec& spec) {
   if (spec.measured) return AnyBrdf(spec.measured.get());
+  if (is_transmissive(spec.material)) return AnyBrdf(std::make_shared<const TransmissiveBsdf>(spec.material, spec.options));
   return AnyBrdf(DisneyBrdf(spec.material, spec.options));
 }
 

@@ -115,6 +115,10 @@ struct Material {
   bool unlit = false;
   std::shared_ptr<const MerlBrdf> measured;  // a measured BRDF replaces the Disney one
   Rgb emission{0.0f};     // emitted radiance (glTF emissiveFactor × emissive_strength)
+  // Beer–Lambert absorption inside a solid transmissive object, per unit length:
+  // σ = −ln(attenuationColor)/attenuationDistance (KHR_materials_volume); 0: clear.
+  Rgb absorption{0.0f};
+  TextureSlot transmission_texture;        // R × specTrans (KHR_materials_transmission)
   TextureSlot base_color_texture;          // RGB multiplies base_color (sRGB-decoded), A the alpha
   TextureSlot metallic_roughness_texture;  // glTF packing: G × roughness, B × metallic
   TextureSlot normal_texture;              // tangent space, glTF convention (+y up in the image)
@@ -139,7 +143,8 @@ struct Material {
   }
   // Whether a texture changes a Disney parameter other than the base colour and metallic-roughness.
   bool lobe_textured() const {
-    return clearcoat_texture.valid() || clearcoat_roughness_texture.valid() || sheen_color_texture.valid();
+    return clearcoat_texture.valid() || clearcoat_roughness_texture.valid() || sheen_color_texture.valid() ||
+           transmission_texture.valid();
   }
 };
 
