@@ -136,16 +136,26 @@ TEST(Render, WhiteFurnaceClearGlass) {
   const Scene s = glass_furnace_scene();
   RenderSettings st;
   st.width = 240, st.height = 160, st.spp = 96, st.seed = 5;
-  st.max_depth = 64;  // light bounces inside a sphere of ior 2.4 many times (total internal reflection)
+  // Light bounces inside a sphere of ior 2.4 many times: total internal reflection traps it, and
+  // roughness 0.25 frees it slowly (depth 64 read 0.983 ± 0.002 there: truncation, not the BSDF).
+  st.max_depth = 1024;
   const std::vector<Mean> m = sphere_means(s, render(s, st));
   for (size_t k = 0; k < m.size(); ++k) {
     std::printf("glass sphere %zu (roughness %.2f, ior %.1f): %.4f ± %.4f\n", k, 0.25 * double(k % 5),
                 double(s.materials[size_t(s.spheres[k].material)].spec.material.ior), m[k].mean, m[k].se);
     if (k >= 10) {
-      // ior 2.4 is issue 13's open item: at 512 spp roughness 0.25 reads 0.983 ± 0.002 (a bias
-      // the BSDF's own furnace, 1.000 at every μ, does not show) and roughness ≥ 0.75 has heavy
-      // tails (many internal reflections, each sample weight up to 2). Held to 7 % until fixed.
-      EXPECT_NEAR(m[k].mean, 1.0, 0.07) << "sphere " << k;
+      // ior 2.4: light trapped by total internal reflection makes long, heavy-tailed paths. Each
+      // interaction's flux weight is at most 2 and averages 1 (the BSDF's own furnace reads
+      // 1.000), but their products over tens of bounces are not: at roughness 1 the 99th
+      // percentile of a path's value is 25× its median and one path in 10⁶ exceeds 10⁴. Up to
+      // roughness 0.5 the 1 % bound is held within three standard errors; beyond, the estimate
+      // is too heavy-tailed for a test of this size to resolve 1 % (issue 13's open item).
+      if (k <= 12) {
+        EXPECT_LT(m[k].se, 0.02) << "sphere " << k;
+        EXPECT_NEAR(m[k].mean, 1.0, 0.01 + 3 * m[k].se) << "sphere " << k;
+      } else {
+        EXPECT_NEAR(m[k].mean, 1.0, 0.07) << "sphere " << k;
+      }
       continue;
     }
     // Rough glass is noisier than metal at this sample count (the variance is the open item too):

@@ -533,6 +533,73 @@ TEST(GltfFeatures, ClearcoatAndSheenTexturesScaleTheirFactors) {
   }
 }
 
+// KHR_materials_transmission, _volume and _ior: the factor is specTrans, a surface without a
+// volume is thin-walled, one with a thickness is solid glass with Beer–Lambert absorption from
+// attenuationColor/Distance; transmissionTexture (R) scales the factor per shading point.
+TEST(GltfFeatures, TransmissionVolumeAndIor) {
+  const std::string d = test::temp_dir("gltf-transmission");
+  const auto material = [](const json& ext) {
+    return json{{"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.9, 0.9, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.3}}},
+                {"extensions", ext}};
+  };
+  const auto load = [&](const json& m) {
+    json g = quad_file(m, false, {1, 1, 1, 1}, false);
+    for (const char* e : {"KHR_materials_transmission", "KHR_materials_volume", "KHR_materials_ior"}) g["extensionsUsed"].push_back(e);
+    return load_scene(write_gltf(d, g)).scene;
+  };
+  const Scene thin = load(material({{"KHR_materials_transmission", {{"transmissionFactor", 0.75}}}}));
+  const DisneyMaterial& t = thin.materials[0].spec.material;
+  EXPECT_FLOAT_EQ(t.spec_trans, 0.75f);
+  EXPECT_TRUE(t.thin);
+  EXPECT_FLOAT_EQ(t.ior, 1.5f);
+  const Scene solid = load(material({{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+                                     {"KHR_materials_ior", {{"ior", 1.33}}},
+                                     {"KHR_materials_volume", {{"thicknessFactor", 0.1}, {"attenuationColor", {0.5, 0.25, 1.0}}, {"attenuationDistance", 2.0}}}}));
+  const Material& sm = solid.materials[0];
+  EXPECT_FALSE(sm.spec.material.thin);
+  EXPECT_FLOAT_EQ(sm.spec.material.ior, 1.33f);
+  EXPECT_NEAR(sm.absorption.r, std::log(2.0f) / 2, 1e-6f);  // exp(−σ·2) = 0.5
+  EXPECT_NEAR(sm.absorption.g, std::log(4.0f) / 2, 1e-6f);
+  EXPECT_FLOAT_EQ(sm.absorption.b, 0.0f);
+  // Malformed volumes are one-line errors naming the material.
+  json g = quad_file(material({{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+                               {"KHR_materials_volume", {{"thicknessFactor", 1.0}, {"attenuationDistance", -1.0}}}}),
+                     false, {1, 1, 1, 1}, false);
+  const std::string bad = write_gltf(d, g, "bad.gltf");
+  try {
+    load_scene(bad);
+    ADD_FAILURE() << "a negative attenuationDistance loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("attenuationDistance -1 is not > 0"), std::string::npos) << e.what();
+  }
+  // Rendered: the transmissive quad shows the background through it, so it differs from the
+  // opaque one, and the texture picks between the two.
+  const auto picked = [](double u, double v) {
+    return json{{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"offset", {u, v}}, {"scale", {0.0, 0.0}}}}}}};
+  };
+  const auto image = [&](const json& ext) {
+    json q = quad_file(material(ext), false, {1, 1, 1, 1}, false);
+    for (const char* e : {"KHR_materials_transmission"}) q["extensionsUsed"].push_back(e);
+    return render_front(write_gltf(d, q), 4);
+  };
+  const Image off = image({{"KHR_materials_transmission", {{"transmissionFactor", 0.0}}}});
+  const Image on = image({{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}}});
+  const Image black = image({{"KHR_materials_transmission", {{"transmissionFactor", 1.0}, {"transmissionTexture", picked(0.75, 0.75)}}}});
+  const Image white = image({{"KHR_materials_transmission", {{"transmissionFactor", 1.0}, {"transmissionTexture", picked(0.25, 0.25)}}}});
+  EXPECT_NE(on.pixels, off.pixels);
+  // The black texel (0) is the opaque material; the white one (1) the factor alone. The BSDF is
+  // built per hit for the textured ones, from the same parameters: equal to float precision.
+  double d_off = 0, d_on = 0;
+  for (size_t i = 0; i < on.pixels.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      d_off = std::max(d_off, double(std::abs(black.pixels[i][c] - off.pixels[i][c])));
+      d_on = std::max(d_on, double(std::abs(white.pixels[i][c] - on.pixels[i][c])));
+    }
+  }
+  EXPECT_LT(d_off, 1e-5);
+  EXPECT_LT(d_on, 1e-5);
+}
+
 // The spec's own example: offset (0, 1), rotation π/2, scale 0.5 uses the lower-left quadrant of
 // the image, rotated clockwise 90°: UV (0, 0) → (0, 1), (1, 0) → (0, 0.5), (0, 1) → (0.5, 1).
 TEST(GltfFeatures, TextureTransformFollowsTheSpecsExample) {

@@ -284,6 +284,7 @@ struct GltfLoader {
       if (const auto* e = ext("KHR_materials_ior")) {
         const double ior = number(*e, "ior", 1.5);
         f0 = ior >= 1 ? f0_from_ior(float(ior)) : f0_from_ior(1.5f);
+        if (ior >= 1) d.ior = float(std::min(ior, 3.0));  // the transmissive lobe's index (facet's range ends at 3)
       }
       if (const auto* e = ext("KHR_materials_specular")) {
         const auto c = numbers(*e, "specularColorFactor");
@@ -309,6 +310,27 @@ struct GltfLoader {
         d.sheen = sh.sheen, d.sheen_tint = sh.tint;
         m.sheen_color_texture = extension_slot(*e, "sheenColorTexture", at);
       }
+      // KHR_materials_transmission: the weight of the rough dielectric (Disney's specTrans). Without
+      // KHR_materials_volume (or with thickness 0) glTF's surface is thin-walled; with it, the mesh
+      // itself is the volume and attenuationColor/Distance its Beer–Lambert absorption.
+      if (const auto* e = ext("KHR_materials_transmission")) {
+        d.spec_trans = unit(number(*e, "transmissionFactor", 0.0), "transmissionFactor");
+        m.transmission_texture = extension_slot(*e, "transmissionTexture", at);
+        d.thin = true;
+        if (const auto* v = ext("KHR_materials_volume")) {
+          const double thickness = number(*v, "thicknessFactor", 0.0);
+          if (!std::isfinite(thickness) || thickness < 0) fail(at, fmt::format("thicknessFactor {} is not a number ≥ 0", thickness));
+          d.thin = thickness == 0;
+          const auto c = numbers(*v, "attenuationColor");
+          const double dist = number(*v, "attenuationDistance", std::numeric_limits<double>::infinity());
+          if (!(dist > 0)) fail(at, fmt::format("attenuationDistance {} is not > 0", dist));
+          if (c.size() == 3 && std::isfinite(dist)) {
+            const Rgb colour{float(c[0]), float(c[1]), float(c[2])};
+            if (!is_finite(colour) || min_component(colour) < 0) fail(at, "attenuationColor is negative or NaN");
+            m.absorption = absorption_from_attenuation(colour, float(dist));
+          }
+        }
+      }
       if (const auto* e = ext("KHR_materials_anisotropy"))
         d.anisotropic = std::clamp(float(number(*e, "anisotropyStrength", 0.0)), 0.0f, 1.0f);
       if (!is_finite(m.emission) || min_component(m.emission) < 0) fail(at, "emission is negative or NaN");
@@ -321,7 +343,7 @@ struct GltfLoader {
   void material_notes(const tinygltf::Material& g, const std::string& at) const {
     static constexpr std::string_view kRead[] = {"KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular",
                                                  "KHR_materials_clearcoat", "KHR_materials_sheen", "KHR_materials_anisotropy",
-                                                 "KHR_materials_unlit"};
+                                                 "KHR_materials_unlit", "KHR_materials_transmission", "KHR_materials_volume"};
     for (const auto& entry : g.extensions) {
       // Not a structured binding: a lambda cannot capture one before C++20 in Clang 14.
       const std::string& name = entry.first;
@@ -338,6 +360,11 @@ struct GltfLoader {
       } else if (name == "KHR_materials_anisotropy") {
         note(fmt::format("approximated: {}: KHR_materials_anisotropy as Disney's anisotropic{}", at,
                          has("anisotropyRotation") || has("anisotropyTexture") ? " (rotation and texture ignored)" : ""));
+      } else if (name == "KHR_materials_volume") {
+        if (!g.extensions.count("KHR_materials_transmission")) note(fmt::format("ignored: {}: KHR_materials_volume without KHR_materials_transmission", at));
+        else if (has("thicknessTexture")) note(fmt::format("ignored: {}: thicknessTexture (the path tracer refracts through the mesh itself)", at));
+      } else if (name == "KHR_materials_transmission") {
+        note(fmt::format("approximated: {}: KHR_materials_transmission as the principled rough dielectric (specTrans; coat and sheen over the opaque part only)", at));
       } else if (name == "KHR_materials_specular") {
         const auto c = numbers(value, "specularColorFactor");
         if (c.size() == 3 && (c[0] != c[1] || c[1] != c[2])) note(fmt::format("approximated: {}: specularColorFactor reduced to its luminance", at));
@@ -637,7 +664,7 @@ bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, 
   static constexpr std::string_view kImplemented[] = {
       "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular",
       "KHR_materials_clearcoat", "KHR_materials_sheen", "KHR_materials_anisotropy", "KHR_texture_transform",
-      "KHR_materials_unlit", "EXT_mesh_gpu_instancing"};
+      "KHR_materials_unlit", "EXT_mesh_gpu_instancing", "KHR_materials_transmission", "KHR_materials_volume"};
   for (const std::string& e : model.extensionsRequired)
     if (std::find(std::begin(kImplemented), std::end(kImplemented), e) == std::end(kImplemented))
       throw InputError(fmt::format("{}: extensionsRequired: {} is not implemented by facet (it implements {})", path, e,

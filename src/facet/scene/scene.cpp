@@ -1,6 +1,8 @@
 // facet/scene/scene.cpp — see scene.h.
 #include "facet/scene/scene.h"
 
+#include "facet/bsdf/conversions.h"
+
 #include <cmath>
 
 #include <fmt/format.h>
@@ -280,6 +282,18 @@ Scene default_scene() {
                                                          {"anisotropic", aniso}, {"specular tint", tint}, {"white rough", white}};
   for (int c = 0; c < columns; ++c)
     s.spheres.push_back({{(float(c) - 2.5f) * 1.05f, 0.45f, 0.0f}, 0.45f, add(row2[c].first, row2[c].second)});
+
+  // In front, on the floor: glass (Burley 2015's specTrans, principled only) — smooth, rough
+  // (frosted), and solid amber glass that tints by the length of its path through it
+  // (Beer–Lambert: a third of the light left after 0.4 units in blue, most in red).
+  DisneyMaterial glass;
+  glass.base_color = Rgb(1.0f), glass.spec_trans = 1.0f, glass.roughness = 0.0f, glass.ior = 1.5f;
+  DisneyMaterial frosted = glass;
+  frosted.roughness = 0.35f;
+  const int amber = add("amber glass", glass);
+  s.materials[size_t(amber)].absorption = absorption_from_attenuation({0.85f, 0.45f, 0.12f}, 0.4f);
+  const std::pair<float, int> front[] = {{-2.1f, add("clear glass", glass)}, {0.0f, add("frosted glass", frosted)}, {2.1f, amber}};
+  for (const auto& [x, id] : front) s.spheres.push_back({{x, 0.4f, 1.7f}, 0.4f, id});
 
   // The ground: a large grey quad at y = 0.
   DisneyMaterial floor;
