@@ -23,6 +23,12 @@ VerifyConfig small(Model model) {
 TEST(Verify, SweepHasEveryParameterAtThreeValuesAndRandomMaterials) {
   const auto m = verify_materials(200, 1);
   EXPECT_EQ(m.size(), 33u + 19u + 200u);  // one at a time, corner cases, random
+  // With transmission (principled): 18 glass and sheets, 2 mixed, and every fourth random one.
+  const auto t = verify_materials(200, 1, true);
+  EXPECT_EQ(t.size(), 33u + 19u + 20u + 200u);
+  int transmissive = 0;
+  for (const NamedMaterial& n : t) transmissive += is_transmissive(n.material);
+  EXPECT_EQ(transmissive, 20 + 50);
   EXPECT_EQ(m[0].name, "baseColor=0");
   EXPECT_EQ(m[3 * 4 + 2].name, "roughness=1");
   EXPECT_EQ(m[3 * 4 + 2].material.roughness, 1.0f);
@@ -41,7 +47,9 @@ TEST(Verify, BothModelsPassAndDisneysGainIsReported) {
     print_verify_report(r, out, false);
     EXPECT_NE(out.str().find("result: PASS"), std::string::npos);
     EXPECT_NE(out.str().find("white furnace"), std::string::npos);
-    ASSERT_EQ(r.furnace.size(), 30u);  // isotropic, anisotropic at φo = 0°, 45°, 90°, layered
+    // Isotropic, anisotropic at φo = 0°, 45°, 90°, layered; principled adds clear glass
+    // (5 roughnesses × 3 iors × outside, inside).
+    ASSERT_EQ(r.furnace.size(), model == Model::principled ? 60u : 30u);
     if (model == Model::disney2012) {
       EXPECT_FALSE(r.energy_conserving_model);
       EXPECT_GT(r.gains, 0) << "the Burley diffuse gains energy at grazing angles";
@@ -101,7 +109,7 @@ TEST(Verify, PrincipledDefaultSweepMeetsTheStrictEnergyTarget) {
   c.options.model = Model::principled;
   c.furnace_samples = 0;
   const VerifyReport r = run_verify(c);
-  EXPECT_EQ(r.rows.size(), 252u);
+  EXPECT_EQ(r.rows.size(), 272u);
   EXPECT_EQ(r.gains, 0);
   EXPECT_EQ(r.losses, 0);
   EXPECT_TRUE(r.passed);
@@ -154,6 +162,62 @@ TEST(Verify, FailsAModelWithALobeScaledByFivePerCent) {
   c.random_materials = 4;
   c.furnace_samples = 20000;
   EXPECT_TRUE(run_verify(c).passed);
+}
+
+// The same for transmission: the transmitted part of every transmissive material scaled by 0.95
+// (a loss) or 1.05 (a gain), sampler unchanged. Only glass rows may fail, and they must.
+BrdfFunctions scaled_transmission(const AnyBrdf& b, float scale) {
+  BrdfFunctions fn = functions_of(b);
+  const auto eval = [&b, scale](Vec3 wo, Vec3 wi) {
+    const Rgb f = b.eval(wo, wi);
+    return wo.z * wi.z < 0 ? f * scale : f;
+  };
+  auto sample = fn.sample;
+  fn.sample = [sample, eval](Vec3 wo, Vec2 u, float ul) {
+    BrdfSample s = sample(wo, u, ul);
+    if (s.valid()) s.f = eval(wo, s.wi), s.weight = s.f * (std::abs(s.wi.z) / s.pdf);
+    return s;
+  };
+  fn.eval = eval;
+  return fn;
+}
+
+TEST(Verify, FailsATransmissionScaledByFivePerCent) {
+  for (float scale : {0.95f, 1.05f}) {
+    VerifyConfig c = small(Model::principled);
+    c.random_materials = 4;
+    c.furnace_samples = 20000;
+    c.transmissive_functions = [scale](const AnyBrdf& b) { return scaled_transmission(b, scale); };
+    const VerifyReport r = run_verify(c);
+    EXPECT_FALSE(r.passed) << scale;
+    int glass_failed = 0, other_failed = 0;
+    for (const MaterialVerdict& v : r.rows) (is_transmissive(v.material.material) ? glass_failed : other_failed) += !v.passed;
+    EXPECT_GT(glass_failed, 10) << scale;
+    EXPECT_EQ(other_failed, 0) << scale;
+    int furnace_failed = 0;
+    for (const FurnaceRow& f : r.furnace) furnace_failed += !f.passed;
+    EXPECT_GT(furnace_failed, 20) << scale;
+    if (scale < 1) EXPECT_GT(r.losses, 0);
+    else EXPECT_GT(r.gains, 0);
+  }
+}
+
+// A transmissive material's checks: the generalised reciprocity holds to float precision, the
+// flux albedo of each view is 1 for white glass, and χ² runs on both halves of the sphere.
+TEST(Verify, TransmissiveRowsAreCheckedOverTheSphere) {
+  VerifyConfig c = small(Model::principled);
+  c.random_materials = 0;
+  c.furnace_samples = 0;
+  const VerifyReport r = run_verify(c);
+  int glass = 0;
+  for (const MaterialVerdict& v : r.rows) {
+    if (!is_transmissive(v.material.material)) continue;
+    ++glass;
+    EXPECT_TRUE(v.passed) << v.material.name << ": " << v.chi2_message;
+    EXPECT_LT(v.pairs.worst_reciprocity, 1e-5) << v.material.name;
+    EXPECT_GT(v.albedo_min, 0.97) << v.material.name;  // white: reflected + transmitted flux is 1
+  }
+  EXPECT_EQ(glass, 20);
 }
 
 }  // namespace

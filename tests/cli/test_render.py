@@ -79,12 +79,19 @@ r = run("render", "--width", "160", "--height", "90", "--spp", "16", "--out", ou
 check("--quiet prints nothing", r.stdout == "" and r.stderr == "", r.stdout + r.stderr)
 
 # Ctrl-C: the image so far, with its true spp.
+# A pass is 2^18 camera samples; on a loaded machine or in the sanitizer build the first one can
+# take longer than the first wait, and a signal before it ends leaves nothing to write (which the
+# renderer says, exit 130): then wait longer.
 png = out("interrupted.png")
-p = subprocess.Popen([FACET, "render", "--width", "320", "--height", "180", "--spp", "100000", "--out", png],
-                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-time.sleep(2.0)
-p.send_signal(signal.SIGINT)
-stdout, stderr = p.communicate(timeout=120)
+for wait in (2.0, 8.0, 30.0):
+    p = subprocess.Popen([FACET, "render", "--width", "320", "--height", "180", "--spp", "100000", "--out", png],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(wait)
+    p.send_signal(signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=120)
+    if not (p.returncode == 130 and "before the first pass completed" in stderr):
+        break
+    check("SIGINT before the first pass: nothing written, said so", not os.path.exists(png) and "nothing written" in stderr, stderr)
 attrs = exr_attributes(out("interrupted.exr")) if os.path.exists(out("interrupted.exr")) else {}
 spp = int(attrs.get("facet:spp", "0"))
 check("SIGINT: exit 130, PNG and EXR written", p.returncode == 130 and os.path.exists(png), "rc %s %s" % (p.returncode, stderr))

@@ -4,16 +4,25 @@
 #include <algorithm>
 #include <cmath>
 
+#include "facet/bsdf/dielectric.h"
 #include "facet/sampling/warp.h"
 
 namespace facet {
 
 BrdfFunctions functions_of(const AnyBrdf& brdf) {
-  return {
+  BrdfFunctions f{
       [&brdf](Vec3 wo, Vec3 wi) { return brdf.eval(wo, wi); },
       [&brdf](Vec3 wo, Vec2 u, float ul) { return brdf.sample(wo, u, ul); },
       [&brdf](Vec3 wo, Vec3 wi) { return brdf.pdf(wo, wi); },
+      {},
   };
+  if (const TransmissiveBsdf* t = brdf.transmissive()) {
+    f.flux_scale = [&brdf](Vec3 wo, Vec3 wi) { return brdf.flux_scale(wo, wi); };
+    // (η_i/η_o)² of a pair from above to below is the relative index squared.
+    f.eta = std::sqrt(brdf.flux_scale({0, 0, 1}, {0, 0, -1}));
+    f.thin = t->thin();
+  }
+  return f;
 }
 
 BrdfFunctions functions_of(const DisneyBrdf& brdf) {
@@ -21,6 +30,7 @@ BrdfFunctions functions_of(const DisneyBrdf& brdf) {
       [&brdf](Vec3 wo, Vec3 wi) { return brdf.eval(wo, wi); },
       [&brdf](Vec3 wo, Vec2 u, float ul) { return brdf.sample(wo, u, ul); },
       [&brdf](Vec3 wo, Vec3 wi) { return brdf.pdf(wo, wi); },
+      {},
   };
 }
 
@@ -46,8 +56,13 @@ PairCheck check_pairs(const BrdfFunctions& brdf, int64_t pairs, uint64_t seed) {
   out.pairs = pairs;
   Pcg32 rng(seed, 0xbb67ae8584caa73bULL);
   for (int64_t i = 0; i < pairs; ++i) {
-    const Vec3 wo = test_direction(rng), wi = test_direction(rng);
-    const Rgb a = brdf.eval(wo, wi), b = brdf.eval(wi, wo);
+    Vec3 wo = test_direction(rng), wi = test_direction(rng);
+    if (brdf.sphere()) {  // either side, independently
+      if (rng.next_float() < 0.5f) wo.z = -wo.z;
+      if (rng.next_float() < 0.5f) wi.z = -wi.z;
+    }
+    const Rgb a = brdf.sphere() ? brdf.eval(wo, wi) * brdf.flux_scale(wo, wi) : brdf.eval(wo, wi);
+    const Rgb b = brdf.eval(wi, wo);
     if (!is_finite(a) || !is_finite(b)) {
       ++out.non_finite;
       continue;
@@ -73,6 +88,10 @@ PairCheck check_pairs(const BrdfFunctions& brdf, int64_t pairs, uint64_t seed) {
 // layered materials whose sampler neglects a faint lobe.
 AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed) {
   Pcg32 rng(seed, 0x3c6ef372fe94f82bULL);
+  // A BSDF's defensive half is cosine-weighted on a side chosen with probability ½ each, and its
+  // albedo is of flux: f |cos θi| (η_i/η_o)².
+  const bool sphere = brdf.sphere();
+  const auto defensive_pdf = [sphere](Vec3 w) { return sphere ? 0.5f * std::abs(w.z) * kInvPi : pdf_cosine_hemisphere(w); };
   double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
   int64_t failed = 0;
   AlbedoEstimate out;
@@ -86,13 +105,16 @@ AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t sa
         ++failed;
         continue;
       }
-      const float mixture = 0.5f * s.pdf + 0.5f * pdf_cosine_hemisphere(s.wi);
+      const float mixture = 0.5f * s.pdf + 0.5f * defensive_pdf(s.wi);
       weight = s.f * (std::abs(s.wi.z) / mixture);
+      if (sphere) weight = weight * brdf.flux_scale(wo, s.wi);
     } else {
-      const Vec3 wi = square_to_cosine_hemisphere(u);
-      const float mixture = 0.5f * brdf.pdf(wo, wi) + 0.5f * pdf_cosine_hemisphere(wi);
+      Vec3 wi = square_to_cosine_hemisphere(u);
+      if (sphere && u_lobe < 0.5f) wi.z = -wi.z;
+      const float mixture = 0.5f * brdf.pdf(wo, wi) + 0.5f * defensive_pdf(wi);
       if (!(mixture > 0)) continue;
-      weight = brdf.eval(wo, wi) * (wi.z / mixture);
+      weight = brdf.eval(wo, wi) * (std::abs(wi.z) / mixture);
+      if (sphere) weight = weight * brdf.flux_scale(wo, wi);
     }
     if (!is_finite(weight)) out.finite = false;
     for (int c = 0; c < 3; ++c) {
@@ -116,15 +138,50 @@ AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t sa
 
 Chi2Result chi2_brdf(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed,
                      const Chi2Config& config) {
-  const Chi2Domain domain{Chi2Param::log_theta_hemisphere, wo};
-  auto sampler = [&](Pcg32& rng) -> std::optional<Vec3> {
-    const Vec2 u{rng.next_float(), rng.next_float()};
-    const BrdfSample s = brdf.sample(wo, u, rng.next_float());
-    if (!s.valid()) return std::nullopt;
-    return s.wi;
-  };
   auto pdf = [&](Vec3 wi) { return double(brdf.pdf(wo, wi)); };
-  return chi2_test(domain, sampler, pdf, samples, seed, config);
+  if (!brdf.sphere()) {
+    auto sampler = [&](Pcg32& rng) -> std::optional<Vec3> {
+      const Vec2 u{rng.next_float(), rng.next_float()};
+      const BrdfSample s = brdf.sample(wo, u, rng.next_float());
+      if (!s.valid()) return std::nullopt;
+      return s.wi;
+    };
+    return chi2_test({Chi2Param::log_theta_hemisphere, wo}, sampler, pdf, samples, seed, config);
+  }
+  // A BSDF: two tests, the reflected half in half-vector cells and the transmitted half in cells
+  // dense about the smooth refraction direction (mirrored half vectors, for a sheet), which
+  // resolve even the narrow refracted lobe of an index near 1. A sample on the other side counts as failed in
+  // each, so P(failed) = failed_above + failed_below − 1.
+  const auto side = [&](bool below) {
+    return [&, below](Pcg32& rng) -> std::optional<Vec3> {
+      const Vec2 u{rng.next_float(), rng.next_float()};
+      const BrdfSample s = brdf.sample(wo, u, rng.next_float());
+      if (!s.valid() || (s.wi.z < 0) != below) return std::nullopt;
+      return s.wi;
+    };
+  };
+  Chi2Domain lower{Chi2Param::log_theta_hemisphere, wo};
+  if (brdf.thin) {
+    lower.mirror = true;
+  } else {
+    // About the smooth interface's refraction of wo; past the critical angle, what rough facets
+    // transmit leaves near the horizon, forwards: the pole goes there.
+    Vec3 t;
+    if (!refract(wo, {0, 0, 1}, brdf.eta, &t)) t = normalize(Vec3{-wo.x, -wo.y, -0.05f});
+    lower = {Chi2Param::log_theta_sphere, std::nullopt};
+    lower.pole = t;
+  }
+  const Chi2Result a = chi2_test({Chi2Param::log_theta_hemisphere, wo}, side(false), pdf, samples, seed, config);
+  // The same seed: both tests see the same samples, split by side, so the two counted fractions
+  // and the failures add up to 1 exactly and the normalisation check has only its own noise.
+  const Chi2Result b = chi2_test(lower, side(true), pdf, samples, seed, config);
+  Chi2Result r = a.p_value <= b.p_value ? a : b;
+  r.passed = a.passed && b.passed;
+  if (!a.passed) r.message = "above: " + a.message;
+  else if (!b.passed) r.message = "below: " + b.message;
+  r.pdf_integral = a.pdf_integral + b.pdf_integral;
+  r.failed_fraction = std::max(0.0, a.failed_fraction + b.failed_fraction - 1.0);
+  return r;
 }
 
 }  // namespace facet

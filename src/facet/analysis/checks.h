@@ -5,11 +5,13 @@
 //   BrdfFunctions                eval / sample / pdf, as DisneyBrdf has them
 //   functions_of(brdf)           wraps an AnyBrdf (bsdf.h): Disney, Lambert or measured
 //   check_pairs(...)             positivity and Helmholtz reciprocity over random direction pairs
+//                                (for a BSDF: over the sphere, the generalised reciprocity)
 //   directional_albedo(...)      E(wo) = ∫ f(wo, wi) cosθi dωi, estimated with the BRDF's own
 //                                importance sampling mixed with cosine sampling (defensive),
 //                                with its standard error
 //   chi2_brdf(...)               χ² of sample() against pdf() for one wo, in the half-vector
-//                                domain (chi2.h); also yields ∫pdf + P(failed sample)
+//                                domain (chi2.h), for a BSDF over the sphere; also yields
+//                                ∫pdf + P(failed sample)
 #pragma once
 
 #include <cstdint>
@@ -24,6 +26,13 @@ struct BrdfFunctions {
   std::function<Rgb(Vec3, Vec3)> eval;
   std::function<BrdfSample(Vec3, Vec2, float)> sample;
   std::function<float(Vec3, Vec3)> pdf;
+  // A BSDF that transmits: directions over the whole sphere, and (η_i/η_o)², which turns f into
+  // the flux a pair carries — the generalised reciprocity f(wo, wi)·(η_i/η_o)² = f(wi, wo) and
+  // the albedo ∫ f |cos θi| (η_i/η_o)² dωi use it (dielectric.h). Null: a BRDF, the hemisphere.
+  std::function<float(Vec3, Vec3)> flux_scale;
+  float eta = 1;      // the index below relative to above (wo's side), for χ²'s refraction cells
+  bool thin = false;  // a sheet: its transmission mirrors its reflection
+  bool sphere() const { return bool(flux_scale); }
 };
 
 // The functions refer to `brdf`, which must outlive them.

@@ -1,6 +1,8 @@
 // facet/analysis/chi2.cpp — see chi2.h.
 #include "facet/analysis/chi2.h"
 
+#include "facet/math/frame.h"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -33,6 +35,14 @@ Param param_to_direction(Chi2Param p, double u, double v) {
       cos_t = 1.0 - 2.0 * u, jac = 4.0 * kPiD;
       sin_t = std::sqrt(std::max(0.0, 1.0 - cos_t * cos_t));
       break;
+    case Chi2Param::log_theta_sphere: {
+      const double scale = kPiD / std::expm1(kLogK);
+      const double theta = scale * std::expm1(kLogK * u);
+      const double dtheta_du = scale * kLogK * std::exp(kLogK * u);
+      cos_t = std::cos(theta), sin_t = std::sin(theta);
+      jac = sin_t * dtheta_du * 2.0 * kPiD;
+      break;
+    }
     case Chi2Param::log_theta_hemisphere:
     default: {
       const double scale = 0.5 * kPiD / std::expm1(kLogK);
@@ -61,6 +71,11 @@ std::optional<Vec2> param_from_direction(Chi2Param p, Vec3 w) {
       return Vec2{static_cast<float>(1.0 - z), static_cast<float>(v)};
     case Chi2Param::cos_theta_sphere:
       return Vec2{static_cast<float>(0.5 * (1.0 - z)), static_cast<float>(v)};
+    case Chi2Param::log_theta_sphere: {
+      const double theta = std::acos(z);
+      const double u = std::log1p(theta * std::expm1(kLogK) / kPiD) / kLogK;
+      return Vec2{static_cast<float>(u), static_cast<float>(v)};
+    }
     case Chi2Param::log_theta_hemisphere:
     default: {
       if (z < 0) return std::nullopt;
@@ -115,6 +130,11 @@ double chi2_sidak_threshold(double significance, int num_tests) {
 
 Vec3 chi2_domain_to_direction(const Chi2Domain& d, double u, double v, double* jacobian) {
   const Param p = param_to_direction(d.param, u, v);
+  if (d.pole) {
+    const Vec3 w = Frame::from_normal(*d.pole).to_world(p.w);
+    *jacobian = w.z < 0 ? p.jacobian : 0.0;
+    return w;
+  }
   if (!d.reflect_wo) {
     *jacobian = p.jacobian;
     return p.w;
@@ -122,17 +142,23 @@ Vec3 chi2_domain_to_direction(const Chi2Domain& d, double u, double v, double* j
   const Vec3 wo = *d.reflect_wo;
   const Vec3 h = p.w;
   const double wo_h = double(wo.x) * h.x + double(wo.y) * h.y + double(wo.z) * h.z;
-  const Vec3 wi = {static_cast<float>(2.0 * wo_h * h.x - wo.x),
-                   static_cast<float>(2.0 * wo_h * h.y - wo.y),
-                   static_cast<float>(2.0 * wo_h * h.z - wo.z)};
+  Vec3 wi = {static_cast<float>(2.0 * wo_h * h.x - wo.x),
+             static_cast<float>(2.0 * wo_h * h.y - wo.y),
+             static_cast<float>(2.0 * wo_h * h.z - wo.z)};
   *jacobian = (wo_h > 0 && wi.z > 0) ? p.jacobian * 4.0 * wo_h : 0.0;
+  if (d.mirror) wi.z = -wi.z;
   return wi;
 }
 
 std::optional<Vec2> chi2_direction_to_domain(const Chi2Domain& d, Vec3 w) {
+  if (d.pole) {
+    if (!(w.z < 0)) return std::nullopt;
+    return param_from_direction(d.param, Frame::from_normal(*d.pole).to_local(w));
+  }
   if (!d.reflect_wo) return param_from_direction(d.param, w);
-  if (!(w.z > 0)) return std::nullopt;
   const Vec3 wo = *d.reflect_wo;
+  if (d.mirror) w.z = -w.z;
+  if (!(w.z > 0)) return std::nullopt;
   return param_from_direction(d.param, wo + w);  // h ∝ wo + wi; normalised inside
 }
 

@@ -12,9 +12,11 @@
 //     cos_theta_sphere       u = (1 − cosθ)/2, v = φ/2π
 //     log_theta_hemisphere   θ grows exponentially in u: cells shrink towards the pole, so that
 //                            the sharp lobes of small α (0.001) still spread over many cells
+//     log_theta_sphere       the same to θ = π
 //   Chi2Domain         a parametrisation, optionally of the half vector h of wi about a fixed wo
 //                      (wi = reflect(wo, h), Jacobian 4 wo·h): every BRDF lobe, however sharp,
-//                      is smooth there
+//                      is smooth there; for the transmitted half of a BSDF, of the generalised
+//                      half vector (wi = refract(wo, h, η)) or of a sheet's mirrored reflection
 //   chi2_test(...)     runs the test; Chi2Result has the statistic, dof, p-value, the quadrature
 //                      integral of the pdf, the fraction of failed samples and a verdict
 //   chi2_sidak_threshold(alpha, tests)
@@ -31,11 +33,20 @@
 
 namespace facet {
 
-enum class Chi2Param { cos_theta_hemisphere, cos_theta_sphere, log_theta_hemisphere };
+enum class Chi2Param { cos_theta_hemisphere, cos_theta_sphere, log_theta_hemisphere, log_theta_sphere };
 
 struct Chi2Domain {
+  Chi2Domain() = default;
+  Chi2Domain(Chi2Param p, std::optional<Vec3> reflect) : param(p), reflect_wo(reflect) {}
   Chi2Param param = Chi2Param::cos_theta_hemisphere;
   std::optional<Vec3> reflect_wo;  // when set: cells are in h, directions are reflect(wo, h)
+  // With reflect_wo, mirror maps h to reflect(wo, h) mirrored through the surface: the lower
+  // hemisphere, where a thin sheet's transmission is its reflection's image.
+  bool mirror = false;
+  // Without reflect_wo: the cells are about this pole (log_theta_sphere: dense near it, over the
+  // whole sphere) and only the lower hemisphere (z < 0) is the domain — a BSDF's refracted lobe,
+  // about the smooth interface's refraction direction, however narrow an index near 1 makes it.
+  std::optional<Vec3> pole;
 };
 
 struct Chi2Config {

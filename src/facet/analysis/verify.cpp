@@ -2,6 +2,8 @@
 #include "facet/analysis/verify.h"
 
 #include <functional>
+#include <memory>
+#include <optional>
 
 #include "facet/analysis/measured_checks.h"
 #include "facet/parallel.h"
@@ -68,6 +70,25 @@ MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& f
     }
   v.energy_gain = v.albedo_max > 1.0 + cfg.energy_margin + k * v.albedo_max_se;
   v.energy_loss = v.albedo_min < cfg.energy_floor - k * v.albedo_min_se;
+  // A bound crossed by k standard errors among the thousands of estimates of a sweep can be
+  // chance (and a heavy-tailed estimate understates its own error): the direction is measured
+  // again, independently, with ten times the samples, and that estimate decides.
+  const auto confirm = [&](float c, float phi, bool maximum, double* value, double* se) {
+    const AlbedoEstimate e = directional_albedo(white_fn, direction_cos_phi(c, phi), 10 * cfg.samples, mix_seed(seed, 90 + maximum));
+    v.albedo_finite = v.albedo_finite && e.finite;
+    *value = maximum ? -1e30 : 1e30;
+    for (int ch = 0; ch < 3; ++ch)
+      if (maximum ? e.mean[ch] - k * e.std_error[ch] > *value - k * *se : e.mean[ch] + k * e.std_error[ch] < *value + k * *se)
+        *value = e.mean[ch], *se = e.std_error[ch];
+  };
+  if (v.energy_gain) {
+    confirm(v.albedo_max_cos, v.albedo_max_phi, true, &v.albedo_max, &v.albedo_max_se);
+    v.energy_gain = v.albedo_max > 1.0 + cfg.energy_margin + k * v.albedo_max_se;
+  }
+  if (v.energy_loss) {
+    confirm(v.albedo_min_cos, v.albedo_min_phi, false, &v.albedo_min, &v.albedo_min_se);
+    v.energy_loss = v.albedo_min < cfg.energy_floor - k * v.albedo_min_se;
+  }
   // The material as it is: no channel may reflect more than it receives either.
   if (check_coloured) {
     v.coloured_max = -1;
@@ -113,7 +134,46 @@ MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& f
   return v;
 }
 
+// The worse of two verdicts of one material (a transmissive one seen from outside and inside).
+MaterialVerdict worse(MaterialVerdict a, const MaterialVerdict& b, double k) {
+  if (b.pairs.worst_reciprocity > a.pairs.worst_reciprocity) a.pairs = b.pairs;
+  a.pairs.negative = std::max(a.pairs.negative, b.pairs.negative);
+  a.pairs.non_finite = std::max(a.pairs.non_finite, b.pairs.non_finite);
+  if (b.albedo_max - k * b.albedo_max_se > a.albedo_max - k * a.albedo_max_se)
+    a.albedo_max = b.albedo_max, a.albedo_max_se = b.albedo_max_se, a.albedo_max_cos = b.albedo_max_cos, a.albedo_max_phi = b.albedo_max_phi;
+  if (b.albedo_min + k * b.albedo_min_se < a.albedo_min + k * a.albedo_min_se)
+    a.albedo_min = b.albedo_min, a.albedo_min_se = b.albedo_min_se, a.albedo_min_cos = b.albedo_min_cos, a.albedo_min_phi = b.albedo_min_phi;
+  if (b.coloured_max - k * b.coloured_max_se > a.coloured_max - k * a.coloured_max_se)
+    a.coloured_max = b.coloured_max, a.coloured_max_se = b.coloured_max_se;
+  a.albedo_finite = a.albedo_finite && b.albedo_finite;
+  a.energy_gain = a.energy_gain || b.energy_gain;
+  a.energy_loss = a.energy_loss || b.energy_loss;
+  if (b.chi2_min_p < a.chi2_min_p) a.chi2_min_p = b.chi2_min_p, a.chi2_message = b.chi2_message;
+  if (b.norm_error / std::max(b.norm_tolerance, 1e-300) > a.norm_error / std::max(a.norm_tolerance, 1e-300))
+    a.norm_error = b.norm_error, a.norm_tolerance = b.norm_tolerance;
+  a.passed = a.passed && b.passed;
+  return a;
+}
+
+// A transmissive material: the generalised reciprocity over the sphere, the flux albedo of both
+// views (outside and inside the object, each with +z towards the viewer), χ² over the sphere.
+MaterialVerdict verify_transmissive(const NamedMaterial& nm, const VerifyConfig& cfg, uint64_t seed, int chi2_tests) {
+  DisneyMaterial white = nm.material;
+  white.base_color = Rgb(1.0f);
+  const auto bsdf = std::make_shared<const TransmissiveBsdf>(nm.material, cfg.options);
+  const auto white_bsdf = std::make_shared<const TransmissiveBsdf>(white, cfg.options);
+  const auto fns = cfg.transmissive_functions ? cfg.transmissive_functions : [](const AnyBrdf& b) { return functions_of(b); };
+  MaterialVerdict v;
+  for (bool inside : {false, true}) {
+    const AnyBrdf b(bsdf, inside), w(white_bsdf, inside);
+    const MaterialVerdict one = verify_functions(nm, fns(b), fns(w), true, cfg, mix_seed(seed, inside), chi2_tests);
+    v = inside ? worse(v, one, cfg.energy_sigmas) : one;
+  }
+  return v;
+}
+
 MaterialVerdict verify_one(const NamedMaterial& nm, const VerifyConfig& cfg, uint64_t seed, int chi2_tests) {
+  if (is_transmissive(nm.material)) return verify_transmissive(nm, cfg, seed, chi2_tests);
   const DisneyBrdf brdf(nm.material, cfg.options);
   // Energy: the same material with a white base colour.
   DisneyMaterial white = nm.material;
@@ -148,7 +208,7 @@ VerifyReport run_verify_measured(const MerlBrdf& measured, const std::string& na
   return report;
 }
 
-std::vector<NamedMaterial> verify_materials(int random_count, uint64_t seed) {
+std::vector<NamedMaterial> verify_materials(int random_count, uint64_t seed, bool transmission) {
   std::vector<NamedMaterial> out;
   const char* names[] = {"baseColor", "metallic", "subsurface", "specular", "roughness",
                          "specularTint", "anisotropic", "sheen", "sheenTint", "clearcoat",
@@ -188,10 +248,31 @@ std::vector<NamedMaterial> verify_materials(int random_count, uint64_t seed) {
     smooth.roughness = 0, smooth.anisotropic = 1, smooth.subsurface = 1, smooth.sheen = 1;
     out.push_back({"r=0,aniso=1,ss=1,sheen=1", smooth});
   }
+  if (transmission) {
+    for (bool thin : {false, true})
+      for (float ior : {1.1f, 1.5f, 2.4f})
+        for (float r : {0.4f, 0.7f, 1.0f}) {
+          DisneyMaterial m;
+          m.spec_trans = 1, m.roughness = r, m.ior = ior, m.thin = thin, m.base_color = Rgb(0.9f, 0.8f, 0.6f);
+          out.push_back({fmt::format("{},r={:g},ior={:g}", thin ? "sheet" : "glass", r, ior), m});
+        }
+    DisneyMaterial half;
+    half.spec_trans = 0.5f, half.metallic = 0.3f, half.roughness = 0.5f, half.clearcoat = 1, half.sheen = 1;
+    out.push_back({"specTrans=.5,m=.3,coat,sheen", half});
+    DisneyMaterial leaf;
+    leaf.thin = true, leaf.spec_trans = 0.3f, leaf.diff_trans = 0.7f, leaf.roughness = 0.6f, leaf.base_color = {0.3f, 0.6f, 0.1f};
+    out.push_back({"sheet,diffTrans=.7", leaf});
+  }
   Pcg32 rng(seed, 0xa54ff53a5f1d36f1ULL);
   for (int i = 0; i < random_count; ++i) {
     DisneyMaterial m;
     for (MaterialParam p : all_params()) set_param(m, p, rng.next_float());
+    if (transmission && i % 4 == 3) {
+      m.spec_trans = rng.next_float(), m.diff_trans = rng.next_float();
+      m.roughness = 0.4f + 0.6f * m.roughness;
+      m.ior = 1.05f + 1.95f * rng.next_float();
+      m.thin = rng.next_float() < 0.3f;
+    }
     out.push_back({fmt::format("random#{}", i), m});
   }
   return out;
@@ -201,8 +282,11 @@ VerifyReport run_verify(const VerifyConfig& cfg) {
   VerifyReport report;
   report.config = cfg;
   report.energy_conserving_model = DisneyBrdf(DisneyMaterial{}, cfg.options).energy_conserving();
-  const std::vector<NamedMaterial> materials = verify_materials(cfg.random_materials, cfg.seed);
-  report.chi2_tests = static_cast<int>(materials.size() * cfg.chi2_theta_deg.size());
+  const std::vector<NamedMaterial> materials = verify_materials(cfg.random_materials, cfg.seed, cfg.options.model == Model::principled);
+  // A transmissive material is tested from both sides, each with two χ² tests (above, below).
+  const size_t views = materials.size() + 3 * size_t(std::count_if(materials.begin(), materials.end(),
+                                                                   [](const NamedMaterial& m) { return is_transmissive(m.material); }));
+  report.chi2_tests = static_cast<int>(views * cfg.chi2_theta_deg.size());
   report.chi2_threshold = chi2_sidak_threshold(cfg.significance, report.chi2_tests);
   report.rows.resize(materials.size());
 
@@ -217,7 +301,16 @@ VerifyReport run_verify(const VerifyConfig& cfg) {
     parallel_indices(report.furnace.size(), cfg.threads, [&](size_t i) {
       FurnaceRow& row = report.furnace[i];
       const DisneyBrdf brdf(row.material, cfg.options);
-      const BrdfFunctions fn = cfg.functions ? cfg.functions(brdf) : functions_of(brdf);
+      std::shared_ptr<const TransmissiveBsdf> t;
+      std::optional<AnyBrdf> any;
+      BrdfFunctions fn;
+      if (is_transmissive(row.material)) {
+        t = std::make_shared<const TransmissiveBsdf>(row.material, cfg.options);
+        any.emplace(t, row.inside);
+        fn = cfg.transmissive_functions ? cfg.transmissive_functions(*any) : functions_of(*any);
+      } else {
+        fn = cfg.functions ? cfg.functions(brdf) : functions_of(brdf);
+      }
       for (size_t k = 0; k < cfg.furnace_cos.size(); ++k) {
         const float c = cfg.furnace_cos[k];
         const AlbedoEstimate e = directional_albedo(fn, direction_cos_phi(c, row.phi_deg), cfg.furnace_samples,
@@ -248,21 +341,30 @@ std::vector<FurnaceRow> furnace_rows(const VerifyConfig& cfg) {
     for (float r : cfg.furnace_roughness) {
       DisneyMaterial m = white;
       m.metallic = metal ? 1.0f : 0.0f, m.roughness = r;
-      rows.push_back({fmt::format("{} roughness {:g}", metal ? "metal" : "dielectric", r), m, 0.0f, {}, {}, true});
+      rows.push_back({fmt::format("{} roughness {:g}", metal ? "metal" : "dielectric", r), m, 0.0f, false, {}, {}, true});
     }
   for (bool metal : {true, false})
     for (float r : {0.3f, 0.6f, 1.0f})
       for (float phi : {0.0f, 45.0f, 90.0f}) {
         DisneyMaterial m = white;
         m.metallic = metal ? 1.0f : 0.0f, m.roughness = r, m.anisotropic = 1;
-        rows.push_back({fmt::format("{} r {:g} aniso 1 phi {:g}", metal ? "metal" : "diel.", r, phi), m, phi, {}, {}, true});
+        rows.push_back({fmt::format("{} r {:g} aniso 1 phi {:g}", metal ? "metal" : "diel.", r, phi), m, phi, false, {}, {}, true});
       }
   DisneyMaterial coated = white;
   coated.roughness = 0.6f, coated.clearcoat = 1, coated.sheen = 1;
-  rows.push_back({"diel. r 0.6 clearcoat+sheen", coated, 0.0f, {}, {}, true});
+  rows.push_back({"diel. r 0.6 clearcoat+sheen", coated, 0.0f, false, {}, {}, true});
   DisneyMaterial coated_metal = white;
   coated_metal.metallic = 1, coated_metal.roughness = 0.42f, coated_metal.anisotropic = 0.8f, coated_metal.clearcoat = 1;
-  rows.push_back({"metal r .42 an .8 clearcoat", coated_metal, 90.0f, {}, {}, true});
+  rows.push_back({"metal r .42 an .8 clearcoat", coated_metal, 90.0f, false, {}, {}, true});
+  // Clear glass (principled only), seen from outside and from inside the object.
+  if (cfg.options.model == Model::principled)
+    for (bool inside : {false, true})
+      for (float ior : {1.1f, 1.5f, 2.4f})
+        for (float r : cfg.furnace_roughness) {
+          DisneyMaterial m = white;
+          m.spec_trans = 1, m.roughness = r, m.ior = ior;
+          rows.push_back({fmt::format("glass r {:g} ior {:g} {}", r, ior, inside ? "inside" : "outside"), m, 0.0f, inside, {}, {}, true});
+        }
   return rows;
 }
 
@@ -307,7 +409,8 @@ void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_ro
              "                 at cos(theta_o) in {{{}}} x phi_o in {{{}}} deg, and of the material as it is\n"
              "                 at cos(theta_o) in {{{}}}, phi_o 45 deg, per channel; a gain is E > 1 + {:g}\n"
              "                 + {:g} s.e.; for a model that claims energy conservation ({}) a gain\n"
-             "                 fails, and so does a white material's loss, E < {:g} - {:g} s.e.\n"
+             "                 fails, and so does a white material's loss, E < {:g} - {:g} s.e. (a bound\n"
+             "                 crossed is measured again with 10x the samples, which decides)\n"
              "  sampling       chi-square of sample() against pdf(), {} samples, half-vector cells\n"
              "                 32 x 64, theta_o in {{{}}} deg; Sidak-corrected alpha {:g} over {} tests:\n"
              "                 each p >= {:.3g}\n"

@@ -5,8 +5,9 @@
 //   VerifyConfig             model, sample counts, seed, tolerances' inputs
 //   verify_materials(n, s)   every parameter at 0, 0.5 and 1 with the others at their defaults,
 //                            corner cases (anisotropic 1 from roughness 0.05 to 1, metal and
-//                            dielectric; every lobe at once; coats over anisotropic metal), then
-//                            n seeded random materials (every parameter uniform in [0, 1])
+//                            dielectric; every lobe at once; coats over anisotropic metal),
+//                            transmissive ones for principled, then n seeded random materials
+//                            (every parameter uniform in [0, 1])
 //   run_verify(config)       MaterialVerdict per material, the white furnace table, and the
 //                            overall verdict
 //   print_verify_report      the table `facet verify` prints, with its tolerances stated
@@ -48,6 +49,8 @@ struct VerifyConfig {
   // The functions the checks call for one BRDF. functions_of by default; a test substitutes a
   // deliberately broken BRDF here to see the checks fail.
   std::function<BrdfFunctions(const DisneyBrdf&)> functions;
+  // The same for transmissive materials (principled only): functions_of by default.
+  std::function<BrdfFunctions(const AnyBrdf&)> transmissive_functions;
 };
 
 // The white furnace: white metals and dielectrics, isotropic at each roughness, anisotropic
@@ -57,6 +60,7 @@ struct FurnaceRow {
   std::string name;
   DisneyMaterial material;  // base colour 1
   float phi_deg = 0;
+  bool inside = false;      // a transmissive material seen from inside the object
   std::vector<double> albedo, std_error;  // per furnace_cos
   bool passed = true;
 };
@@ -67,7 +71,10 @@ struct NamedMaterial {
   DisneyMaterial material;
 };
 
-std::vector<NamedMaterial> verify_materials(int random_count, uint64_t seed);
+// With `transmission` (the principled model), glass and thin sheets join the sweep: fixed ones
+// (roughness 0.4, 0.7, 1 × ior 1.1, 1.5, 2.4, solid and thin; roughness from 0.4, where χ² over
+// the sphere resolves the lobes), and every fourth random material is transmissive.
+std::vector<NamedMaterial> verify_materials(int random_count, uint64_t seed, bool transmission = false);
 
 struct MaterialVerdict {
   NamedMaterial material;

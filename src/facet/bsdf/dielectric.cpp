@@ -146,15 +146,15 @@ float DielectricBsdf::single_albedo(Vec3 wo) const {
 }
 
 EvalPdf DielectricBsdf::eval_pdf(Vec3 wo, Vec3 wi) const {
-  if (wo.z > 0) return eval_canonical(wo, wi, eta_, top_, bottom_, c_transmit_);
-  if (wo.z < 0) return eval_canonical(flip_z(wo), flip_z(wi), thin_ ? eta_ : 1 / eta_, bottom_, top_, thin_ ? c_transmit_ : c_transmit_ * eta_ * eta_);
+  if (wo.z > 0) return eval_canonical(wo, wi, eta_, top_, bottom_, c_transmit_, false);
+  if (wo.z < 0) return eval_canonical(flip_z(wo), flip_z(wi), thin_ ? eta_ : 1 / eta_, bottom_, top_, thin_ ? c_transmit_ : c_transmit_ * eta_ * eta_, true);
   return {};
 }
 
 BrdfSample DielectricBsdf::sample(Vec3 wo, Vec2 u, float u_lobe) const {
-  if (wo.z > 0) return sample_canonical(wo, u, u_lobe, eta_, top_, bottom_, c_transmit_);
+  if (wo.z > 0) return sample_canonical(wo, u, u_lobe, eta_, top_, bottom_, c_transmit_, false);
   if (!(wo.z < 0)) return {};
-  BrdfSample s = sample_canonical(flip_z(wo), u, u_lobe, thin_ ? eta_ : 1 / eta_, bottom_, top_, thin_ ? c_transmit_ : c_transmit_ * eta_ * eta_);
+  BrdfSample s = sample_canonical(flip_z(wo), u, u_lobe, thin_ ? eta_ : 1 / eta_, bottom_, top_, thin_ ? c_transmit_ : c_transmit_ * eta_ * eta_, true);
   s.wi = flip_z(s.wi);
   return s;
 }
@@ -164,7 +164,7 @@ BrdfSample DielectricBsdf::sample(Vec3 wo, Vec2 u, float u_lobe) const {
 // The single-scattering lobe is sampled with probability max(E(μo), 1/2), the compensation lobes
 // with the rest: each part's sample weight is then at most 2 (G2/G1 ≤ 1 over the probability, and
 // (1 − E(μo)) over its probability), where E(μo) itself (tiny at grazing angles) gave up to 1/E.
-EvalPdf DielectricBsdf::eval_canonical(Vec3 wo, Vec3 wi, float eta, const Side& top, const Side& bottom, float c) const {
+EvalPdf DielectricBsdf::eval_canonical(Vec3 wo, Vec3 wi, float eta, const Side& top, const Side& bottom, float c, bool flipped) const {
   if (wi.z == 0 || !(wo.z > 0)) return {};
   const float a = alpha_;
   const float mo = std::min(wo.z, 1.0f), mi = std::min(std::abs(wi.z), 1.0f);
@@ -191,23 +191,30 @@ EvalPdf DielectricBsdf::eval_canonical(Vec3 wo, Vec3 wi, float eta, const Side& 
     const float f = spec + ms;
     return {through ? tint_ * f : Rgb(f), pdf};
   }
-  // Refraction (Walter 2007, eqs. 16–21 and 38), the viewer's side index 1, the light's η.
-  Vec3 h = wo + eta * wi;
+  // Refraction (Walter 2007, eqs. 16–21 and 38). Computed from the pair as this interface holds
+  // it — `up` the direction on its +z side (index 1), `down` the other (index η) — whichever is
+  // the viewer's, so that f(wo, wi)/η_o² and f(wi, wo)/η_i² are the same floating-point product.
+  const float n = eta_;
+  const Vec3 up = flipped ? flip_z(wi) : wo, down = flipped ? flip_z(wo) : wi;
+  Vec3 h = up + n * down;
   const float len2 = length_squared(h);
   float spec = 0, pdf_ss = 0;
   if (len2 > 0) {
     h = h / std::sqrt(len2);
     if (h.z < 0) h = -h;
-    const float co = dot(wo, h), ci = dot(wi, h);
-    if (co > 0 && ci < 0) {
-      const float F = F_dielectric(co, eta);
-      const float den = co + eta * ci;
+    const float cu = dot(up, h), cd = dot(down, h);
+    if (cu > 0 && cd < 0) {
+      const float F = F_dielectric(cu, n);
+      const float den = cu + n * cd;
       if (den != 0 && F < 1) {
         const float D = D_gtr2_aniso(h, a, a);
-        const float G = G2_transmission(lo, lambda_ggx(wi, a, a));
+        const float G = G2_transmission(lambda_ggx(up, a, a), lambda_ggx(down, a, a));
         const float inv_den2 = 1 / (den * den);
-        spec = (-ci) * co / (mi * wo.z) * (1 - F) * D * G * inv_den2;
-        pdf_ss = g1o * co * D / wo.z * (1 - F) * eta * eta * (-ci) * inv_den2;
+        const float S = (-cd) * cu / (up.z * -down.z) * (1 - F) * D * G * inv_den2;  // symmetric
+        spec = flipped ? n * n * S : S;  // f = η_o² S
+        // D_wo(h) (1 − F) dωh/dωi, dωh/dωi = η_i² |wi·h| / den².
+        const float jacobian = flipped ? cu * inv_den2 : n * n * (-cd) * inv_den2;
+        pdf_ss = g1o * (flipped ? -cd : cu) * D / wo.z * (1 - F) * jacobian;
       }
     }
   }
@@ -218,7 +225,7 @@ EvalPdf DielectricBsdf::eval_canonical(Vec3 wo, Vec3 wi, float eta, const Side& 
 }
 
 BrdfSample DielectricBsdf::sample_canonical(Vec3 wo, Vec2 u, float u_lobe, float eta, const Side& top, const Side& bottom,
-                                            float c) const {
+                                            float c, bool flipped) const {
   const float e_o = top.e.at(std::min(wo.z, 1.0f));
   const float p_ss = std::clamp(e_o, 0.5f, 1.0f);
   Vec3 wi;
@@ -251,7 +258,7 @@ BrdfSample DielectricBsdf::sample_canonical(Vec3 wo, Vec2 u, float u_lobe, float
     }
   }
   if (wi.z == 0) return {};
-  const EvalPdf e = eval_canonical(wo, wi, eta, top, bottom, c);
+  const EvalPdf e = eval_canonical(wo, wi, eta, top, bottom, c, flipped);
   if (!(e.pdf > 0)) return {};
   BrdfSample s;
   s.wi = wi;

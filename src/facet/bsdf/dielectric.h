@@ -120,9 +120,11 @@ class DielectricBsdf {
   static Vec3 sample_loss(const Side& s, Vec2 u);
   static float pdf_loss(const Side& s, float mu);
   // Canonical form: wo.z > 0 (the side `top`), the other side `bottom`, η = n_bottom/n_top.
-  // c: the transmission kernel's constant in that orientation (f_ms = c (1 − E_o)(1 − E_i)/π).
-  EvalPdf eval_canonical(Vec3 wo, Vec3 wi, float eta, const Side& top, const Side& bottom, float c) const;
-  BrdfSample sample_canonical(Vec3 wo, Vec2 u, float u_lobe, float eta, const Side& top, const Side& bottom, float c) const;
+  // c: the transmission kernel's constant in that orientation (f_ms = c (1 − E_o)(1 − E_i)/π);
+  // flipped: the canonical frame is this interface's turned over (wo was on its −z side).
+  EvalPdf eval_canonical(Vec3 wo, Vec3 wi, float eta, const Side& top, const Side& bottom, float c, bool flipped) const;
+  BrdfSample sample_canonical(Vec3 wo, Vec2 u, float u_lobe, float eta, const Side& top, const Side& bottom, float c,
+                              bool flipped) const;
 
   float alpha_ = kAlphaMin, eta_ = 1.5f;
   bool thin_ = false;

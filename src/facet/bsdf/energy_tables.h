@@ -35,8 +35,8 @@
 //          as they depend on the aspect only) they give the hemispherical average.
 //   dielectric  the rough dielectric's single-scattering flux albedo (dielectric.h,
 //          dielectric_albedo_sample): [r][ior][side][x = √μ], side 0 seen from the index-1 side
-//          (relative index η = ior), side 1 from inside (1/ior); ior rows uniform in
-//          [kDielIorMin, kDielIorMax]. kDielectricAvg holds their averages.
+//          (relative index η = ior), side 1 from inside (1/ior); ior rows uniform in ln(ior − 1)
+//          over [kDielIorMin, kDielIorMax]. kDielectricAvg holds their averages.
 #pragma once
 
 #include <cmath>
@@ -48,11 +48,16 @@ inline constexpr int kEnergyRows = 48;
 inline constexpr double kRowBend = 0.1;
 inline constexpr int kAnisoRows = 16;  // uniform in ln(αy/αx) (anisotropic_of_row)
 inline constexpr int kAnisoT = 13;     // q = 0, 1/12, …, 1
-inline constexpr int kDielEta = 32;    // ior rows
+inline constexpr int kDielEta = 48;    // ior rows
 inline constexpr double kDielIorMin = 1.01, kDielIorMax = 3.0;
-inline double ior_of_row(int row) { return kDielIorMin + (kDielIorMax - kDielIorMin) * row / (kDielEta - 1); }
+// ior rows are uniform in ln(ior − 1): the albedo at grazing angles changes fastest as ior → 1
+// (0.21 at 1.01, 0.42 at 1.04, 0.60 at 1.1 for μ = 0.05, r = 0.5), slowly above 2.
+inline double ior_of_row(int row) {
+  return 1 + (kDielIorMin - 1) * std::pow((kDielIorMax - 1) / (kDielIorMin - 1), double(row) / (kDielEta - 1));
+}
 inline float ior_row(float ior) {
-  const double r = (double(ior) - kDielIorMin) / (kDielIorMax - kDielIorMin) * (kDielEta - 1);
+  const double x = (double(ior) - 1) / (kDielIorMin - 1);
+  const double r = x > 0 ? std::log(x) / std::log((kDielIorMax - 1) / (kDielIorMin - 1)) * (kDielEta - 1) : 0.0;
   return float(r < 0 ? 0 : r > kDielEta - 1 ? kDielEta - 1 : r);
 }
 
