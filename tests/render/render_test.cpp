@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include "facet/bsdf/conversions.h"
+#include "facet/bsdf/fresnel.h"
 #include "facet/error.h"
 #include "facet/render/integrator.h"
 
@@ -162,6 +164,47 @@ TEST(Render, WhiteFurnaceClearGlass) {
     // the mean is held to 1 %, the noise to 3 % at four standard errors.
     EXPECT_LT(4 * m[k].se, 0.03) << "sphere " << k;
     EXPECT_NEAR(m[k].mean, 1.0, 0.01) << "sphere " << k;
+  }
+}
+
+// A smooth glass slab of thickness d, absorbing by Beer–Lambert (transmittance a = e^{−σd} = 0.5
+// per crossing), seen head-on in a uniform environment of radiance 1: the radiance is the
+// Fresnel series of a slab, R + T²a/(1 − R²a²) + T²R a²/(1 − R²a²) with R = F(0°) = 0.04
+// (transmitted, and reflected back off the far face), and 1 without absorption.
+Scene slab_scene(float attenuation) {
+  Scene s;
+  s.environment.kind = Environment::Kind::uniform;
+  s.environment.color = Rgb(1.0f);
+  s.camera.kind = Camera::Kind::orthographic;
+  s.camera.position = {0, 0, 5}, s.camera.look_at = {0, 0, 0}, s.camera.up = {0, 1, 0};
+  s.camera.ortho_height = 1;
+  DisneyMaterial glass;
+  glass.base_color = Rgb(1.0f), glass.spec_trans = 1, glass.roughness = 0, glass.ior = 1.5f;
+  const int id = s.add_material("slab", glass);
+  if (attenuation < 1) s.materials[size_t(id)].absorption = absorption_from_attenuation(Rgb(attenuation), 1.0f);
+  Mesh box;  // x, y in [−5, 5], z in [−0.5, 0.5], wound outwards
+  const float w = 5, h = 0.5f;
+  box.positions = {{-w, -w, -h}, {w, -w, -h}, {w, w, -h}, {-w, w, -h}, {-w, -w, h}, {w, -w, h}, {w, w, h}, {-w, w, h}};
+  box.indices = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+  box.material = id;
+  s.add_mesh(std::move(box));
+  s.finalize("slab");
+  return s;
+}
+
+TEST(Render, GlassSlabFollowsFresnelAndBeerLambert) {
+  const float R = F_dielectric(1.0f, 1.5f), T = 1 - R;
+  EXPECT_NEAR(R, 0.04f, 1e-6f);
+  for (float a : {1.0f, 0.5f}) {
+    RenderSettings st;
+    st.width = st.height = 16, st.spp = 256, st.max_depth = 64, st.seed = 9;
+    const Image img = render(slab_scene(a), st);
+    double sum = 0;
+    for (const Rgb& p : img.pixels) sum += p.g;
+    const double mean = sum / double(img.pixels.size());
+    const double expected = R + T * T * a / (1 - R * R * a * a) + T * T * R * a * a / (1 - R * R * a * a);
+    std::printf("slab, attenuation %.2f: %.4f (series %.4f)\n", a, mean, expected);
+    EXPECT_NEAR(mean, expected, 0.004) << "attenuation " << a;
   }
 }
 

@@ -29,7 +29,7 @@ struct BrdfFunctions {
   // A BSDF that transmits: directions over the whole sphere, and (η_i/η_o)², which turns f into
   // the flux a pair carries — the generalised reciprocity f(wo, wi)·(η_i/η_o)² = f(wi, wo) and
   // the albedo ∫ f |cos θi| (η_i/η_o)² dωi use it (dielectric.h). Null: a BRDF, the hemisphere.
-  std::function<float(Vec3, Vec3)> flux_scale;
+  std::function<float(Vec3, Vec3)> flux_scale = nullptr;
   float eta = 1;      // the index below relative to above (wo's side), for χ²'s refraction cells
   bool thin = false;  // a sheet: its transmission mirrors its reflection
   bool sphere() const { return bool(flux_scale); }
