@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "facet/analysis/checks.h"
 #include "facet/error.h"
 #include "facet/plot/views.h"
+#include "support/files.h"
 
 namespace facet::plot {
 namespace {
@@ -113,6 +115,51 @@ TEST(Plot, PolarDataIsTheBrdfInThePlaneOfIncidence) {
     EXPECT_EQ(row[9], f.b);
     EXPECT_NEAR(row[13], disney_luminance(f), 1e-6 * (1 + row[13]));
   }
+}
+
+// A transmissive material: the polar view sweeps the whole circle and the lobe view the whole
+// sphere (the transmitted lobe below), their numbers the BSDF's own; the albedo view splits the flux into reflected and transmitted
+// parts that add up to the total, 1 for white glass.
+TEST(Plot, TransmissiveMaterialsShowTheLowerHemisphere) {
+  MaterialSpec glass = parse_material_inline("specTrans=1,roughness=0.5,ior=1.5,baseColor=1,name=glass");
+  const std::vector<MaterialSpec> mats = {glass, two_materials()[0]};
+  EXPECT_EQ(polar_span(mats), 180.0);
+  EXPECT_EQ(polar_span({two_materials()[0]}), 90.0);
+  PolarOptions o;
+  o.theta_i = 30, o.step = 5;
+  const Table t = polar_data(mats, o);
+  ASSERT_EQ(t.rows.size(), 2u * 73u);
+  const AnyBrdf b = brdf_of(glass);
+  int below = 0;
+  for (size_t r = 0; r < 73; ++r) {
+    const auto& row = t.rows[r];
+    const Vec3 wo{float(row[1]), float(row[2]), float(row[3])}, wi{float(row[4]), float(row[5]), float(row[6])};
+    EXPECT_EQ(row[8], b.eval(wo, wi).g);
+    below += wo.z < 0 && row[8] > 0;
+  }
+  EXPECT_GT(below, 20);  // the transmitted lobe is there
+  AlbedoOptions a;
+  a.white = true, a.samples = 40000, a.step = 30;
+  const Table e = albedo_data({glass}, a);
+  for (const auto& row : e.rows) {
+    EXPECT_NEAR(row[8] + row[9], row[7], 0.02);
+    EXPECT_NEAR(row[7], 1.0, 0.02);
+    EXPECT_GT(row[9], 0.5);  // ior 1.5: most of the flux goes through
+  }
+  // The lobe view covers θo to 180° (the transmitted lobe hangs below the horizon).
+  LobeOptions lo;
+  lo.resolution = 12;
+  const Table l = lobe_data(glass, lo);
+  ASSERT_EQ(l.rows.size(), size_t(2 * 12 + 1) * size_t(2 * 12 + 1));
+  EXPECT_EQ(l.rows.back()[0], 180.0);
+  EXPECT_EQ(lobe_data(two_materials()[0], lo).rows.size(), size_t(12 + 1) * size_t(2 * 12 + 1));
+  const std::string d = test::temp_dir("plot-glass");
+  plot_lobe(mats, lo, {d + "lobe.png", 500, 400, ""});
+  EXPECT_TRUE(std::filesystem::exists(d + "lobe.png"));
+  plot_polar(mats, o, {d + "polar.png", 500, 400, ""});
+  plot_albedo({glass}, a, {d + "albedo.png", 500, 400, ""});
+  EXPECT_TRUE(std::filesystem::exists(d + "polar.png"));
+  EXPECT_TRUE(std::filesystem::exists(d + "albedo.png"));
 }
 
 TEST(Plot, SliceDataMatchesTheHalfDifferenceAngles) {

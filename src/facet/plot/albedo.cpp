@@ -1,6 +1,7 @@
 // facet/plot/albedo.cpp — directional albedo E(θo) = ∫ f(wo, wi) cos θi dωi against θo, estimated
 // with each BRDF's own importance sampling (analysis/checks.h), with the line y = 1 marked: above
-// it a surface reflects more than it receives.
+// it a surface reflects more than it receives. A transmissive material's is of flux, over the
+// sphere, drawn with its reflected and transmitted parts.
 #include <algorithm>
 
 #include <fmt/format.h>
@@ -13,7 +14,8 @@ namespace facet::plot {
 
 Table albedo_data(const std::vector<MaterialSpec>& materials, const AlbedoOptions& o) {
   Table t;
-  t.columns = {"material", "theta_o_deg", "albedo_r", "albedo_g", "albedo_b", "se_r", "se_g", "se_b", "value"};
+  t.columns = {"material", "theta_o_deg", "albedo_r", "albedo_g", "albedo_b", "se_r", "se_g", "se_b", "value",
+               "reflectance", "transmittance"};
   const int n = static_cast<int>(std::floor(88.0 / o.step + 1e-6));
   for (size_t mi = 0; mi < materials.size(); ++mi) {
     MaterialSpec spec = materials[mi];
@@ -23,9 +25,25 @@ Table albedo_data(const std::vector<MaterialSpec>& materials, const AlbedoOption
     for (int k = 0; k <= n + 1; ++k) {
       const double theta = k <= n ? k * o.step : 89.0;  // the last point close to grazing
       const AlbedoEstimate e = directional_albedo(fn, dir_deg(theta, 0), o.samples, o.seed + 7919 * k);
-      const double v = o.channels == Channels::rgb ? double(max_component(e.mean)) : double(disney_luminance(e.mean));
+      const auto value = [&](Rgb a) { return o.channels == Channels::rgb ? double(max_component(a)) : double(disney_luminance(a)); };
+      const double v = value(e.mean);
+      // A BSDF's two halves, each by the same estimator restricted to its side (flux).
+      double reflectance = v, transmittance = 0;
+      if (fn.sphere()) {
+        const auto half = [&](bool below) {
+          BrdfFunctions h = fn;
+          h.eval = [&fn, below](Vec3 wo, Vec3 wi) { return (wi.z < 0) == below ? fn.eval(wo, wi) : Rgb(); };
+          h.sample = [&fn, below](Vec3 wo, Vec2 u, float ul) {
+            BrdfSample s = fn.sample(wo, u, ul);
+            if (s.valid() && (s.wi.z < 0) != below) s.f = Rgb(), s.weight = Rgb();
+            return s;
+          };
+          return value(directional_albedo(h, dir_deg(theta, 0), o.samples, o.seed + 7919 * k).mean);
+        };
+        reflectance = half(false), transmittance = half(true);
+      }
       t.labels.push_back(materials[mi].name);
-      t.rows.push_back({theta, e.mean.r, e.mean.g, e.mean.b, e.std_error.r, e.std_error.g, e.std_error.b, v});
+      t.rows.push_back({theta, e.mean.r, e.mean.g, e.mean.b, e.std_error.r, e.std_error.g, e.std_error.b, v, reflectance, transmittance});
     }
   }
   return t;
@@ -54,6 +72,14 @@ void plot_albedo(const std::vector<MaterialSpec>& materials, const AlbedoOptions
       } else {
         ys[0].push_back(row[7]);
       }
+    }
+    if (const AnyBrdf b = brdf_of(materials[mi]); b.transmissive()) {
+      // Reflectance (dashed) and transmittance (dotted) beside their sum.
+      std::vector<double> r, tr;
+      for (size_t k = 0; k < per; ++k) r.push_back(t.rows[mi * per + k][8]), tr.push_back(t.rows[mi * per + k][9]);
+      p.series(xs, r, palette(mi), 1.4, true);
+      p.series(xs, tr, palette(mi), 1.0, true);
+      legend.push_back({materials[mi].name + ": reflected (dashed, thick), transmitted (dashed, thin)", palette(mi), true});
     }
     if (o.channels == Channels::rgb) {
       const Color ch_col[] = {{0.85, 0.15, 0.15}, {0.15, 0.65, 0.2}, {0.15, 0.3, 0.9}};

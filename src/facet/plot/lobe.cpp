@@ -1,6 +1,7 @@
 // facet/plot/lobe.cpp — the 3D lobe: the surface f(wo, wi)·wo (or f·cos θo·wo) over the hemisphere
-// of wo for a fixed wi, scaled to unit size, shaded and drawn back to front under an orthographic
-// camera, with the axes, the horizon circle and wi. One panel per material.
+// of wo for a fixed wi (over the whole sphere when the material transmits: the transmitted lobe
+// hangs below the horizon), scaled to unit size, shaded and drawn back to front under an
+// orthographic camera, with the axes, the horizon circle and wi. One panel per material.
 #include <algorithm>
 #include <numeric>
 
@@ -16,12 +17,13 @@ Table lobe_data(const MaterialSpec& m, const LobeOptions& o) {
   const AnyBrdf brdf = brdf_of(m);
   const Vec3 wi = dir_deg(o.theta_i, o.phi_i);
   const int nt = o.resolution, np = 2 * o.resolution;
-  for (int i = 0; i <= nt; ++i) {
+  const int rows = brdf.transmissive() ? 2 * nt : nt;  // θo to 180° for a BSDF
+  for (int i = 0; i <= rows; ++i) {
     for (int j = 0; j <= np; ++j) {
       const double theta = 90.0 * i / nt, phi = 360.0 * j / np;
       const Vec3 wo = dir_deg(theta, phi);
       const Rgb f = brdf.eval(wo, wi);
-      const double v = disney_luminance(f) * (o.times_cos ? std::max(0.0f, wo.z) : 1.0f);
+      const double v = disney_luminance(f) * (o.times_cos ? std::abs(wo.z) : 1.0f);
       t.rows.push_back({theta, phi, wo.x, wo.y, wo.z, wi.x, wi.y, wi.z, f.r, f.g, f.b, v});
     }
   }
@@ -61,6 +63,8 @@ void plot_lobe(const std::vector<MaterialSpec>& materials, const LobeOptions& o,
 
   for (size_t mi = 0; mi < k; ++mi) {
     const Table t = lobe_data(materials[mi], o);
+    const int theta_rows = int(t.rows.size() / size_t(np + 1)) - 1;  // nt, or 2 nt for a BSDF
+    const bool below = theta_rows > nt;
     all.columns = {"material"};
     all.columns.insert(all.columns.end(), t.columns.begin(), t.columns.end());
     for (const auto& row : t.rows) {
@@ -75,8 +79,8 @@ void plot_lobe(const std::vector<MaterialSpec>& materials, const LobeOptions& o,
       const float s = static_cast<float>(row[11] / vmax);
       return Vec3{float(row[2]) * s, float(row[3]) * s, float(row[4]) * s};
     };
-    const double cx = pw * (mi % cols) + pw / 2, cy = 36 + ph * (mi / cols) + ph * 0.62;
-    const double scale = std::min(pw, ph) * 0.42;
+    const double cx = pw * (mi % cols) + pw / 2, cy = 36 + ph * (mi / cols) + ph * (below ? 0.5 : 0.62);
+    const double scale = std::min(pw, ph) * (below ? 0.36 : 0.42);
     auto project = [&](Vec3 p) { return Point{cx + scale * dot(p, cam.right), cy - scale * dot(p, cam.up)}; };
 
     // The horizon circle and the axes behind the lobe.
@@ -91,7 +95,7 @@ void plot_lobe(const std::vector<MaterialSpec>& materials, const LobeOptions& o,
 
     // One flat-shaded quad per grid cell (half the primitives of triangles: smaller SVG files).
     std::vector<Quad> quads;
-    for (int i = 0; i < nt; ++i) {
+    for (int i = 0; i < theta_rows; ++i) {
       for (int j = 0; j < np; ++j) {
         const Vec3 q[4] = {point(i, j), point(i + 1, j), point(i + 1, j + 1), point(i, j + 1)};
         Vec3 n = cross(q[2] - q[0], q[3] - q[1]);

@@ -1,5 +1,7 @@
 // facet/plot/polar.cpp — the BRDF in the plane of incidence (the Disney BRDF Explorer's polar
-// plot): wi fixed at (θi, φi), wo swept through the plane from −90° (wi's side) to +90°.
+// plot): wi fixed at (θi, φi), wo swept through the plane from −90° (wi's side) to +90°; when a
+// material transmits, through the whole circle (−180° … 180°: below ±90° the transmitted lobe,
+// the radiance BTDF seen from inside).
 #include <algorithm>
 
 #include <fmt/format.h>
@@ -15,19 +17,26 @@ constexpr Color kChannel[] = {{0.85, 0.15, 0.15}, {0.15, 0.65, 0.2}, {0.15, 0.3,
 
 }  // namespace
 
+double polar_span(const std::vector<MaterialSpec>& materials) {
+  for (const MaterialSpec& m : materials)
+    if (!m.measured && is_transmissive(m.material)) return 180.0;
+  return 90.0;
+}
+
 Table polar_data(const std::vector<MaterialSpec>& materials, const PolarOptions& o) {
   Table t;
   t.columns = {"material", "theta_deg", "wo_x", "wo_y", "wo_z", "wi_x", "wi_y", "wi_z",
                "f_r", "f_g", "f_b", "value_r", "value_g", "value_b", "value_lum"};
   const Vec3 wi = dir_deg(-o.theta_i, o.phi_i);
-  const int n = static_cast<int>(std::lround(180.0 / o.step));
+  const double span = polar_span(materials);
+  const int n = static_cast<int>(std::lround(2 * span / o.step));
   for (const MaterialSpec& m : materials) {
     const AnyBrdf brdf = brdf_of(m);
     for (int k = 0; k <= n; ++k) {
-      const double theta = -90.0 + 180.0 * k / n;
+      const double theta = -span + 2 * span * k / n;
       const Vec3 wo = dir_deg(theta, o.phi_i);
       const Rgb f = brdf.eval(wo, wi);
-      const Rgb v = o.times_cos ? f * std::max(0.0f, wo.z) : f;
+      const Rgb v = o.times_cos ? f * std::abs(wo.z) : f;
       t.labels.push_back(m.name);
       t.rows.push_back({theta, wo.x, wo.y, wo.z, wi.x, wi.y, wi.z, f.r, f.g, f.b, v.r, v.g, v.b,
                         double(disney_luminance(v))});
@@ -40,8 +49,10 @@ void plot_polar(const std::vector<MaterialSpec>& materials, const PolarOptions& 
   const Table t = polar_data(materials, o);
   Canvas c(out.path, out.width, out.height);
   const double W = out.width, H = out.height;
-  const double R = std::max(20.0, std::min(W / 2 - 70, H - 120));
-  const Point center{W / 2, H - 62};
+  const double span = polar_span(materials);
+  const bool full = span > 90;  // the whole circle: the transmitted lobe below
+  const double R = full ? std::max(20.0, std::min(W / 2 - 70, H / 2 - 70)) : std::max(20.0, std::min(W / 2 - 70, H - 120));
+  const Point center = full ? Point{W / 2, H / 2 - 8} : Point{W / 2, H - 62};
 
   // Values per plotted curve: (material, channel) → points.
   const int per = static_cast<int>(t.rows.size() / std::max<size_t>(1, materials.size()));
@@ -70,11 +81,12 @@ void plot_polar(const std::vector<MaterialSpec>& materials, const PolarOptions& 
   }
   for (double v : rings) {
     std::vector<Point> arc;
-    for (int k = 0; k <= 180; ++k) arc.push_back(at(-90.0 + k, radius(v)));
+    for (int k = 0; k <= int(2 * span); ++k) arc.push_back(at(-span + k, radius(v)));
     c.polyline(arc, kGrid, 1.0);
     c.text({center.x - radius(v), center.y + 16}, tick_label(v), 10.5, kMuted, Align::center);
   }
-  for (int a = -90; a <= 90; a += 15) {
+  for (int a = -int(span); a <= int(span); a += 15) {
+    if (full && a == int(span)) break;  // −180° is +180°
     c.line(center, at(a, R), kGrid, 1.0);
     c.text(at(a, R + 14) + Point{0, 4}, fmt::format("{}°", std::abs(a)), 10.5, kMuted, Align::center);
   }

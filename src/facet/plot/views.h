@@ -4,9 +4,11 @@
 // `--csv` writes and tests compare with `facet brdf eval`) and a plot_* function that draws them.
 //
 //   polar    f in the plane of incidence for a fixed wi, lobes of several materials overlaid
+//            (the whole circle when one transmits)
 //   slice    the θh × θd image for a fixed φd, false colour with a colour bar
 //   lobe     the 3D lobe f(wo)·wo for a fixed wi, a shaded surface (or wireframe) with axes
-//   albedo   directional albedo against θo, with y = 1 marked
+//   albedo   directional albedo against θo, with y = 1 marked; for a transmissive material its
+//            reflectance and transmittance (flux) beside their sum
 //   terms    the seed's terms one by one: D (eq. 3), F (eq. 4), G1 and G (eqs. 5–6), Fd (eqs. 8–9)
 //   sphere   a lit sphere per material, side by side
 // Angles in options are in degrees; the local frame is the library's (normal +z, tangent +x).
@@ -42,6 +44,8 @@ struct PolarOptions {
   float step = 0.25f;  // angular resolution of the curve
 };
 Table polar_data(const std::vector<MaterialSpec>& materials, const PolarOptions& o);
+// 90: the upper half of the plane of incidence; 180 when a material transmits (the whole circle).
+double polar_span(const std::vector<MaterialSpec>& materials);
 void plot_polar(const std::vector<MaterialSpec>& materials, const PolarOptions& o, const Output& out);
 
 struct SliceOptions {
