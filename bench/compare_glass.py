@@ -22,21 +22,14 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from compare_gltf import read_pfm  # noqa: E402  (the same PFM reader)
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data")
 IORS = (1.1, 1.5, 2.4)
 ROUGHNESS = (0.0, 0.3, 0.6)
-
-
-def read_pfm(path):
-    with open(path, "rb") as f:
-        kind = f.readline().strip()
-        w, h = map(int, f.readline().split())
-        scale = float(f.readline())
-        data = np.frombuffer(f.read(), dtype="<f4" if scale < 0 else ">f4")
-    img = data.reshape(h, w, 3 if kind == b"PF" else 1)
-    return img[::-1].astype(np.float64)  # top row first
 
 
 def sphere_masks(size, fov_deg, cam_z, centres, radius):

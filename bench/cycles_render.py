@@ -2,6 +2,8 @@
 scripts (bench/grid_cycles.py, bench/gltf_cycles.py), which import it from their own folder.
 
     render_to_pfm(scene, spp=..., seed=..., threads=..., width=..., height=..., out=...)
+    set_world(scene, env, turn_deg)   an equirectangular map (or "uniform": radiance 1), turned
+                                      about the vertical by turn_deg (-90: facet's orientation)
 
 Principled BSDFs as each script sets them; CPU, box filter 1 px, no adaptive sampling, no
 denoising, no clamping, depth 64 for every bounce kind but volumes, caustics on, no glossy blur,
@@ -9,10 +11,33 @@ Standard view transform. Prints "CYCLES_RENDER_SECONDS t" (bpy.ops.render.render
 Blender's start) and writes the linear result as PFM (bottom-up rows, as PFM and Blender both
 store them), by way of a 32-bit EXR beside it.
 """
+import math
 import struct
 import time
 
 import bpy
+
+
+def set_world(scene, env, turn_deg=-90.0):
+    world = bpy.data.worlds.new("env")
+    world.use_nodes = True
+    nt = world.node_tree
+    bg = nt.nodes["Background"]
+    bg.inputs["Strength"].default_value = 1.0
+    scene.world = world
+    if env == "uniform":  # the white furnace: radiance 1 from every direction
+        bg.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+        return
+    tex = nt.nodes.new("ShaderNodeTexEnvironment")
+    tex.image = bpy.data.images.load(env)
+    tex.image.colorspace_settings.name = "Linear"
+    tex.interpolation = "Linear"
+    coord = nt.nodes.new("ShaderNodeTexCoord")
+    mapping = nt.nodes.new("ShaderNodeMapping")
+    mapping.inputs["Rotation"].default_value = (0.0, 0.0, math.radians(turn_deg))
+    nt.links.new(coord.outputs["Generated"], mapping.inputs["Vector"])
+    nt.links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
+    nt.links.new(tex.outputs["Color"], bg.inputs["Color"])
 
 
 def render_to_pfm(scene, spp, seed, threads, width, height, out):

@@ -19,7 +19,7 @@ import sys
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cycles_render import render_to_pfm  # noqa: E402
+from cycles_render import render_to_pfm, set_world  # noqa: E402
 
 argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 ap = argparse.ArgumentParser()
@@ -77,27 +77,6 @@ cam.rotation_euler = (math.radians(90.0), 0.0, 0.0)  # looks down Blender's +y: 
 scene.collection.objects.link(cam)
 scene.camera = cam
 
-world = bpy.data.worlds.new("env")
-world.use_nodes = True
-nt = world.node_tree
-bg = nt.nodes["Background"]
-if args.env == "uniform":  # the white furnace: radiance 1 from every direction
-    bg.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
-    bg.inputs["Strength"].default_value = 1.0
-    scene.world = world
-    render_to_pfm(scene, spp=args.spp, seed=args.seed, threads=args.threads, width=args.size, height=args.size, out=args.out)
-    sys.exit(0)
-tex = nt.nodes.new("ShaderNodeTexEnvironment")
-tex.image = bpy.data.images.load(args.env)
-tex.image.colorspace_settings.name = "Linear"
-tex.interpolation = "Linear"
-coord = nt.nodes.new("ShaderNodeTexCoord")
-mapping = nt.nodes.new("ShaderNodeMapping")
-mapping.inputs["Rotation"].default_value = (0.0, 0.0, math.radians(-90.0))
-nt.links.new(coord.outputs["Generated"], mapping.inputs["Vector"])
-nt.links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
-nt.links.new(tex.outputs["Color"], bg.inputs["Color"])
-bg.inputs["Strength"].default_value = 1.0
-scene.world = world
+set_world(scene, args.env)
 
 render_to_pfm(scene, spp=args.spp, seed=args.seed, threads=args.threads, width=args.size, height=args.size, out=args.out)

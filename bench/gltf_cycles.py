@@ -31,7 +31,7 @@ if not hasattr(numpy, "bool"):
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cycles_render import render_to_pfm  # noqa: E402  (the shared settings and PFM output)
+from cycles_render import render_to_pfm, set_world  # noqa: E402  (the shared settings and PFM output)
 from mathutils import Matrix, Vector
 
 argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
@@ -88,21 +88,6 @@ cam.matrix_world = Matrix.Translation(pos) @ rot.to_4x4()
 scene.collection.objects.link(cam)
 scene.camera = cam
 
-world = bpy.data.worlds.new("env")
-world.use_nodes = True
-nt = world.node_tree
-bg = nt.nodes["Background"]
-tex = nt.nodes.new("ShaderNodeTexEnvironment")
-tex.image = bpy.data.images.load(args.env)
-tex.image.colorspace_settings.name = "Linear"
-tex.interpolation = "Linear"
-coord = nt.nodes.new("ShaderNodeTexCoord")
-mapping = nt.nodes.new("ShaderNodeMapping")
-mapping.inputs["Rotation"].default_value = (0.0, 0.0, math.radians(args.env_turn))
-nt.links.new(coord.outputs["Generated"], mapping.inputs["Vector"])
-nt.links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
-nt.links.new(tex.outputs["Color"], bg.inputs["Color"])
-bg.inputs["Strength"].default_value = 1.0
-scene.world = world
+set_world(scene, args.env, args.env_turn)
 
 render_to_pfm(scene, spp=args.spp, seed=args.seed, threads=args.threads, width=args.width, height=args.height, out=args.out)
