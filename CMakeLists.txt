@@ -9,6 +9,22 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FACET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FACET_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FACET_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The Python module (python/): not with the sanitizers, whose runtime must be the first library a
+# process loads — an interpreter that dlopens an instrumented module cannot provide that.
+if(FACET_SANITIZE OR FACET_FUZZ)
+  set(FACET_PYTHON_DEFAULT OFF)
+else()
+  set(FACET_PYTHON_DEFAULT ON)
+endif()
+option(FACET_PYTHON "Build the Python module facet (pybind11) and its tests" ${FACET_PYTHON_DEFAULT})
+if(FACET_PYTHON)
+  # The library goes into a shared module too.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # Debian's interpreter (python3-numpy lives there), not whatever python3 is first on PATH.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+  endif()
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # facet never reads errno after a math call; without this, every std::sqrt keeps a branch to the
@@ -135,6 +151,9 @@ if(FACET_BUILD_TESTS)
 endif()
 if(FACET_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(FACET_PYTHON)
+  add_subdirectory(python)
 endif()
 if(FACET_FUZZ)
   add_subdirectory(tests/fuzz)

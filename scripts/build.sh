@@ -11,3 +11,14 @@ case "$config" in
 esac
 cmake -S . -B "build/$config" -G Ninja "${flags[@]}" >/dev/null
 cmake --build "build/$config" --parallel "$(nproc)"
+# The Python module: installed for Debian's /usr/bin/python3 (its platlib, /usr/local/lib/python3.11/
+# dist-packages) when we may write there, so that `import facet` works anywhere; otherwise
+# PYTHONPATH=build/release/python reaches it (docs/python.md).
+if [ "$config" = release ] && [ -f "build/$config/python/facet/__init__.py" ]; then
+  dest=$(sed -n 's/^FACET_PYTHON_INSTALL_DIR:PATH=//p' "build/$config/CMakeCache.txt")
+  if [ -n "$dest" ] && { [ -w "$dest" ] || [ "$(id -u)" -eq 0 ]; }; then
+    cmake --install "build/$config" --component python >/dev/null
+  else
+    echo "facet build: not installing the Python module into '${dest:-?}' (not writable): use PYTHONPATH=$PWD/build/$config/python" >&2
+  fi
+fi

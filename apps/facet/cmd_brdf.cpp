@@ -1,4 +1,4 @@
-// apps/facet/cmd_brdf.cpp — `facet brdf eval | sample | pdf`: the CSV batch interface to the BRDF
+// apps/facet/cmd_brdf.cpp — `facet brdf eval | sample | pdf | albedo`: the CSV batch interface to the BRDF
 // (contract in DESIGN.md and facet/analysis/brdf_batch.h).
 #include <fstream>
 #include <iostream>
@@ -21,6 +21,7 @@ namespace {
 struct BrdfArgs {
   std::string input, output, model = "principled", measured;
   bool g_remap = false, trilinear = false;
+  AlbedoBatch albedo;
 };
 
 MerlBrdf load_measured(const std::string& path, bool trilinear) {
@@ -52,11 +53,11 @@ int run_brdf(BrdfQuery query, const BrdfArgs& a) {
   }
   if (a.output.empty() || a.output == "-") {
     std::ostringstream buffer;  // nothing reaches stdout unless every row was valid
-    run_brdf_batch(query, options, *in, source, buffer, m);
+    run_brdf_batch(query, options, *in, source, buffer, m, a.albedo);
     std::cout << buffer.str() << std::flush;
   } else {
     std::ostringstream buffer;
-    run_brdf_batch(query, options, *in, source, buffer, m);
+    run_brdf_batch(query, options, *in, source, buffer, m, a.albedo);
     write_file_atomic(a.output, buffer.str());
   }
   return 0;
@@ -65,7 +66,7 @@ int run_brdf(BrdfQuery query, const BrdfArgs& a) {
 }  // namespace
 
 void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
-  CLI::App* brdf = root.add_subcommand("brdf", "Evaluate, sample or get the pdf of the BRDF for rows of a CSV file");
+  CLI::App* brdf = root.add_subcommand("brdf", "Evaluate, sample, get the pdf or the albedo of the BRDF for rows of a CSV file");
   brdf->require_subcommand(1);
   const struct {
     const char* name;
@@ -77,6 +78,9 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
       {"sample", BrdfQuery::sample, "sample wi for (wo, u1, u2, u3): writes wi_x,wi_y,wi_z,pdf,w_r,w_g,w_b",
        "wo_x,wo_y,wo_z,u1,u2,u3"},
       {"pdf", BrdfQuery::pdf, "density of sample() at wi: writes pdf", "wo_x,wo_y,wo_z,wi_x,wi_y,wi_z"},
+      {"albedo", BrdfQuery::albedo,
+       "directional albedo per row (Monte Carlo, importance-sampled): writes albedo_r,albedo_g,albedo_b,se_r,se_g,se_b",
+       "wo_x,wo_y,wo_z"},
   };
   for (const auto& k : kinds) {
     auto args = std::make_shared<BrdfArgs>();
@@ -88,6 +92,10 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
     sub->add_flag("--g-remap", args->g_remap, "use the 2012 notes' specular G remap alpha_g = (0.5 + roughness/2)^2");
     sub->add_option("--measured", args->measured, "query this MERL .binary file instead of the Disney model (no material columns)");
     sub->add_flag("--trilinear", args->trilinear, "with --measured: trilinear interpolation instead of the nearest bin");
+    if (k.query == BrdfQuery::albedo) {
+      sub->add_option("-n,--samples", args->albedo.samples, "samples per row")->capture_default_str()->check(CLI::Range(int64_t(1), int64_t(1) << 40));
+      sub->add_option("--seed", args->albedo.seed, "row r uses the stream albedo_row_seed(seed, r)")->capture_default_str();
+    }
     sub->footer(fmt::format(
         "Columns: {} (required, local frame: normal = +z, tangent = +x), plus any material column:\n"
         "  baseColor_r baseColor_g baseColor_b (linear) metallic subsurface specular roughness\n"
@@ -96,7 +104,10 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
         "Example:\n"
         "  printf '{}\\n{}\\n' | facet brdf {} --model disney2012",
         k.columns, std::string("roughness,") + k.columns,
-        k.query == BrdfQuery::sample ? "0.3,0,0.6,0.8,0.25,0.5,0.1" : "0.3,0,0.6,0.8,0,-0.6,0.8", k.name));
+        k.query == BrdfQuery::sample   ? "0.3,0,0.6,0.8,0.25,0.5,0.1"
+        : k.query == BrdfQuery::albedo ? "0.3,0,0.6,0.8"
+                                       : "0.3,0,0.6,0.8,0,-0.6,0.8",
+        k.name));
     const BrdfQuery q = k.query;
     commands.push_back({sub, [q, args] { return run_brdf(q, *args); }});
   }

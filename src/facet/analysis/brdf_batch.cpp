@@ -134,7 +134,7 @@ class Reader {
       }
     }
     row.wo = unit_direction(row.wo, "wo", line_no);
-    if (query_ != BrdfQuery::sample) row.wi = unit_direction(row.wi, "wi", line_no);
+    if (query_ == BrdfQuery::eval || query_ == BrdfQuery::pdf) row.wi = unit_direction(row.wi, "wi", line_no);
     return row;
   }
 
@@ -143,16 +143,26 @@ class Reader {
     const bool is_wi = f == Field::wi_x || f == Field::wi_y || f == Field::wi_z;
     const bool is_u = f == Field::u1 || f == Field::u2 || f == Field::u3;
     if (query_ == BrdfQuery::sample) return !is_wi;
+    if (query_ == BrdfQuery::albedo) return !is_wi && !is_u;
     return !is_u;
   }
 
   std::string_view query_name() const {
-    return query_ == BrdfQuery::eval ? "eval" : query_ == BrdfQuery::pdf ? "pdf" : "sample";
+    switch (query_) {
+      case BrdfQuery::eval: return "eval";
+      case BrdfQuery::pdf: return "pdf";
+      case BrdfQuery::sample: return "sample";
+      case BrdfQuery::albedo: return "albedo";
+    }
+    return "";
   }
 
   std::string expected_columns() const {
-    return query_ == BrdfQuery::sample ? "material columns, wo_x, wo_y, wo_z, u1, u2, u3"
-                                       : "material columns, wo_x, wo_y, wo_z, wi_x, wi_y, wi_z";
+    switch (query_) {
+      case BrdfQuery::sample: return "material columns, wo_x, wo_y, wo_z, u1, u2, u3";
+      case BrdfQuery::albedo: return "material columns, wo_x, wo_y, wo_z";
+      default: return "material columns, wo_x, wo_y, wo_z, wi_x, wi_y, wi_z";
+    }
   }
 
   double parse_number(std::string_view text, int64_t line_no, size_t col) const {
@@ -171,14 +181,11 @@ class Reader {
   }
 
   Vec3 unit_direction(Vec3 w, const char* name, int64_t line_no) const {
-    const float len = length(w);
-    if (!(std::abs(len - 1.0f) <= 1e-3f)) {
-      size_t col = 0;
-      for (size_t i = 0; i < columns_.size(); ++i)
-        if (columns_[i].name.rfind(name, 0) == 0) { col = i; break; }
-      fail(line_no, col, fmt::format("{} = ({}, {}, {}) is not a unit vector (length {})", name, w.x, w.y, w.z, len));
-    }
-    return w / len;
+    if (const auto unit = contract_direction(w)) return *unit;
+    size_t col = 0;
+    for (size_t i = 0; i < columns_.size(); ++i)
+      if (columns_[i].name.rfind(name, 0) == 0) { col = i; break; }
+    fail(line_no, col, fmt::format("{} = ({}, {}, {}) is not a unit vector (length {})", name, w.x, w.y, w.z, length(w)));
   }
 
   BrdfQuery query_;
@@ -188,8 +195,33 @@ class Reader {
 
 }  // namespace
 
+std::optional<Vec3> contract_direction(Vec3 w) {
+  const float len = length(w);
+  if (!(std::abs(len - 1.0f) <= 1e-3f)) return std::nullopt;
+  return w / len;
+}
+
+BrdfSample contract_sample(const AnyBrdf& brdf, Vec3 wo, Vec3 u) {
+  BrdfSample s = brdf.sample(wo, {u.x, u.y}, u.z);
+  if (!s.valid()) s = BrdfSample{{0, 0, 0}, {}, 0, {}, Lobe::none};
+  return s;
+}
+
+uint64_t albedo_row_seed(uint64_t seed, int64_t row) {
+  // SplitMix64's finaliser of (seed, row): neighbouring rows get unrelated streams.
+  uint64_t z = seed * 0x9e3779b97f4a7c15ULL + uint64_t(row) + 1;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+AlbedoEstimate contract_albedo(const AnyBrdf& brdf, Vec3 wo, const AlbedoBatch& settings, int64_t row) {
+  return directional_albedo(functions_of(brdf), wo, settings.samples, albedo_row_seed(settings.seed, row));
+}
+
 int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream& in,
-                       const std::string& source_name, std::ostream& out, const MerlBrdf* measured) {
+                       const std::string& source_name, std::ostream& out, const MerlBrdf* measured,
+                       const AlbedoBatch& albedo) {
   Reader reader(query, source_name);
   std::string line;
   int64_t line_no = 0, rows = 0;
@@ -210,6 +242,7 @@ int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream
         case BrdfQuery::eval: out << "f_r,f_g,f_b\n"; break;
         case BrdfQuery::pdf: out << "pdf\n"; break;
         case BrdfQuery::sample: out << "wi_x,wi_y,wi_z,pdf,w_r,w_g,w_b\n"; break;
+        case BrdfQuery::albedo: out << "albedo_r,albedo_g,albedo_b,se_r,se_g,se_b\n"; break;
       }
       continue;
     }
@@ -224,9 +257,14 @@ int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream
       case BrdfQuery::pdf:
         fmt::print(out, "{:.9g}\n", brdf.pdf(row.wo, row.wi));
         break;
+      case BrdfQuery::albedo: {
+        const AlbedoEstimate e = contract_albedo(brdf, row.wo, albedo, rows);
+        fmt::print(out, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", e.mean.r, e.mean.g, e.mean.b, e.std_error.r,
+                   e.std_error.g, e.std_error.b);
+        break;
+      }
       case BrdfQuery::sample: {
-        BrdfSample s = brdf.sample(row.wo, {row.u.x, row.u.y}, row.u.z);
-        if (!s.valid()) s = BrdfSample{{0, 0, 0}, {}, 0, {}, Lobe::none};
+        const BrdfSample s = contract_sample(brdf, row.wo, row.u);
         fmt::print(out, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", s.wi.x, s.wi.y, s.wi.z,
                    s.pdf, s.weight.r, s.weight.g, s.weight.b);
         break;

@@ -9,7 +9,13 @@
 //              length to 1e-3; they are renormalised); for sample, u1, u2, u3 in [0, 1)
 // Output: a header row, then per input row
 //   eval → f_r, f_g, f_b     pdf → pdf     sample → wi_x, wi_y, wi_z, pdf, w_r, w_g, w_b
-// with 9 significant digits; a failed sample has pdf 0 and w 0 (and wi 0, 0, 0).
+//   albedo → albedo_r, albedo_g, albedo_b, se_r, se_g, se_b
+// with 9 significant digits (a float's exact round trip); a failed sample has pdf 0 and w 0 (and
+// wi 0, 0, 0). albedo (wo only) is directional_albedo (analysis/checks.h) with AlbedoBatch's
+// sample count, data row r (from 0) seeded albedo_row_seed(seed, r).
+//
+// The per-row rules (contract_direction, contract_sample, contract_albedo) are functions of their
+// own, so that every door — this CSV reader, the Python module — computes the same floats.
 //
 // Any problem — an unknown, duplicated or missing column, a malformed number, NaN, a value out of
 // range, a row with the wrong number of fields — throws InputError with
@@ -19,18 +25,34 @@
 #include <iosfwd>
 #include <string>
 
-#include "facet/bsdf/disney.h"
-#include "facet/bsdf/merl.h"
+#include <optional>
+
+#include "facet/analysis/checks.h"
+#include "facet/bsdf/bsdf.h"
 
 namespace facet {
 
-enum class BrdfQuery { eval, sample, pdf };
+enum class BrdfQuery { eval, sample, pdf, albedo };
+
+struct AlbedoBatch {
+  int64_t samples = 100000;  // per row
+  uint64_t seed = 1;
+};
+
+// A direction of the contract: accepted when its length is within 1e-3 of 1 (NaN never is), and
+// then renormalised.
+std::optional<Vec3> contract_direction(Vec3 w);
+// sample(wo, (u.x, u.y), u.z), a failed sample as all zeros (wi, pdf, f and weight).
+BrdfSample contract_sample(const AnyBrdf& brdf, Vec3 wo, Vec3 u);
+uint64_t albedo_row_seed(uint64_t seed, int64_t row);
+AlbedoEstimate contract_albedo(const AnyBrdf& brdf, Vec3 wo, const AlbedoBatch& settings, int64_t row);
 
 // Processes every row of `in` and writes the results to `out`; returns the number of rows.
 // Output is written row by row: callers that must not leave partial output (a file) write to a
 // buffer and publish it only on success.
 // With `measured`, every row queries that MERL BRDF and material columns are refused.
 int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream& in,
-                       const std::string& source_name, std::ostream& out, const MerlBrdf* measured = nullptr);
+                       const std::string& source_name, std::ostream& out, const MerlBrdf* measured = nullptr,
+                       const AlbedoBatch& albedo = {});
 
 }  // namespace facet

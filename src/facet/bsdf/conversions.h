@@ -3,6 +3,7 @@
 // and the table generator use these; none retypes them).
 //
 //   alpha_from_roughness(r), roughness_from_alpha(α)     α = r² (brdf.h), clamped to kAlphaMin
+//   alpha_g_remap(r)                                    the 2012 notes' G remap αg = (0.5 + r/2)² (seed eq. 7)
 //   clearcoat_alpha(gloss), clearcoat_gloss_from_alpha(α) α = mix(0.1, 0.001, gloss) (GTR1, not squared)
 //   clearcoat_gloss_from_roughness(r)                   glTF's coat roughness r → the gloss whose
 //                                                       GTR1 α equals r² (clamped to the range)
@@ -27,6 +28,7 @@
 namespace facet {
 
 inline float roughness_from_alpha(float alpha) { return std::sqrt(std::clamp(alpha, 0.0f, 1.0f)); }
+inline float alpha_g_remap(float roughness) { return sqr(0.5f + 0.5f * roughness); }
 
 inline constexpr float kClearcoatAlphaRough = 0.1f, kClearcoatAlphaGlossy = 0.001f;
 inline float clearcoat_alpha(float gloss) { return mix(kClearcoatAlphaRough, kClearcoatAlphaGlossy, gloss); }

@@ -116,7 +116,7 @@ DisneyBrdf::DisneyBrdf(const DisneyMaterial& m, BrdfOptions options)
 
   specular_.alpha = anisotropic_alphas(m.roughness, m.anisotropic);
   if (options.g_remap) {
-    const float ag = sqr(0.5f + 0.5f * m.roughness);  // seed eq. (7)
+    const float ag = alpha_g_remap(m.roughness);  // seed eq. (7)
     specular_.alpha_g = {ag, ag};
   } else {
     specular_.alpha_g = specular_.alpha;

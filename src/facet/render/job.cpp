@@ -21,11 +21,14 @@ PreparedRender prepare(const RenderJob& job) {
   if (ext != ".png" && ext != ".exr" && ext != ".pfm")
     throw InputError(fmt::format("{}: the output must be .png (a .exr is written beside it), .exr or .pfm", job.out));
   RenderHints hints;
-  if (!job.scene_path.empty()) {
-    LoadedScene ls = load_scene(job.scene_path);
+  if (!job.scene_text.empty() || !job.scene_path.empty()) {
+    LoadedScene ls = !job.scene_text.empty()
+                         ? load_json_scene_text(job.scene_text, job.scene_path.empty() ? "<scene>" : job.scene_path, ".")
+                         : load_scene(job.scene_path);
     p.scene = std::move(ls.scene);
     hints = ls.hints;
-    p.scene_name = job.scene_path;
+    p.scene_name = job.scene_path.empty() ? "<scene>" : job.scene_path;
+    if (!job.scene_text.empty() && !ls.has_camera) frame_camera(p.scene);
   } else if (job.builtin == "default") {
     p.scene = default_scene();
     p.scene_name = "built-in default";

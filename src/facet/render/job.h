@@ -25,7 +25,10 @@
 namespace facet {
 
 struct RenderJob {
-  std::string scene_path;            // empty: the built-in scene
+  std::string scene_path;            // empty: the built-in scene (or scene_text)
+  std::string scene_text;            // a facet JSON scene as text (the Python module's dict);
+                                     // errors name scene_path, relative paths are from the
+                                     // working directory
   std::string builtin = "default";   // default | grid
   std::string out = "facet.png";     // .png (with a .exr beside it), .exr or .pfm
   std::optional<int> width, height, spp, max_depth;

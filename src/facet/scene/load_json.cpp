@@ -80,8 +80,7 @@ struct Node {
   }
 };
 
-json parse_file(const std::string& path) {
-  const std::string text = read_input_file(path, "scene file", kMaxTextBytes);
+json parse_text(const std::string& text, const std::string& path) {
   try {
     return json::parse(text);
   } catch (const json::exception& e) {
@@ -424,9 +423,18 @@ struct Loader {
 }  // namespace
 
 LoadedScene load_json_scene(const std::string& path) {
-  const json j = parse_file(path);
+  return load_json_scene_value(parse_text(read_input_file(path, "scene file", kMaxTextBytes), path), path, std::filesystem::path(path).parent_path().string());
+}
+
+LoadedScene load_json_scene_text(const std::string& text, const std::string& source, const std::string& base_dir) {
+  if (text.size() > kMaxTextBytes)
+    throw InputError(fmt::format("{}: the scene is {} bytes, over the {} byte limit", source, text.size(), kMaxTextBytes));
+  return load_json_scene_value(parse_text(text, source), source, base_dir);
+}
+
+LoadedScene load_json_scene_value(const nlohmann::json& j, const std::string& path, const std::string& base_dir) {
   LoadedScene out;
-  Loader ld{path, std::filesystem::path(path).parent_path(), out.scene, {}, {}, {}};
+  Loader ld{path, std::filesystem::path(base_dir), out.scene, {}, {}, {}};
   const Node root{j, path, ""};
   root.object({"camera", "render", "environment", "materials", "shapes", "lights", "comment"});
   if (root.has("materials")) {

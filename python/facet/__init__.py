@@ -1,0 +1,138 @@
+"""facet — the microfacet BRDF toolkit from Python and numpy.
+
+The same verified C++ library as the `facet` command line (its floats, bit for bit), vectorised
+over numpy arrays, with the GIL released and the rows split over threads:
+
+    import numpy as np, facet
+    gold = facet.Material(baseColor=(1.0, 0.71, 0.29), metallic=1, roughness=0.3)
+    wo = np.array([[0.0, 0.6, 0.8]]); wi = np.array([[0.0, -0.6, 0.8]])
+    facet.eval(gold, wo, wi)                       # f, (N, 3) float32
+    wi, pdf, weight = facet.sample(gold, wo, np.random.rand(1000, 3))
+    albedo, se = facet.albedo(gold, np.linspace(0, 1, 11), n=100_000)
+    facet.D_gtr(np.cos(theta), 0.09, 2)            # the seed's terms, vectorised
+    image = facet.render("scenes/cornell.json", spp=16, width=160, height=120)  # (H, W, 3)
+
+Materials: Material (the Disney parameters, as in JSON and the CSV contract), Measured (MERL
+files), material_array (a structured array of N materials, one per row). Checks: verify, fit.
+docs/python.md has the whole reference; every function has a docstring (help(facet.eval)).
+"""
+
+import json as _json
+import os as _os
+
+import numpy as _np
+
+from ._facet import (  # noqa: F401  (the public names)
+    D_gtr,
+    F_dielectric,
+    F_schlick,
+    Fd_burley,
+    G1,
+    InputError,
+    Material,
+    Measured,
+    __version__,
+    albedo,
+    albedo_row_seed,
+    burley_retro_factor,
+    alpha_from_roughness,
+    alpha_g_remap,
+    clearcoat_alpha,
+    eval,
+    f0_from_ior,
+    f0_from_specular,
+    fit,
+    gtr_normalization,
+    ior_from_f0,
+    lambda_ggx,
+    pdf,
+    sample,
+    specular_from_ior,
+    verify,
+)
+from . import _facet
+
+#: The material parameters of the CSV contract, in order: the fields of material_array.
+PARAMETERS = (
+    "baseColor_r", "baseColor_g", "baseColor_b", "metallic", "subsurface", "specular", "roughness",
+    "specularTint", "anisotropic", "sheen", "sheenTint", "clearcoat", "clearcoatGloss",
+)
+
+# The Disney defaults (the library's DisneyMaterial), for material_array's missing fields.
+_DEFAULTS = _facet._defaults()
+assert tuple(_DEFAULTS) == PARAMETERS
+
+
+def G2(cos_theta_o, cos_theta_i, alpha, correlated=True):
+    """Seed eq. (6): Smith GGX masking-shadowing G2 for the pair (isotropic).
+
+    correlated=True is the height-correlated form 1 / (1 + Λo + Λi) that `principled` uses;
+    False the separable product G1(wo) G1(wi) of `disney2012`.
+    """
+    f = _facet._G2_correlated if correlated else _facet._G2_separable
+    return f(cos_theta_o, cos_theta_i, alpha)
+
+
+def material_array(n=None, **params):
+    """A structured array of materials, one per row, for eval / sample / pdf / albedo.
+
+    Each keyword is a parameter of PARAMETERS (or baseColor, an (N, 3) array or an RGB triple)
+    given as a number (the same for every row) or an array of N values; the others take the
+    Disney defaults. n: the row count when every value is a number.
+
+        facet.material_array(roughness=np.linspace(0, 1, 100), metallic=1)
+    """
+    base = params.pop("baseColor", None)
+    if base is not None:
+        b = _np.asarray(base, dtype=_np.float64)
+        if b.shape == (3,):
+            b = b[None, :]
+        if b.ndim != 2 or b.shape[1] != 3:
+            raise ValueError(f"baseColor: expected an RGB triple or an (N, 3) array, got shape {b.shape}")
+        for k, c in enumerate("rgb"):
+            params.setdefault(f"baseColor_{c}", b[:, k] if b.shape[0] > 1 else float(b[0, k]))
+    for name in params:
+        if name not in PARAMETERS:
+            raise ValueError(f"material_array: '{name}' is not a material parameter (known: baseColor, {', '.join(PARAMETERS)})")
+    lengths = {name: len(_np.atleast_1d(v)) for name, v in params.items() if _np.ndim(v) > 0}
+    counts = set(lengths.values())
+    if len(counts) > 1:
+        raise ValueError(f"material_array: the arrays have different lengths: {lengths}")
+    rows = counts.pop() if counts else (1 if n is None else int(n))
+    if n is not None and rows != int(n):
+        raise ValueError(f"material_array: n = {n} but the arrays have {rows} rows")
+    out = _np.empty(rows, dtype=[(p, _np.float32) for p in PARAMETERS])
+    for p in PARAMETERS:
+        out[p] = params.get(p, _DEFAULTS[p])
+    return out
+
+
+def render(scene=None, *, builtin="default", spp=None, width=None, height=None, max_depth=None, seed=1,
+           threads=0, model=None, env=None, env_strength=None):
+    """Path-traces a scene and returns its linear radiance as a float32 array (height, width, 3).
+
+    scene: a file (facet JSON, glTF .gltf/.glb, OBJ), a dict in facet's JSON scene form
+    (docs/scene-format.md; relative paths from the working directory), or None for the built-in
+    scene `builtin` ("default" or "grid"). spp, width, height, max_depth: None keeps the scene's
+    own (else 64 spp, 800 x 450, depth 16). model overrides every Disney material's model; env
+    replaces the environment with a map (.hdr, .exr). The image is bit-identical for any thread
+    count, and the same as `facet render` writes to its EXR. Ctrl-C (KeyboardInterrupt) stops
+    the render at the end of the pass in progress.
+    """
+    text = ""
+    path = None
+    if isinstance(scene, dict):
+        text = _json.dumps(scene, allow_nan=False)
+    elif scene is not None:
+        path = _os.fspath(scene)
+    return _facet._render(path, text, builtin, spp, width, height, max_depth, seed, threads, model or "",
+                          "" if env is None else _os.fspath(env), env_strength)
+
+
+__all__ = [
+    "Material", "Measured", "InputError", "PARAMETERS", "material_array",
+    "eval", "pdf", "sample", "albedo", "albedo_row_seed", "verify", "fit", "render",
+    "D_gtr", "gtr_normalization", "lambda_ggx", "G1", "G2", "F_schlick", "F_dielectric", "Fd_burley", "burley_retro_factor",
+    "alpha_from_roughness", "alpha_g_remap", "clearcoat_alpha", "f0_from_ior", "ior_from_f0",
+    "f0_from_specular", "specular_from_ior", "__version__",
+]

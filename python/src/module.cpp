@@ -1,0 +1,703 @@
+// python/src/module.cpp — `facet._facet`, the library's doors for Python (pybind11). Every
+// function here only converts arguments and calls the library: the BRDFs are the closed value
+// type of bsdf.h built by brdf_of, the per-row rules are the CSV contract's (brdf_batch.h), the
+// checks, fit and render are the CLI's own calls — so the floats are the CLI's, bit for bit
+// (tests/python/test_facet.py compares them).
+//
+// Batches release the GIL and run over oneTBB in chunks; every row is computed on its own, so the
+// results do not depend on the thread count. A bad row raises ValueError naming the argument and
+// the first bad row (the smallest index, whatever the threads met first).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "arrays.h"
+#include "facet/analysis/brdf_batch.h"
+#include "facet/analysis/fit.h"
+#include "facet/analysis/verify.h"
+#include "facet/bsdf/conversions.h"
+#include "facet/bsdf/diffuse.h"
+#include "facet/bsdf/fresnel.h"
+#include "facet/bsdf/gtr.h"
+#include "facet/bsdf/smith.h"
+#include "facet/error.h"
+#include "facet/render/job.h"
+#include "facet/scene/material_spec.h"
+
+namespace py = pybind11;
+using facet::py_arrays::common_rows;
+using facet::py_arrays::Rows;
+
+namespace facet {
+namespace {
+
+// ---- JSON <-> Python ---------------------------------------------------------------------------
+
+nlohmann::json to_json(const py::handle& o, const std::string& where) {
+  if (o.is_none()) return nullptr;
+  if (py::isinstance<py::bool_>(o)) return o.cast<bool>();
+  if (py::isinstance<py::int_>(o)) return o.cast<int64_t>();
+  if (py::isinstance<py::float_>(o) || py::hasattr(o, "__float__")) {
+    if (py::isinstance<py::str>(o)) return o.cast<std::string>();
+    return py::float_(py::reinterpret_borrow<py::object>(o)).cast<double>();
+  }
+  if (py::isinstance<py::str>(o)) return o.cast<std::string>();
+  if (py::isinstance<py::dict>(o)) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [k, v] : o.cast<py::dict>()) j[py::str(k).cast<std::string>()] = to_json(v, where);
+    return j;
+  }
+  if (py::isinstance<py::sequence>(o)) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& v : o.cast<py::sequence>()) j.push_back(to_json(v, where));
+    return j;
+  }
+  throw py::type_error(fmt::format("{}: cannot represent a {} in JSON", where, std::string(py::str(o.get_type()))));
+}
+
+py::object from_json(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null: return py::none();
+    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<int64_t>());
+    case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
+    case nlohmann::json::value_t::string: return py::str(j.get<std::string>());
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const auto& v : j) l.append(from_json(v));
+      return l;
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [k, v] : j.items()) d[py::str(k)] = from_json(v);
+      return d;
+    }
+    default: return py::none();
+  }
+}
+
+// ---- materials ---------------------------------------------------------------------------------
+
+// facet.Material: a MaterialSpec and its BRDF, built once (energy tables looked up once).
+struct PyMaterial {
+  MaterialSpec spec;
+  std::shared_ptr<const AnyBrdf> brdf;
+
+  explicit PyMaterial(MaterialSpec s) : spec(std::move(s)), brdf(std::make_shared<const AnyBrdf>(brdf_of(spec))) {}
+};
+
+// facet.Measured: a MERL table (35 MB), shared by the Materials and batches that use it.
+struct PyMeasured {
+  std::shared_ptr<const MerlBrdf> merl;
+  std::string name;
+  std::shared_ptr<const AnyBrdf> brdf;
+
+  PyMeasured(std::shared_ptr<const MerlBrdf> m, std::string n)
+      : merl(std::move(m)), name(std::move(n)), brdf(std::make_shared<const AnyBrdf>(merl.get())) {}
+};
+
+BrdfOptions options_of(const std::string& model, bool g_remap) {
+  const auto m = parse_model(model);
+  if (!m) throw InputError(fmt::format("model: '{}' is unknown (disney2012 or principled)", model));
+  return {*m, g_remap};
+}
+
+// Keyword arguments or a dict as the JSON form; baseColor may be one grey value.
+nlohmann::json material_json(const py::handle& kw) {
+  nlohmann::json j = to_json(kw, "facet.Material");
+  if (!j.is_object()) throw py::type_error("facet.Material: expected keyword arguments or a dict");
+  if (j.contains("baseColor") && j["baseColor"].is_number()) {
+    const double v = j["baseColor"].get<double>();
+    j["baseColor"] = {v, v, v};
+  }
+  return j;
+}
+
+// What a batch evaluates: one BRDF for every row, or one per row.
+struct Bsdfs {
+  std::vector<std::shared_ptr<const AnyBrdf>> keep;  // owners
+  std::vector<AnyBrdf> owned;                        // per row, built here (a structured array)
+  std::vector<const AnyBrdf*> rows;                  // one, or one per row
+  py::ssize_t count() const { return py::ssize_t(rows.size()); }
+  const AnyBrdf& at(py::ssize_t i) const { return *rows[rows.size() == 1 ? 0 : size_t(i)]; }
+};
+
+// A structured array's materials: fields named as the CSV columns (baseColor_r, ..., clearcoatGloss;
+// missing ones take the Disney defaults), built in parallel.
+void structured_materials(const py::array& a, const BrdfOptions& options, Bsdfs& out) {
+  if (a.ndim() != 1) throw py::value_error("material: a structured array of materials must be 1-D");
+  const py::ssize_t n = a.shape(0);
+  std::vector<DisneyMaterial> mats(static_cast<size_t>(n));
+  const py::dict fields = a.dtype().attr("fields");
+  for (const auto& [key, v] : fields) {
+    const std::string name = py::str(key);
+    const auto param = param_from_name(name);
+    if (!param) {
+      std::string known;
+      for (MaterialParam p : all_params()) known += fmt::format("{}{}", known.empty() ? "" : ", ", param_name(p));
+      throw py::value_error(fmt::format("material: field '{}' is not a material parameter (known: {})", name, known));
+    }
+    const Rows col(a[py::str(name)], "material field", 1);
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const float x = col.value(i);
+      if (!(x >= 0.0f && x <= 1.0f))
+        throw py::value_error(fmt::format("material['{}'][{}] = {} is out of range [0, 1]", name, i, x));
+      set_param(mats[size_t(i)], *param, x);
+    }
+  }
+  out.owned.resize(size_t(n));
+  py::gil_scoped_release release;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(n), 256), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) out.owned[i] = AnyBrdf(DisneyBrdf(mats[i], options));
+  });
+  for (const AnyBrdf& b : out.owned) out.rows.push_back(&b);
+}
+
+Bsdfs bsdfs_of(const py::handle& m, const BrdfOptions& options) {
+  Bsdfs out;
+  if (py::isinstance<PyMaterial>(m)) {
+    const auto& pm = m.cast<const PyMaterial&>();
+    out.keep.push_back(pm.brdf), out.rows.push_back(pm.brdf.get());
+  } else if (py::isinstance<PyMeasured>(m)) {
+    const auto& pm = m.cast<const PyMeasured&>();
+    out.keep.push_back(pm.brdf), out.rows.push_back(pm.brdf.get());
+  } else if (py::isinstance<py::array>(m) && py::array(py::reinterpret_borrow<py::object>(m)).dtype().kind() == 'V') {
+    structured_materials(py::reinterpret_borrow<py::array>(m), options, out);
+  } else if (py::isinstance<py::sequence>(m) && !py::isinstance<py::str>(m)) {
+    for (const auto& item : m.cast<py::sequence>()) {
+      if (py::isinstance<PyMaterial>(item)) out.keep.push_back(item.cast<const PyMaterial&>().brdf);
+      else if (py::isinstance<PyMeasured>(item)) out.keep.push_back(item.cast<const PyMeasured&>().brdf);
+      else throw py::type_error("material: a sequence of materials must hold facet.Material or facet.Measured objects");
+      out.rows.push_back(out.keep.back().get());
+    }
+    if (out.rows.empty()) throw py::value_error("material: an empty sequence of materials");
+  } else {
+    throw py::type_error("material: expected a facet.Material, a facet.Measured, a sequence of them, or a structured array "
+                         "of material parameters (facet.material_array)");
+  }
+  return out;
+}
+
+// ---- batches -----------------------------------------------------------------------------------
+
+// fn(i) for every row, GIL released, in chunks over oneTBB, on `threads` threads (0: all).
+template <typename Fn>
+void for_rows(py::ssize_t n, int threads, const Fn& fn) {
+  if (threads < 0) throw py::value_error(fmt::format("threads = {} must be >= 0 (0: all cores)", threads));
+  py::gil_scoped_release release;
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<py::ssize_t>(0, n, 1024), [&](const tbb::blocked_range<py::ssize_t>& r) {
+      for (py::ssize_t i = r.begin(); i != r.end(); ++i) fn(i);
+    });
+  });
+}
+
+// The first bad row of a batch, whichever thread found it.
+struct FirstBad {
+  std::atomic<py::ssize_t> row{std::numeric_limits<py::ssize_t>::max()};
+  void note(py::ssize_t i) {
+    py::ssize_t cur = row.load();
+    while (i < cur && !row.compare_exchange_weak(cur, i)) {}
+  }
+  bool any() const { return row.load() != std::numeric_limits<py::ssize_t>::max(); }
+};
+
+Vec3 direction_or_throw(const Rows& r, py::ssize_t i) {
+  const Vec3 w = r.vec3(i);
+  if (const auto u = contract_direction(w)) return *u;
+  throw py::value_error(fmt::format("{}[{}] = ({}, {}, {}) is not a unit vector (length {})", r.name(),
+                                    r.broadcast() ? 0 : i, w.x, w.y, w.z, length(w)));
+}
+
+// Checks the directions of the first bad row again, with the GIL held, to raise its error.
+void raise_first_bad(const FirstBad& bad, std::initializer_list<const Rows*> dirs, const Rows* u = nullptr) {
+  if (!bad.any()) return;
+  const py::ssize_t i = bad.row.load();
+  for (const Rows* d : dirs) direction_or_throw(*d, i);
+  if (u) {
+    for (int c = 0; c < 3; ++c) {
+      const float x = u->value(i, c);
+      if (!(x >= 0.0f && x < 1.0f))
+        throw py::value_error(fmt::format("{}[{}] = ({}, {}, {}): u{} = {} is out of range [0, 1)", u->name(), u->broadcast() ? 0 : i,
+                                          u->value(i, 0), u->value(i, 1), u->value(i, 2), c + 1, x));
+    }
+  }
+  throw py::value_error(fmt::format("row {} is invalid", i));
+}
+
+py::array_t<float> new_array(py::ssize_t n, py::ssize_t width) {
+  if (width == 1) return py::array_t<float>(std::vector<py::ssize_t>{n});
+  return py::array_t<float>(std::vector<py::ssize_t>{n, width});
+}
+
+py::array_t<float> eval(const py::object& material, const py::object& wo_in, const py::object& wi_in,
+                        const std::string& model, bool g_remap, int threads) {
+  const Bsdfs b = bsdfs_of(material, options_of(model, g_remap));
+  const Rows wo(wo_in, "wo", 3), wi(wi_in, "wi", 3);
+  const py::ssize_t n = common_rows({b.count(), wo.rows(), wi.rows()}, {"material", "wo", "wi"});
+  auto out = new_array(n, 3);
+  float* o = out.mutable_data();
+  FirstBad bad;
+  for_rows(n, threads, [&](py::ssize_t i) {
+    const auto a = contract_direction(wo.vec3(i)), c = contract_direction(wi.vec3(i));
+    if (!a || !c) return bad.note(i);
+    const Rgb f = b.at(i).eval(*a, *c);
+    o[3 * i] = f.r, o[3 * i + 1] = f.g, o[3 * i + 2] = f.b;
+  });
+  raise_first_bad(bad, {&wo, &wi});
+  return out;
+}
+
+py::array_t<float> pdf(const py::object& material, const py::object& wo_in, const py::object& wi_in,
+                       const std::string& model, bool g_remap, int threads) {
+  const Bsdfs b = bsdfs_of(material, options_of(model, g_remap));
+  const Rows wo(wo_in, "wo", 3), wi(wi_in, "wi", 3);
+  const py::ssize_t n = common_rows({b.count(), wo.rows(), wi.rows()}, {"material", "wo", "wi"});
+  auto out = new_array(n, 1);
+  float* o = out.mutable_data();
+  FirstBad bad;
+  for_rows(n, threads, [&](py::ssize_t i) {
+    const auto a = contract_direction(wo.vec3(i)), c = contract_direction(wi.vec3(i));
+    if (!a || !c) return bad.note(i);
+    o[i] = b.at(i).pdf(*a, *c);
+  });
+  raise_first_bad(bad, {&wo, &wi});
+  return out;
+}
+
+py::tuple sample(const py::object& material, const py::object& wo_in, const py::object& u_in, const std::string& model,
+                 bool g_remap, int threads) {
+  const Bsdfs b = bsdfs_of(material, options_of(model, g_remap));
+  const Rows wo(wo_in, "wo", 3), u(u_in, "u", 3);
+  const py::ssize_t n = common_rows({b.count(), wo.rows(), u.rows()}, {"material", "wo", "u"});
+  auto wi_out = new_array(n, 3), pdf_out = new_array(n, 1), w_out = new_array(n, 3);
+  float *wi = wi_out.mutable_data(), *p = pdf_out.mutable_data(), *w = w_out.mutable_data();
+  FirstBad bad;
+  for_rows(n, threads, [&](py::ssize_t i) {
+    const auto a = contract_direction(wo.vec3(i));
+    const Vec3 uu = u.vec3(i);
+    if (!a || !(uu.x >= 0 && uu.x < 1 && uu.y >= 0 && uu.y < 1 && uu.z >= 0 && uu.z < 1)) return bad.note(i);
+    const BrdfSample s = contract_sample(b.at(i), *a, uu);
+    wi[3 * i] = s.wi.x, wi[3 * i + 1] = s.wi.y, wi[3 * i + 2] = s.wi.z;
+    p[i] = s.pdf;
+    w[3 * i] = s.weight.r, w[3 * i + 1] = s.weight.g, w[3 * i + 2] = s.weight.b;
+  });
+  raise_first_bad(bad, {&wo}, &u);
+  return py::make_tuple(wi_out, pdf_out, w_out);
+}
+
+py::tuple albedo(const py::object& material, const py::object& wo_in, int64_t samples, uint64_t seed,
+                 const std::string& model, bool g_remap, int threads) {
+  if (samples < 1) throw py::value_error(fmt::format("n = {} must be a positive sample count", samples));
+  const Bsdfs b = bsdfs_of(material, options_of(model, g_remap));
+  // A 1-D array (or a number) is cos θo, wo = (sin θo, 0, cos θo); otherwise N×3 directions.
+  const py::array a = py::array::ensure(wo_in);
+  std::optional<Rows> cos_rows, wo_rows;
+  if (a && a.ndim() <= 1)
+    cos_rows.emplace(wo_in, "cos_theta_o", 1);
+  else
+    wo_rows.emplace(wo_in, "wo", 3);
+  const py::ssize_t rows = cos_rows ? cos_rows->rows() : wo_rows->rows();
+  const py::ssize_t n = common_rows({b.count(), rows}, {"material", cos_rows ? "cos_theta_o" : "wo"});
+  if (cos_rows)
+    for (py::ssize_t i = 0; i < rows; ++i) {
+      const float c = cos_rows->value(i);
+      if (!(c >= 0.0f && c <= 1.0f))
+        throw py::value_error(fmt::format("cos_theta_o[{}] = {} is out of range [0, 1]", i, c));
+    }
+  auto mean_out = new_array(n, 3), se_out = new_array(n, 3);
+  float *m = mean_out.mutable_data(), *s = se_out.mutable_data();
+  const AlbedoBatch settings{samples, seed};
+  FirstBad bad;
+  for_rows(n, threads, [&](py::ssize_t i) {
+    std::optional<Vec3> wo;
+    if (cos_rows) {
+      const float c = cos_rows->value(i);
+      wo = contract_direction({std::sqrt(std::max(0.0f, 1.0f - c * c)), 0.0f, c});
+    } else {
+      wo = contract_direction(wo_rows->vec3(i));
+    }
+    if (!wo) return bad.note(i);
+    const AlbedoEstimate e = contract_albedo(b.at(i), *wo, settings, i);
+    m[3 * i] = e.mean.r, m[3 * i + 1] = e.mean.g, m[3 * i + 2] = e.mean.b;
+    s[3 * i] = e.std_error.r, s[3 * i + 1] = e.std_error.g, s[3 * i + 2] = e.std_error.b;
+  });
+  if (wo_rows) raise_first_bad(bad, {&*wo_rows});
+  return py::make_tuple(mean_out, se_out);
+}
+
+// ---- verify, fit, render -----------------------------------------------------------------------
+
+py::dict material_row(const MaterialVerdict& v) {
+  py::dict d;
+  d["name"] = v.material.name;
+  d["passed"] = v.passed;
+  d["negative"] = v.pairs.negative;
+  d["non_finite"] = v.pairs.non_finite;
+  d["reciprocity"] = v.pairs.worst_reciprocity;
+  d["albedo_max"] = v.albedo_max, d["albedo_max_se"] = v.albedo_max_se;
+  d["albedo_max_cos"] = v.albedo_max_cos, d["albedo_max_phi_deg"] = v.albedo_max_phi;
+  d["albedo_min"] = v.albedo_min, d["albedo_min_se"] = v.albedo_min_se;
+  d["albedo_min_cos"] = v.albedo_min_cos, d["albedo_min_phi_deg"] = v.albedo_min_phi;
+  d["coloured_max"] = v.coloured_max, d["coloured_max_se"] = v.coloured_max_se;
+  d["energy_gain"] = v.energy_gain, d["energy_loss"] = v.energy_loss;
+  d["chi2_min_p"] = v.chi2_min_p, d["chi2_message"] = v.chi2_message;
+  d["norm_error"] = v.norm_error, d["norm_tolerance"] = v.norm_tolerance;
+  return d;
+}
+
+py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t pairs, int random_materials,
+                uint64_t seed, int64_t furnace_samples, const py::object& measured, int threads) {
+  VerifyConfig cfg;
+  cfg.options = options_of(model, g_remap);
+  if (samples < 1000) throw py::value_error(fmt::format("samples = {} must be at least 1000", samples));
+  if (pairs < 1) throw py::value_error(fmt::format("pairs = {} must be positive", pairs));
+  if (random_materials < 0) throw py::value_error(fmt::format("random_materials = {} must be >= 0", random_materials));
+  if (furnace_samples < 0) throw py::value_error(fmt::format("furnace_samples = {} must be >= 0", furnace_samples));
+  if (threads < 0) throw py::value_error(fmt::format("threads = {} must be >= 0 (0: all cores)", threads));
+  cfg.samples = samples, cfg.pairs = pairs, cfg.random_materials = random_materials, cfg.seed = seed;
+  cfg.furnace_samples = furnace_samples, cfg.threads = threads;
+  VerifyReport report;
+  if (!measured.is_none()) {
+    if (!py::isinstance<PyMeasured>(measured)) throw py::type_error("measured: expected a facet.Measured");
+    const PyMeasured& m = measured.cast<const PyMeasured&>();
+    py::gil_scoped_release release;
+    report = run_verify_measured(*m.merl, m.name, cfg);
+  } else {
+    py::gil_scoped_release release;
+    report = run_verify(cfg);
+  }
+  py::dict out;
+  out["model"] = report.measured.empty() ? std::string(model_name(cfg.options.model)) : "measured";
+  out["passed"] = report.passed;
+  out["energy_conserving_model"] = report.energy_conserving_model;
+  out["chi2_tests"] = report.chi2_tests, out["chi2_threshold"] = report.chi2_threshold;
+  out["gains"] = report.gains, out["losses"] = report.losses;
+  py::list rows;
+  for (const MaterialVerdict& v : report.rows) {
+    py::dict d = material_row(v);
+    MaterialSpec spec{v.material.name, v.material.material, cfg.options, nullptr};
+    d["material"] = report.measured.empty() ? py::cast(PyMaterial(spec)) : py::none();
+    rows.append(d);
+  }
+  out["materials"] = rows;
+  py::list furnace;
+  for (const FurnaceRow& f : report.furnace) {
+    py::dict d;
+    d["name"] = f.name, d["phi_deg"] = f.phi_deg, d["inside"] = f.inside, d["passed"] = f.passed;
+    d["cos_theta_o"] = cfg.furnace_cos, d["albedo"] = f.albedo, d["std_error"] = f.std_error;
+    furnace.append(d);
+  }
+  out["furnace"] = furnace;
+  return out;
+}
+
+py::tuple fit(const PyMeasured& measured, const std::string& model, const py::object& fix, int bins, int starts,
+              int max_iterations, uint64_t seed, int threads) {
+  FitOptions o;
+  o.options = options_of(model, false);
+  if (bins < 10) throw py::value_error(fmt::format("bins = {} must be at least 10", bins));
+  if (starts < 1) throw py::value_error(fmt::format("starts = {} must be positive", starts));
+  if (max_iterations < 1) throw py::value_error(fmt::format("max_iterations = {} must be positive", max_iterations));
+  if (threads < 0) throw py::value_error(fmt::format("threads = {} must be >= 0 (0: all cores)", threads));
+  o.bins = bins, o.starts = starts, o.max_iterations = max_iterations, o.seed = seed, o.threads = threads;
+  o.survey_bins = std::min(o.survey_bins, bins);
+  if (!fix.is_none()) {
+    for (const auto& [k, v] : fix.cast<py::dict>()) {
+      const std::string name = py::str(k);
+      const auto p = param_from_name(name);
+      if (!p) throw py::value_error(fmt::format("fix: '{}' is not a material parameter", name));
+      const double x = v.cast<double>();
+      if (!(x >= 0.0 && x <= 1.0)) throw py::value_error(fmt::format("fix: {} = {} is out of range [0, 1]", name, x));
+      o.fixed.emplace_back(*p, float(x));
+    }
+  }
+  FitResult r;
+  {
+    py::gil_scoped_release release;
+    r = fit_measured(*measured.merl, o);
+  }
+  MaterialSpec spec{"fit of " + measured.name, r.material, o.options, nullptr};
+  return py::make_tuple(PyMaterial(spec), r.rms_log_error);
+}
+
+py::array_t<float> render_scene(const py::object& scene, const std::string& scene_text, const std::string& builtin,
+                          std::optional<int> spp, std::optional<int> width, std::optional<int> height,
+                          std::optional<int> max_depth, uint64_t seed, int threads, const std::string& model,
+                          const std::string& env, std::optional<float> env_strength) {
+  RenderJob job;
+  if (!scene.is_none()) job.scene_path = py::str(scene);
+  job.scene_text = scene_text;
+  job.builtin = builtin;
+  job.out = "facet-python.exr";  // never written: the image is returned
+  job.spp = spp, job.width = width, job.height = height, job.max_depth = max_depth;
+  job.settings.seed = seed;
+  if (threads < 0) throw py::value_error(fmt::format("threads = {} must be >= 0 (0: all cores)", threads));
+  job.settings.threads = threads;
+  if (!model.empty()) job.settings.model = options_of(model, false).model;
+  job.env_path = env;
+  job.env_strength = env_strength;
+  PreparedRender p = prepare(job);
+  std::atomic<bool> cancel{false};
+  p.settings.cancel = &cancel;
+  Image img;
+  RenderStats stats;
+  std::exception_ptr failure;
+  {
+    // The render runs on its own thread; this one polls Python's signal handlers, so that
+    // Ctrl-C (KeyboardInterrupt) stops it at the end of the pass in progress.
+    py::gil_scoped_release release;
+    std::atomic<bool> done{false};
+    std::thread worker([&] {
+      try {
+        img = facet::render(p.scene, p.settings, &stats);
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      done = true;
+    });
+    bool interrupted = false;
+    while (!done) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (interrupted) continue;
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) {
+        interrupted = true;
+        cancel = true;
+      }
+    }
+    worker.join();
+    if (interrupted) {
+      py::gil_scoped_acquire gil;
+      throw py::error_already_set();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  py::array_t<float> out(std::vector<py::ssize_t>{img.height, img.width, 3});
+  float* o = out.mutable_data();
+  for (size_t i = 0; i < img.pixels.size(); ++i) o[3 * i] = img.pixels[i].r, o[3 * i + 1] = img.pixels[i].g, o[3 * i + 2] = img.pixels[i].b;
+  return out;
+}
+
+// ---- the seed's terms --------------------------------------------------------------------------
+
+// A direction at polar angle acos(c) in the xz plane (φ = 0), as the plots build them.
+Vec3 dir_cos(float c) { return {std::sqrt(std::max(0.0f, 1.0f - c * c)), 0.0f, c}; }
+
+}  // namespace
+}  // namespace facet
+
+PYBIND11_MODULE(_facet, m) {
+  using namespace facet;
+  m.doc() = "facet: the microfacet BRDF toolkit's library (see help(facet) for the overview)";
+  m.attr("__version__") = FACET_VERSION;
+
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      input_error(e.what());
+    }
+  });
+
+  py::class_<PyMaterial> material_class(m, "Material", R"doc(
+A Disney principled material: the parameters of the CSV contract and of facet's JSON materials.
+
+Material(**params) takes the JSON form's keys as keyword arguments — baseColor (linear RGB, three
+numbers or one grey value), metallic, subsurface, specular, roughness, specularTint, anisotropic,
+sheen, sheenTint, clearcoat, clearcoatGloss (each in [0, 1]); specTrans, diffTrans in [0, 1],
+ior in [1, 3], thin (transmission, model "principled"); model ("principled" or "disney2012"),
+gRemap (the 2012 notes' G remap), name. Missing ones take the Disney defaults. A bad value raises
+ValueError naming the key. The BRDF is built once, here, and shared by every call that uses it.
+)doc");
+  material_class.def(py::init([](const py::kwargs& kw) { return PyMaterial(parse_material_json(material_json(kw), "facet.Material")); }))
+      .def_static("from_json", [](const py::object& j) {
+        if (py::isinstance<py::str>(j)) {
+          nlohmann::json parsed;
+          try {
+            parsed = nlohmann::json::parse(j.cast<std::string>());
+          } catch (const nlohmann::json::exception& e) {
+            throw InputError(fmt::format("facet.Material.from_json: {}", e.what()));
+          }
+          return PyMaterial(parse_material_json(parsed, "facet.Material.from_json"));
+        }
+        return PyMaterial(parse_material_json(material_json(j), "facet.Material.from_json"));
+      }, py::arg("json"), "A material from its JSON form: a dict, or JSON text.")
+      .def("replace", [](const PyMaterial& pm, const py::kwargs& kw) {
+        nlohmann::json j = material_to_json(pm.spec);
+        const nlohmann::json changes = material_json(kw);
+        for (const auto& [k, v] : changes.items()) j[k] = v;
+        return PyMaterial(parse_material_json(j, "facet.Material.replace"));
+      }, "A copy with the given parameters changed: m.replace(roughness=0.2).")
+      .def(py::pickle([](const PyMaterial& pm) { return material_to_json(pm.spec).dump(); },
+                      [](const std::string& text) { return PyMaterial(parse_material_json(nlohmann::json::parse(text), "pickle")); }))
+      .def_static("load", [](const std::string& path) { return PyMaterial(load_material_file(path)); }, py::arg("path"),
+                  "Reads a JSON material file (the form `facet fit` prints).")
+      .def("to_json", [](const PyMaterial& pm) { return from_json(material_to_json(pm.spec)); },
+           "The JSON form as a dict: Material(**m.to_json()) is the same material.")
+      .def_property_readonly("name", [](const PyMaterial& pm) { return pm.spec.name; })
+      .def_property_readonly("model", [](const PyMaterial& pm) { return std::string(model_name(pm.spec.options.model)); })
+      .def_property_readonly("gRemap", [](const PyMaterial& pm) { return pm.spec.options.g_remap; })
+      .def_property_readonly("baseColor", [](const PyMaterial& pm) {
+        const Rgb c = pm.spec.material.base_color;
+        return py::make_tuple(c.r, c.g, c.b);
+      }, "Linear RGB.")
+      .def_property_readonly("specTrans", [](const PyMaterial& pm) { return pm.spec.material.spec_trans; })
+      .def_property_readonly("diffTrans", [](const PyMaterial& pm) { return pm.spec.material.diff_trans; })
+      .def_property_readonly("ior", [](const PyMaterial& pm) { return pm.spec.material.ior; })
+      .def_property_readonly("thin", [](const PyMaterial& pm) { return pm.spec.material.thin; })
+      .def_property_readonly("transmissive", [](const PyMaterial& pm) { return pm.brdf->transmissive() != nullptr; },
+                             "Whether the material transmits (its BSDF covers the sphere).")
+      .def_property_readonly("energy_conserving", [](const PyMaterial& pm) { return pm.brdf->energy_conserving(); },
+                             "Whether the model promises albedo <= 1 (principled does, disney2012 does not).")
+      .def("__repr__", [](const PyMaterial& pm) { return "facet.Material(**" + material_to_json(pm.spec).dump() + ")"; });
+
+  for (MaterialParam p : all_params()) {
+    if (p == MaterialParam::base_color_r || p == MaterialParam::base_color_g || p == MaterialParam::base_color_b) continue;
+    material_class.def_property_readonly(std::string(param_name(p)).c_str(), [p](const PyMaterial& pm) { return get_param(pm.spec.material, p); });
+  }
+
+  py::class_<PyMeasured>(m, "Measured", R"doc(
+A measured isotropic BRDF in the MERL format (90 x 90 x 180 bins, three float64 channels).
+
+Measured.load(path, trilinear=False) reads and validates a file; Measured.tabulate(material)
+samples an analytic material at the bins' centres; save(path) writes the file atomically. A
+Measured is accepted wherever a Material is (eval, sample, pdf, albedo, verify, fit).
+)doc")
+      .def_static("load", [](const std::string& path, bool trilinear) {
+        auto merl = std::make_shared<MerlBrdf>(MerlBrdf::load(path));
+        if (trilinear) {
+          py::gil_scoped_release release;
+          merl->set_lookup(MerlLookup::trilinear);
+          merl->build_sampler();
+        }
+        return PyMeasured(std::move(merl), path);
+      }, py::arg("path"), py::arg("trilinear") = false)
+      .def_static("tabulate", [](const PyMaterial& material) {
+        if (material.brdf->transmissive()) throw py::value_error("tabulate: a transmissive material has no MERL form (the format is a BRDF)");
+        std::shared_ptr<const AnyBrdf> b = material.brdf;
+        std::shared_ptr<MerlBrdf> merl;
+        {
+          py::gil_scoped_release release;
+          merl = std::make_shared<MerlBrdf>(MerlBrdf::tabulate([&](Vec3 wo, Vec3 wi) { return b->eval(wo, wi); }));
+        }
+        return PyMeasured(std::move(merl), material.spec.name.empty() ? "tabulated" : material.spec.name);
+      }, py::arg("material"), "The MERL table of an analytic material (as `facet brdf tabulate`).")
+      .def("save", [](const PyMeasured& pm, const std::string& path) { pm.merl->save(path); }, py::arg("path"))
+      .def_property_readonly("name", [](const PyMeasured& pm) { return pm.name; })
+      .def_property_readonly("invalid_samples", [](const PyMeasured& pm) { return pm.merl->invalid_samples(); },
+                             "Bins marked as not measured (negative values).")
+      .def("__repr__", [](const PyMeasured& pm) { return "facet.Measured('" + pm.name + "')"; });
+
+  const auto kw = [] { return py::kw_only(); };
+  m.def("eval", &eval, py::arg("material"), py::arg("wo"), py::arg("wi"), kw(), py::arg("model") = "principled",
+        py::arg("g_remap") = false, py::arg("threads") = 0, R"doc(
+f(wo, wi) per row: float32 array (N, 3), linear RGB, 1/sr.
+
+material: a Material or Measured (broadcast to every row), a sequence of N of them, or a structured
+array of N rows of material parameters (facet.material_array; `model` and `g_remap` apply to it).
+wo, wi: (N, 3) or (3,) directions in the local frame (normal +z, tangent +x), float32 or float64,
+any strides, unit length to 1e-3 (renormalised, as the CSV contract). Rows broadcast: each
+argument has N rows or 1. threads: 0 uses every core; the result does not depend on it.
+)doc");
+  m.def("pdf", &pdf, py::arg("material"), py::arg("wo"), py::arg("wi"), kw(), py::arg("model") = "principled",
+        py::arg("g_remap") = false, py::arg("threads") = 0,
+        "The density (per solid angle) of sample() at wi: float32 array (N,). Arguments as for eval.");
+  m.def("sample", &sample, py::arg("material"), py::arg("wo"), py::arg("u"), kw(), py::arg("model") = "principled",
+        py::arg("g_remap") = false, py::arg("threads") = 0, R"doc(
+Samples wi for each (wo, u): returns (wi (N, 3), pdf (N,), weight (N, 3)), weight = f |cos θi| / pdf.
+
+u: (N, 3) or (3,) uniform numbers in [0, 1): u[:, :2] pick the direction within a lobe, u[:, 2]
+the lobe. A failed sample has pdf 0 and wi, weight 0. Other arguments as for eval.
+)doc");
+  m.def("albedo", &albedo, py::arg("material"), py::arg("cos_theta_o"), py::arg("n") = 100000, kw(), py::arg("seed") = 1,
+        py::arg("model") = "principled", py::arg("g_remap") = false, py::arg("threads") = 0, R"doc(
+Directional albedo E(wo) = ∫ f |cos θi| dωi per row (of flux, over the sphere, for a transmissive
+material), by n importance samples: returns (albedo (N, 3), std_error (N, 3)).
+
+cos_theta_o: a number or a 1-D array of cos θo (wo = (sin θo, 0, cos θo)), or (N, 3) directions.
+Row i uses the random stream albedo_row_seed(seed, i) — the rows of `facet brdf albedo`.
+)doc");
+
+  m.def("verify", &verify, kw(), py::arg("model") = "principled", py::arg("g_remap") = false, py::arg("samples") = 100000,
+        py::arg("pairs") = 10000, py::arg("random_materials") = 200, py::arg("seed") = 1, py::arg("furnace_samples") = 400000,
+        py::arg("measured") = py::none(), py::arg("threads") = 0, R"doc(
+`facet verify` as data: positivity, reciprocity, albedo, chi-square and pdf normalisation over the
+material sweep (or one Measured), and the white furnace table.
+
+Returns a dict: passed, model, gains, losses, chi2_tests, chi2_threshold; materials, a list of one
+dict per material (name, material, passed, negative, reciprocity, albedo_max, albedo_min, ...,
+chi2_min_p, norm_error); furnace, one dict per row (name, phi_deg, cos_theta_o, albedo, std_error,
+passed).
+)doc");
+  m.def("fit", &fit, py::arg("measured"), kw(), py::arg("model") = "principled", py::arg("fix") = py::none(),
+        py::arg("bins") = 6000, py::arg("starts") = 24, py::arg("max_iterations") = 100, py::arg("seed") = 1,
+        py::arg("threads") = 0, R"doc(
+`facet fit`: the Disney parameters that best reproduce a Measured (Ceres, docs/measured.md).
+fix: {"parameter": value} held fixed. Returns (Material, rms_log_error).
+)doc");
+  m.def("_render", &render_scene, py::arg("scene"), py::arg("scene_text"), py::arg("builtin"), py::arg("spp"), py::arg("width"),
+        py::arg("height"), py::arg("max_depth"), py::arg("seed"), py::arg("threads"), py::arg("model"), py::arg("env"),
+        py::arg("env_strength"));
+
+  // The seed's terms, vectorised over numpy arrays (broadcasting): each a scalar function of
+  // angles' cosines, built from the library's own functions.
+  m.def("D_gtr", py::vectorize([](float cos_theta_h, float alpha, float gamma) { return D_gtr(dir_cos(cos_theta_h), alpha, gamma); }),
+        py::arg("cos_theta_h"), py::arg("alpha"), py::arg("gamma"),
+        "Seed eq. (3): the GTR distribution D(θh) = c / (1 + (α² − 1) cos²θh)^γ with its normalisation c (gtr_normalization).");
+  m.def("gtr_normalization", py::vectorize([](double alpha, double gamma) { return gtr_normalization(alpha, gamma); }),
+        py::arg("alpha"), py::arg("gamma"), "The constant c that makes ∫ D cos θh dω = 1 (docs/brdf.md derives it).");
+  m.def("lambda_ggx", py::vectorize([](float cos_theta, float alpha) { return lambda_ggx(dir_cos(cos_theta), alpha, alpha); }),
+        py::arg("cos_theta"), py::arg("alpha"), "Smith's Λ for GGX (isotropic).");
+  m.def("G1", py::vectorize([](float cos_theta, float alpha) { return G1_ggx(dir_cos(cos_theta), alpha, alpha); }),
+        py::arg("cos_theta"), py::arg("alpha"), "Seed eq. (5): Smith GGX masking G1 = 1 / (1 + Λ).");
+  m.def("_G2_separable", py::vectorize([](float co, float ci, float alpha) { return G2_separable(dir_cos(co), dir_cos(ci), alpha, alpha); }));
+  m.def("_G2_correlated", py::vectorize([](float co, float ci, float alpha) { return G2_correlated(dir_cos(co), dir_cos(ci), alpha, alpha); }));
+  m.def("F_schlick", py::vectorize([](float f0, float cos_theta_d) { return F_schlick(f0, cos_theta_d); }), py::arg("f0"),
+        py::arg("cos_theta_d"), "Seed eq. (4): Schlick's Fresnel F0 + (1 − F0)(1 − cos θd)⁵.");
+  m.def("F_dielectric", py::vectorize([](float cos_theta_i, float eta) { return F_dielectric(cos_theta_i, eta); }),
+        py::arg("cos_theta_i"), py::arg("eta"), "The exact unpolarised Fresnel reflectance of a dielectric (1 at total internal reflection).");
+  m.def("Fd_burley", py::vectorize([](float ci, float co, float cd, float r) { return Fd_burley(ci, co, cd, r); }),
+        py::arg("cos_theta_i"), py::arg("cos_theta_o"), py::arg("cos_theta_d"), py::arg("roughness"),
+        "Seed eqs. (8)–(9): the Burley diffuse with retro-reflection, (1/π)·burley_retro_factor; f_d = baseColor·Fd_burley.");
+  m.def("burley_retro_factor", py::vectorize([](float ci, float co, float cd, float r) { return burley_retro_factor(ci, co, cd, r); }),
+        py::arg("cos_theta_i"), py::arg("cos_theta_o"), py::arg("cos_theta_d"), py::arg("roughness"),
+        "(1 + (FD90 − 1)(1 − cos θi)⁵)(1 + (FD90 − 1)(1 − cos θo)⁵), FD90 = 0.5 + 2·roughness·cos²θd: Burley's factor.");
+  m.def("alpha_from_roughness", py::vectorize([](float r) { return alpha_from_roughness(r); }), py::arg("roughness"),
+        "α = roughness² (clamped to 0.001).");
+  m.def("alpha_g_remap", py::vectorize([](float r) { return alpha_g_remap(r); }), py::arg("roughness"),
+        "Seed eq. (7): the 2012 G remap αg = (0.5 + roughness/2)².");
+  m.def("clearcoat_alpha", py::vectorize([](float g) { return clearcoat_alpha(g); }), py::arg("clearcoat_gloss"),
+        "GTR1's α for the clearcoat: mix(0.1, 0.001, clearcoatGloss).");
+  m.def("f0_from_ior", py::vectorize([](float eta) { return f0_from_ior(eta); }), py::arg("ior"));
+  m.def("ior_from_f0", py::vectorize([](float f0) { return ior_from_f0(f0); }), py::arg("f0"));
+  m.def("f0_from_specular", py::vectorize([](float s) { return f0_from_specular(s); }), py::arg("specular"));
+  m.def("specular_from_ior", py::vectorize([](float eta) { return specular_from_ior(eta); }), py::arg("ior"));
+  m.def("_defaults", [] {
+    py::dict d;
+    const DisneyMaterial defaults;
+    for (MaterialParam p : all_params()) d[py::str(std::string(param_name(p)))] = get_param(defaults, p);
+    return d;
+  });
+  m.def("albedo_row_seed", &albedo_row_seed, py::arg("seed"), py::arg("row"));
+}
