@@ -8,6 +8,10 @@ function(facet_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # Tests that use ../shared/data find it from the source tree, and skip where it is absent.
   target_compile_definitions(${name} PRIVATE FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Tests whose statistics need the release build's speed run a reduced form under the sanitizers.
+  if(FACET_SANITIZE)
+    target_compile_definitions(${name} PRIVATE FACET_SANITIZED_TESTS=1)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

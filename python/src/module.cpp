@@ -198,16 +198,23 @@ Bsdfs bsdfs_of(const py::handle& m, const BrdfOptions& options) {
 
 // ---- batches -----------------------------------------------------------------------------------
 
-// fn(i) for every row, GIL released, in chunks over oneTBB, on `threads` threads (0: all).
+// fn(begin, end) over chunks of the rows, GIL released, over oneTBB on `threads` threads (0: all).
 template <typename Fn>
-void for_rows(py::ssize_t n, int threads, const Fn& fn) {
+void for_ranges(py::ssize_t n, int threads, const Fn& fn) {
   if (threads < 0) throw py::value_error(fmt::format("threads = {} must be >= 0 (0: all cores)", threads));
   py::gil_scoped_release release;
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<py::ssize_t>(0, n, 1024), [&](const tbb::blocked_range<py::ssize_t>& r) {
-      for (py::ssize_t i = r.begin(); i != r.end(); ++i) fn(i);
-    });
+    tbb::parallel_for(tbb::blocked_range<py::ssize_t>(0, n, 1024),
+                      [&](const tbb::blocked_range<py::ssize_t>& r) { fn(r.begin(), r.end()); });
+  });
+}
+
+// fn(i) for every row, as for_ranges.
+template <typename Fn>
+void for_rows(py::ssize_t n, int threads, const Fn& fn) {
+  for_ranges(n, threads, [&](py::ssize_t begin, py::ssize_t end) {
+    for (py::ssize_t i = begin; i != end; ++i) fn(i);
   });
 }
 
@@ -220,6 +227,40 @@ struct FirstBad {
   }
   bool any() const { return row.load() != std::numeric_limits<py::ssize_t>::max(); }
 };
+
+// The rows of a batch with one or two directions per row: each chunk of kChunk rows first
+// checks and renormalises its directions (contract_direction) into small arrays, then calls
+// fn(brdf, i, a, b) on the valid rows with the concrete BRDF (AnyBrdf::visit: once per chunk when
+// one BRDF serves every row). The two passes keep the renormalisation off each evaluation's
+// critical path (docs/python.md, "Speed").
+template <typename Fn>
+void for_directions(const Bsdfs& bsdfs, const Rows& first, const Rows* second, py::ssize_t n, int threads, FirstBad& bad,
+                    const Fn& fn) {
+  constexpr py::ssize_t kChunk = 256;
+  for_ranges(n, threads, [&](py::ssize_t begin, py::ssize_t end) {
+    Vec3 a[kChunk], b[kChunk];
+    bool ok[kChunk];
+    for (py::ssize_t s = begin; s < end; s += kChunk) {
+      const py::ssize_t e = std::min(end, s + kChunk);
+      for (py::ssize_t i = s; i < e; ++i) {
+        const auto x = contract_direction(first.vec3(i));
+        const auto y = second ? contract_direction(second->vec3(i)) : std::optional<Vec3>(Vec3{});
+        ok[i - s] = x && y;
+        a[i - s] = x.value_or(Vec3{}), b[i - s] = y.value_or(Vec3{});
+        if (!ok[i - s]) bad.note(i);
+      }
+      if (bsdfs.rows.size() == 1) {
+        bsdfs.rows[0]->visit([&](const auto& brdf) {
+          for (py::ssize_t i = s; i < e; ++i)
+            if (ok[i - s]) fn(brdf, i, a[i - s], b[i - s]);
+        });
+      } else {
+        for (py::ssize_t i = s; i < e; ++i)
+          if (ok[i - s]) bsdfs.at(i).visit([&](const auto& brdf) { fn(brdf, i, a[i - s], b[i - s]); });
+      }
+    }
+  });
+}
 
 Vec3 direction_or_throw(const Rows& r, py::ssize_t i) {
   const Vec3 w = r.vec3(i);
@@ -257,10 +298,8 @@ py::array_t<float> eval(const py::object& material, const py::object& wo_in, con
   auto out = new_array(n, 3);
   float* o = out.mutable_data();
   FirstBad bad;
-  for_rows(n, threads, [&](py::ssize_t i) {
-    const auto a = contract_direction(wo.vec3(i)), c = contract_direction(wi.vec3(i));
-    if (!a || !c) return bad.note(i);
-    const Rgb f = b.at(i).eval(*a, *c);
+  for_directions(b, wo, &wi, n, threads, bad, [o](const auto& brdf, py::ssize_t i, Vec3 a, Vec3 c) {
+    const Rgb f = brdf.eval(a, c);
     o[3 * i] = f.r, o[3 * i + 1] = f.g, o[3 * i + 2] = f.b;
   });
   raise_first_bad(bad, {&wo, &wi});
@@ -275,11 +314,8 @@ py::array_t<float> pdf(const py::object& material, const py::object& wo_in, cons
   auto out = new_array(n, 1);
   float* o = out.mutable_data();
   FirstBad bad;
-  for_rows(n, threads, [&](py::ssize_t i) {
-    const auto a = contract_direction(wo.vec3(i)), c = contract_direction(wi.vec3(i));
-    if (!a || !c) return bad.note(i);
-    o[i] = b.at(i).pdf(*a, *c);
-  });
+  for_directions(b, wo, &wi, n, threads, bad,
+                 [o](const auto& brdf, py::ssize_t i, Vec3 a, Vec3 c) { o[i] = brdf.pdf(a, c); });
   raise_first_bad(bad, {&wo, &wi});
   return out;
 }

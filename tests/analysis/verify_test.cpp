@@ -104,12 +104,21 @@ namespace {
 
 // Issue target, as stated: every material of the default sweep, with white baseColor, has albedo
 // in [0.99, 1.001] (± 3 standard errors) at every (θo, φo), and the whole default verify passes.
+// Under ASan + UBSan (FACET_SANITIZED_TESTS) the sweep runs every fixed material and check — the
+// code paths, which is what the sanitizers examine — with 20 random materials and a fifth of the
+// samples: ten times faster there; the statistics are the release build's job.
 TEST(Verify, PrincipledDefaultSweepMeetsTheStrictEnergyTarget) {
   VerifyConfig c;
   c.options.model = Model::principled;
   c.furnace_samples = 0;
+#ifdef FACET_SANITIZED_TESTS
+  c.random_materials = 20, c.samples = 20000, c.pairs = 2000;
+  const size_t expected_rows = 272u - 200u + 20u;
+#else
+  const size_t expected_rows = 272u;
+#endif
   const VerifyReport r = run_verify(c);
-  EXPECT_EQ(r.rows.size(), 272u);
+  EXPECT_EQ(r.rows.size(), expected_rows);
   EXPECT_EQ(r.gains, 0);
   EXPECT_EQ(r.losses, 0);
   EXPECT_TRUE(r.passed);

@@ -195,12 +195,6 @@ class Reader {
 
 }  // namespace
 
-std::optional<Vec3> contract_direction(Vec3 w) {
-  const float len = length(w);
-  if (!(std::abs(len - 1.0f) <= 1e-3f)) return std::nullopt;
-  return w / len;
-}
-
 BrdfSample contract_sample(const AnyBrdf& brdf, Vec3 wo, Vec3 u) {
   BrdfSample s = brdf.sample(wo, {u.x, u.y}, u.z);
   if (!s.valid()) s = BrdfSample{{0, 0, 0}, {}, 0, {}, Lobe::none};

@@ -40,8 +40,17 @@ struct AlbedoBatch {
 };
 
 // A direction of the contract: accepted when its length is within 1e-3 of 1 (NaN never is), and
-// then renormalised.
-std::optional<Vec3> contract_direction(Vec3 w);
+// then renormalised. Inline: it runs for every direction of every row.
+inline std::optional<Vec3> contract_direction(Vec3 w) {
+  // |w| within 1e-3 of 1 is |w|² = 1 + d with |d| ≤ 2.001e-3; then w/|w| = w·(1 + d)^(−1/2), by
+  // its Taylor polynomial 1 − d/2 + 3d²/8, whose error (≤ 5|d|³/16 = 2.5e-9) is below a float's
+  // rounding: no square root and no division, which matter here because this runs for every
+  // direction of every row of a batch (the Python module's included). An exactly unit w
+  // (|w|² = 1 in float) is returned unchanged.
+  const float d = dot(w, w) - 1.0f;
+  if (!(std::abs(d) <= 2.001e-3f)) return std::nullopt;
+  return w * (1.0f + d * (-0.5f + 0.375f * d));
+}
 // sample(wo, (u.x, u.y), u.z), a failed sample as all zeros (wi, pdf, f and weight).
 BrdfSample contract_sample(const AnyBrdf& brdf, Vec3 wo, Vec3 u);
 uint64_t albedo_row_seed(uint64_t seed, int64_t row);

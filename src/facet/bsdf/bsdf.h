@@ -32,7 +32,10 @@ struct LambertBrdf {
 };
 
 class AnyBrdf {
-  // Every call goes through here: the one place that knows the kinds.
+ public:
+  // Every call goes through here: the one place that knows the kinds. f(b) is called with the
+  // concrete BRDF (each kind has eval / sample / pdf / eval_pdf); a batch over many rows of one
+  // BRDF visits once and loops inside, so that the kind is chosen once, not per row.
   template <typename F>
   decltype(auto) visit(F&& f) const {
     return std::visit(
@@ -47,7 +50,6 @@ class AnyBrdf {
         kind_);
   }
 
- public:
   AnyBrdf() : kind_(LambertBrdf{}) {}
   // By pointer: refers to a BRDF kept alive by its owner (a scene material, a loaded file).
   explicit AnyBrdf(const DisneyBrdf* shared) : kind_(shared) {}
