@@ -29,6 +29,7 @@ if(FACET_BUILD_TESTS)
   set(FACET_PYTEST ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider)
   add_test(NAME python.module COMMAND ${FACET_PYTEST} ${PROJECT_SOURCE_DIR}/tests/python/test_facet.py)
   add_test(NAME python.notebook COMMAND ${FACET_PYTEST} ${PROJECT_SOURCE_DIR}/tests/python/test_notebook.py)
-  set_tests_properties(python.module python.notebook PROPERTIES
-                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FACET_CLI=$<TARGET_FILE:facet_cli>")
+  add_test(NAME python.pip_wheel COMMAND ${FACET_PYTEST} ${PROJECT_SOURCE_DIR}/tests/python/test_pip.py)
+  set_tests_properties(python.module python.notebook python.pip_wheel PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FACET_CLI=$<TARGET_FILE:facet_cli>;FACET_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endif()
