@@ -16,7 +16,7 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
   struct Args {
     std::string model = "principled", measured;
     bool g_remap = false, all = false, trilinear = false;
-    int64_t samples = 100000, pairs = 10000;
+    int64_t samples = 100000, pairs = 10000, furnace_samples = VerifyConfig{}.furnace_samples;
     uint64_t seed = 1;
     int random = 200, threads = 0;
   };
@@ -33,6 +33,8 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       ->capture_default_str()->check(CLI::Range(0, 100000));
   sub->add_option("-j,--threads", a->threads, "worker threads (0: all cores)")->capture_default_str()
       ->check(CLI::Range(0, 1024));
+  sub->add_option("--furnace-samples", a->furnace_samples, "samples per white-furnace estimate (0: no furnace table)")
+      ->capture_default_str()->check(CLI::Range(int64_t(0), int64_t(1) << 40));
   sub->add_flag("--all", a->all, "print a row for every random material, not only the worst");
   sub->add_option("--measured", a->measured, "check this MERL .binary file instead of the model sweep");
   sub->add_flag("--trilinear", a->trilinear, "with --measured: trilinear interpolation");
@@ -51,6 +53,7 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
     cfg.pairs = a->pairs;
     cfg.seed = a->seed;
     cfg.random_materials = a->random;
+    cfg.furnace_samples = a->furnace_samples;
     cfg.threads = a->threads;
     std::optional<MerlBrdf> measured;
     if (!a->measured.empty()) {

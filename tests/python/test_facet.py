@@ -341,8 +341,15 @@ def test_verify_returns_its_table():
     row = r["materials"][names.index("metallic=1")]
     assert row["material"].metallic == 1 and row["negative"] == 0 and row["reciprocity"] < 1e-5
     assert len(r["furnace"]) > 10 and len(r["furnace"][0]["albedo"]) == len(r["furnace"][0]["cos_theta_o"])
-    out = run_cli(["verify", "--model", "disney2012", "--samples", "2000", "--pairs", "200", "--random", "2"])
+    out = run_cli(["verify", "--model", "disney2012", "--samples", "2000", "--pairs", "200", "--random", "2", "--all",
+                   "--furnace-samples", "2000"])
     assert f"{len(names)} materials" in out.splitlines()[0]
+    # The CLI's table holds the same numbers: each row's largest albedo, to its 4 printed decimals.
+    import re
+    cli = {m.group(1): float(m.group(2)) for m in re.finditer(r"^(\S.*?)\s+\d+\s+[\d.e+-]+\s+([\d.]+)±", out, re.M)}
+    assert len(cli) == len(names)
+    for row in r["materials"]:
+        assert cli[row["name"]] == pytest.approx(row["albedo_max"], abs=5.1e-5), row["name"]
 
 
 def test_fit_round_trip(tmp_path):
