@@ -81,6 +81,7 @@ add_custom_command(
 add_library(facet
   ${FACET_ENERGY_TABLES}
   src/facet/file.cpp
+  src/facet/progress.cpp
   src/facet/sampling/warp.cpp
   src/facet/bsdf/material.cpp
   src/facet/bsdf/dielectric.cpp
@@ -136,6 +137,7 @@ add_executable(facet_cli
   apps/facet/cmd_plot.cpp
   apps/facet/cmd_render.cpp
   apps/facet/cmd_fit.cpp
+  apps/facet/options.cpp
 )
 set_target_properties(facet_cli PROPERTIES OUTPUT_NAME facet)
 target_link_libraries(facet_cli PRIVATE facet CLI11::CLI11)

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "options.h"
 #include "facet/analysis/brdf_batch.h"
 #include "facet/error.h"
 #include "facet/file.h"
@@ -85,16 +86,17 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
   for (const auto& k : kinds) {
     auto args = std::make_shared<BrdfArgs>();
     CLI::App* sub = brdf->add_subcommand(k.name, k.help);
-    sub->add_option("-i,--input", args->input, "CSV input file (default: standard input)");
-    sub->add_option("-o,--output", args->output, "CSV output file, written atomically (default: standard output)");
-    sub->add_option("-m,--model", args->model, "BRDF model: disney2012 or principled")
-        ->capture_default_str();
+    sub->add_option("-i,--in", args->input, "CSV input file (default: standard input)");
+    add_out_option(sub, args->output, "CSV output file, written atomically (default: standard output)");
+    add_hidden_alias(sub, "--input", args->input);
+    add_hidden_alias(sub, "--output", args->output);
+    add_model_option(sub, args->model, "BRDF model: disney2012 or principled")->capture_default_str();
     sub->add_flag("--g-remap", args->g_remap, "use the 2012 notes' specular G remap alpha_g = (0.5 + roughness/2)^2");
     sub->add_option("--measured", args->measured, "query this MERL .binary file instead of the Disney model (no material columns)");
     sub->add_flag("--trilinear", args->trilinear, "with --measured: trilinear interpolation instead of the nearest bin");
     if (k.query == BrdfQuery::albedo) {
       sub->add_option("-n,--samples", args->albedo.samples, "samples per row")->capture_default_str()->check(CLI::Range(int64_t(1), int64_t(1) << 40));
-      sub->add_option("--seed", args->albedo.seed, "row r uses the stream albedo_row_seed(seed, r)")->capture_default_str();
+      add_seed_option(sub, args->albedo.seed, "row r uses the stream albedo_row_seed(seed, r)");
     }
     sub->footer(fmt::format(
         "Columns: {} (required, local frame: normal = +z, tangent = +x), plus any material column:\n"
@@ -120,17 +122,14 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
   auto t = std::make_shared<TabArgs>();
   CLI::App* tab = brdf->add_subcommand("tabulate", "Write an analytic material as a MERL .binary file (90 x 90 x 180 bins, bin centres)");
   tab->add_option("material", t->material, "inline material (roughness=0.3,metallic=1,baseColor=0.9/0.6/0.2) or a .json file");
-  tab->add_option("-m,--model", t->model, "disney2012 or principled (a material's own model key wins)")->capture_default_str();
+  add_model_option(tab, t->model, "disney2012 or principled (a material's own model key wins)")->capture_default_str();
   tab->add_flag("--g-remap", t->g_remap, "the 2012 notes' specular G remap");
   tab->add_option("-o,--out", t->out, "output .binary file (written atomically)")->required();
   tab->footer("Example:\n  facet brdf tabulate roughness=0.3,metallic=1,baseColor=0.95/0.64/0.54 --out copper.binary");
   commands.push_back({tab, [t] {
-    MaterialSpec spec = parse_material_argument(t->material);
-    if (t->material.find("model=") == std::string::npos && t->material.find(".json") == std::string::npos) {
-      const auto model = parse_model(t->model);
-      if (!model) throw InputError(fmt::format("--model: unknown model '{}' (disney2012 or principled)", t->model));
-      spec.options.model = *model;
-    }
+    const auto model = parse_model(t->model);
+    if (!model) throw InputError(fmt::format("--model: unknown model '{}' (disney2012 or principled)", t->model));
+    MaterialSpec spec = parse_material_argument(t->material, {*model, false});
     if (t->g_remap) spec.options.g_remap = true;
     const DisneyBrdf analytic(spec.material, spec.options);
     MerlBrdf::tabulate([&](Vec3 wo, Vec3 wi) { return analytic.eval(wo, wi); }).save(t->out);

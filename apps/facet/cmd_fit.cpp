@@ -9,30 +9,34 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "options.h"
 #include "facet/analysis/fit.h"
 #include "facet/error.h"
 #include "facet/file.h"
+#include "facet/progress.h"
 #include "facet/render/compare.h"
 
 namespace facet::cli {
 
 void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
   struct Args {
-    std::string file, model = "principled", out, compare, name;
+    std::string file, measured, model = "principled", out, compare, name;
     std::vector<std::string> fix;
     int bins = 1500, starts = FitOptions{}.starts, threads = 0;
     uint64_t seed = 1;
-    bool trilinear = false;
+    bool trilinear = false, quiet = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* sub = root.add_subcommand("fit", "Fit the Disney parameters to a measured MERL BRDF (Ceres Solver)");
-  sub->add_option("file", a->file, "MERL .binary file")->required();
-  sub->add_option("-m,--model", a->model, "model to fit: principled or disney2012")->capture_default_str();
+  sub->add_option("file", a->file, "MERL .binary file (or --measured FILE)");
+  sub->add_option("--measured", a->measured, "MERL .binary file, as for brdf, verify and plot");
+  add_model_option(sub, a->model, "model to fit: principled or disney2012")->capture_default_str();
   sub->add_option("--fix", a->fix, "hold a parameter: name=value (repeatable), e.g. --fix metallic=0 --fix subsurface=0");
   sub->add_option("--bins", a->bins, "measured bins in the error (more: slower, steadier)")->capture_default_str()->check(CLI::Range(50, 200000));
   sub->add_option("--starts", a->starts, "starting points surveyed (more: slower, surer of the global minimum)")->capture_default_str()->check(CLI::Range(1, 1000));
-  sub->add_option("-j,--threads", a->threads, "threads (0: all cores); the result does not depend on it")->capture_default_str()->check(CLI::Range(0, 1024));
-  sub->add_option("-s,--seed", a->seed, "which bins and which random starts")->capture_default_str();
+  add_threads_option(sub, a->threads);
+  add_seed_option(sub, a->seed, "which bins and which random starts");
+  add_quiet_flag(sub, a->quiet);
   sub->add_flag("--trilinear", a->trilinear, "read the measured data with trilinear interpolation");
   sub->add_option("-o,--out", a->out, "also write the fitted material to this .json file (atomically)");
   sub->add_option("--name", a->name, "the fitted material's name (default: the file's stem)");
@@ -42,6 +46,9 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
               "refined on all of them (docs/measured.md).\n"
               "Example:\n  facet brdf tabulate roughness=0.3,metallic=1 --out copper.binary && facet fit copper.binary --compare fit.png");
   commands.push_back({sub, [a] {
+    if (a->file.empty() == a->measured.empty())
+      throw InputError("fit: give the MERL file once, as FILE or --measured FILE");
+    if (a->file.empty()) a->file = a->measured;
     auto measured = std::make_shared<MerlBrdf>(MerlBrdf::load(a->file));
     if (a->trilinear) measured->set_lookup(MerlLookup::trilinear), measured->build_sampler();
     FitOptions opt;
@@ -67,7 +74,14 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
       if (!(v >= 0 && v <= 1)) throw InputError(fmt::format("--fix: '{}': the value must be in [0, 1]", f));
       opt.fixed.push_back({*p, v});
     }
+    std::atomic<int64_t> done{0};
+    std::unique_ptr<ProgressMeter> meter;
+    if (!a->quiet) {
+      opt.progress = &done;
+      meter = std::make_unique<ProgressMeter>(stderr, done, fit_work(opt), "facet fit");
+    }
     const FitResult r = fit_measured(*measured, opt);
+    if (meter) meter->stop();
     MaterialSpec spec;
     spec.material = r.material;
     spec.options = opt.options;

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "options.h"
 #include "facet/error.h"
 #include "facet/plot/views.h"
 
@@ -15,34 +16,41 @@ namespace {
 
 struct PlotArgs {
   std::vector<std::string> materials;
-  std::string out, csv, measured;
+  std::string out, csv, measured, model = "principled";
   int width = 0, height = 0;
 };
 
-void add_common(CLI::App* sub, PlotArgs& a, const std::string& view, int w, int h) {
+// `materials`: whether the view draws materials (all but terms, which takes its parameters as
+// options): their positional arguments, --measured and --model.
+void add_common(CLI::App* sub, PlotArgs& a, const std::string& view, int w, int h, bool materials = true) {
   a.width = w, a.height = h;
   a.out = view + ".png";
-  sub->add_option("materials", a.materials,
-                  "materials: FILE.json or key=value,... (e.g. roughness=0.3,metallic=1,baseColor=0.9/0.6/0.2,"
-                  "model=disney2012,name=gold); default: the Disney defaults");
+  if (materials)
+    sub->add_option("materials", a.materials,
+                    "materials: FILE.json or key=value,... (e.g. roughness=0.3,metallic=1,baseColor=0.9/0.6/0.2,"
+                    "model=disney2012,name=gold); default: the Disney defaults");
   sub->add_option("-o,--out", a.out, "output image: .png, .svg or .pdf")->capture_default_str();
   sub->add_option("--width", a.width, "image width in pixels")->capture_default_str()->check(CLI::Range(16, 16384));
   sub->add_option("--height", a.height, "image height in pixels")->capture_default_str()->check(CLI::Range(16, 16384));
   sub->add_option("--csv", a.csv, "also write the numbers behind the plot as CSV");
+  if (!materials) return;
   sub->add_option("--measured", a.measured, "a measured BRDF file (MERL .binary), drawn beside the materials");
+  add_model_option(sub, a.model, "the model of every material that names none: principled or disney2012")->capture_default_str();
 }
 
 // The analytic materials, then the measured file (drawn beside them), or the Disney defaults.
 std::vector<MaterialSpec> materials_of(const PlotArgs& a) {
+  const auto model = parse_model(a.model);
+  if (!model) throw InputError(fmt::format("--model: unknown model '{}' (disney2012 or principled)", a.model));
   std::vector<MaterialSpec> out;
-  for (const std::string& m : a.materials) out.push_back(parse_material_argument(m));
+  for (const std::string& m : a.materials) out.push_back(parse_material_argument(m, {*model, false}));
   if (!a.measured.empty()) {
     MaterialSpec measured;
     measured.name = std::filesystem::path(a.measured).filename().string();
     measured.measured = std::make_shared<const MerlBrdf>(MerlBrdf::load(a.measured));
     out.push_back(std::move(measured));
   }
-  if (out.empty()) out.push_back({"defaults", DisneyMaterial{}, BrdfOptions{}, nullptr});
+  if (out.empty()) out.push_back({"defaults", DisneyMaterial{}, BrdfOptions{*model, false}, nullptr});
   return out;
 }
 
@@ -133,7 +141,7 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
     s->add_flag("--white", o->white, "set every baseColor to white (the white furnace)");
     s->add_option("--channels", *ch, "lum or rgb")->capture_default_str();
     s->add_option("--samples", o->samples, "importance samples per angle")->capture_default_str()->check(CLI::Range(100, 100000000));
-    s->add_option("--seed", o->seed, "random seed")->capture_default_str();
+    add_seed_option(s, o->seed);
     commands.push_back({s, [a, o, ch] {
       o->channels = channels_of(*ch);
       plot::plot_albedo(materials_of(*a), *o, output_of(*a));
@@ -144,14 +152,12 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
     auto a = std::make_shared<PlotArgs>();
     auto o = std::make_shared<plot::TermsOptions>();
     CLI::App* s = plot->add_subcommand("terms", "the seed's terms D, F, G and Fd against angle (the teaching view)");
-    add_common(s, *a, "terms", 1000, 760);
+    add_common(s, *a, "terms", 1000, 760, false);
     s->add_option("--roughness", o->roughness, "perceptual roughness")->capture_default_str()->check(CLI::Range(0.0, 1.0));
     s->add_option("--f0", o->f0, "normal-incidence reflectance F0")->capture_default_str()->check(CLI::Range(0.0, 1.0));
     s->add_option("--theta-v", o->theta_v, "view angle of the G and Fd panels (degrees)")->capture_default_str()->check(CLI::Range(0.0, 89.0));
     s->add_option("--clearcoat-gloss", o->clearcoat_gloss, "clearcoat gloss of the gamma = 1 curve")->capture_default_str()->check(CLI::Range(0.0, 1.0));
     commands.push_back({s, [a, o] {
-      if (!a->materials.empty() || !a->measured.empty())
-        throw InputError("plot terms takes --roughness and --f0, not materials");
       plot::plot_terms(*o, output_of(*a));
       return 0;
     }});

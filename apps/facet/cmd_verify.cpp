@@ -7,15 +7,17 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "options.h"
 #include "facet/analysis/verify.h"
 #include "facet/error.h"
+#include "facet/progress.h"
 
 namespace facet::cli {
 
 void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
   struct Args {
     std::string model = "principled", measured;
-    bool g_remap = false, all = false, trilinear = false;
+    bool g_remap = false, all = false, trilinear = false, quiet = false;
     int64_t samples = 100000, pairs = 10000, furnace_samples = VerifyConfig{}.furnace_samples;
     uint64_t seed = 1;
     int random = 200, threads = 0;
@@ -35,6 +37,7 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       ->check(CLI::Range(0, 1024));
   sub->add_option("--furnace-samples", a->furnace_samples, "samples per white-furnace estimate (0: no furnace table)")
       ->capture_default_str()->check(CLI::Range(int64_t(0), int64_t(1) << 40));
+  add_quiet_flag(sub, a->quiet);
   sub->add_flag("--all", a->all, "print a row for every random material, not only the worst");
   sub->add_option("--measured", a->measured, "check this MERL .binary file instead of the model sweep");
   sub->add_flag("--trilinear", a->trilinear, "with --measured: trilinear interpolation");
@@ -61,7 +64,14 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       if (a->trilinear) measured->set_lookup(MerlLookup::trilinear), measured->build_sampler();
       cfg.furnace_samples = 0;
     }
+    std::atomic<int64_t> done{0};
+    std::unique_ptr<ProgressMeter> meter;
+    if (!a->quiet && !measured) {
+      cfg.progress = &done;
+      meter = std::make_unique<ProgressMeter>(stderr, done, verify_work(cfg), "facet verify");
+    }
     const VerifyReport report = measured ? run_verify_measured(*measured, a->measured, cfg) : run_verify(cfg);
+    if (meter) meter->stop();
     print_verify_report(report, std::cout, a->all);
     return report.passed ? 0 : 1;
   }});

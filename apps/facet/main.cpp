@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "options.h"
 #include "facet/error.h"
 
 int main(int argc, char** argv) {
@@ -17,7 +18,7 @@ int main(int argc, char** argv) {
       "  facet render\n"
       "  facet verify --model principled\n"
       "  facet plot polar roughness=0.3\n"
-      "  facet brdf eval --model disney2012 --input queries.csv --output f.csv\n"
+      "  facet brdf eval --model disney2012 --in queries.csv --out f.csv\n"
       "  printf 'roughness,wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\\n0.3,0,0,1,0.6,0,0.8\\n' | facet brdf eval\n"
       "Run 'facet COMMAND --help' for a command's options.");
 
@@ -37,7 +38,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // One line in facet's format, with a suggestion for a near-miss option.
+    fmt::print(stderr, "facet: error: {}\n", facet::cli::one_line_parse_error(e, app));
     return 2;
   }
 

@@ -687,7 +687,7 @@ chi2_min_p, norm_error); furnace, one dict per row (name, phi_deg, cos_theta_o, 
 passed).
 )doc");
   m.def("fit", &fit, py::arg("measured"), kw(), py::arg("model") = "principled", py::arg("fix") = py::none(),
-        py::arg("bins") = 6000, py::arg("starts") = 24, py::arg("max_iterations") = 100, py::arg("seed") = 1,
+        py::arg("bins") = 1500, py::arg("starts") = 24, py::arg("max_iterations") = 100, py::arg("seed") = 1,
         py::arg("threads") = 0, R"doc(
 `facet fit`: the Disney parameters that best reproduce a Measured (Ceres, docs/measured.md).
 fix: {"parameter": value} held fixed. Returns (Material, rms_log_error).

@@ -30,8 +30,11 @@ check("unknown option exits 2", run("verify", "--bogus").returncode == 2)
 
 # Files in and out.
 out = os.path.join(tmp, "out.csv")
-r = run("brdf", "eval", "--input", good, "--output", out, "--model", "disney2012")
-check("eval with files", r.returncode == 0 and os.path.exists(out), r.stderr)
+r = run("brdf", "eval", "--in", good, "--out", out, "--model", "disney2012")
+check("eval with files (--in, --out: the vocabulary of every subcommand)", r.returncode == 0 and os.path.exists(out), r.stderr)
+# The old spellings --input/--output stay as hidden aliases (used below), out of --help.
+h = run("brdf", "eval", "--help").stdout
+check("brdf eval --help shows --in and --out, not the aliases", "--in" in h and "--out" in h and "--input" not in h and "--output" not in h, h)
 rows = open(out).read().strip().split("\n")
 check("eval output has a header and one row per input", rows[0] == "f_r,f_g,f_b" and len(rows) == 3, str(rows))
 r2 = run("brdf", "eval", "--model", "disney2012", stdin=open(good).read())
@@ -116,8 +119,8 @@ for args, what in [(["plot", "polar", "--out", os.path.join(tmp, "x.jpg")], "unk
                    (["plot", "polar", "roughnes=0.3"], "unknown key"),
                    (["plot", "slice", os.path.join(tmp, "missing.json")], "no such material file"),
                    (["plot", "albedo", "--measured", os.path.join(tmp, "x.binary")], "x.binary"),
-                   (["plot", "terms", "--measured", os.path.join(tmp, "x.binary")], "not materials"),
-                   (["plot", "terms", "roughness=0.3"], "not materials"),
+                   (["plot", "terms", "--measured", os.path.join(tmp, "x.binary")], "--measured (see facet plot terms --help)"),
+                   (["plot", "terms", "roughness=0.3"], "not expected: roughness=0.3"),
                    (["plot", "sphere", "--out", os.path.join(tmp, "no", "dir.png")], "cannot")]:
     r = run(*args)
     check("plot error: %s" % what, r.returncode == 2 and one_line_error(r) and what in r.stderr, r.stderr)
@@ -161,6 +164,42 @@ check("verify disney2012 (reduced) passes and reports the gain",
 r = run("verify", "--samples", "10")
 check("verify --samples 10 is refused", r.returncode == 2, r.stderr)
 check("verify --seed abc is refused", run("verify", "--seed", "abc").returncode == 2)
+# Progress on long work: not a terminal here, so a plain line at each tenth; nothing with --quiet.
+r = run("verify", "--model", "disney2012", "--samples", "1000", "--random", "0", "--pairs", "100", "--furnace-samples", "20000")
+check("verify prints its progress on stderr", r.returncode == 0 and "facet verify: " in r.stderr and "ETA" in r.stderr, r.stderr)
+r = run("verify", "--model", "disney2012", "--samples", "1000", "--random", "0", "--pairs", "100", "--furnace-samples", "0", "-q")
+check("verify -q prints no progress", r.returncode == 0 and "ETA" not in r.stderr, r.stderr)
+
+# One vocabulary: parser errors are one line in facet's format, with a suggestion for a near miss.
+for args, hint in [(["render", "--outfile", "x.png"], "did you mean --out for --outfile?"),
+                   (["render", "--nthreads", "2"], "did you mean --threads for --nthreads?"),
+                   (["verify", "--sample", "5000"], "did you mean --samples for --sample?"),
+                   (["plot", "polar", "--thetai", "30"], "did you mean --theta-i for --thetai?"),
+                   (["fit", "x.binary", "--start", "3"], "did you mean --starts for --start?")]:
+    r = run(*args)
+    check("parse error for %s: one line with a suggestion" % args[1], r.returncode == 2 and one_line_error(r)
+          and r.stderr.startswith("facet: error: facet ") and hint in r.stderr, r.stderr)
+r = run("verify", "--zzzz")
+check("no suggestion when nothing is close", r.returncode == 2 and one_line_error(r) and "did you mean" not in r.stderr, r.stderr)
+for sub in (["brdf", "albedo"], ["plot", "albedo"], ["verify"], ["fit"], ["render"]):
+    h = run(*sub, "--help").stdout
+    check(" ".join(sub) + " spells the seed -s/--seed", "-s,--seed" in h, h)
+for sub in (["verify"], ["fit"], ["render"]):
+    h = run(*sub, "--help").stdout
+    check(" ".join(sub) + " spells threads -j/--threads and quiet -q/--quiet", "-j,--threads" in h and "-q,--quiet" in h, h)
+for sub in (["plot", "polar"], ["plot", "sphere"], ["verify"], ["fit"], ["render"], ["brdf", "eval"]):
+    check(" ".join(sub) + " takes -m/--model", "-m,--model" in run(*sub, "--help").stdout)
+# plot --model applies to materials that name no model; a material's own model key wins.
+c1, c2 = os.path.join(tmp, "m1.csv"), os.path.join(tmp, "m2.csv")
+run("plot", "polar", "roughness=1", "--model", "disney2012", "--out", os.path.join(tmp, "m.png"), "--csv", c1)
+run("plot", "polar", "roughness=1,model=disney2012", "--out", os.path.join(tmp, "m.png"), "--csv", c2)
+import csv
+numbers = lambda path: [row[1:] for row in csv.reader(open(path))][1:]  # past the header and the label
+check("plot --model disney2012 equals model=disney2012 in the material", numbers(c1) == numbers(c2))
+run("plot", "polar", "roughness=1", "--out", os.path.join(tmp, "m.png"), "--csv", c2)
+check("plot without --model is principled", numbers(c1) != numbers(c2))
+for f in ("m1.csv", "m2.csv", "m.png"):
+    os.remove(os.path.join(tmp, f))
 
 print("cli: %d checks failed" % len(failures) if failures else "cli: all checks passed")
 sys.exit(1 if failures else 0)

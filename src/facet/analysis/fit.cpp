@@ -132,6 +132,10 @@ double solve(Params& p, const std::vector<Bin>& bins, const BrdfOptions& options
 
 }  // namespace
 
+int64_t fit_work(const FitOptions& opt) {
+  return int64_t(std::max(1, opt.starts)) + 4 * int64_t(std::min(std::max(1, opt.starts), std::max(1, opt.refine)));
+}
+
 FitResult fit_measured(const MerlBrdf& measured, const FitOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Bin> bins = choose_bins(measured, opt.bins, opt.seed);
@@ -183,6 +187,7 @@ FitResult fit_measured(const MerlBrdf& measured, const FitOptions& opt) {
   std::vector<std::pair<double, size_t>> ranked(starts.size());
   parallel_indices(starts.size(), opt.threads, [&](size_t k) {
     ranked[k] = {solve(starts[k], survey_bins, opt.options, mapping, opt.survey_iterations, nullptr), k};
+    if (opt.progress) ++*opt.progress;
   });
   std::sort(ranked.begin(), ranked.end());
 
@@ -199,6 +204,7 @@ FitResult fit_measured(const MerlBrdf& measured, const FitOptions& opt) {
     refined[j] = starts[ranked[j].second];
     solve(refined[j], bins, opt.options, mapping, opt.max_iterations, &iterations[j]);
     costs[j] = solve(refined[j], bins, opt.options, bounded, opt.max_iterations, &iterations[j]);
+    if (opt.progress) *opt.progress += 4;
   });
   for (size_t j = 0; j < n_refine; ++j) {
     if (costs[j] < best_cost) {

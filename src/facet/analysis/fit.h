@@ -24,6 +24,8 @@
 //   fit_measured(m, opts)   FitResult: the material, the residual, cost, time, starts tried
 #pragma once
 
+#include <atomic>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,7 +46,13 @@ struct FitOptions {
   int refine = 3;                                      // the best surveyed starts refined
   uint64_t seed = 1;                                   // which bins, which random starts
   int threads = 0;                                     // 0: all hardware threads
+  std::atomic<int64_t>* progress = nullptr;            // advanced per start surveyed and per
+                                                       // start refined: to fit_work(options)
 };
+
+// The work fit_measured does in `progress` units: the starts, then the refined ones counted 4
+// each (a refine and a polish to convergence on every bin cost about four surveys).
+int64_t fit_work(const FitOptions& options);
 
 struct FitResult {
   DisneyMaterial material;

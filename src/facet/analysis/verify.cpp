@@ -278,6 +278,14 @@ std::vector<NamedMaterial> verify_materials(int random_count, uint64_t seed, boo
   return out;
 }
 
+int64_t verify_work(const VerifyConfig& cfg) {
+  int64_t work = 0;
+  for (const NamedMaterial& m : verify_materials(cfg.random_materials, cfg.seed, cfg.options.model == Model::principled))
+    work += is_transmissive(m.material) ? 4 : 1;
+  if (cfg.furnace_samples > 0) work += int64_t(furnace_rows(cfg).size());
+  return work;
+}
+
 VerifyReport run_verify(const VerifyConfig& cfg) {
   VerifyReport report;
   report.config = cfg;
@@ -293,6 +301,7 @@ VerifyReport run_verify(const VerifyConfig& cfg) {
   // Materials are independent and seeded by index, so the result does not depend on threads.
   parallel_indices(materials.size(), cfg.threads, [&](size_t i) {
     report.rows[i] = verify_one(materials[i], cfg, mix_seed(cfg.seed, 1000 + i), report.chi2_tests);
+    if (cfg.progress) *cfg.progress += is_transmissive(materials[i].material) ? 4 : 1;
   });
 
   // The white furnace, one row per case, in parallel too.
@@ -321,6 +330,7 @@ VerifyReport run_verify(const VerifyConfig& cfg) {
             (e.mean.g < cfg.energy_floor - 3.0 * e.std_error.g || e.mean.g > 1.0 + cfg.energy_margin + 3.0 * e.std_error.g))
           row.passed = false;
       }
+      if (cfg.progress) ++*cfg.progress;
     });
   }
 

@@ -13,6 +13,7 @@
 //   print_verify_report      the table `facet verify` prints, with its tolerances stated
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
@@ -51,7 +52,13 @@ struct VerifyConfig {
   std::function<BrdfFunctions(const DisneyBrdf&)> functions;
   // The same for transmissive materials (principled only): functions_of by default.
   std::function<BrdfFunctions(const AnyBrdf&)> transmissive_functions;
+  // Advanced as the work is done, to verify_work(config) in all (a ProgressMeter reads it).
+  std::atomic<int64_t>* progress = nullptr;
 };
+
+// The work run_verify does, in the units it advances `progress` by: one per material view (a
+// transmissive material has four: two sides, two χ² halves) and one per furnace row.
+int64_t verify_work(const VerifyConfig& config);
 
 // The white furnace: white metals and dielectrics, isotropic at each roughness, anisotropic
 // (anisotropic 1) seen from φo = 0°, 45° and 90°, and layered (sheen and clearcoat), their albedo

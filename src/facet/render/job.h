@@ -7,8 +7,7 @@
 //                            input, before anything is written)
 //   run_render_job(job, c)   renders and writes; a cancelled render writes what it has, with the
 //                            true spp in the metadata; nothing is written if no pass completed
-//   ProgressMeter            prints progress with an ETA: a bar on a terminal, otherwise a plain
-//                            line at each tenth of the work (or every 10 s)
+//   (progress: facet/progress.h)
 #pragma once
 
 #include <atomic>
@@ -19,6 +18,7 @@
 #include <vector>
 
 #include "facet/image/image.h"
+#include "facet/progress.h"
 #include "facet/render/integrator.h"
 #include "facet/scene/load.h"
 
@@ -55,20 +55,5 @@ struct RenderJobResult {
 
 PreparedRender prepare(const RenderJob& job);
 RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p);
-
-class ProgressMeter {
- public:
-  // Starts a thread that reads `done` (of `total`) and prints to `out` until stop().
-  ProgressMeter(std::FILE* out, const std::atomic<int64_t>& done, int64_t total);
-  ~ProgressMeter();
-  void stop();
-
- private:
-  std::FILE* out_;
-  const std::atomic<int64_t>& done_;
-  int64_t total_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
 
 }  // namespace facet

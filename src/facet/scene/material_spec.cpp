@@ -67,9 +67,10 @@ void set_model(MaterialSpec& spec, const std::string& value, const std::string& 
 
 }  // namespace
 
-MaterialSpec parse_material_inline(std::string_view text) {
+MaterialSpec parse_material_inline(std::string_view text, const BrdfOptions& defaults) {
   const std::string where = fmt::format("material '{}'", text);
   MaterialSpec spec;
+  spec.options = defaults;
   size_t start = 0;
   while (start <= text.size()) {
     const size_t comma = std::min(text.find(',', start), text.size());
@@ -116,9 +117,10 @@ MaterialSpec parse_material_inline(std::string_view text) {
   return spec;
 }
 
-MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& where) {
+MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& where, const BrdfOptions& defaults) {
   if (!j.is_object()) throw InputError(fmt::format("{}: a material must be a JSON object", where));
   MaterialSpec spec;
+  spec.options = defaults;
   for (const auto& [key, value] : j.items()) {
     const std::string at = fmt::format("{}: \"{}\"", where, key);
     if (key == "name") {
@@ -153,7 +155,7 @@ MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& whe
   return spec;
 }
 
-MaterialSpec load_material_file(const std::string& path) {
+MaterialSpec load_material_file(const std::string& path, const BrdfOptions& defaults) {
   const std::string text = read_input_file(path, "material file", kMaxTextBytes);
   nlohmann::json j;
   try {
@@ -164,7 +166,7 @@ MaterialSpec load_material_file(const std::string& path) {
     const size_t at = msg.find("parse error");
     throw InputError(fmt::format("{}: {}", path, at == std::string::npos ? msg : msg.substr(at)));
   }
-  MaterialSpec spec = parse_material_json(j, path);
+  MaterialSpec spec = parse_material_json(j, path, defaults);
   if (spec.name.empty()) {
     const size_t slash = path.find_last_of('/');
     spec.name = path.substr(slash == std::string::npos ? 0 : slash + 1);
@@ -173,9 +175,9 @@ MaterialSpec load_material_file(const std::string& path) {
   return spec;
 }
 
-MaterialSpec parse_material_argument(const std::string& arg) {
-  if (arg.size() > 5 && arg.compare(arg.size() - 5, 5, ".json") == 0) return load_material_file(arg);
-  MaterialSpec spec = parse_material_inline(arg);
+MaterialSpec parse_material_argument(const std::string& arg, const BrdfOptions& defaults) {
+  if (arg.size() > 5 && arg.compare(arg.size() - 5, 5, ".json") == 0) return load_material_file(arg, defaults);
+  MaterialSpec spec = parse_material_inline(arg, defaults);
   if (spec.name.empty()) spec.name = arg.empty() ? "defaults" : arg;
   return spec;
 }

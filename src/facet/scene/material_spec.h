@@ -31,11 +31,12 @@ struct MaterialSpec {
 // The BRDF of a spec: the measured one it refers to, or its Disney BRDF (built here, owned).
 AnyBrdf brdf_of(const MaterialSpec& spec);
 
-MaterialSpec parse_material_inline(std::string_view text);
-MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& where);
-MaterialSpec load_material_file(const std::string& path);
+// `defaults`: the model options of a material that names none (the CLI's --model).
+MaterialSpec parse_material_inline(std::string_view text, const BrdfOptions& defaults = {});
+MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& where, const BrdfOptions& defaults = {});
+MaterialSpec load_material_file(const std::string& path, const BrdfOptions& defaults = {});
 // An argument that ends in ".json" is a file, anything else an inline list.
-MaterialSpec parse_material_argument(const std::string& arg);
+MaterialSpec parse_material_argument(const std::string& arg, const BrdfOptions& defaults = {});
 nlohmann::json material_to_json(const MaterialSpec& spec);
 
 }  // namespace facet

@@ -1,0 +1,84 @@
+// apps/facet/options.cpp — see options.h.
+#include "options.h"
+
+#include <algorithm>
+#include <sstream>
+#include <vector>
+
+namespace facet::cli {
+
+namespace {
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The known name closest to `word`, if close: within a third of its length in edits, or one a
+// prefix of the other (--outfile, --out).
+std::string closest(const std::string& word, const std::vector<std::string>& names) {
+  const auto bare = [](const std::string& s) { return s.substr(s.find_first_not_of('-') == std::string::npos ? 0 : s.find_first_not_of('-')); };
+  const std::string w = bare(word);
+  std::string best;
+  size_t best_d = std::string::npos;
+  for (const std::string& n : names) {
+    const std::string b = bare(n);
+    size_t d = edit_distance(w, b);
+    const bool prefix = std::min(w.size(), b.size()) >= 3 && (w.rfind(b, 0) == 0 || b.rfind(w, 0) == 0);
+    if (prefix) d = std::min(d, size_t(1));
+    if (d < best_d && (prefix || d <= std::max<size_t>(1, w.size() / 3))) best = n, best_d = d;
+  }
+  return best;
+}
+
+}  // namespace
+
+std::string one_line_parse_error(const CLI::ParseError& e, const CLI::App& root) {
+  // The subcommand being parsed: the deepest one selected.
+  const CLI::App* app = &root;
+  for (bool deeper = true; deeper;) {
+    deeper = false;
+    for (const CLI::App* sub : app->get_subcommands()) {
+      app = sub, deeper = true;
+      break;
+    }
+  }
+  std::string msg = e.what();
+  std::replace(msg.begin(), msg.end(), '\n', ' ');
+  while (!msg.empty() && msg.back() == ' ') msg.pop_back();
+  std::string where;
+  for (const CLI::App* p = app; p && p != &root; p = p->get_parent()) where = p->get_name() + (where.empty() ? "" : " ") + where;
+  where = where.empty() ? "facet" : "facet " + where;
+
+  std::vector<std::string> names;
+  for (const CLI::Option* o : app->get_options()) {
+    if (o->get_group().empty()) continue;  // hidden aliases are not suggested
+    for (const std::string& l : o->get_lnames()) names.push_back("--" + l);
+  }
+  for (const CLI::App* sub : app->get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+
+  std::string hints;
+  const std::string marker = "not expected:";
+  const size_t at = msg.find(marker);
+  if (at != std::string::npos) {
+    std::istringstream words(msg.substr(at + marker.size()));
+    for (std::string w; words >> w;) {
+      const std::string option = w.substr(0, w.find('='));
+      const std::string c = closest(option, names);
+      if (!c.empty()) hints += "; did you mean " + c + " for " + option + "?";
+    }
+  }
+  return where + ": " + msg + hints + " (see " + where + " --help)";
+}
+
+}  // namespace facet::cli

@@ -1,0 +1,31 @@
+// facet/progress.h — ProgressMeter: the progress of long work (a render, verify, fit, a plot) with
+// an ETA, from a counter the work advances: a bar on a terminal, otherwise a plain line
+// "LABEL: 40% after 12.3 s, ETA 18.5 s" at each tenth of the work (or every 10 s). One reporter
+// for every command, so they all look alike.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+namespace facet {
+
+class ProgressMeter {
+ public:
+  // Starts a thread that reads `done` (of `total`) and prints to `out` until stop().
+  ProgressMeter(std::FILE* out, const std::atomic<int64_t>& done, int64_t total, std::string label = "facet render");
+  ~ProgressMeter();
+  void stop();
+
+ private:
+  std::FILE* out_;
+  const std::atomic<int64_t>& done_;
+  int64_t total_;
+  std::string label_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace facet
