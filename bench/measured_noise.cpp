@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string_view>
 
 #include "facet/bsdf/merl.h"
 #include "facet/render/integrator.h"
@@ -57,4 +58,16 @@ int run() {
 }  // namespace
 }  // namespace facet
 
-int main() { return facet::run(); }
+int main(int argc, char** argv) {
+  // It takes no options; --help (or anything else) prints what it measures instead of running
+  // for a minute.
+  if (argc > 1) {
+    std::printf("usage: %s\n\n"
+                "The noise of a measured material in a render, tabulated vs cosine sampling at equal spp: a sphere\n"
+                "of tabulated copper under the procedural sky and a directional light, 128x128, RMSE of 64 spp\n"
+                "against a 2048-spp tabulated reference, and the time of each (about 75 s on 2 cores).\n",
+                argv[0]);
+    return std::string_view(argv[1]) == "--help" || std::string_view(argv[1]) == "-h" ? 0 : 2;
+  }
+  return facet::run();
+}

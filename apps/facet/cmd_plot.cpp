@@ -30,8 +30,11 @@ void add_common(CLI::App* sub, PlotArgs& a, const std::string& view, int w, int 
                     "materials: FILE.json or key=value,... (e.g. roughness=0.3,metallic=1,baseColor=0.9/0.6/0.2,"
                     "model=disney2012,name=gold); default: the Disney defaults");
   sub->add_option("-o,--out", a.out, "output image: .png, .svg or .pdf")->capture_default_str();
-  sub->add_option("--width", a.width, "image width in pixels")->capture_default_str()->check(CLI::Range(16, 16384));
-  sub->add_option("--height", a.height, "image height in pixels")->capture_default_str()->check(CLI::Range(16, 16384));
+  // Pixels for PNG; an SVG or PDF takes the same numbers as points (1/72 in).
+  const std::string size_note = w > 0 ? "" : " (default: from the number of materials)";
+  CLI::Option* ow = sub->add_option("--width", a.width, "image width in pixels (points for SVG/PDF)" + size_note)->check(CLI::Range(16, 16384));
+  CLI::Option* oh = sub->add_option("--height", a.height, "image height in pixels (points for SVG/PDF)" + size_note)->check(CLI::Range(16, 16384));
+  if (w > 0) ow->capture_default_str(), oh->capture_default_str();
   sub->add_option("--csv", a.csv, "also write the numbers behind the plot as CSV");
   if (!materials) return;
   sub->add_option("--measured", a.measured, "a measured BRDF file (MERL .binary), drawn beside the materials");

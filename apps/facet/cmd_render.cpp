@@ -34,9 +34,9 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     bool quiet = false, force = false, info = false;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* sub = root.add_subcommand("render", "Path-trace a scene: a facet JSON scene, glTF 2.0 (.gltf/.glb) or OBJ; default: the built-in material grid");
+  CLI::App* sub = root.add_subcommand("render", "Path-trace a scene: a facet JSON scene, glTF 2.0 (.gltf/.glb) or OBJ; default: the built-in default scene (--builtin)");
   sub->add_option("scene", a->scene, "scene file: .json (docs/scene-format.md), .gltf, .glb or .obj; none: the built-in scene");
-  sub->add_option("--builtin", a->builtin, "built-in scene when no file is given: default (the material grid on a floor) or grid (the benchmark's 5 x 5 spheres)")
+  sub->add_option("--builtin", a->builtin, "built-in scene when no file is given: default (the README's picture: materials by roughness, lobes and glass on a floor) or grid (the benchmark's 5 x 5 spheres)")
       ->capture_default_str();
   sub->add_option("-o,--out", a->out, "output: .png (a linear .exr with metadata is written beside it), .exr or .pfm")->capture_default_str();
   CLI::Option* o_width = sub->add_option("--width", a->width, "image width (default: the scene's, else 800)")->check(CLI::Range(1, 65536));

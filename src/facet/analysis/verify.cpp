@@ -414,21 +414,32 @@ void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_ro
   fmt::print(out,
              "checks (per material):\n"
              "  positivity     f >= 0 and finite over {} direction pairs (10% grazing, 2% normal)\n"
-             "  reciprocity    |f(wo,wi) - f(wi,wo)| <= {:g} * max|f|, per channel, same pairs\n"
-             "  energy         directional albedo E of the material with white baseColor, {} samples\n"
-             "                 at cos(theta_o) in {{{}}} x phi_o in {{{}}} deg, and of the material as it is\n"
-             "                 at cos(theta_o) in {{{}}}, phi_o 45 deg, per channel; a gain is E > 1 + {:g}\n"
-             "                 + {:g} s.e.; for a model that claims energy conservation ({}) a gain\n"
-             "                 fails, and so does a white material's loss, E < {:g} - {:g} s.e. (a bound\n"
-             "                 crossed is measured again with 10x the samples, which decides)\n"
-             "  sampling       chi-square of sample() against pdf(), {} samples, half-vector cells\n"
-             "                 32 x 64, theta_o in {{{}}} deg; Sidak-corrected alpha {:g} over {} tests:\n"
+             "  reciprocity    |f(wo,wi) - f(wi,wo)| <= {:g} * max|f|, per channel, same pairs\n",
+             c.pairs, c.reciprocity_tolerance);
+  if (rep.measured.empty())
+    fmt::print(out,
+               "  energy         directional albedo E of the material with white baseColor, {} samples\n"
+               "                 at cos(theta_o) in {{{}}} x phi_o in {{{}}} deg, and of the material as it is\n"
+               "                 at cos(theta_o) in {{{}}}, phi_o 45 deg, per channel; a gain is E > 1 + {:g}\n"
+               "                 + {:g} s.e.; for a model that claims energy conservation ({}) a gain\n"
+               "                 fails, and so does a white material's loss, E < {:g} - {:g} s.e. (a bound\n"
+               "                 crossed is measured again with 10x the samples, which decides)\n",
+               c.samples, cosines, phis, coloured, c.energy_margin, c.energy_sigmas,
+               rep.energy_conserving_model ? "this one does" : "this one does not", c.energy_floor, c.energy_sigmas);
+  else
+    fmt::print(out,
+               "  energy         directional albedo E of the data as measured (no white version: the colour\n"
+               "                 is the data), {} samples, at cos(theta_o) in {{{}}} x phi_o in {{{}}} deg, per\n"
+               "                 channel; E > 1 + {:g} + {:g} s.e. fails: a surface cannot reflect more than it\n"
+               "                 receives (a bound crossed is measured again with 10x the samples, which decides)\n",
+               c.samples, cosines, phis, c.energy_margin, c.energy_sigmas);
+  fmt::print(out,
+             "  sampling       chi-square of sample() against pdf(), {} samples, {},\n"
+             "                 theta_o in {{{}}} deg; Sidak-corrected alpha {:g} over {} tests:\n"
              "                 each p >= {:.3g}\n"
              "  normalisation  |integral of pdf + P(failed sample) - 1| <= 2e-3 + 4 binomial s.e.\n",
-             c.pairs, c.reciprocity_tolerance, c.samples, cosines, phis, coloured, c.energy_margin, c.energy_sigmas,
-             rep.energy_conserving_model ? "this one does" : "this one does not", c.energy_floor, c.energy_sigmas,
-             c.samples, thetas,
-             c.significance, rep.chi2_tests, rep.chi2_threshold);
+             c.samples, rep.measured.empty() ? "half-vector cells 32 x 64" : "in the tabulated sampler's own cells",
+             thetas, c.significance, rep.chi2_tests, rep.chi2_threshold);
   fmt::print(out, "\n{:<26} {:>5} {:>9} {:<34} {:>14} {:>9} {:>17} {}\n", "material", "f<0", "recip",
              "albedo max (+-se @cos,phi)", "albedo range", "chi2 p", "norm err/tol", "verdict");
   const size_t fixed = rep.rows.size() - c.random_materials;
