@@ -1,6 +1,8 @@
 // apps/facet/cmd_render.cpp — `facet render [SCENE]`: fills a RenderJob from the arguments,
 // installs the Ctrl-C handler and the progress meter, and calls the library (facet/render/job.h).
+#include <chrono>
 #include <csignal>
+#include <thread>
 #include <iostream>
 #include <memory>
 
@@ -30,8 +32,8 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     int width = 800, height = 450, spp = 64, max_depth = 16, threads = 0;
     uint64_t seed = 1;
     float exposure = 0, env_strength = 1, env_rotation = 0;
-    double film_limit_gb = 4;
-    bool quiet = false, force = false, info = false;
+    double film_limit_gb = 4, time_limit = 0;
+    bool quiet = false, force = false, info = false, stats = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* sub = root.add_subcommand("render", "Path-trace a scene: a facet JSON scene, glTF 2.0 (.gltf/.glb) or OBJ; default: the built-in default scene (--builtin)");
@@ -58,6 +60,9 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
   sub->add_option("--film-limit-gb", a->film_limit_gb, "refuse films needing more memory than this (GiB)")->capture_default_str()->check(CLI::Range(0.0, 1e6));
   sub->add_flag("--force", a->force, "render even past --film-limit-gb");
   sub->add_flag("-q,--quiet", a->quiet, "print nothing (no progress, no statistics)");
+  CLI::Option* o_time = sub->add_option("--time", a->time_limit, "render for about this many seconds: passes until the budget is spent (--spp, if given, caps them); the true spp goes in the metadata")
+      ->check(CLI::Range(0.0, 1e7));
+  sub->add_flag("--stats", a->stats, "print where the time went: load, set-up (BVH, lights), passes, writing");
   sub->add_flag("--info", a->info, "print what the scene file loads, approximates and ignores, and render nothing");
   sub->footer("Ctrl-C stops the render at the end of the current pass and writes the image so far (its true spp in the\n"
               "EXR metadata); the exit status is then 130.\n\n"
@@ -108,7 +113,13 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     job.film_limit_bytes = a->film_limit_gb * 1024.0 * 1024.0 * 1024.0;
     job.force = a->force;
 
+    if (o_time->count()) {
+      job.settings.time_limit_s = a->time_limit;
+      if (!o_spp->count()) job.spp = 1 << 24;  // the budget decides
+    }
+    const auto t_load = std::chrono::steady_clock::now();
     PreparedRender p = prepare(job);
+    const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
     std::atomic<int64_t> done{0};
     p.settings.cancel = &g_interrupted;
     p.settings.progress = &done;
@@ -116,9 +127,27 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     auto* previous = std::signal(SIGINT, on_sigint);
     RenderJobResult r;
     {
+      // With a time budget the work is the time: a ticker advances the meter's counter in ms.
+      std::atomic<int64_t> elapsed_ms{0};
+      std::atomic<bool> ticking{true};
+      std::thread ticker;
       std::unique_ptr<ProgressMeter> meter;
-      if (!a->quiet) meter = std::make_unique<ProgressMeter>(stderr, done, int64_t(p.settings.width) * p.settings.height * p.settings.spp);
+      if (!a->quiet && p.settings.time_limit_s > 0) {
+        ticker = std::thread([&] {
+          const auto t = std::chrono::steady_clock::now();
+          while (ticking) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+            elapsed_ms = int64_t(1000 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count());
+          }
+        });
+        meter = std::make_unique<ProgressMeter>(stderr, elapsed_ms, int64_t(1000 * p.settings.time_limit_s));
+      } else if (!a->quiet) {
+        meter = std::make_unique<ProgressMeter>(stderr, done, int64_t(p.settings.width) * p.settings.height * p.settings.spp);
+      }
       r = run_render_job(job, p);
+      if (meter) meter->stop();
+      ticking = false;
+      if (ticker.joinable()) ticker.join();
     }
     std::signal(SIGINT, previous);
     const RenderStats& s = r.stats;
@@ -133,6 +162,14 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
                  p.settings.width, p.settings.height, s.spp, s.cancelled ? fmt::format(" (interrupted; {} requested)", p.settings.spp) : "",
                  s.seconds, double(s.camera_samples) / s.seconds, double(s.rays) / s.seconds, files);
     }
+    if (a->stats)
+      fmt::print(std::cout,
+                 "facet render: time: load {:.3f} s, set-up (BVH, lights, materials) {:.3f} s, {} passes {:.3f} s "
+                 "({:.3f} s/pass, {:.1f} ns per camera sample), write {:.3f} s; {} rays ({:.2f} per camera sample){}\n",
+                 load_seconds, s.setup_seconds, s.passes, s.seconds - s.setup_seconds,
+                 (s.seconds - s.setup_seconds) / std::max(1, s.passes), 1e9 * (s.seconds - s.setup_seconds) / double(std::max<int64_t>(1, s.camera_samples)),
+                 r.write_seconds, s.rays, double(s.rays) / double(std::max<int64_t>(1, s.camera_samples)),
+                 s.time_limited ? fmt::format("; stopped by --time {:g} s at {} spp", p.settings.time_limit_s, s.spp) : "");
     return s.cancelled ? 130 : 0;
   }});
 }

@@ -100,6 +100,20 @@ check("SIGINT: the EXR says how many samples it holds", 0 < spp < 100000 and att
 check("SIGINT: the statistics say so", "interrupted" in stdout, stdout)
 check("SIGINT: no temporary files left", not [f for f in os.listdir(tmp) if ".tmp-" in f], str(os.listdir(tmp)))
 
+# A time budget: passes until it is spent, the true spp in the metadata, exit 0; --stats says where
+# the time went.
+png = out("budget.png")
+t = time.time()
+r = run("render", "--width", "160", "--height", "90", "--time", "1.5", "--stats", "--quiet", "--out", png)
+elapsed = time.time() - t
+attrs = exr_attributes(out("budget.exr")) if os.path.exists(out("budget.exr")) else {}
+check("--time 1.5: exit 0, stopped by the budget, true spp recorded", r.returncode == 0 and attrs.get("facet:timeLimited") == "true"
+      and int(attrs.get("facet:spp", "0")) > 1 and attrs.get("facet:interrupted") == "false", r.stderr + str(attrs))
+check("--time 1.5 takes about 1.5 s (under 30 s here)", elapsed < 30, "%.1f s" % elapsed)
+check("--stats prints the breakdown", "set-up (BVH, lights, materials)" in r.stdout and "stopped by --time" in r.stdout, r.stdout)
+r = run("render", "--time", "-1", "--out", png)
+check("--time -1 is refused", r.returncode == 2 and one_line_error(r), r.stderr)
+
 # The film memory limit.
 r = run("render", "--width", "60000", "--height", "60000", "--out", out("huge.png"))
 check("a 60000x60000 film is refused", r.returncode == 2 and one_line_error(r) and "GiB" in r.stderr and not os.path.exists(out("huge.png")), r.stderr)

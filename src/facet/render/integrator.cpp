@@ -288,6 +288,7 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
   const Accel accel(scene);
   const LightSampler lights(scene, accel, st.env_importance);
   const Context ctx{scene, accel, lights, brdfs, transmissive, st};
+  const double setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const size_t pixels = size_t(st.width) * size_t(st.height);
   std::vector<double> accum(pixels * 3, 0.0);
   std::vector<float> pass(pixels * 3, 0.0f);
@@ -300,8 +301,8 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
   std::optional<tbb::global_control> limit;
   if (st.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(st.threads));
   const auto cancelled = [&] { return st.cancel && st.cancel->load(std::memory_order_relaxed); };
-  int done = 0;
-  bool stopped = false;
+  int done = 0, passes = 0;
+  bool stopped = false, time_limited = false;
   while (done < st.spp && !stopped) {
     const int s0 = done, s1 = std::min(st.spp, done + pass_spp);
     std::atomic<bool> aborted{false};
@@ -341,7 +342,11 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
     }
     for (size_t k = 0; k < pixels * 3; ++k) accum[k] += double(pass[k]);
     done = s1;
+    ++passes;
     if (cancelled()) stopped = true;
+    if (st.time_limit_s > 0 && done < st.spp &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= st.time_limit_s)
+      stopped = time_limited = true;
   }
 
   Image img(st.width, st.height);
@@ -353,7 +358,10 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
     stats->spp = done;
     stats->camera_samples = int64_t(pixels) * done;
     stats->rays = total_rays;
-    stats->cancelled = done < st.spp;
+    stats->cancelled = done < st.spp && !time_limited;
+    stats->time_limited = time_limited;
+    stats->passes = passes;
+    stats->setup_seconds = setup_seconds;
   }
   return img;
 }

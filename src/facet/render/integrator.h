@@ -45,6 +45,7 @@ struct RenderSettings {
   LightStrategy strategy = LightStrategy::mis;
   bool env_importance = true;  // false: uniform directions for the environment
   const std::atomic<bool>* cancel = nullptr;   // set it to stop after the current pass
+  double time_limit_s = 0;  // > 0: stop after the pass that ends past this many seconds (a budget)
   std::atomic<int64_t>* progress = nullptr;    // camera samples done, for progress displays
 };
 
@@ -53,7 +54,10 @@ struct RenderStats {
   int spp = 0;                 // samples per pixel actually rendered
   int64_t camera_samples = 0;
   int64_t rays = 0;            // intersection and shadow rays
-  bool cancelled = false;
+  bool cancelled = false;      // stopped by `cancel` before spp
+  bool time_limited = false;   // stopped by time_limit_s before spp
+  int passes = 0;
+  double setup_seconds = 0;    // the acceleration structure and the light sampler, before pass 1
 };
 
 // Film memory: the bytes render() holds per pixel (accumulator, pass buffer, output).

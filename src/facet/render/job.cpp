@@ -66,6 +66,8 @@ PreparedRender prepare(const RenderJob& job) {
   if (st.width < 1 || st.height < 1 || st.width > 65536 || st.height > 65536)
     throw InputError(fmt::format("--width/--height: {}x{} is not a valid image size", st.width, st.height));
   if (st.spp < 1) throw InputError(fmt::format("--spp: {} is not a positive sample count", st.spp));
+  if (!(std::isfinite(st.time_limit_s) && st.time_limit_s >= 0))
+    throw InputError(fmt::format("--time: {} is not a finite number of seconds >= 0", st.time_limit_s));
   const double bytes = double(st.width) * double(st.height) * kFilmBytesPerPixel;
   if (bytes > job.film_limit_bytes && !job.force)
     throw InputError(fmt::format("--width/--height: a {}x{} film needs {:.2f} GiB, over the {:.2f} GiB limit (--film-limit-gb, or --force)",
@@ -89,8 +91,11 @@ RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
                          {"facet:filter", st.filter == PixelFilter::gaussian ? "gaussian" : "box"},
                          {"facet:renderTimeSeconds", fmt::format("{:.3f}", r.stats.seconds)},
                          {"facet:interrupted", r.stats.cancelled ? "true" : "false"},
+                         {"facet:timeLimitSeconds", fmt::format("{:g}", st.time_limit_s)},
+                         {"facet:timeLimited", r.stats.time_limited ? "true" : "false"},
                          {"facet:version", FACET_VERSION},
                          {"facet:scene", p.scene_name}};
+  const auto t_write = std::chrono::steady_clock::now();
   const std::string ext = lower_extension(job.out);
   if (ext == ".png") {
     const std::string exr = job.out.substr(0, job.out.size() - 4) + ".exr";
@@ -104,6 +109,7 @@ RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
     write_pfm(job.out, img);
     r.written = {job.out};
   }
+  r.write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_write).count();
   return r;
 }
 

@@ -51,6 +51,7 @@ struct PreparedRender {
 struct RenderJobResult {
   RenderStats stats;
   std::vector<std::string> written;
+  double write_seconds = 0;  // the output files
 };
 
 PreparedRender prepare(const RenderJob& job);
