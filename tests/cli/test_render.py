@@ -19,8 +19,9 @@ SOURCE = os.path.abspath(sys.argv[2])
 SHARED = os.path.join(SOURCE, "..", "shared", "data")
 
 
-def exr_attributes(path):
-    """The string attributes of an OpenEXR header (name → value)."""
+def exr_attributes(path, types=None):
+    """The string, int and float attributes of an OpenEXR header (name → value as text); `types`,
+    if given, receives each attribute's type name."""
     with open(path, "rb") as f:
         data = f.read()
     assert data[:4] == b"\x76\x2f\x31\x01", "not an EXR"
@@ -33,6 +34,14 @@ def exr_attributes(path):
         value = data[type_end + 5:type_end + 5 + size]
         if typ == "string":
             attrs[name] = value.decode()
+        elif typ == "int":
+            attrs[name] = str(struct.unpack("<i", value)[0])
+        elif typ == "float":
+            attrs[name] = "%.6g" % struct.unpack("<f", value)[0]
+        elif typ == "chromaticities":
+            attrs[name] = ",".join("%.4f" % v for v in struct.unpack("<8f", value))
+        if types is not None:
+            types[name] = typ
         pos = type_end + 5 + size
     return attrs
 
@@ -57,7 +66,12 @@ for scene in ("cornell.json", "lights.json"):
 
 # EXR metadata; PFM output; the same seed gives the same image for any thread count.
 r = run("render", "--width", "24", "--height", "16", "--spp", "3", "--seed", "5", "--out", out("meta.png"))
-attrs = exr_attributes(out("meta.exr")) if r.returncode == 0 else {}
+types = {}
+attrs = exr_attributes(out("meta.exr"), types) if r.returncode == 0 else {}
+check("EXR: counts are ints, times floats, text is text", types.get("facet:spp") == "int" and types.get("facet:maxDepth") == "int"
+      and types.get("facet:renderTimeSeconds") == "float" and types.get("facet:scene") == "string", str(types))
+check("EXR: the standard chromaticities attribute says Rec. 709 primaries, D65 white",
+      attrs.get("chromaticities") == "0.6400,0.3300,0.3000,0.6000,0.1500,0.0600,0.3127,0.3290", attrs.get("chromaticities"))
 check("EXR metadata: spp, seed, time, version", attrs.get("facet:spp") == "3" and attrs.get("facet:seed") == "5"
       and "facet:renderTimeSeconds" in attrs and attrs.get("facet:version", "") != "" and attrs.get("facet:interrupted") == "false", str(attrs))
 a = run("render", "--width", "40", "--height", "24", "--spp", "2", "--threads", "1", "--out", out("t1.pfm"), "-q")

@@ -5,6 +5,9 @@
 
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
+#include <ImfFloatAttribute.h>
+#include <ImfIntAttribute.h>
+#include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 
 #include <cstdio>
@@ -269,10 +272,14 @@ TEST(Image, PfmRoundTripAndPngAndExr) {
   char sig[8];
   png.read(sig, 8);
   EXPECT_EQ(std::string(sig, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  write_exr(dir + "t.exr", img, {{"facet:spp", "17"}});
+  write_exr(dir + "t.exr", img, {{"facet:scene", "x"}, {"facet:spp", "17", MetaEntry::Type::int32}, {"facet:t", "2.5", MetaEntry::Type::float32}});
   Imf::InputFile in((dir + "t.exr").c_str());
   EXPECT_EQ(in.header().dataWindow().max.x, 6);
-  EXPECT_EQ(in.header().typedAttribute<Imf::StringAttribute>("facet:spp").value(), "17");
+  EXPECT_EQ(in.header().typedAttribute<Imf::StringAttribute>("facet:scene").value(), "x");
+  EXPECT_EQ(in.header().typedAttribute<Imf::IntAttribute>("facet:spp").value(), 17);
+  EXPECT_EQ(in.header().typedAttribute<Imf::FloatAttribute>("facet:t").value(), 2.5f);
+  ASSERT_TRUE(Imf::hasChromaticities(in.header()));
+  EXPECT_EQ(Imf::chromaticities(in.header()).white, Imath::V2f(0.3127f, 0.3290f));  // D65
   EXPECT_THROW(write_png("/nonexistent/dir/x.png", img), InputError);
   EXPECT_THROW(write_exr("/nonexistent/dir/x.exr", img), InputError);
   for (const char* f : {"t.pfm", "t.png", "t.exr"}) std::remove((dir + f).c_str());

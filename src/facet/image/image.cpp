@@ -13,6 +13,9 @@
 #include <ImfHeader.h>
 #include <ImfIO.h>
 #include <ImfOutputFile.h>
+#include <ImfFloatAttribute.h>
+#include <ImfIntAttribute.h>
+#include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 #include <fmt/format.h>
 #include <stb/stb_image_write.h>
@@ -83,7 +86,7 @@ void write_png(const std::string& path, const Image& img, float exposure, ToneMa
     throw InputError(fmt::format("{}: PNG encoding failed", path));
   // tEXt chunks (keyword, NUL, Latin-1 text) right after the 33-byte signature and IHDR.
   std::string chunks;
-  for (const auto& [key, value] : text) chunks += png_chunk("tEXt", key.substr(0, 79) + std::string(1, '\0') + value);
+  for (const MetaEntry& m : text) chunks += png_chunk("tEXt", m.key.substr(0, 79) + std::string(1, '\0') + m.value);
   png.insert(33, chunks);
   write_file_atomic(path, png);
 }
@@ -116,7 +119,14 @@ void write_exr(const std::string& path, const Image& img, const Metadata& meta) 
   try {
     Imf::Header header(img.width, img.height);
     for (const char* ch : {"R", "G", "B"}) header.channels().insert(ch, Imf::Channel(Imf::FLOAT));
-    for (const auto& [key, value] : meta) header.insert(key, Imf::StringAttribute(value));
+    Imf::addChromaticities(header, Imf::Chromaticities());  // the default: Rec. 709 primaries, D65
+    for (const MetaEntry& m : meta) {
+      switch (m.type) {
+        case MetaEntry::Type::string: header.insert(m.key, Imf::StringAttribute(m.value)); break;
+        case MetaEntry::Type::int32: header.insert(m.key, Imf::IntAttribute(std::stoi(m.value))); break;
+        case MetaEntry::Type::float32: header.insert(m.key, Imf::FloatAttribute(std::stof(m.value))); break;
+      }
+    }
     Imf::FrameBuffer fb;
     char* base = reinterpret_cast<char*>(const_cast<Rgb*>(img.pixels.data()));
     const size_t xs = sizeof(Rgb), ys = sizeof(Rgb) * img.width;

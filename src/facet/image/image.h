@@ -30,7 +30,14 @@ struct Image {
 
 enum class ToneMap { none, clamp, neutral };
 
-using Metadata = std::vector<std::pair<std::string, std::string>>;
+// One metadata entry: text in a PNG; in an EXR a typed attribute (string, int or float), as
+// OpenEXR has them, so that tools read counts and times as numbers.
+struct MetaEntry {
+  enum class Type { string, int32, float32 };
+  std::string key, value;
+  Type type = Type::string;
+};
+using Metadata = std::vector<MetaEntry>;
 
 Rgb tone_map(Rgb c, ToneMap mode);
 double srgb_from_linear(double x);
@@ -38,6 +45,8 @@ double srgb_from_linear(double x);
 // `text`: tEXt chunks (facet:runId pairs a PNG with the EXR written beside it).
 void write_png(const std::string& path, const Image& img, float exposure = 0.0f, ToneMap tm = ToneMap::neutral,
                const Metadata& text = {});
+// The EXR also carries the standard `chromaticities` attribute: linear Rec. 709 / sRGB primaries
+// with a D65 white, which is what facet's pixels are.
 void write_exr(const std::string& path, const Image& img, const Metadata& meta = {});
 void write_pfm(const std::string& path, const Image& img);
 Image read_pfm(const std::string& path);

@@ -83,15 +83,16 @@ RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
   // One id for the files of one run: the PNG, written last, carries the id of the EXR beside it,
   // so a reader can tell a matched pair from one a killed run left half-replaced.
   const std::string run_id = fmt::format("{}-{}", static_cast<long long>(std::time(nullptr)), static_cast<long>(getpid()));
+  using T = MetaEntry::Type;
   const Metadata meta = {{"facet:runId", run_id},
-                         {"facet:spp", std::to_string(r.stats.spp)},
-                         {"facet:sppRequested", std::to_string(st.spp)},
-                         {"facet:seed", std::to_string(st.seed)},
-                         {"facet:maxDepth", std::to_string(st.max_depth)},
+                         {"facet:spp", std::to_string(r.stats.spp), T::int32},
+                         {"facet:sppRequested", std::to_string(st.spp), T::int32},
+                         {"facet:seed", std::to_string(st.seed)},  // 64 bits: text
+                         {"facet:maxDepth", std::to_string(st.max_depth), T::int32},
                          {"facet:filter", st.filter == PixelFilter::gaussian ? "gaussian" : "box"},
-                         {"facet:renderTimeSeconds", fmt::format("{:.3f}", r.stats.seconds)},
+                         {"facet:renderTimeSeconds", fmt::format("{:.3f}", r.stats.seconds), T::float32},
                          {"facet:interrupted", r.stats.cancelled ? "true" : "false"},
-                         {"facet:timeLimitSeconds", fmt::format("{:g}", st.time_limit_s)},
+                         {"facet:timeLimitSeconds", fmt::format("{:g}", st.time_limit_s), T::float32},
                          {"facet:timeLimited", r.stats.time_limited ? "true" : "false"},
                          {"facet:version", FACET_VERSION},
                          {"facet:scene", p.scene_name}};
