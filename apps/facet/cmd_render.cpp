@@ -29,6 +29,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
   struct Args {
     std::string scene, builtin = "default", out = "facet.png", model, tonemap = "neutral", filter = "box",
                 strategy = "mis", env_sampling = "importance", env;
+    std::vector<std::string> aovs;
     int width = 800, height = 450, spp = 64, max_depth = 16, threads = 0;
     uint64_t seed = 1;
     float exposure = 0, env_strength = 1, env_rotation = 0;
@@ -62,6 +63,8 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
   sub->add_flag("-q,--quiet", a->quiet, "print nothing (no progress, no statistics)");
   CLI::Option* o_time = sub->add_option("--time", a->time_limit, "render for about this many seconds: passes until the budget is spent (--spp, if given, caps them); the true spp goes in the metadata")
       ->check(CLI::Range(0.0, 1e7));
+  sub->add_option("--aov", a->aovs, "AOV layers for denoisers in the EXR, comma-separated: albedo (first hit's base colour), normal (its shading normal), depth (Z)")
+      ->delimiter(',');
   sub->add_flag("--stats", a->stats, "print where the time went: load, set-up (BVH, lights), passes, writing");
   sub->add_flag("--info", a->info, "print what the scene file loads, approximates and ignores, and render nothing");
   sub->footer("Ctrl-C stops the render at the end of the current pass and writes the image so far (its true spp in the\n"
@@ -112,6 +115,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     else throw InputError(fmt::format("--tonemap: '{}' is not none, clamp or neutral", a->tonemap));
     job.film_limit_bytes = a->film_limit_gb * 1024.0 * 1024.0 * 1024.0;
     job.force = a->force;
+    job.aovs = a->aovs;
 
     if (o_time->count()) {
       job.settings.time_limit_s = a->time_limit;

@@ -128,6 +128,27 @@ check("--stats prints the breakdown", "set-up (BVH, lights, materials)" in r.std
 r = run("render", "--time", "-1", "--out", png)
 check("--time -1 is refused", r.returncode == 2 and one_line_error(r), r.stderr)
 
+# AOV layers for denoisers in the EXR; a PFM cannot hold them; unknown names are refused.
+def exr_channels(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    at = data.index(b"channels\0chlist\0")
+    pos = at + len(b"channels\0chlist\0") + 4
+    names = []
+    while data[pos] != 0:
+        end = data.index(b"\0", pos)
+        names.append(data[pos:end].decode())
+        pos = end + 1 + 16
+    return names
+r = run("render", "--width", "24", "--height", "16", "--spp", "2", "--aov", "albedo,normal,depth", "--out", out("aov.exr"))
+check("--aov albedo,normal,depth adds the layers", r.returncode == 0 and
+      sorted(exr_channels(out("aov.exr"))) == ["B", "G", "N.X", "N.Y", "N.Z", "R", "Z", "albedo.B", "albedo.G", "albedo.R"],
+      r.stderr + str(exr_channels(out("aov.exr")) if os.path.exists(out("aov.exr")) else ""))
+r = run("render", "--width", "24", "--height", "16", "--spp", "2", "--aov", "depth", "--out", out("aov.pfm"))
+check("--aov with a PFM is refused", r.returncode == 2 and one_line_error(r) and "PFM" in r.stderr and not os.path.exists(out("aov.pfm")), r.stderr)
+r = run("render", "--width", "24", "--height", "16", "--spp", "2", "--aov", "motion", "--out", out("aov.exr"))
+check("--aov motion is refused", r.returncode == 2 and one_line_error(r) and "motion" in r.stderr, r.stderr)
+
 # The film memory limit.
 r = run("render", "--width", "60000", "--height", "60000", "--out", out("huge.png"))
 check("a 60000x60000 film is refused", r.returncode == 2 and one_line_error(r) and "GiB" in r.stderr and not os.path.exists(out("huge.png")), r.stderr)

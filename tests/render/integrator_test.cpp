@@ -407,3 +407,49 @@ TEST(Integrator, CancellationStopsAtAPassBoundaryAndReportsTheTrueSpp) {
 
 }  // namespace
 }  // namespace facet
+
+namespace facet {
+namespace {
+
+// The AOVs of a sphere of albedo (0.6, 0.3, 0.1) seen head-on from z = 4: at the centre pixel the
+// albedo is the base colour, the normal faces the camera (+z) and the depth is 4 − 1 = 3; the
+// background has none. The beauty is the same with and without them, and neither depends on the
+// thread count.
+TEST(Integrator, AovsHoldTheFirstHitsAlbedoNormalAndDepth) {
+  Scene s;
+  s.environment.color = Rgb(1.0f);
+  s.spheres.push_back({{0, 0, 0}, 1.0f, lambert(s, {0.6f, 0.3f, 0.1f})});
+  s.camera.position = {0, 0, 4};
+  s.camera.fov_deg = 40;
+  s.finalize("test");
+  RenderSettings st;
+  st.width = st.height = 33, st.spp = 8;
+  RenderAovs aovs;
+  const Image img = render(s, st, nullptr, &aovs);
+  EXPECT_EQ(render(s, st).pixels, img.pixels);
+  const size_t centre = 16 * 33 + 16, corner = 0;
+  EXPECT_NEAR(aovs.albedo.pixels[centre].r, 0.6f, 1e-6);
+  EXPECT_NEAR(aovs.albedo.pixels[centre].b, 0.1f, 1e-6);
+  EXPECT_NEAR(aovs.normal.pixels[centre].b, 1.0f, 1e-3);  // z
+  EXPECT_NEAR(aovs.depth[centre], 3.0f, 0.01f);
+  EXPECT_EQ(aovs.albedo.pixels[corner], Rgb());
+  EXPECT_EQ(aovs.normal.pixels[corner], Rgb());
+  EXPECT_EQ(aovs.depth[corner], 0.0f);
+  // A pixel on the sphere's right edge: its normal points right (+x), depth is larger.
+  const size_t right = 16 * 33 + 22;
+  EXPECT_GT(aovs.normal.pixels[right].r, 0.3f);
+  EXPECT_NEAR(aovs.normal.pixels[right].g, 0.0f, 0.05f);
+  EXPECT_GT(aovs.depth[right], 3.0f);
+  for (int threads : {1, 2}) {
+    RenderSettings t = st;
+    t.threads = threads;
+    RenderAovs other;
+    EXPECT_EQ(render(s, t, nullptr, &other).pixels, img.pixels);
+    EXPECT_EQ(other.albedo.pixels, aovs.albedo.pixels);
+    EXPECT_EQ(other.normal.pixels, aovs.normal.pixels);
+    EXPECT_EQ(other.depth, aovs.depth);
+  }
+}
+
+}  // namespace
+}  // namespace facet

@@ -114,11 +114,12 @@ class MemoryOStream : public Imf::OStream {
 
 }  // namespace
 
-void write_exr(const std::string& path, const Image& img, const Metadata& meta) {
+void write_exr(const std::string& path, const Image& img, const Metadata& meta, const std::vector<ExrChannel>& extra) {
   MemoryOStream stream(path.c_str());
   try {
     Imf::Header header(img.width, img.height);
     for (const char* ch : {"R", "G", "B"}) header.channels().insert(ch, Imf::Channel(Imf::FLOAT));
+    for (const ExrChannel& c : extra) header.channels().insert(c.name, Imf::Channel(Imf::FLOAT));
     Imf::addChromaticities(header, Imf::Chromaticities());  // the default: Rec. 709 primaries, D65
     for (const MetaEntry& m : meta) {
       switch (m.type) {
@@ -133,6 +134,10 @@ void write_exr(const std::string& path, const Image& img, const Metadata& meta) 
     fb.insert("R", Imf::Slice(Imf::FLOAT, base + offsetof(Rgb, r), xs, ys));
     fb.insert("G", Imf::Slice(Imf::FLOAT, base + offsetof(Rgb, g), xs, ys));
     fb.insert("B", Imf::Slice(Imf::FLOAT, base + offsetof(Rgb, b), xs, ys));
+    for (const ExrChannel& c : extra) {
+      char* p = reinterpret_cast<char*>(const_cast<float*>(c.data));
+      fb.insert(c.name, Imf::Slice(Imf::FLOAT, p, sizeof(float) * c.stride, sizeof(float) * c.stride * size_t(img.width)));
+    }
     Imf::OutputFile file(stream, header);
     file.setFrameBuffer(fb);
     file.writePixels(img.height);

@@ -47,7 +47,14 @@ void write_png(const std::string& path, const Image& img, float exposure = 0.0f,
                const Metadata& text = {});
 // The EXR also carries the standard `chromaticities` attribute: linear Rec. 709 / sRGB primaries
 // with a D65 white, which is what facet's pixels are.
-void write_exr(const std::string& path, const Image& img, const Metadata& meta = {});
+// `extra`: more float channels (AOVs: "albedo.R", "N.X", "Z", ...), pixel i of each at
+// data[i * stride], in the image's layout.
+struct ExrChannel {
+  std::string name;
+  const float* data = nullptr;
+  size_t stride = 1;  // in floats
+};
+void write_exr(const std::string& path, const Image& img, const Metadata& meta = {}, const std::vector<ExrChannel>& extra = {});
 void write_pfm(const std::string& path, const Image& img);
 Image read_pfm(const std::string& path);
 

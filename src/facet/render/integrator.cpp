@@ -147,7 +147,15 @@ Rgb beer_lambert(Rgb sigma, float distance) {
 }
 
 // One camera path: L = Σ β Le w, with β the product of f cos / pdf and w the MIS weight.
-Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays) {
+// What a denoiser wants of the camera ray's first hit (RenderSettings::aovs).
+struct FirstHit {
+  Rgb albedo;      // the base colour there (texture × COLOR_0 × material); 0 for a miss
+  Vec3 normal;     // the shading normal, facing the camera; 0 for a miss
+  float depth = 0; // distance along the ray
+  bool hit = false;
+};
+
+Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstHit* first = nullptr) {
   const LightStrategy strategy = c.settings.strategy;
   const bool use_lights = strategy != LightStrategy::brdf && !c.lights.empty();
   Rgb L, beta(1.0f);
@@ -170,6 +178,11 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays) {
       break;
     }
     const Material& mat = c.scene.materials[size_t(hit.material)];
+    if (first && depth == 0) {
+      first->hit = true, first->depth = hit.t;
+      first->albedo = base_colour(c.scene, mat, hit);
+      first->normal = dot(hit.ng, ray.dir) > 0 ? -hit.ng : hit.ng;  // replaced by the shading normal below
+    }
     if (mat.emissive()) {
       float w = 1;
       const int k = c.lights.triangle_light(hit.instance, hit.prim);
@@ -187,6 +200,7 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays) {
     const Vec3 wo_world = -ray.dir;
     Shading sh;
     shade(c, hit, wo_world, &sh);
+    if (first && depth == 0) first->normal = sh.bsdf.normal();
     const float eps = ray_epsilon(hit.p);
     const Vec3 origin = hit.p + sh.ng * eps;
     const Vec3 origin_below = hit.p - sh.ng * eps;  // for directions through a transmissive surface
@@ -266,7 +280,7 @@ uint32_t pixel_key(uint64_t seed, uint64_t pixel) {
 
 }  // namespace
 
-Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
+Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats, RenderAovs* aovs) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<DisneyBrdf> brdfs;
   brdfs.reserve(scene.materials.size());
@@ -292,6 +306,11 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
   const size_t pixels = size_t(st.width) * size_t(st.height);
   std::vector<double> accum(pixels * 3, 0.0);
   std::vector<float> pass(pixels * 3, 0.0f);
+  // The AOVs: per pixel albedo (3), normal (3), depth and hits, per pass then accumulated like
+  // the beauty, so that a cancelled render's AOVs hold the same samples.
+  constexpr size_t kAov = 8;
+  std::vector<double> aov_accum(aovs ? pixels * kAov : 0, 0.0);
+  std::vector<float> aov_pass(aovs ? pixels * kAov : 0, 0.0f);
   const Camera::Basis camera = scene.camera.basis(float(st.width) / float(st.height));
   std::atomic<int64_t> total_rays{0};
   // Passes of whole samples per pixel, at least 2^18 camera samples each so that small images
@@ -317,6 +336,7 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
           const size_t px = size_t(y) * size_t(st.width) + size_t(x);
           const uint32_t key = pixel_key(st.seed, px);
           Rgb sum;
+          float aov[kAov] = {0, 0, 0, 0, 0, 0, 0, 0};
           for (int i = s0; i < s1; ++i) {
             SobolSampler rng(key, uint32_t(i));
             Vec2 off = rng.next_2d();
@@ -326,11 +346,18 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
               off = {0.5f + g.x, 0.5f + g.y};
             }
             const float fx = (float(x) + off.x) / float(st.width), fy = (float(y) + off.y) / float(st.height);
-            Rgb v = radiance(ctx, Camera::generate(camera, fx, fy), rng, &rays);
+            FirstHit fh;
+            Rgb v = radiance(ctx, Camera::generate(camera, fx, fy), rng, &rays, aovs ? &fh : nullptr);
             if (!is_finite(v)) v = Rgb();  // never let one bad sample poison a pixel
             sum += v;
+            if (aovs && fh.hit) {
+              const float a[kAov] = {fh.albedo.r, fh.albedo.g, fh.albedo.b, fh.normal.x, fh.normal.y, fh.normal.z, fh.depth, 1.0f};
+              for (size_t k = 0; k < kAov; ++k) aov[k] += a[k];
+            }
           }
           pass[3 * px] = sum.r, pass[3 * px + 1] = sum.g, pass[3 * px + 2] = sum.b;
+          if (aovs)
+            for (size_t k = 0; k < kAov; ++k) aov_pass[kAov * px + k] = aov[k];
         }
       }
       total_rays += rays;
@@ -341,6 +368,7 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
       break;
     }
     for (size_t k = 0; k < pixels * 3; ++k) accum[k] += double(pass[k]);
+    for (size_t k = 0; k < aov_pass.size(); ++k) aov_accum[k] += double(aov_pass[k]);
     done = s1;
     ++passes;
     if (cancelled()) stopped = true;
@@ -353,6 +381,21 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats) {
   if (done > 0)
     for (size_t px = 0; px < pixels; ++px)
       img.pixels[px] = Rgb(float(accum[3 * px] / done), float(accum[3 * px + 1] / done), float(accum[3 * px + 2] / done));
+  if (aovs) {
+    // Albedo and depth are means over all samples (a miss counts 0 albedo); depth is the mean
+    // distance of the samples that hit (0 where none did); the normal is the mean, renormalised.
+    aovs->albedo = Image(st.width, st.height), aovs->normal = Image(st.width, st.height);
+    aovs->depth.assign(pixels, 0.0f);
+    if (done > 0)
+      for (size_t px = 0; px < pixels; ++px) {
+        const double* a = &aov_accum[kAov * px];
+        aovs->albedo.pixels[px] = Rgb(float(a[0] / done), float(a[1] / done), float(a[2] / done));
+        const Vec3 n{float(a[3]), float(a[4]), float(a[5])};
+        const float len = length(n);
+        aovs->normal.pixels[px] = len > 0 ? Rgb(n.x / len, n.y / len, n.z / len) : Rgb();
+        aovs->depth[px] = a[7] > 0 ? float(a[6] / a[7]) : 0.0f;
+      }
+  }
   if (stats) {
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats->spp = done;

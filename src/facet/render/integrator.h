@@ -19,6 +19,7 @@
 #include <atomic>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "facet/bsdf/disney.h"
 #include "facet/image/image.h"
@@ -62,7 +63,17 @@ struct RenderStats {
 
 // Film memory: the bytes render() holds per pixel (accumulator, pass buffer, output).
 inline constexpr double kFilmBytesPerPixel = 3 * sizeof(double) + 3 * sizeof(float) + sizeof(Rgb);
+// ... and with AOVs: 8 accumulators and 8 pass values, then albedo, normal and depth.
+inline constexpr double kAovBytesPerPixel = 8 * sizeof(double) + 8 * sizeof(float) + 2 * sizeof(Rgb) + sizeof(float);
 
-Image render(const Scene& scene, const RenderSettings& settings, RenderStats* stats = nullptr);
+// The camera rays' first hits, per pixel, for denoisers: the base colour (albedo), the shading
+// normal (world space, unit; 0 where nothing was hit) and the distance (the mean over the samples
+// that hit, 0 where none did). Computed when render() is given somewhere to put them.
+struct RenderAovs {
+  Image albedo, normal;
+  std::vector<float> depth;
+};
+
+Image render(const Scene& scene, const RenderSettings& settings, RenderStats* stats = nullptr, RenderAovs* aovs = nullptr);
 
 }  // namespace facet

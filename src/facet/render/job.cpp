@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -68,7 +69,12 @@ PreparedRender prepare(const RenderJob& job) {
   if (st.spp < 1) throw InputError(fmt::format("--spp: {} is not a positive sample count", st.spp));
   if (!(std::isfinite(st.time_limit_s) && st.time_limit_s >= 0))
     throw InputError(fmt::format("--time: {} is not a finite number of seconds >= 0", st.time_limit_s));
-  const double bytes = double(st.width) * double(st.height) * kFilmBytesPerPixel;
+  for (const std::string& a : job.aovs)
+    if (a != "albedo" && a != "normal" && a != "depth")
+      throw InputError(fmt::format("--aov: '{}' is not albedo, normal or depth", a));
+  if (!job.aovs.empty() && ext == ".pfm")
+    throw InputError(fmt::format("--aov: {} is a PFM, which has no layers: write .exr (or .png, with its .exr)", job.out));
+  const double bytes = double(st.width) * double(st.height) * (kFilmBytesPerPixel + (job.aovs.empty() ? 0.0 : kAovBytesPerPixel));
   if (bytes > job.film_limit_bytes && !job.force)
     throw InputError(fmt::format("--width/--height: a {}x{} film needs {:.2f} GiB, over the {:.2f} GiB limit (--film-limit-gb, or --force)",
                                  st.width, st.height, bytes / (1024.0 * 1024 * 1024), job.film_limit_bytes / (1024.0 * 1024 * 1024)));
@@ -77,7 +83,8 @@ PreparedRender prepare(const RenderJob& job) {
 
 RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
   RenderJobResult r;
-  const Image img = render(p.scene, p.settings, &r.stats);
+  RenderAovs aovs;
+  const Image img = render(p.scene, p.settings, &r.stats, job.aovs.empty() ? nullptr : &aovs);
   if (r.stats.spp == 0) return r;  // cancelled before the first pass: nothing to write
   const RenderSettings& st = p.settings;
   // One id for the files of one run: the PNG, written last, carries the id of the EXR beside it,
@@ -96,15 +103,22 @@ RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
                          {"facet:timeLimited", r.stats.time_limited ? "true" : "false"},
                          {"facet:version", FACET_VERSION},
                          {"facet:scene", p.scene_name}};
+  std::vector<ExrChannel> layers;
+  const auto wants = [&](const char* name) { return std::find(job.aovs.begin(), job.aovs.end(), name) != job.aovs.end(); };
+  if (wants("albedo"))
+    for (int c = 0; c < 3; ++c) layers.push_back({std::string("albedo.") + "RGB"[c], &aovs.albedo.pixels[0][c], 3});
+  if (wants("normal"))
+    for (int c = 0; c < 3; ++c) layers.push_back({std::string("N.") + "XYZ"[c], &aovs.normal.pixels[0][c], 3});
+  if (wants("depth")) layers.push_back({"Z", aovs.depth.data(), 1});
   const auto t_write = std::chrono::steady_clock::now();
   const std::string ext = lower_extension(job.out);
   if (ext == ".png") {
     const std::string exr = job.out.substr(0, job.out.size() - 4) + ".exr";
-    write_exr(exr, img, meta);
+    write_exr(exr, img, meta, layers);
     write_png(job.out, img, job.exposure, job.tonemap, {{"facet:runId", run_id}});
     r.written = {job.out, exr};
   } else if (ext == ".exr") {
-    write_exr(job.out, img, meta);
+    write_exr(job.out, img, meta, layers);
     r.written = {job.out};
   } else {
     write_pfm(job.out, img);

@@ -40,6 +40,8 @@ struct RenderJob {
   ToneMap tonemap = ToneMap::neutral;
   double film_limit_bytes = 4.0 * 1024 * 1024 * 1024;
   bool force = false;                // render films larger than the limit
+  // AOV layers in the EXR, for denoisers: any of "albedo", "normal", "depth" (RenderAovs).
+  std::vector<std::string> aovs;
 };
 
 struct PreparedRender {
