@@ -8,7 +8,9 @@
 #include "commands.h"
 #include "options.h"
 #include "facet/error.h"
+#include "facet/file.h"
 #include "facet/plot/views.h"
+#include "facet/progress.h"
 
 namespace facet::cli {
 
@@ -175,12 +177,24 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
     s->add_option("--light", o->light_intensity, "light irradiance")->capture_default_str()->check(CLI::Range(0.0, 1e6));
     s->add_option("--ambient", o->ambient, "radiance of the uniform environment")->capture_default_str()->check(CLI::Range(0.0, 1e6));
     s->add_option("--exposure", o->exposure, "exposure in stops")->capture_default_str()->check(CLI::Range(-20.0, 20.0));
-    commands.push_back({s, [a, o] {
+    add_threads_option(s, o->threads, "threads (0: all cores); the image does not depend on it");
+    auto quiet = std::make_shared<bool>(false);
+    add_quiet_flag(s, *quiet);
+    commands.push_back({s, [a, o, quiet] {
       const std::vector<MaterialSpec> mats = materials_of(*a);
+      check_writable_destination(a->out);  // before the work, not after it
+      if (!a->csv.empty()) check_writable_destination(a->csv);
+      std::atomic<int64_t> done{0};
+      std::unique_ptr<ProgressMeter> meter;
+      if (!*quiet) {
+        o->progress = &done;
+        meter = std::make_unique<ProgressMeter>(stderr, done, 1000 * int64_t(mats.size()), "facet plot sphere");
+      }
       plot::Output out = output_of(*a);
       if (out.width == 0) out.width = static_cast<int>(std::min<size_t>(mats.size(), 4) * 260);
       if (out.height == 0) out.height = static_cast<int>(((mats.size() + 3) / 4) * 290 + 30);
       plot::plot_sphere(mats, *o, out);
+      if (meter) meter->stop();
       return 0;
     }});
   }

@@ -2,6 +2,8 @@
 // installs the Ctrl-C handler and the progress meter, and calls the library (facet/render/job.h).
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <unistd.h>
 #include <thread>
 #include <iostream>
 #include <memory>
@@ -11,6 +13,7 @@
 
 #include "commands.h"
 #include "facet/error.h"
+#include "facet/file.h"
 #include "facet/render/job.h"
 #include "facet/scene/load.h"
 
@@ -122,8 +125,25 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
       if (!o_spp->count()) job.spp = 1 << 24;  // the budget decides
     }
     const auto t_load = std::chrono::steady_clock::now();
+    check_writable_destination(job.out);  // before the work, not after it
+    // Loading a large glTF takes seconds: on a terminal say so while it lasts (the line is cleared
+    // however it ends, so that an error stays one line), and how long it took once done.
+    const bool tty = isatty(fileno(stderr)) != 0;
+    struct LoadingLine {
+      bool shown = false;
+      ~LoadingLine() {
+        if (shown) fmt::print(stderr, "\r\033[K");
+      }
+    } loading;
+    if (!a->quiet && !job.scene_path.empty() && tty) {
+      fmt::print(stderr, "facet render: loading {} ...", job.scene_path);
+      std::fflush(stderr);
+      loading.shown = true;
+    }
     PreparedRender p = prepare(job);
     const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
+    if (loading.shown) fmt::print(stderr, "\r\033[K"), loading.shown = false;
+    if (!a->quiet && !job.scene_path.empty()) fmt::print(stderr, "facet render: loaded {} in {:.2f} s\n", job.scene_path, load_seconds);
     std::atomic<int64_t> done{0};
     p.settings.cancel = &g_interrupted;
     p.settings.progress = &done;

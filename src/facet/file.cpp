@@ -116,4 +116,13 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
   }
 }
 
+void check_writable_destination(const std::string& path) {
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw InputError(fmt::format("{}: cannot write: {}", path, std::strerror(ENOENT)));
+  if (access(dir.c_str(), W_OK) != 0) throw InputError(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
+}
+
 }  // namespace facet

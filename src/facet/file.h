@@ -26,6 +26,9 @@ inline constexpr size_t kMaxTextBytes = size_t(256) << 20;
 std::string read_input_file(const std::string& path, std::string_view what, size_t max_bytes = kMaxInputBytes);
 
 void write_file_atomic(const std::string& path, std::string_view bytes);
+// Before long work whose result goes to `path`: throws the InputError write_file_atomic would
+// ("cannot write: ..."), now, when its directory is missing or not writable.
+void check_writable_destination(const std::string& path);
 std::string lower_extension(const std::string& path);
 
 }  // namespace facet

@@ -189,6 +189,13 @@ for sub in (["verify"], ["fit"], ["render"]):
     check(" ".join(sub) + " spells threads -j/--threads and quiet -q/--quiet", "-j,--threads" in h and "-q,--quiet" in h, h)
 for sub in (["plot", "polar"], ["plot", "sphere"], ["verify"], ["fit"], ["render"], ["brdf", "eval"]):
     check(" ".join(sub) + " takes -m/--model", "-m,--model" in run(*sub, "--help").stdout)
+# plot sphere: rows in parallel, the same picture for any thread count; progress on stderr.
+s1, s2 = os.path.join(tmp, "s1.png"), os.path.join(tmp, "s2.png")
+r = run("plot", "sphere", "metallic=1,roughness=0.3", "sheen=1", "--width", "200", "--height", "120", "-j", "1", "--out", s1)
+r2 = run("plot", "sphere", "metallic=1,roughness=0.3", "sheen=1", "--width", "200", "--height", "120", "-j", "2", "-q", "--out", s2)
+check("plot sphere -j 1 and -j 2 draw the same PNG", r.returncode == 0 and r2.returncode == 0 and open(s1, "rb").read() == open(s2, "rb").read())
+check("plot sphere -q prints no progress", "ETA" not in r2.stderr, r2.stderr)
+os.remove(s1), os.remove(s2)
 # plot --model applies to materials that name no model; a material's own model key wins.
 c1, c2 = os.path.join(tmp, "m1.csv"), os.path.join(tmp, "m2.csv")
 run("plot", "polar", "roughness=1", "--model", "disney2012", "--out", os.path.join(tmp, "m.png"), "--csv", c1)

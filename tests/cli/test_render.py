@@ -114,6 +114,11 @@ check("SIGINT: the EXR says how many samples it holds", 0 < spp < 100000 and att
 check("SIGINT: the statistics say so", "interrupted" in stdout, stdout)
 check("SIGINT: no temporary files left", not [f for f in os.listdir(tmp) if ".tmp-" in f], str(os.listdir(tmp)))
 
+# Loading a scene file is announced, and timed.
+r = run("render", os.path.join(SOURCE, "scenes", "cornell.json"), "--width", "16", "--height", "16", "--spp", "1", "--out", out("c.png"))
+check("render says how long loading the scene file took (the 'loading' line is for terminals only)", r.returncode == 0
+      and "loaded" in r.stderr and "cornell.json in" in r.stderr and "loading" not in r.stderr, r.stderr)
+
 # A time budget: passes until it is spent, the true spp in the metadata, exit 0; --stats says where
 # the time went.
 png = out("budget.png")

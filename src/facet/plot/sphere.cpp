@@ -13,6 +13,7 @@
 #include "facet/math/frame.h"
 #include "facet/sampling/pcg32.h"
 #include "facet/plot/common.h"
+#include "facet/parallel.h"
 
 namespace facet::plot {
 
@@ -34,7 +35,10 @@ Table sphere_data(const MaterialSpec& m, const SphereOptions& o, int res) {
   const AnyBrdf brdf = brdf_of(m);
   const Vec3 light = dir_deg(o.light_theta, o.light_phi);  // view frame: x right, y up, z to the viewer
   const int strata = std::max(1, static_cast<int>(std::sqrt(double(o.ambient_samples))));
-  for (int py = 0; py < res; ++py) {
+  // Rows in parallel, each pixel seeded by its position: the same table for any thread count.
+  std::vector<std::vector<std::vector<double>>> rows(size_t(std::max(0, res)));
+  parallel_indices(rows.size(), o.threads, [&](size_t row) {
+    const int py = int(row);
     for (int px = 0; px < res; ++px) {
       const float x = (2.0f * (px + 0.5f) / res) - 1.0f, y = 1.0f - (2.0f * (py + 0.5f) / res);
       const float r2 = x * x + y * y;
@@ -55,10 +59,13 @@ Table sphere_data(const MaterialSpec& m, const SphereOptions& o, int res) {
           }
         radiance += sum * (o.ambient / float(strata * strata));
       }
-      t.rows.push_back({double(px), double(py), wo.x, wo.y, wo.z, wl.x, wl.y, wl.z, f.r, f.g, f.b, radiance.r,
-                        radiance.g, radiance.b});
+      rows[row].push_back({double(px), double(py), wo.x, wo.y, wo.z, wl.x, wl.y, wl.z, f.r, f.g, f.b, radiance.r,
+                           radiance.g, radiance.b});
     }
-  }
+    if (o.progress) *o.progress += 1000 * (py + 1) / res - 1000 * py / res;
+  });
+  for (auto& r : rows)
+    for (auto& v : r) t.rows.push_back(std::move(v));
   return t;
 }
 

@@ -14,6 +14,8 @@
 // Angles in options are in degrees; the local frame is the library's (normal +z, tangent +x).
 #pragma once
 
+#include <atomic>
+
 #include <string>
 #include <vector>
 
@@ -93,6 +95,8 @@ struct SphereOptions {
   int ambient_samples = 16;                 // per rendered pixel (2 × 2 per drawn pixel), stratified
   float exposure = 0.0f;                    // stops
   int resolution = 0;                       // rendered pixels per sphere; 0: twice the drawn size
+  int threads = 0;                          // rows in parallel (0: all cores); the image does not depend on it
+  std::atomic<int64_t>* progress = nullptr; // advanced by 1000 per material drawn
 };
 Table sphere_data(const MaterialSpec& material, const SphereOptions& o, int resolution);
 void plot_sphere(const std::vector<MaterialSpec>& materials, const SphereOptions& o, const Output& out);
