@@ -53,6 +53,9 @@ facet_test(hostile_input_test scene/hostile_input_test.cpp)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli.end_to_end
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:facet_cli>)
+# The committed plots match what their commands make (numpy and PIL: Debian's interpreter).
+add_test(NAME cli.docs_images
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_docs_images.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.render
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_render.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.disney2012_matches_independent_reference

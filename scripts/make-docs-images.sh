@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Regenerates the committed pictures of the docs from the commands that make them:
+#   scripts/make-docs-images.sh            docs/plots/*.png (docs/plots/commands.txt; seconds)
+#   scripts/make-docs-images.sh --renders  and the renders of the README and docs/images (minutes)
+# tests/cli/test_docs_images.py fails when a committed plot differs from what its command makes.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+facet=${FACET:-build/release/facet}
+[ -x "$facet" ] || { echo "make-docs-images: build first (bash scripts/build.sh)" >&2; exit 2; }
+while IFS= read -r line; do
+  case "$line" in ''|'#'*) continue ;; esac
+  picture=${line%%[[:space:]]*}
+  args=${line#"$picture"}
+  echo "docs/plots/$picture:$args" >&2
+  eval "\"$facet\" $args --out \"docs/plots/$picture\"" >/dev/null
+done < docs/plots/commands.txt
+if [ "${1:-}" = --renders ]; then
+  "$facet" render --quiet --out docs/images/facet.png           # the README's picture (the main job's render)
+  "$facet" render scenes/cornell.json --quiet --out docs/images/cornell.png
+  "$facet" render scenes/lights.json --quiet --out docs/images/lights.png
+  rm -f docs/images/facet.exr docs/images/cornell.exr docs/images/lights.exr
+fi
