@@ -86,11 +86,26 @@ void plot_albedo(const std::vector<MaterialSpec>& materials, const AlbedoOptions
       for (int ch = 0; ch < 3; ++ch) p.series(xs, ys[ch], ch_col[ch], 1.8, mi % 2 == 1);
       legend.push_back({materials[mi].name, kInk, mi % 2 == 1});
     } else {
+      // ±2 standard errors as a band (the channels share their samples, so the luminance's
+      // standard error is the same weighted sum of theirs).
+      std::vector<Point> band;
+      for (size_t k = 0; k < per; ++k) {
+        const auto& row = t.rows[mi * per + k];
+        band.push_back(p.to_px(row[0], row[7] + 2 * (0.3 * row[4] + 0.6 * row[5] + 0.1 * row[6])));
+      }
+      for (size_t k = per; k-- > 0;) {
+        const auto& row = t.rows[mi * per + k];
+        band.push_back(p.to_px(row[0], row[7] - 2 * (0.3 * row[4] + 0.6 * row[5] + 0.1 * row[6])));
+      }
+      Color fill = palette(mi);
+      fill.a = 0.25;
+      c.polygon(band, fill);
       p.series(xs, ys[0], palette(mi));
       legend.push_back({materials[mi].name, palette(mi)});
     }
   }
   p.legend(legend, false, false);
+  c.text({out.width - 10.0, out.height - 8.0}, "bands: ±2 standard errors", 10, kMuted, Align::right);
   finish(c, t, out);
 }
 

@@ -117,7 +117,8 @@ void XYPlot::hline(double y, Color c, bool dashed, const std::string& label) {
   const Point p = to_px(x_.min, y);
   if (p.y < py_ || p.y > py_ + ph_) return;
   canvas_.line({px_, p.y}, {px_ + pw_, p.y}, c, 1.2, dashed);
-  if (!label.empty()) canvas_.text({px_ + 6, p.y - 5}, label, 11, c);
+  // At the right end, clear of the line: the curves a reference line marks run through its left.
+  if (!label.empty()) canvas_.text({px_ + pw_ - 6, p.y - 7}, label, 11, c, Align::right);
 }
 
 void XYPlot::legend(const std::vector<LegendEntry>& entries, bool right, bool top) {
