@@ -62,10 +62,22 @@ void plot_polar(const std::vector<MaterialSpec>& materials, const PolarOptions& 
     for (int ch : channels) vmax = std::max(vmax, row[10 + ch]);
   if (!(vmax > 0)) vmax = 1;
   const double decades = 4;
+  // The outer ring is a round value at or above the largest: a decade on the log scale (rings at
+  // powers of ten), the first tick past it on the linear one, so that no lobe runs past it.
+  double top = vmax;
+  std::vector<double> ticks;
+  if (o.log) {
+    top = std::pow(10.0, std::ceil(std::log10(vmax) - 1e-9));
+  } else {
+    ticks = nice_ticks(0, vmax, 5);
+    const double step = ticks.size() >= 2 ? ticks[1] - ticks[0] : vmax;
+    while (ticks.back() < vmax * (1 - 1e-9)) ticks.push_back(ticks.back() + step);
+    top = ticks.back();
+  }
   auto radius = [&](double v) {
-    if (!o.log) return R * v / vmax;
+    if (!o.log) return R * v / top;
     if (!(v > 0)) return 0.0;
-    return R * std::max(0.0, (std::log10(v / vmax) + decades) / decades);
+    return R * std::max(0.0, (std::log10(v / top) + decades) / decades);
   };
   auto at = [&](double theta_deg, double r) {
     return Point{center.x + r * std::sin(deg(theta_deg)), center.y - r * std::cos(deg(theta_deg))};
@@ -74,9 +86,9 @@ void plot_polar(const std::vector<MaterialSpec>& materials, const PolarOptions& 
   // Grid: rings with value labels, spokes every 15° with angle labels.
   std::vector<double> rings;
   if (o.log) {
-    for (int d = 0; d < decades; ++d) rings.push_back(vmax * std::pow(10.0, -d));
+    for (int d = 0; d < decades; ++d) rings.push_back(top * std::pow(10.0, -d));
   } else {
-    for (double v : nice_ticks(0, vmax, 5))
+    for (double v : ticks)
       if (v > 0) rings.push_back(v);
   }
   for (double v : rings) {
@@ -122,7 +134,7 @@ void plot_polar(const std::vector<MaterialSpec>& materials, const PolarOptions& 
          fmt::format("{} in the plane of incidence, θi = {:g}°, φi = {:g}°, {} scale{}", what, o.theta_i, o.phi_i,
                      o.log ? "log" : "linear", o.channels == Channels::rgb ? ", per channel" : ", luminance"),
          13, kInk, Align::center, 0, true);
-  c.text({W - 14, 20}, o.log ? fmt::format("rings: decades below max {}", tick_label(vmax)) : "radius: value",
+  c.text({W - 14, 20}, fmt::format("radius: {} in 1/sr ({}; max {})", what, o.log ? "rings at decades" : "linear", tick_label(vmax)),
          10.5, kMuted, Align::right);
   finish(c, t, out);
 }
