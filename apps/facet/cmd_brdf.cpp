@@ -36,9 +36,7 @@ MerlBrdf load_measured(const std::string& path, bool trilinear) {
 
 int run_brdf(BrdfQuery query, const BrdfArgs& a) {
   BrdfOptions options;
-  const auto model = parse_model(a.model);
-  if (!model) throw InputError(fmt::format("--model: unknown model '{}' (disney2012 or principled)", a.model));
-  options.model = *model;
+  options.model = model_option(a.model);
   options.g_remap = a.g_remap;
 
   std::optional<MerlBrdf> measured;
@@ -127,9 +125,8 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
   tab->add_option("-o,--out", t->out, "output .binary file (written atomically)")->required();
   tab->footer("Example:\n  facet brdf tabulate roughness=0.3,metallic=1,baseColor=0.95/0.64/0.54 --out copper.binary");
   commands.push_back({tab, [t] {
-    const auto model = parse_model(t->model);
-    if (!model) throw InputError(fmt::format("--model: unknown model '{}' (disney2012 or principled)", t->model));
-    MaterialSpec spec = parse_material_argument(t->material, {*model, false});
+    const Model model = model_option(t->model);
+    MaterialSpec spec = parse_material_argument(t->material, {model, false});
     if (t->g_remap) spec.options.g_remap = true;
     const DisneyBrdf analytic(spec.material, spec.options);
     MerlBrdf::tabulate([&](Vec3 wo, Vec3 wi) { return analytic.eval(wo, wi); }).save(t->out);

@@ -52,9 +52,7 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
     auto measured = std::make_shared<MerlBrdf>(MerlBrdf::load(a->file));
     if (a->trilinear) measured->set_lookup(MerlLookup::trilinear), measured->build_sampler();
     FitOptions opt;
-    const auto model = parse_model(a->model);
-    if (!model) throw InputError(fmt::format("--model: unknown model '{}' (disney2012 or principled)", a->model));
-    opt.options.model = *model;
+    opt.options.model = model_option(a->model);
     opt.bins = a->bins;
     opt.seed = a->seed;
     opt.starts = a->starts;

@@ -45,17 +45,16 @@ void add_common(CLI::App* sub, PlotArgs& a, const std::string& view, int w, int 
 
 // The analytic materials, then the measured file (drawn beside them), or the Disney defaults.
 std::vector<MaterialSpec> materials_of(const PlotArgs& a) {
-  const auto model = parse_model(a.model);
-  if (!model) throw InputError(fmt::format("--model: unknown model '{}' (disney2012 or principled)", a.model));
+  const Model model = model_option(a.model);
   std::vector<MaterialSpec> out;
-  for (const std::string& m : a.materials) out.push_back(parse_material_argument(m, {*model, false}));
+  for (const std::string& m : a.materials) out.push_back(parse_material_argument(m, {model, false}));
   if (!a.measured.empty()) {
     MaterialSpec measured;
     measured.name = std::filesystem::path(a.measured).filename().string();
     measured.measured = std::make_shared<const MerlBrdf>(MerlBrdf::load(a.measured));
     out.push_back(std::move(measured));
   }
-  if (out.empty()) out.push_back({"defaults", DisneyMaterial{}, BrdfOptions{*model, false}, nullptr});
+  if (out.empty()) out.push_back({"defaults", DisneyMaterial{}, BrdfOptions{model, false}, nullptr});
   return out;
 }
 

@@ -4,7 +4,6 @@
 #include <csignal>
 #include <cstdio>
 #include <unistd.h>
-#include <thread>
 #include <iostream>
 #include <memory>
 
@@ -12,6 +11,7 @@
 #include <fmt/ostream.h>
 
 #include "commands.h"
+#include "options.h"
 #include "facet/error.h"
 #include "facet/file.h"
 #include "facet/render/job.h"
@@ -97,10 +97,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     }
     RenderSettings& st = job.settings;
     st.seed = a->seed, st.threads = a->threads;
-    if (!a->model.empty()) {
-      st.model = parse_model(a->model);
-      if (!st.model) throw InputError(fmt::format("--model: unknown model '{}' (disney2012 or principled)", a->model));
-    }
+    if (!a->model.empty()) st.model = model_option(a->model);
     if (a->strategy == "mis") st.strategy = LightStrategy::mis;
     else if (a->strategy == "light") st.strategy = LightStrategy::light;
     else if (a->strategy == "brdf") st.strategy = LightStrategy::brdf;
@@ -131,9 +128,10 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     const bool tty = isatty(fileno(stderr)) != 0;
     struct LoadingLine {
       bool shown = false;
-      ~LoadingLine() {
-        if (shown) fmt::print(stderr, "\r\033[K");
+      void clear() {
+        if (shown) fmt::print(stderr, "\r\033[K"), shown = false;
       }
+      ~LoadingLine() { clear(); }
     } loading;
     if (!a->quiet && !job.scene_path.empty() && tty) {
       fmt::print(stderr, "facet render: loading {} ...", job.scene_path);
@@ -142,7 +140,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     }
     PreparedRender p = prepare(job);
     const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
-    if (loading.shown) fmt::print(stderr, "\r\033[K"), loading.shown = false;
+    loading.clear();
     if (!a->quiet && !job.scene_path.empty()) fmt::print(stderr, "facet render: loaded {} in {:.2f} s\n", job.scene_path, load_seconds);
     std::atomic<int64_t> done{0};
     p.settings.cancel = &g_interrupted;
@@ -151,27 +149,13 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     auto* previous = std::signal(SIGINT, on_sigint);
     RenderJobResult r;
     {
-      // With a time budget the work is the time: a ticker advances the meter's counter in ms.
-      std::atomic<int64_t> elapsed_ms{0};
-      std::atomic<bool> ticking{true};
-      std::thread ticker;
+      // With a time budget the work is the time.
       std::unique_ptr<ProgressMeter> meter;
-      if (!a->quiet && p.settings.time_limit_s > 0) {
-        ticker = std::thread([&] {
-          const auto t = std::chrono::steady_clock::now();
-          while (ticking) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(50));
-            elapsed_ms = int64_t(1000 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count());
-          }
-        });
-        meter = std::make_unique<ProgressMeter>(stderr, elapsed_ms, int64_t(1000 * p.settings.time_limit_s));
-      } else if (!a->quiet) {
+      if (!a->quiet && p.settings.time_limit_s > 0)
+        meter = std::make_unique<ProgressMeter>(stderr, p.settings.time_limit_s);
+      else if (!a->quiet)
         meter = std::make_unique<ProgressMeter>(stderr, done, int64_t(p.settings.width) * p.settings.height * p.settings.spp);
-      }
       r = run_render_job(job, p);
-      if (meter) meter->stop();
-      ticking = false;
-      if (ticker.joinable()) ticker.join();
     }
     std::signal(SIGINT, previous);
     const RenderStats& s = r.stats;

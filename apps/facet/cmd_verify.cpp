@@ -48,9 +48,7 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       "  facet verify --samples 1000000 --seed 7 --all");
   commands.push_back({sub, [a] {
     VerifyConfig cfg;
-    const auto model = parse_model(a->model);
-    if (!model) throw InputError(fmt::format("--model: unknown model '{}' (disney2012 or principled)", a->model));
-    cfg.options.model = *model;
+    cfg.options.model = model_option(a->model);
     cfg.options.g_remap = a->g_remap;
     cfg.samples = a->samples;
     cfg.pairs = a->pairs;

@@ -8,6 +8,10 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "facet/bsdf/disney.h"
+#include "facet/error.h"
 
 namespace facet::cli {
 
@@ -32,6 +36,13 @@ inline CLI::Option* add_seed_option(CLI::App* sub, uint64_t& seed, const std::st
 
 inline CLI::Option* add_model_option(CLI::App* sub, std::string& model, const std::string& help) {
   return sub->add_option("-m,--model", model, help);
+}
+
+// The model an -m/--model value names, or an InputError saying which exist.
+inline Model model_option(const std::string& name) {
+  const auto m = parse_model(name);
+  if (!m) throw InputError(fmt::format("--model: unknown model '{}' (disney2012 or principled)", name));
+  return *m;
 }
 
 inline CLI::Option* add_quiet_flag(CLI::App* sub, bool& quiet) {

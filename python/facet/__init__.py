@@ -52,15 +52,12 @@ from ._facet import (  # noqa: F401  (the public names)
 )
 from . import _facet
 
-#: The material parameters of the CSV contract, in order: the fields of material_array.
-PARAMETERS = (
-    "baseColor_r", "baseColor_g", "baseColor_b", "metallic", "subsurface", "specular", "roughness",
-    "specularTint", "anisotropic", "sheen", "sheenTint", "clearcoat", "clearcoatGloss",
-)
-
 # The Disney defaults (the library's DisneyMaterial), for material_array's missing fields.
 _DEFAULTS = _facet._defaults()
-assert tuple(_DEFAULTS) == PARAMETERS
+
+#: The material parameters of the CSV contract, in order (the library's names): the fields of
+#: material_array.
+PARAMETERS = tuple(_DEFAULTS)
 
 
 def G2(cos_theta_o, cos_theta_i, alpha, correlated=True):

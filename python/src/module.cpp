@@ -171,22 +171,24 @@ void structured_materials(const py::array& a, const BrdfOptions& options, Bsdfs&
   for (const AnyBrdf& b : out.owned) out.rows.push_back(&b);
 }
 
+// The BSDF of a facet.Material or facet.Measured; null for anything else.
+std::shared_ptr<const AnyBrdf> shared_brdf(const py::handle& m) {
+  if (py::isinstance<PyMaterial>(m)) return m.cast<const PyMaterial&>().brdf;
+  if (py::isinstance<PyMeasured>(m)) return m.cast<const PyMeasured&>().brdf;
+  return nullptr;
+}
+
 Bsdfs bsdfs_of(const py::handle& m, const BrdfOptions& options) {
   Bsdfs out;
-  if (py::isinstance<PyMaterial>(m)) {
-    const auto& pm = m.cast<const PyMaterial&>();
-    out.keep.push_back(pm.brdf), out.rows.push_back(pm.brdf.get());
-  } else if (py::isinstance<PyMeasured>(m)) {
-    const auto& pm = m.cast<const PyMeasured&>();
-    out.keep.push_back(pm.brdf), out.rows.push_back(pm.brdf.get());
+  if (auto one = shared_brdf(m)) {
+    out.rows.push_back(one.get()), out.keep.push_back(std::move(one));
   } else if (py::isinstance<py::array>(m) && py::array(py::reinterpret_borrow<py::object>(m)).dtype().kind() == 'V') {
     structured_materials(py::reinterpret_borrow<py::array>(m), options, out);
   } else if (py::isinstance<py::sequence>(m) && !py::isinstance<py::str>(m)) {
     for (const auto& item : m.cast<py::sequence>()) {
-      if (py::isinstance<PyMaterial>(item)) out.keep.push_back(item.cast<const PyMaterial&>().brdf);
-      else if (py::isinstance<PyMeasured>(item)) out.keep.push_back(item.cast<const PyMeasured&>().brdf);
-      else throw py::type_error("material: a sequence of materials must hold facet.Material or facet.Measured objects");
-      out.rows.push_back(out.keep.back().get());
+      auto b = shared_brdf(item);
+      if (!b) throw py::type_error("material: a sequence of materials must hold facet.Material or facet.Measured objects");
+      out.rows.push_back(b.get()), out.keep.push_back(std::move(b));
     }
     if (out.rows.empty()) throw py::value_error("material: an empty sequence of materials");
   } else {
@@ -198,10 +200,14 @@ Bsdfs bsdfs_of(const py::handle& m, const BrdfOptions& options) {
 
 // ---- batches -----------------------------------------------------------------------------------
 
+void check_threads(int threads) {
+  if (threads < 0) throw py::value_error(fmt::format("threads = {} must be >= 0 (0: all cores)", threads));
+}
+
 // fn(begin, end) over chunks of the rows, GIL released, over oneTBB on `threads` threads (0: all).
 template <typename Fn>
 void for_ranges(py::ssize_t n, int threads, const Fn& fn) {
-  if (threads < 0) throw py::value_error(fmt::format("threads = {} must be >= 0 (0: all cores)", threads));
+  check_threads(threads);
   py::gil_scoped_release release;
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
@@ -228,14 +234,14 @@ struct FirstBad {
   bool any() const { return row.load() != std::numeric_limits<py::ssize_t>::max(); }
 };
 
-// The rows of a batch with one or two directions per row: each chunk of kChunk rows first
-// checks and renormalises its directions (contract_direction) into small arrays, then calls
-// fn(brdf, i, a, b) on the valid rows with the concrete BRDF (AnyBrdf::visit: once per chunk when
-// one BRDF serves every row). The two passes keep the renormalisation off each evaluation's
+// The rows of a batch of direction pairs (wo, wi): each chunk of kChunk rows first checks and
+// renormalises its directions (contract_direction) into small arrays, then calls
+// fn(brdf, i, wo, wi) on the valid rows with the concrete BRDF (AnyBrdf::visit: once per chunk
+// when one BRDF serves every row). The two passes keep the renormalisation off each evaluation's
 // critical path (docs/python.md, "Speed").
 template <typename Fn>
-void for_directions(const Bsdfs& bsdfs, const Rows& first, const Rows* second, py::ssize_t n, int threads, FirstBad& bad,
-                    const Fn& fn) {
+void for_direction_pairs(const Bsdfs& bsdfs, const Rows& first, const Rows& second, py::ssize_t n, int threads,
+                         FirstBad& bad, const Fn& fn) {
   constexpr py::ssize_t kChunk = 256;
   for_ranges(n, threads, [&](py::ssize_t begin, py::ssize_t end) {
     Vec3 a[kChunk], b[kChunk];
@@ -243,8 +249,7 @@ void for_directions(const Bsdfs& bsdfs, const Rows& first, const Rows* second, p
     for (py::ssize_t s = begin; s < end; s += kChunk) {
       const py::ssize_t e = std::min(end, s + kChunk);
       for (py::ssize_t i = s; i < e; ++i) {
-        const auto x = contract_direction(first.vec3(i));
-        const auto y = second ? contract_direction(second->vec3(i)) : std::optional<Vec3>(Vec3{});
+        const auto x = contract_direction(first.vec3(i)), y = contract_direction(second.vec3(i));
         ok[i - s] = x && y;
         a[i - s] = x.value_or(Vec3{}), b[i - s] = y.value_or(Vec3{});
         if (!ok[i - s]) bad.note(i);
@@ -290,34 +295,34 @@ py::array_t<float> new_array(py::ssize_t n, py::ssize_t width) {
   return py::array_t<float>(std::vector<py::ssize_t>{n, width});
 }
 
-py::array_t<float> eval(const py::object& material, const py::object& wo_in, const py::object& wi_in,
-                        const std::string& model, bool g_remap, int threads) {
+// eval and pdf: `width` floats per row from fn(brdf, wo, wi, out) over the direction pairs.
+template <typename Fn>
+py::array_t<float> pair_batch(const py::object& material, const py::object& wo_in, const py::object& wi_in,
+                              const std::string& model, bool g_remap, int threads, py::ssize_t width, const Fn& fn) {
   const Bsdfs b = bsdfs_of(material, options_of(model, g_remap));
   const Rows wo(wo_in, "wo", 3), wi(wi_in, "wi", 3);
   const py::ssize_t n = common_rows({b.count(), wo.rows(), wi.rows()}, {"material", "wo", "wi"});
-  auto out = new_array(n, 3);
+  auto out = new_array(n, width);
   float* o = out.mutable_data();
   FirstBad bad;
-  for_directions(b, wo, &wi, n, threads, bad, [o](const auto& brdf, py::ssize_t i, Vec3 a, Vec3 c) {
-    const Rgb f = brdf.eval(a, c);
-    o[3 * i] = f.r, o[3 * i + 1] = f.g, o[3 * i + 2] = f.b;
-  });
+  for_direction_pairs(b, wo, wi, n, threads, bad,
+                      [o, width, &fn](const auto& brdf, py::ssize_t i, Vec3 a, Vec3 c) { fn(brdf, a, c, o + width * i); });
   raise_first_bad(bad, {&wo, &wi});
   return out;
 }
 
+py::array_t<float> eval(const py::object& material, const py::object& wo_in, const py::object& wi_in,
+                        const std::string& model, bool g_remap, int threads) {
+  return pair_batch(material, wo_in, wi_in, model, g_remap, threads, 3, [](const auto& brdf, Vec3 wo, Vec3 wi, float* o) {
+    const Rgb f = brdf.eval(wo, wi);
+    o[0] = f.r, o[1] = f.g, o[2] = f.b;
+  });
+}
+
 py::array_t<float> pdf(const py::object& material, const py::object& wo_in, const py::object& wi_in,
                        const std::string& model, bool g_remap, int threads) {
-  const Bsdfs b = bsdfs_of(material, options_of(model, g_remap));
-  const Rows wo(wo_in, "wo", 3), wi(wi_in, "wi", 3);
-  const py::ssize_t n = common_rows({b.count(), wo.rows(), wi.rows()}, {"material", "wo", "wi"});
-  auto out = new_array(n, 1);
-  float* o = out.mutable_data();
-  FirstBad bad;
-  for_directions(b, wo, &wi, n, threads, bad,
-                 [o](const auto& brdf, py::ssize_t i, Vec3 a, Vec3 c) { o[i] = brdf.pdf(a, c); });
-  raise_first_bad(bad, {&wo, &wi});
-  return out;
+  return pair_batch(material, wo_in, wi_in, model, g_remap, threads, 1,
+                    [](const auto& brdf, Vec3 wo, Vec3 wi, float* o) { *o = brdf.pdf(wo, wi); });
 }
 
 py::tuple sample(const py::object& material, const py::object& wo_in, const py::object& u_in, const std::string& model,
@@ -340,6 +345,10 @@ py::tuple sample(const py::object& material, const py::object& wo_in, const py::
   raise_first_bad(bad, {&wo}, &u);
   return py::make_tuple(wi_out, pdf_out, w_out);
 }
+
+// A direction at polar angle acos(c) in the xz plane (φ = 0), as the plots build them (albedo's
+// cos θo, the terms' cosines).
+Vec3 dir_cos(float c) { return {std::sqrt(std::max(0.0f, 1.0f - c * c)), 0.0f, c}; }
 
 py::tuple albedo(const py::object& material, const py::object& wo_in, int64_t samples, uint64_t seed,
                  const std::string& model, bool g_remap, int threads) {
@@ -367,8 +376,7 @@ py::tuple albedo(const py::object& material, const py::object& wo_in, int64_t sa
   for_rows(n, threads, [&](py::ssize_t i) {
     std::optional<Vec3> wo;
     if (cos_rows) {
-      const float c = cos_rows->value(i);
-      wo = contract_direction({std::sqrt(std::max(0.0f, 1.0f - c * c)), 0.0f, c});
+      wo = contract_direction(dir_cos(cos_rows->value(i)));
     } else {
       wo = contract_direction(wo_rows->vec3(i));
     }
@@ -409,7 +417,7 @@ py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t
   if (pairs < 1) throw py::value_error(fmt::format("pairs = {} must be positive", pairs));
   if (random_materials < 0) throw py::value_error(fmt::format("random_materials = {} must be >= 0", random_materials));
   if (furnace_samples < 0) throw py::value_error(fmt::format("furnace_samples = {} must be >= 0", furnace_samples));
-  if (threads < 0) throw py::value_error(fmt::format("threads = {} must be >= 0 (0: all cores)", threads));
+  check_threads(threads);
   cfg.samples = samples, cfg.pairs = pairs, cfg.random_materials = random_materials, cfg.seed = seed;
   cfg.furnace_samples = furnace_samples, cfg.threads = threads;
   VerifyReport report;
@@ -454,9 +462,8 @@ py::tuple fit(const PyMeasured& measured, const std::string& model, const py::ob
   if (bins < 10) throw py::value_error(fmt::format("bins = {} must be at least 10", bins));
   if (starts < 1) throw py::value_error(fmt::format("starts = {} must be positive", starts));
   if (max_iterations < 1) throw py::value_error(fmt::format("max_iterations = {} must be positive", max_iterations));
-  if (threads < 0) throw py::value_error(fmt::format("threads = {} must be >= 0 (0: all cores)", threads));
+  check_threads(threads);
   o.bins = bins, o.starts = starts, o.max_iterations = max_iterations, o.seed = seed, o.threads = threads;
-  o.survey_bins = std::min(o.survey_bins, bins);
   if (!fix.is_none()) {
     for (const auto& [k, v] : fix.cast<py::dict>()) {
       const std::string name = py::str(k);
@@ -487,7 +494,7 @@ py::array_t<float> render_scene(const py::object& scene, const std::string& scen
   job.out = "facet-python.exr";  // never written: the image is returned
   job.spp = spp, job.width = width, job.height = height, job.max_depth = max_depth;
   job.settings.seed = seed;
-  if (threads < 0) throw py::value_error(fmt::format("threads = {} must be >= 0 (0: all cores)", threads));
+  check_threads(threads);
   job.settings.threads = threads;
   if (!model.empty()) job.settings.model = options_of(model, false).model;
   job.env_path = env;
@@ -533,11 +540,6 @@ py::array_t<float> render_scene(const py::object& scene, const std::string& scen
   for (size_t i = 0; i < img.pixels.size(); ++i) o[3 * i] = img.pixels[i].r, o[3 * i + 1] = img.pixels[i].g, o[3 * i + 2] = img.pixels[i].b;
   return out;
 }
-
-// ---- the seed's terms --------------------------------------------------------------------------
-
-// A direction at polar angle acos(c) in the xz plane (φ = 0), as the plots build them.
-Vec3 dir_cos(float c) { return {std::sqrt(std::max(0.0f, 1.0f - c * c)), 0.0f, c}; }
 
 }  // namespace
 }  // namespace facet

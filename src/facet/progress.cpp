@@ -11,8 +11,17 @@
 namespace facet {
 
 ProgressMeter::ProgressMeter(std::FILE* out, const std::atomic<int64_t>& done, int64_t total, std::string label)
-    : out_(out), done_(done), total_(std::max<int64_t>(1, total)), label_(std::move(label)) {
-  const bool tty = isatty(fileno(out)) != 0;
+    : out_(out), done_(&done), total_(std::max<int64_t>(1, total)), label_(std::move(label)) {
+  start();
+}
+
+ProgressMeter::ProgressMeter(std::FILE* out, double budget_seconds, std::string label)
+    : out_(out), budget_s_(budget_seconds), label_(std::move(label)) {
+  start();
+}
+
+void ProgressMeter::start() {
+  const bool tty = isatty(fileno(out_)) != 0;
   thread_ = std::thread([this, tty] {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
@@ -21,8 +30,8 @@ ProgressMeter::ProgressMeter(std::FILE* out, const std::atomic<int64_t>& done, i
     bool printed = false;
     while (!stop_.load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(tty ? 200 : 100));
-      const double f = std::min(1.0, double(done_.load()) / double(total_));
       const double t = std::chrono::duration<double>(clock::now() - t0).count();
+      const double f = std::min(1.0, done_ ? double(done_->load()) / double(total_) : t / budget_s_);
       const std::string eta = f > 0 ? fmt::format("{:.1f} s", t * (1 - f) / f) : "?";
       if (tty) {
         const int width = 30, fill = int(f * width);

@@ -278,10 +278,17 @@ std::vector<NamedMaterial> verify_materials(int random_count, uint64_t seed, boo
   return out;
 }
 
+namespace {
+
+// A material's share of verify_work: one view, or four for a transmissive one.
+int64_t work_units(const NamedMaterial& m) { return is_transmissive(m.material) ? 4 : 1; }
+
+}  // namespace
+
 int64_t verify_work(const VerifyConfig& cfg) {
   int64_t work = 0;
   for (const NamedMaterial& m : verify_materials(cfg.random_materials, cfg.seed, cfg.options.model == Model::principled))
-    work += is_transmissive(m.material) ? 4 : 1;
+    work += work_units(m);
   if (cfg.furnace_samples > 0) work += int64_t(furnace_rows(cfg).size());
   return work;
 }
@@ -301,7 +308,7 @@ VerifyReport run_verify(const VerifyConfig& cfg) {
   // Materials are independent and seeded by index, so the result does not depend on threads.
   parallel_indices(materials.size(), cfg.threads, [&](size_t i) {
     report.rows[i] = verify_one(materials[i], cfg, mix_seed(cfg.seed, 1000 + i), report.chi2_tests);
-    if (cfg.progress) *cfg.progress += is_transmissive(materials[i].material) ? 4 : 1;
+    if (cfg.progress) *cfg.progress += work_units(materials[i]);
   });
 
   // The white furnace, one row per case, in parallel too.

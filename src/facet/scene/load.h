@@ -5,9 +5,9 @@
 //                             has none; every error is one InputError line naming the file and
 //                             the place (JSON pointer, glTF object, OBJ line)
 //   load_json_scene(path)     a facet scene, with its "render" defaults
-//   load_json_scene_text(t, source, base_dir), load_json_scene_value(j, source, base_dir)
-//                             the same from text or a parsed document (the Python module's
-//                             dictionaries); errors name `source`, relative paths are from base_dir
+//   load_json_scene_text(t, source, base_dir)
+//                             the same from text (the Python module's dictionaries); errors name
+//                             `source`, relative paths are from base_dir
 //   append_gltf(path, T, s)   a glTF's default scene, placed by T, into s (meshes, instances,
 //                             materials, textures; its first camera and KHR_lights_punctual
 //                             lights when `take_camera_and_lights`)
@@ -19,8 +19,6 @@
 
 #include <string>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "facet/math/transform.h"
 #include "facet/scene/scene.h"
@@ -45,7 +43,6 @@ struct LoadedScene {
 LoadedScene load_scene(const std::string& path);
 LoadedScene load_json_scene(const std::string& path);
 LoadedScene load_json_scene_text(const std::string& text, const std::string& source, const std::string& base_dir);
-LoadedScene load_json_scene_value(const nlohmann::json& j, const std::string& source, const std::string& base_dir);
 // Returns whether the glTF supplied a camera.
 bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, bool take_camera_and_lights,
                  std::vector<std::string>* notes = nullptr);

@@ -420,19 +420,8 @@ struct Loader {
   }
 };
 
-}  // namespace
-
-LoadedScene load_json_scene(const std::string& path) {
-  return load_json_scene_value(parse_text(read_input_file(path, "scene file", kMaxTextBytes), path), path, std::filesystem::path(path).parent_path().string());
-}
-
-LoadedScene load_json_scene_text(const std::string& text, const std::string& source, const std::string& base_dir) {
-  if (text.size() > kMaxTextBytes)
-    throw InputError(fmt::format("{}: the scene is {} bytes, over the {} byte limit", source, text.size(), kMaxTextBytes));
-  return load_json_scene_value(parse_text(text, source), source, base_dir);
-}
-
-LoadedScene load_json_scene_value(const nlohmann::json& j, const std::string& path, const std::string& base_dir) {
+// A parsed facet scene: what load_json_scene and load_json_scene_text share.
+LoadedScene load_json_scene_value(const json& j, const std::string& path, const std::string& base_dir) {
   LoadedScene out;
   Loader ld{path, std::filesystem::path(base_dir), out.scene, {}, {}, {}};
   const Node root{j, path, ""};
@@ -460,6 +449,18 @@ LoadedScene load_json_scene_value(const nlohmann::json& j, const std::string& pa
   }
   if (root.has("render")) ld.render(root.at("render"), out.hints);
   return out;
+}
+
+}  // namespace
+
+LoadedScene load_json_scene(const std::string& path) {
+  return load_json_scene_value(parse_text(read_input_file(path, "scene file", kMaxTextBytes), path), path, std::filesystem::path(path).parent_path().string());
+}
+
+LoadedScene load_json_scene_text(const std::string& text, const std::string& source, const std::string& base_dir) {
+  if (text.size() > kMaxTextBytes)
+    throw InputError(fmt::format("{}: the scene is {} bytes, over the {} byte limit", source, text.size(), kMaxTextBytes));
+  return load_json_scene_value(parse_text(text, source), source, base_dir);
 }
 
 }  // namespace facet
