@@ -119,6 +119,8 @@ add_library(facet
   src/facet/render/job.cpp
   src/facet/render/compare.cpp
   src/facet/render/integrator.cpp
+  src/facet/bake/ibl.cpp
+  src/facet/bake/bake.cpp
 )
 target_include_directories(facet PUBLIC src)
 # Drawing code turns pixel and item counts into coordinates everywhere; -Wconversion there would
@@ -136,7 +138,7 @@ add_executable(facet_cli
   apps/facet/cmd_verify.cpp
   apps/facet/cmd_plot.cpp
   apps/facet/cmd_render.cpp
-  apps/facet/cmd_fit.cpp
+  apps/facet/cmd_fit.cpp apps/facet/cmd_bake.cpp
   apps/facet/options.cpp
 )
 set_target_properties(facet_cli PROPERTIES OUTPUT_NAME facet)

@@ -16,6 +16,7 @@ packages=(
   python3-dev pybind11-dev python3-numpy        # the Python module (python/), for Debian's /usr/bin/python3
   python3-pytest python3-nbconvert python3-ipykernel python3-matplotlib python3-pip  # its tests, the tour notebook, pip install .
   python3-pil                                   # the docs-images test reads PNGs
+  glslang-tools                                 # the bake test compiles shaders/facet_ibl.glsl (GLSL ES 3.00)
 )
 
 if [ "${1:-}" = fuzz ]; then

@@ -45,6 +45,7 @@ facet_test(texture_test image/texture_test.cpp)
 facet_test(lights_test render/lights_test.cpp)
 facet_test(integrator_test render/integrator_test.cpp)
 facet_test(load_test scene/load_test.cpp)
+facet_test(bake_test bake/bake_test.cpp)
 facet_test(gltf_test scene/gltf_test.cpp)
 facet_test(hostile_input_test scene/hostile_input_test.cpp)
 
@@ -56,6 +57,8 @@ add_test(NAME cli.end_to_end
 # The committed plots match what their commands make (numpy and PIL: Debian's interpreter).
 add_test(NAME cli.docs_images
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_docs_images.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.bake
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bake.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.render
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_render.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.disney2012_matches_independent_reference

@@ -19,5 +19,6 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands);
 void add_plot_command(CLI::App& root, std::vector<Command>& commands);
 void add_render_command(CLI::App& root, std::vector<Command>& commands);
 void add_fit_command(CLI::App& root, std::vector<Command>& commands);
+void add_bake_command(CLI::App& root, std::vector<Command>& commands);
 
 }  // namespace facet::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
       "  facet render\n"
       "  facet verify --model principled\n"
       "  facet plot polar roughness=0.3\n"
+      "  facet bake museum.exr --out museum-ibl\n"
       "  facet brdf eval --model disney2012 --in queries.csv --out f.csv\n"
       "  printf 'roughness,wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\\n0.3,0,0,1,0.6,0,0.8\\n' | facet brdf eval\n"
       "Run 'facet COMMAND --help' for a command's options.");
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   facet::cli::add_plot_command(app, commands);
   facet::cli::add_render_command(app, commands);
   facet::cli::add_fit_command(app, commands);
+  facet::cli::add_bake_command(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -139,18 +139,6 @@ DisneyBrdf::DisneyBrdf(const DisneyMaterial& m, BrdfOptions options)
 namespace {
 
 
-// Kulla & Conty 2017: the multiple-scattering lobe's colour for Fresnel F0, with Schlick's
-// hemispherical mean F_avg = F0 + (1 − F0)/21 at each of the bounces after the first.
-Rgb kulla_conty_colour(Rgb f0, float e_avg) {
-  const Rgb f_avg = f0 + (1.0f - f0) * (1.0f / 21.0f);
-  Rgb out;
-  for (int ch = 0; ch < 3; ++ch) {
-    const float fa = f_avg[ch];
-    out[ch] = fa * fa * e_avg / (1.0f - fa * (1.0f - e_avg));
-  }
-  return out;
-}
-
 float row_lerp(const float* rows, float row) {
   const float x = std::clamp(row, 0.0f, float(energy::kEnergyRows - 1));
   const int r0 = std::min(static_cast<int>(x), energy::kEnergyRows - 2);

@@ -27,6 +27,18 @@
 
 namespace facet {
 
+// Kulla & Conty 2017: the multiple-scattering lobe's colour for Fresnel F0, with Schlick's
+// hemispherical mean F_avg = F0 + (1 − F0)/21 at each of the bounces after the first:
+// F_ms = F_avg² E_avg / (1 − F_avg (1 − E_avg)). `principled` and the baked IBL share it.
+inline Rgb kulla_conty_colour(Rgb f0, float e_avg) {
+  Rgb out;
+  for (int ch = 0; ch < 3; ++ch) {
+    const float fa = f0[ch] + (1.0f - f0[ch]) * (1.0f / 21.0f);
+    out[ch] = fa * fa * e_avg / (1.0f - fa * (1.0f - e_avg));
+  }
+  return out;
+}
+
 // 2∫E(μ) μ dμ for E linear in x = √μ between the nodes x_k = k/(n − 1): μ dμ = 2x³ dx, so each
 // segment contributes 4∫(a + b x) x³ dx in closed form.
 template <typename T>

@@ -18,7 +18,9 @@
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 #include <fmt/format.h>
+#include <png.h>
 #include <stb/stb_image_write.h>
+#include <csetjmp>
 #include <unistd.h>
 
 #include "facet/error.h"
@@ -89,6 +91,44 @@ void write_png(const std::string& path, const Image& img, float exposure, ToneMa
   for (const MetaEntry& m : text) chunks += png_chunk("tEXt", m.key.substr(0, 79) + std::string(1, '\0') + m.value);
   png.insert(33, chunks);
   write_file_atomic(path, png);
+}
+
+namespace {
+// libpng reports errors by longjmp; this function holds nothing that needs destroying past setjmp
+// but the png structs, which the caller frees.
+bool encode_png16(png_structp png, png_infop info, int width, int height, int channels, const std::vector<png_bytep>& rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 16, channels == 4 ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_gAMA(png, info, 1.0);  // linear data, not sRGB
+  png_write_info(png, info);
+  png_set_swap(png);  // samples are native-endian uint16; PNG stores big-endian
+  png_write_image(png, const_cast<png_bytepp>(rows.data()));
+  png_write_end(png, info);
+  return true;
+}
+}  // namespace
+
+void write_png16(const std::string& path, int width, int height, int channels, const std::vector<uint16_t>& samples) {
+  if ((channels != 3 && channels != 4) || samples.size() != size_t(width) * height * channels)
+    throw InputError(fmt::format("{}: PNG encoding failed (bad image layout)", path));
+  std::string out;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) {
+    png_destroy_write_struct(&png, &info);
+    throw InputError(fmt::format("{}: PNG encoding failed", path));
+  }
+  png_set_write_fn(png, &out, [](png_structp p, png_bytep data, png_size_t n) {
+    static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(data), n);
+  }, [](png_structp) {});
+  std::vector<png_bytep> rows(static_cast<size_t>(height));
+  for (int y = 0; y < height; ++y)
+    rows[size_t(y)] = reinterpret_cast<png_bytep>(const_cast<uint16_t*>(&samples[size_t(y) * width * channels]));
+  const bool ok = encode_png16(png, info, width, height, channels, rows);
+  png_destroy_write_struct(&png, &info);
+  if (!ok) throw InputError(fmt::format("{}: PNG encoding failed", path));
+  write_file_atomic(path, out);
 }
 
 namespace {

@@ -10,6 +10,7 @@
 //   read_pfm                   for tests and scripts
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,6 +57,9 @@ struct ExrChannel {
 };
 void write_exr(const std::string& path, const Image& img, const Metadata& meta = {}, const std::vector<ExrChannel>& extra = {});
 void write_pfm(const std::string& path, const Image& img);
+// 16-bit linear PNG (gAMA 1.0) of 3 or 4 channels, samples row-major, native-endian: for lookup
+// tables whose values lie in [0, 1].
+void write_png16(const std::string& path, int width, int height, int channels, const std::vector<uint16_t>& samples);
 Image read_pfm(const std::string& path);
 
 }  // namespace facet
