@@ -136,9 +136,9 @@ TEST(Bake, IrradianceOfACosineLobe) {
 }
 
 // The DFG table reproduces the principled BRDF's directional albedo, estimated by the BRDF's own
-// sampler: a metal with F0 = baseColor reflects F0·A + B + F_ms(F0)(1 − E).
+// sampler: a metal with F0 = baseColor reflects F0·A + B + F_ms(F0)(1 − E), to 10⁻³ + 3 standard errors.
 TEST(Bake, DfgTableReproducesThePrincipledAlbedo) {
-  const DfgTable t = DfgTable::compute(32, 2);
+  const DfgTable t = DfgTable::compute(64, 2);
   Pcg32 rng(11);
   for (float r : {0.2f, 0.5f, 0.9f})
     for (float mu : {0.15f, 0.5f, 0.95f}) {
@@ -157,7 +157,7 @@ TEST(Bake, DfgTableReproducesThePrincipledAlbedo) {
       const auto d = t.lookup(mu, r);
       const float e = d[0] + d[1];
       const float predicted = 0.6f * d[0] + d[1] + kulla_conty_colour(Rgb(0.6f), d[2]).r * (1 - e);
-      EXPECT_NEAR(predicted, mean, 1.5e-3 + 3 * se) << "r " << r << " mu " << mu;
+      EXPECT_NEAR(predicted, mean, 1e-3 + 3 * se) << "r " << r << " mu " << mu;
     }
 }
 
