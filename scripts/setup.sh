@@ -17,6 +17,7 @@ packages=(
   python3-pytest python3-nbconvert python3-ipykernel python3-matplotlib python3-pip  # its tests, the tour notebook, pip install .
   python3-pil                                   # the docs-images test reads PNGs
   glslang-tools                                 # the bake test compiles shaders/facet_ibl.glsl (GLSL ES 3.00)
+  libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # and runs it: OpenGL ES 3 on Mesa llvmpipe, surfaceless EGL
 )
 
 if [ "${1:-}" = fuzz ]; then

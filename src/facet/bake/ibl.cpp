@@ -51,15 +51,32 @@ int Cubemap::face_of(Vec3 d, float* s, float* t) {
   return face;
 }
 
+// A texel of the cube by its integer coordinates on `face`, where one step past an edge continues
+// on the neighbouring face: the direction through that virtual texel's centre picks the texel it
+// lands on; a corner (past two edges) is the mean of its three neighbours, as the GL ES 3 spec
+// suggests for seamless filtering.
+Rgb Cubemap::texel(int face, int x, int y) const {
+  const bool in_x = x >= 0 && x < size, in_y = y >= 0 && y < size;
+  if (in_x && in_y) return at(face, x, y);
+  if (!in_x && !in_y) {
+    const int cx = std::clamp(x, 0, size - 1), cy = std::clamp(y, 0, size - 1);
+    return (texel(face, cx, y) + texel(face, x, cy) + at(face, cx, cy)) / 3.0f;
+  }
+  const float u = (2.0f * (float(x) + 0.5f)) / float(size) - 1.0f, v = (2.0f * (float(y) + 0.5f)) / float(size) - 1.0f;
+  float s, t;
+  const int f = face_of(direction_uv(face, u, v), &s, &t);
+  return at(f, std::clamp(int(s * float(size)), 0, size - 1), std::clamp(int(t * float(size)), 0, size - 1));
+}
+
+// Bilinear, seamless across faces (as OpenGL ES 3 and TEXTURE_CUBE_MAP_SEAMLESS filter).
 Rgb Cubemap::lookup(Vec3 dir) const {
   float s, t;
   const int face = face_of(dir, &s, &t);
-  const float fx = std::clamp(s * float(size) - 0.5f, 0.0f, float(size - 1));
-  const float fy = std::clamp(t * float(size) - 0.5f, 0.0f, float(size - 1));
-  const int x0 = std::min(int(fx), size - 1), y0 = std::min(int(fy), size - 1);
-  const int x1 = std::min(x0 + 1, size - 1), y1 = std::min(y0 + 1, size - 1);
-  const float wx = fx - float(x0), wy = fy - float(y0);
-  const Rgb a = mix(at(face, x0, y0), at(face, x1, y0), wx), b = mix(at(face, x0, y1), at(face, x1, y1), wx);
+  const float fx = s * float(size) - 0.5f, fy = t * float(size) - 0.5f;
+  const float x0f = std::floor(fx), y0f = std::floor(fy);
+  const int x0 = int(x0f), y0 = int(y0f);
+  const float wx = fx - x0f, wy = fy - y0f;
+  const Rgb a = mix(texel(face, x0, y0), texel(face, x0 + 1, y0), wx), b = mix(texel(face, x0, y0 + 1), texel(face, x0 + 1, y0 + 1), wx);
   return mix(a, b, wy);
 }
 

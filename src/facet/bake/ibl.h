@@ -6,7 +6,7 @@
 //                               orientation (+X, −X, +Y, −Y, +Z, −Z; row 0 is t = 0), sampled by a
 //                               world direction in facet's frame (y up)
 //     direction(face, x, y)     the unit direction through a texel's centre
-//     lookup(dir)               bilinear within the face (clamped at its edges)
+//     lookup(dir)               bilinear, continuing across face edges (seamless, as GL ES 3)
 //   cubemap_from_environment    the environment resampled (2 × 2 samples per texel, its bilinear
 //                               lookup)
 //   MipCubemap                  a cubemap and its 2 × 2 box mips, sampled trilinearly by level
@@ -53,7 +53,8 @@ struct Cubemap {
   }
   // The face a direction falls on and its (s, t) ∈ [0, 1]² (OpenGL's selection rule).
   static int face_of(Vec3 d, float* s, float* t);
-  Rgb lookup(Vec3 dir) const;
+  Rgb lookup(Vec3 dir) const;                // bilinear, seamless across faces
+  Rgb texel(int face, int x, int y) const;  // one step past an edge continues on the next face
 };
 
 // The solid angle of texel (x, y) of an n × n face (exact: the area of its projection).
