@@ -169,9 +169,11 @@ Rgb MipCubemap::lookup(Vec3 dir, float level) const {
 
 // The split-sum's first sum for n = v = r (Karis 2013): Σ L(l) (n·l) / Σ (n·l) over half vectors
 // from D(h)(n·h) (facet's visible-normal sampler at normal view), each L read at the mip whose
-// texel solid angle 4π/(6 N²) matches the sample's 1/(count · pdf(l)), pdf(l) = D(h)/4, plus one
-// level (Křivánek & Colbert 2008).
-Cubemap prefilter_ggx(const MipCubemap& src, int size, float roughness, int samples, int threads, std::atomic<int64_t>* done) {
+// texel solid angle 4π/(6 N²) matches the sample's 1/(count · pdf(l)), pdf(l) = D(h)/4
+// (Křivánek & Colbert 2008). Their "+ 1 level" blurred the rough levels: bench/bake_accuracy
+// measured 2–3× the error of no bias against the exact convolution, so there is none.
+Cubemap prefilter_ggx(const MipCubemap& src, int size, float roughness, int samples, int threads, std::atomic<int64_t>* done,
+                      bool mip_filtering) {
   Cubemap out(size);
   const float alpha = alpha_from_roughness(roughness);
   const int n0 = src.levels[0].size;
@@ -191,7 +193,7 @@ Cubemap prefilter_ggx(const MipCubemap& src, int size, float roughness, int samp
       if (!(l.z > 0)) continue;
       const float pdf = D_gtr2(h, alpha) * 0.25f;
       const float omega = 1.0f / (float(samples) * std::max(pdf, 1e-12f));
-      const float level = std::max(match_level, 0.5f * std::log2(omega / texel_omega) + 1.0f);
+      const float level = mip_filtering ? std::max(0.0f, 0.5f * std::log2(omega / texel_omega)) : match_level;
       taps.push_back({l, l.z, level});
     }
   }
@@ -215,6 +217,27 @@ Cubemap prefilter_ggx(const MipCubemap& src, int size, float roughness, int samp
     if (done) ++*done;
   });
   return out;
+}
+
+Rgb prefilter_reference(const Environment& env, Vec3 n, float roughness) {
+  const float alpha = alpha_from_roughness(roughness);
+  const int w = env.map ? env.map->width : 512, h = env.map ? env.map->height : 256;
+  double sum[3] = {0, 0, 0}, wsum = 0;
+  for (int y = 0; y < h; ++y) {
+    const double d_omega = (2.0 * M_PI / w) * (M_PI / h) * std::sin(M_PI * (y + 0.5) / h);
+    for (int x = 0; x < w; ++x) {
+      const Vec3 l = env.from_uv({(float(x) + 0.5f) / float(w), (float(y) + 0.5f) / float(h)});
+      const float nl = dot(n, l);
+      if (!(nl > 0)) continue;
+      const Vec3 hv = normalize(n + l);
+      const Frame f = Frame::from_normal(n);
+      const double wgt = double(nl) * D_gtr2(f.to_local(hv), alpha) * 0.25 * d_omega;
+      const Rgb c = env.eval(l);
+      for (int k = 0; k < 3; ++k) sum[k] += wgt * c[k];
+      wsum += wgt;
+    }
+  }
+  return wsum > 0 ? Rgb(float(sum[0] / wsum), float(sum[1] / wsum), float(sum[2] / wsum)) : Rgb(0.0f);
 }
 
 // ---- spherical harmonics -----------------------------------------------------------------------

@@ -69,8 +69,13 @@ struct MipCubemap {
 };
 
 // `done` is advanced by one per face row (for a progress meter).
+// `mip_filtering` false reads every sample at the matching level (for measuring what the
+// filtering buys: bench/bake_accuracy).
 Cubemap prefilter_ggx(const MipCubemap& src, int size, float roughness, int samples, int threads,
-                      std::atomic<int64_t>* done = nullptr);
+                      std::atomic<int64_t>* done = nullptr, bool mip_filtering = true);
+// The exact prefiltered value at n: Σ over the map's texels of L (n·l) D(h)/4 ΔΩ / Σ (n·l) D(h)/4 ΔΩ,
+// h = normalize(n + l) — what prefilter_ggx estimates (slow: for tests and benchmarks).
+Rgb prefilter_reference(const Environment& env, Vec3 n, float roughness);
 
 struct ShIrradiance {
   std::array<Rgb, 9> coeffs{};  // L_lm, order (0,0), (1,−1), (1,0), (1,1), (2,−2), (2,−1), (2,0), (2,1), (2,2)

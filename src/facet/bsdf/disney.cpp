@@ -340,7 +340,7 @@ SpecAlbedo DisneyBrdf::spec_albedo(Vec3 w) const {
 }
 
 // The layers of init_energy, evaluated. Every factor is symmetric in (wo, wi).
-Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
+Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi) const {
   using N = LayerNodes;
   const EnergyTerms& e = energy_;
   // The anisotropic columns first: their logarithms are the longest chain, the rest overlaps them.
@@ -350,14 +350,17 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   // instruction): √μ for the curves, the specular and the clearcoat Smith roots (smith.h).
   const float mo = std::min(wo.z, 1.0f), mi = std::min(wi.z, 1.0f);
   constexpr float kCoatA2 = ClearcoatLobe::kAlphaG * ClearcoatLobe::kAlphaG;
-  float root[6] = {mo, mi,
-                   e.g_ax2 * wo.x * wo.x + e.g_ay2 * wo.y * wo.y + wo.z * wo.z,
-                   e.g_ax2 * wi.x * wi.x + e.g_ay2 * wi.y * wi.y + wi.z * wi.z,
-                   kCoatA2 + (1.0f - kCoatA2) * wo.z * wo.z, kCoatA2 + (1.0f - kCoatA2) * wi.z * wi.z};
-  for (float& x : root) x = std::sqrt(x);
-  // D_gtr2_aniso(h) with h = (wo + wi)/|wo + wi| and |wo + wi| = 2 cosθd: no normalisation.
+  // D_gtr2_aniso(h) with h = (wo + wi)/|wo + wi| and |wo + wi| = 2 cosθd: no normalisation, and
+  // cosθd = |wo + wi|/2 is one more root of the batch (no half vector is built).
   const Vec3 sum = wo + wi;
   const float len2 = dot(sum, sum);
+  float root[8] = {mo, mi,
+                   e.g_ax2 * wo.x * wo.x + e.g_ay2 * wo.y * wo.y + wo.z * wo.z,
+                   e.g_ax2 * wi.x * wi.x + e.g_ay2 * wi.y * wi.y + wi.z * wi.z,
+                   kCoatA2 + (1.0f - kCoatA2) * wo.z * wo.z, kCoatA2 + (1.0f - kCoatA2) * wi.z * wi.z,
+                   len2, 1.0f};
+  for (float& x : root) x = std::sqrt(x);
+  const float cos_d = 0.5f * root[6];
   const float dt = sum.x * sum.x * e.d_inv_ax2 + sum.y * sum.y * e.d_inv_ay2 + sum.z * sum.z;
   // The four quotients of a pair in one vector division: D·V of the specular lobe, the Oren–Nayar
   // term's s/t, 1/(cosθi + cosθo) of the subsurface shape, and the clearcoat's D·V (GTR1's
@@ -369,7 +372,7 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   const Float4 quot = num / den;
   const float dv = quot[0];
   // Schlick weights (1 − cos)⁵ of θd, θi and θo at once.
-  Float4 w = Float4{1.0f, 1.0f, 1.0f, 1.0f} - Float4{hv.cos_d, wi.z, wo.z, 1.0f};
+  Float4 w = Float4{1.0f, 1.0f, 1.0f, 1.0f} - Float4{cos_d, wi.z, wo.z, 1.0f};
   w = w < 0.0f ? Float4{} : w;
   const Float4 w2 = w * w, w5 = w2 * w2 * w;
   const float s = w5[0];
@@ -390,7 +393,7 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   if (metallic < 1) {
     // The substrate: fon_factor and the subsurface shape, their normalisations and 1/π folded in.
     float on = e.on_a + quot[1];
-    if (e.ss_scale > 0) on += e.ss_scale * hk_subsurface_from(w5[1], w5[2], quot[2], hv.cos_d, e.sigma);
+    if (e.ss_scale > 0) on += e.ss_scale * hk_subsurface_from(w5[1], w5[2], quot[2], cos_d, e.sigma);
     // The dielectric layer over it: T(μo) T(μi) f_sub with the couplings multiplied in.
     Float4 diel = (e.f04 + e.one_minus_f04 * s) * dv + e.fms4 * ms +
                   e.c4 * (N::rgb(no, N::kCoupleOn) * N::rgb(ni, N::kCoupleOn) * on + N::rgb(no, N::kCoupleG) * N::rgb(ni, N::kCoupleG));
@@ -416,6 +419,7 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
 
 Rgb DisneyBrdf::eval(Vec3 wo, Vec3 wi) const {
   if (wo.z <= 0 || wi.z <= 0) return {};  // a BRDF: both directions above the surface
+  if (options_.model == Model::principled) return eval_principled(wo, wi);
   return eval_half(wo, wi, half_vector(wo, wi));
 }
 
@@ -426,7 +430,7 @@ EvalPdf DisneyBrdf::eval_pdf(Vec3 wo, Vec3 wi) const {
 }
 
 Rgb DisneyBrdf::eval_half(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
-  if (options_.model == Model::principled) return eval_principled(wo, wi, hv);
+  if (options_.model == Model::principled) return eval_principled(wo, wi);
   Rgb f = diffuse_.eval(wo, wi, hv) + specular_.eval(wo, wi, hv);
   if (clearcoat_.weight > 0) f += Rgb(clearcoat_.eval(wo, wi, hv));
   return f;

@@ -157,7 +157,7 @@ class DisneyBrdf {
   };
 
   SpecAlbedo spec_albedo(Vec3 w) const;
-  Rgb eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
+  Rgb eval_principled(Vec3 wo, Vec3 wi) const;
   void init_energy();
   float pdf_mixture(Vec3 wo, Vec3 wi, Vec3 h, const LobeProbabilities& p) const;
   Rgb eval_half(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
