@@ -5,6 +5,7 @@
 #include "facet/analysis/checks.h"
 #include "facet/bsdf/disney.h"
 #include "facet/bsdf/smith.h"
+#include "facet/sampling/pcg32.h"
 #include "facet/sampling/warp.h"
 #include "support/quadrature.h"
 
@@ -207,6 +208,9 @@ TEST(DisneyBrdf, Chi2OfTheLobeMixture) {
   m = {};
   m.base_color = Rgb(0.0f), m.specular = 0.0f, m.roughness = 0.05f;
   materials.push_back({"black, F0 = 0", m});
+  m = {};
+  m.clearcoat = 1, m.clearcoat_gloss = 0.6f, m.roughness = 0.5f, m.coat_normal = normalize(Vec3{0.4f, -0.2f, 0.9f});
+  materials.push_back({"clearcoat with its own normal", m});
   const float thetas[] = {0, 45, 85};
   Chi2Config cfg;
   cfg.num_tests = int(materials.size() * std::size(thetas) * 2);
@@ -219,6 +223,62 @@ TEST(DisneyBrdf, Chi2OfTheLobeMixture) {
         EXPECT_TRUE(r.passed) << model_name(model) << " " << name << " theta " << theta << ": " << r.message;
         EXPECT_NEAR(r.pdf_integral + r.failed_fraction, 1.0, 3e-3) << name << " theta " << theta;
       }
+    }
+  }
+}
+
+// A coat normal map tilts only the coat: disney2012's coat lobe with normal n_c is the untilted
+// lobe seen in n_c's frame times the symmetric base-cosine factor k (the rest of the BRDF
+// unchanged), and both models stay reciprocal and non-negative with it.
+TEST(DisneyBrdf, TiltedCoatIsTheCoatInItsOwnFrame) {
+  const Vec3 nc = normalize(Vec3{0.35f, 0.25f, 0.9f});
+  const Frame frame = Frame::from_normal(nc);
+  DisneyMaterial flat;
+  flat.clearcoat = 1, flat.clearcoat_gloss = 0.5f;
+  DisneyMaterial tilted = flat;
+  tilted.coat_normal = nc;
+  DisneyMaterial none = flat;
+  none.clearcoat = 0;
+  Pcg32 rng(21);
+  int compared = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 wo = square_to_cosine_hemisphere({rng.next_float(), rng.next_float()});
+    const Vec3 wi = square_to_cosine_hemisphere({rng.next_float(), rng.next_float()});
+    for (Model model : {Model::disney2012, Model::principled}) {
+      const DisneyBrdf t(tilted, {model, false});
+      const Rgb a = t.eval(wo, wi), b = t.eval(wi, wo);
+      EXPECT_NEAR(a.g, b.g, 1e-5f * std::max(1.0f, a.g)) << model_name(model);
+      EXPECT_GE(a.g, 0.0f);
+    }
+    const Vec3 lo = frame.to_local(wo), li = frame.to_local(wi);
+    if (lo.z <= 0 || li.z <= 0) continue;
+    const float coat_tilted = DisneyBrdf(tilted, {Model::disney2012, false}).eval(wo, wi).g - DisneyBrdf(none, {Model::disney2012, false}).eval(wo, wi).g;
+    const float coat_flat = DisneyBrdf(flat, {Model::disney2012, false}).eval(lo, li).g - DisneyBrdf(none, {Model::disney2012, false}).eval(lo, li).g;
+    const float k = std::min(1.0f, lo.z / wo.z) * std::min(1.0f, li.z / wi.z);  // the base-cosine factor
+    EXPECT_NEAR(coat_tilted, coat_flat * k, 2e-4f * std::max(1.0f, coat_flat));
+    ++compared;
+  }
+  EXPECT_GT(compared, 1000);
+  // A coat normal along +z is no tilt: bit-identical to the material without one.
+  DisneyMaterial z = flat;
+  z.coat_normal = {0, 0, 1};
+  EXPECT_EQ(DisneyBrdf(z).eval(dir_deg(30, 10), dir_deg(50, 200)).g, DisneyBrdf(flat).eval(dir_deg(30, 10), dir_deg(50, 200)).g);
+}
+
+// With a tilted coat the layering is approximate (it reads what the coat passes at the cosines to
+// its own normal, but the base integrates over its own hemisphere): white stays at or below 1, and
+// what it loses is measured here.
+TEST(Principled, TiltedCoatNeverGainsEnergy) {
+  for (float tilt_deg : {10.0f, 30.0f}) {
+    DisneyMaterial m;
+    m.base_color = Rgb(1.0f), m.roughness = 0.4f, m.clearcoat = 1, m.clearcoat_gloss = 0.8f;
+    const float t = tilt_deg * kPi / 180;
+    m.coat_normal = {std::sin(t), 0, std::cos(t)};
+    for (float theta : {0.0f, 45.0f, 80.0f}) {
+      const AlbedoEstimate e = directional_albedo(functions_of(DisneyBrdf(m, {Model::principled, false})), dir_deg(theta, 0), 200000, 5);
+      EXPECT_LE(e.mean.g, 1.001f + 3 * e.std_error.g) << tilt_deg << " " << theta;
+      EXPECT_GE(e.mean.g, 0.99f - 3 * e.std_error.g) << tilt_deg << " " << theta;
+      std::printf("coat tilted %.0f deg, view %.0f deg: white albedo %.4f +- %.4f\n", tilt_deg, theta, e.mean.g, e.std_error.g);
     }
   }
 }

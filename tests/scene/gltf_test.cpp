@@ -533,6 +533,39 @@ TEST(GltfFeatures, ClearcoatAndSheenTexturesScaleTheirFactors) {
   }
 }
 
+// clearcoatNormalTexture tilts the coat's own normal per shading point, in the mesh's tangent
+// space: tex.png's white texel is the tangent-space normal (1, 1, 1)/√3. At scale 0 the map is
+// flat and the render is bit-identical to the material without it; at scale 1 the coat's
+// highlight moves and the image changes; with no coat the coat normal changes nothing.
+TEST(GltfFeatures, ClearcoatNormalTextureTiltsTheCoat) {
+  const std::string d = test::temp_dir("gltf-coat-normal");
+  const auto material = [&](double coat, const json* normal) {
+    json e = {{"clearcoatFactor", coat}, {"clearcoatRoughnessFactor", 0.1}};
+    if (normal) e["clearcoatNormalTexture"] = *normal;
+    return json{{"pbrMetallicRoughness", {{"baseColorFactor", {0.3, 0.3, 0.3, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.5}}},
+                {"extensions", {{"KHR_materials_clearcoat", e}}}};
+  };
+  const auto image = [&](const json& m) {
+    json g = quad_file(m, false, {1, 1, 1, 1}, false);
+    g["extensionsUsed"].push_back("KHR_materials_clearcoat");
+    return render_front(write_gltf(d, g), 4);
+  };
+  const json white = {{"index", 0}, {"scale", 1.0}, {"extensions", {{"KHR_texture_transform", {{"offset", {0.25, 0.25}}, {"scale", {0.0, 0.0}}}}}}};
+  json flat = white;
+  flat["scale"] = 0.0;
+  const Image none = image(material(1.0, nullptr));
+  EXPECT_EQ(image(material(1.0, &flat)).pixels, none.pixels);
+  EXPECT_NE(image(material(1.0, &white)).pixels, none.pixels);
+  EXPECT_EQ(image(material(0.0, &white)).pixels, image(material(0.0, nullptr)).pixels);
+  // --info says what it does.
+  json g = quad_file(material(1.0, &white), false, {1, 1, 1, 1}, false);
+  g["extensionsUsed"].push_back("KHR_materials_clearcoat");
+  const LoadedScene ls = load_scene(write_gltf(d, g));
+  bool said = false;
+  for (const std::string& n : ls.notes) said = said || n.find("clearcoatNormalTexture tilts the coat") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 // KHR_materials_transmission, _volume and _ior: the factor is specTrans, a surface without a
 // volume is thin-walled, one with a thickness is solid glass with Beer–Lambert absorption from
 // attenuationColor/Distance; transmissionTexture (R) scales the factor per shading point.

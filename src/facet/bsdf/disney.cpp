@@ -127,13 +127,58 @@ DisneyBrdf::DisneyBrdf(const DisneyMaterial& m, BrdfOptions options)
   clearcoat_.alpha = clearcoat_alpha(m.clearcoat_gloss);
   clearcoat_.weight = 0.25f * m.clearcoat;
   clearcoat_.shadowing = shadowing;
+  if (const Vec3 nc = m.coat_normal; nc.z < 1.0f - 1e-6f) {
+    coat_tilted_ = true;
+    coat_frame_ = Frame::from_normal(normalize(nc));
+  }
 
   // Diffuse albedo ≈ lum(C); sheen adds about sheen·lum(Csheen)/10 (the cosine-weighted mean of
   // (1 − cosθd)⁵ is of that order). Only the ratio of the estimates matters.
   diffuse_estimate_ =
       diffuse_.weight * (disney_luminance(c) + 0.1f * m.sheen * disney_luminance(diffuse_.c_sheen));
 
-  if (options.model == Model::principled) init_energy();
+  if (options.model == Model::principled) {
+    init_energy();
+    if (coat_tilted_ && clearcoat_.weight > 0 && energy_.coat_spread > 1e-7f) {
+      // ∫ g_cc(n_c·wi) cosθi dωi: Gauss–Legendre in cosθi, the midpoint rule in φ (periodic).
+      static constexpr float kX[8] = {0.0198550718f, 0.1016667613f, 0.2372337950f, 0.4082826788f,
+                                      0.5917173212f, 0.7627662050f, 0.8983332387f, 0.9801449282f};
+      static constexpr float kW[8] = {0.0506142681f, 0.1111905172f, 0.1568533229f, 0.1813418917f,
+                                      0.1813418917f, 0.1568533229f, 0.1111905172f, 0.0506142681f};
+      constexpr int kPhi = 32;
+      double k = 0;
+      for (int i = 0; i < 8; ++i) {
+        const float mu = kX[i], st = std::sqrt(1.0f - mu * mu);
+        for (int j = 0; j < kPhi; ++j) {
+          const float phi = kTwoPi * (float(j) + 0.5f) / kPhi;
+          const Vec3 wi{st * std::cos(phi), st * std::sin(phi), mu};
+          k += double(kW[i]) * mu * coat_g(wi);
+        }
+      }
+      k *= double(kTwoPi) / kPhi;
+      if (k > 1e-9) energy_.coat_tilt_scale = float(double(kPi) * energy_.coat_spread / k);
+    }
+  }
+}
+
+// The coat lobe in the frame of its own normal. The rendering integral weighs it by the base's
+// cosine, not the coat's: k = min(1, cosθi'/cosθi)·min(1, cosθo'/cosθo) (primes: to the coat
+// normal) keeps it symmetric and its albedo at most the coat's own E_cc(cosθo'), so a tilted coat
+// never adds energy (docs/brdf.md).
+float DisneyBrdf::tilted_coat(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
+  const Vec3 lo = coat_frame_.to_local(wo), li = coat_frame_.to_local(wi);
+  if (!(lo.z > 0) || !(li.z > 0)) return 0.0f;  // below the coat's horizon: the coat reflects nothing
+  const float k = std::min(1.0f, lo.z / wo.z) * std::min(1.0f, li.z / wi.z);
+  return k * clearcoat_.eval(lo, li, HalfVector{coat_frame_.to_local(hv.h), hv.cos_d});
+}
+
+// What a tilted coat passes, past c, at the cosine of w to its own normal (the kCoatG curve).
+float DisneyBrdf::coat_g(Vec3 w) const {
+  using N = LayerNodes;
+  const CurvePosition p(std::clamp(dot(w, coat_frame_.n), 1e-4f, 1.0f));
+  const float* a = energy_.nodes.v[p.i];
+  const float* b = energy_.nodes.v[p.i + 1];
+  return std::max(0.0f, a[N::kCoatG] + (b[N::kCoatG] - a[N::kCoatG]) * p.t);
 }
 
 namespace {
@@ -320,6 +365,7 @@ void DisneyBrdf::init_energy() {
   e.f04 = float4(f0), e.one_minus_f04 = float4(1.0f - f0), e.fms4 = float4(fms), e.a14 = float4(a1), e.ae4 = float4(ae);
   e.sheen_w4 = float4(sw), e.sub_max4 = float4(sub_max), e.diel_g_scale4 = float4(e.diel_g_scale);
   const float coat_spread = (1.0f - wcc * coat_e.average) - e.coat_c;  // T̄_cc − c
+  e.coat_spread = coat_spread;
   if (wcc > 0 && coat_spread > 1e-7f) {
     // ρ̄: the base's hemispherical mean albedo (an upper bound on the dielectric's), 1 when white.
     const Rgb rho_d = 1.0f - (1.0f - sub_max) * t_avg;
@@ -340,7 +386,8 @@ SpecAlbedo DisneyBrdf::spec_albedo(Vec3 w) const {
 }
 
 // The layers of init_energy, evaluated. Every factor is symmetric in (wo, wi).
-Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi) const {
+template <bool kCoat, bool kTiltedCoat>
+Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
   using N = LayerNodes;
   const EnergyTerms& e = energy_;
   // The anisotropic columns first: their logarithms are the longest chain, the rest overlaps them.
@@ -350,17 +397,15 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi) const {
   // instruction): √μ for the curves, the specular and the clearcoat Smith roots (smith.h).
   const float mo = std::min(wo.z, 1.0f), mi = std::min(wi.z, 1.0f);
   constexpr float kCoatA2 = ClearcoatLobe::kAlphaG * ClearcoatLobe::kAlphaG;
-  // D_gtr2_aniso(h) with h = (wo + wi)/|wo + wi| and |wo + wi| = 2 cosθd: no normalisation, and
-  // cosθd = |wo + wi|/2 is one more root of the batch (no half vector is built).
-  const Vec3 sum = wo + wi;
-  const float len2 = dot(sum, sum);
-  float root[8] = {mo, mi,
+  // Without a coat, its two roots are not taken: the other four are one vector instruction.
+  float root[6] = {mo, mi,
                    e.g_ax2 * wo.x * wo.x + e.g_ay2 * wo.y * wo.y + wo.z * wo.z,
                    e.g_ax2 * wi.x * wi.x + e.g_ay2 * wi.y * wi.y + wi.z * wi.z,
-                   kCoatA2 + (1.0f - kCoatA2) * wo.z * wo.z, kCoatA2 + (1.0f - kCoatA2) * wi.z * wi.z,
-                   len2, 1.0f};
-  for (float& x : root) x = std::sqrt(x);
-  const float cos_d = 0.5f * root[6];
+                   kCoatA2 + (1.0f - kCoatA2) * wo.z * wo.z, kCoatA2 + (1.0f - kCoatA2) * wi.z * wi.z};
+  for (int k = 0; k < (kCoat ? 6 : 4); ++k) root[k] = std::sqrt(root[k]);
+  // D_gtr2_aniso(h) with h = (wo + wi)/|wo + wi| and |wo + wi| = 2 cosθd: no normalisation.
+  const Vec3 sum = wo + wi;
+  const float len2 = dot(sum, sum);
   const float dt = sum.x * sum.x * e.d_inv_ax2 + sum.y * sum.y * e.d_inv_ay2 + sum.z * sum.z;
   // The four quotients of a pair in one vector division: D·V of the specular lobe, the Oren–Nayar
   // term's s/t, 1/(cosθi + cosθo) of the subsurface shape, and the clearcoat's D·V (GTR1's
@@ -368,11 +413,11 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi) const {
   const float sd = dot(wi, wo) - wi.z * wo.z;
   const Float4 num{e.d_norm * len2 * len2 * 0.5f, e.on_b * sd, 1.0f, e.coat_d_scale * len2 * 0.5f};
   const Float4 den{dt * dt * (wi.z * root[2] + wo.z * root[3]), sd > 0 ? std::max(wi.z, wo.z) : 1.0f, wi.z + wo.z,
-                   (sum.x * sum.x + sum.y * sum.y + e.coat_d_a2 * sum.z * sum.z) * (wi.z * root[4] + wo.z * root[5])};
+                   kCoat ? (sum.x * sum.x + sum.y * sum.y + e.coat_d_a2 * sum.z * sum.z) * (wi.z * root[4] + wo.z * root[5]) : 1.0f};
   const Float4 quot = num / den;
   const float dv = quot[0];
   // Schlick weights (1 − cos)⁵ of θd, θi and θo at once.
-  Float4 w = Float4{1.0f, 1.0f, 1.0f, 1.0f} - Float4{cos_d, wi.z, wo.z, 1.0f};
+  Float4 w = Float4{1.0f, 1.0f, 1.0f, 1.0f} - Float4{hv.cos_d, wi.z, wo.z, 1.0f};
   w = w < 0.0f ? Float4{} : w;
   const Float4 w2 = w * w, w5 = w2 * w2 * w;
   const float s = w5[0];
@@ -393,7 +438,7 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi) const {
   if (metallic < 1) {
     // The substrate: fon_factor and the subsurface shape, their normalisations and 1/π folded in.
     float on = e.on_a + quot[1];
-    if (e.ss_scale > 0) on += e.ss_scale * hk_subsurface_from(w5[1], w5[2], quot[2], cos_d, e.sigma);
+    if (e.ss_scale > 0) on += e.ss_scale * hk_subsurface_from(w5[1], w5[2], quot[2], hv.cos_d, e.sigma);
     // The dielectric layer over it: T(μo) T(μi) f_sub with the couplings multiplied in.
     Float4 diel = (e.f04 + e.one_minus_f04 * s) * dv + e.fms4 * ms +
                   e.c4 * (N::rgb(no, N::kCoupleOn) * N::rgb(ni, N::kCoupleOn) * on + N::rgb(no, N::kCoupleG) * N::rgb(ni, N::kCoupleG));
@@ -409,17 +454,23 @@ Rgb DisneyBrdf::eval_principled(Vec3 wo, Vec3 wi) const {
     }
     f += diel * (1.0f - metallic);
   }
-  if (clearcoat_.weight > 0) {
-    // ClearcoatLobe::eval with GTR1's constant precomputed: w D_gtr1 F_schlick(0.04) V.
-    const float cc = quot[3] * mix(0.04f, 1.0f, s);
-    f = f * e.coat_c + e.coat_g_scale4 * (std::max(0.0f, no[N::kCoatG]) * std::max(0.0f, ni[N::kCoatG])) + cc;
+  if constexpr (kCoat) {
+    if constexpr (kTiltedCoat) {
+      // A coat with its own normal: its lobe in its frame, and what it passes read at the cosines
+      // to that normal (the layering is then approximate: docs/brdf.md).
+      const float cc = tilted_coat(wo, wi, hv);
+      f = f * e.coat_c + e.coat_g_scale4 * (coat_g(wo) * coat_g(wi) * e.coat_tilt_scale) + cc;
+    } else {
+      // ClearcoatLobe::eval with GTR1's constant precomputed: w D_gtr1 F_schlick(0.04) V.
+      const float cc = quot[3] * mix(0.04f, 1.0f, s);
+      f = f * e.coat_c + e.coat_g_scale4 * (std::max(0.0f, no[N::kCoatG]) * std::max(0.0f, ni[N::kCoatG])) + cc;
+    }
   }
   return rgb(f);
 }
 
 Rgb DisneyBrdf::eval(Vec3 wo, Vec3 wi) const {
   if (wo.z <= 0 || wi.z <= 0) return {};  // a BRDF: both directions above the surface
-  if (options_.model == Model::principled) return eval_principled(wo, wi);
   return eval_half(wo, wi, half_vector(wo, wi));
 }
 
@@ -430,9 +481,12 @@ EvalPdf DisneyBrdf::eval_pdf(Vec3 wo, Vec3 wi) const {
 }
 
 Rgb DisneyBrdf::eval_half(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
-  if (options_.model == Model::principled) return eval_principled(wo, wi);
+  if (options_.model == Model::principled) {
+    if (!(clearcoat_.weight > 0)) return eval_principled<false, false>(wo, wi, hv);
+    return coat_tilted_ ? eval_principled<true, true>(wo, wi, hv) : eval_principled<true, false>(wo, wi, hv);
+  }
   Rgb f = diffuse_.eval(wo, wi, hv) + specular_.eval(wo, wi, hv);
-  if (clearcoat_.weight > 0) f += Rgb(clearcoat_.eval(wo, wi, hv));
+  if (clearcoat_.weight > 0) f += Rgb(coat_tilted_ ? tilted_coat(wo, wi, hv) : clearcoat_.eval(wo, wi, hv));
   return f;
 }
 
@@ -464,7 +518,13 @@ LobeProbabilities DisneyBrdf::lobe_probabilities(Vec3 wo) const {
 float DisneyBrdf::pdf_mixture(Vec3 wo, Vec3 wi, Vec3 h, const LobeProbabilities& p) const {
   float pdf = p.specular * specular_.pdf(wo, wi, h);
   if (p.diffuse > 0) pdf += p.diffuse * diffuse_.pdf(wo, wi, h);
-  if (p.clearcoat > 0) pdf += p.clearcoat * clearcoat_.pdf(wo, wi, h);
+  if (p.clearcoat > 0) {
+    if (!coat_tilted_) {
+      pdf += p.clearcoat * clearcoat_.pdf(wo, wi, h);
+    } else if (const Vec3 hc = coat_frame_.to_local(h); hc.z > 0 && dot(wo, h) > 0) {
+      pdf += p.clearcoat * clearcoat_.pdf(coat_frame_.to_local(wo), coat_frame_.to_local(wi), hc);
+    }
+  }
   return pdf;
 }
 
@@ -483,7 +543,13 @@ BrdfSample DisneyBrdf::sample(Vec3 wo, Vec2 u, float u_lobe) const {
   } else if (u_lobe < p.diffuse + p.specular || p.clearcoat == 0) {
     sampled = specular_.sample(wo, u), lobe = Lobe::specular;
   } else {
-    sampled = clearcoat_.sample(wo, u), lobe = Lobe::clearcoat;
+    if (coat_tilted_) {
+      sampled = clearcoat_.sample(coat_frame_.to_local(wo), u);
+      if (sampled) sampled = coat_frame_.to_world(*sampled);
+    } else {
+      sampled = clearcoat_.sample(wo, u);
+    }
+    lobe = Lobe::clearcoat;
   }
   if (!sampled || !(sampled->z > 0)) return {};  // failed, or reflected below the horizon
   const Vec3 wi = *sampled;

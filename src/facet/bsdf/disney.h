@@ -29,6 +29,7 @@
 #include "facet/bsdf/brdf.h"
 #include "facet/bsdf/energy.h"
 #include "facet/bsdf/material.h"
+#include "facet/math/frame.h"
 
 namespace facet {
 
@@ -149,6 +150,10 @@ class DisneyBrdf {
     float coat_g_estimate = 0;    // that term's albedo, roughly (for lobe_probabilities)
     float coat_d_scale = 0;       // w_cc (α² − 1) / (π ln α²): GTR1's constant, times the weight
     float coat_d_a2 = 0;          // α²
+    float coat_spread = 0;        // T̄_cc − c
+    // A tilted coat (coat normal map): π (T̄_cc − c) / ∫ g_cc(n_c·wi) cosθi dωi over the base's
+    // hemisphere, so that the separable term's albedo is exactly g_cc(n_c·wo) there too.
+    float coat_tilt_scale = 1;
     // D_gtr2_aniso and the Smith root in multiplications: 1/αx², 1/αy², 1/(π αx αy); αgx², αgy².
     float d_inv_ax2 = 1, d_inv_ay2 = 1, d_norm = 0, g_ax2 = 0, g_ay2 = 0;
     // The colours eval_principled reads, as Float4: the metal's C and 1 − C, the dielectric's
@@ -157,7 +162,11 @@ class DisneyBrdf {
   };
 
   SpecAlbedo spec_albedo(Vec3 w) const;
-  Rgb eval_principled(Vec3 wo, Vec3 wi) const;
+  // kCoat: clearcoat > 0; kTiltedCoat: the coat has its own normal (one instantiation each).
+  template <bool kCoat, bool kTiltedCoat>
+  Rgb eval_principled(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
+  float coat_g(Vec3 w) const;
+  float tilted_coat(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
   void init_energy();
   float pdf_mixture(Vec3 wo, Vec3 wi, Vec3 h, const LobeProbabilities& p) const;
   Rgb eval_half(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
@@ -169,6 +178,10 @@ class DisneyBrdf {
   ClearcoatLobe clearcoat_;
   float diffuse_estimate_ = 0;  // wo-independent part of the diffuse lobe's weight estimate
   EnergyTerms energy_;
+  // A coat normal map's coat normal (DisneyMaterial::coat_normal) when it is not +z: the coat lobe
+  // is then evaluated, sampled and its density taken in this frame (tilted_coat).
+  bool coat_tilted_ = false;
+  Frame coat_frame_;
 };
 
 }  // namespace facet

@@ -68,6 +68,9 @@ std::string validate_material(const DisneyMaterial& m) {
     if (v < 0.0f || v > 1.0f) return fmt::format("{} = {} is out of range [0, 1]", name, v);
   }
   if (!(m.ior >= 1.0f && m.ior <= 3.0f)) return fmt::format("ior = {} is out of range [1, 3]", m.ior);
+  const Vec3 nc = m.coat_normal;
+  if (!is_finite(nc) || !(nc.z > 0) || std::abs(length_squared(nc) - 1.0f) > 1e-3f)
+    return fmt::format("coat normal ({}, {}, {}) is not a unit vector above the surface", nc.x, nc.y, nc.z);
   return {};
 }
 

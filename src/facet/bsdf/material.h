@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "facet/math/color.h"
+#include "facet/math/vec.h"
 
 namespace facet {
 
@@ -39,6 +40,10 @@ struct DisneyMaterial {
   float diff_trans = 0.0f;  // thin sheets: Lambertian transmission in place of diffuse
   float ior = 1.5f;         // [1, 3]; the dielectric's index (its F0 replaces `specular`'s there)
   bool thin = false;        // thin-walled: transmission without refraction or volume
+  // The clearcoat's own normal in the shading frame (+z: the base's), from a coat normal map
+  // (glTF clearcoatNormalTexture). Per shading point, not a parameter of the CSV contract or the
+  // fits; unit, z > 0.
+  Vec3 coat_normal{0.0f, 0.0f, 1.0f};
 };
 
 inline float disney_luminance(Rgb c) { return 0.3f * c.r + 0.6f * c.g + 0.1f * c.b; }

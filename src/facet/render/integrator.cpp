@@ -76,13 +76,16 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
   Vec3 ns = flip ? -hit.ns : hit.ns;
   Vec3 tangent = hit.tangent;
   float tangent_sign = flip ? -hit.tangent_sign : hit.tangent_sign;
-  if (mat.normal_texture.valid()) {
-    const auto t = lookup(c.scene, mat.normal_texture, hit.uv);
-    const float x = (2 * t[0] - 1) * mat.normal_scale, y = (2 * t[1] - 1) * mat.normal_scale, z = 2 * t[2] - 1;
-    const Vec3 b = cross(ns, tangent) * tangent_sign;
-    const Vec3 n = tangent * x + b * y + ns * z;
-    if (length_squared(n) > 1e-12f && is_finite(n)) ns = normalize(n);
-  }
+  // A normal map in the mesh's tangent space (glTF: +y up in the image), or ns where it is degenerate.
+  const Vec3 ns_mesh = ns;
+  auto mapped_normal = [&](const TextureSlot& slot, float scale) {
+    const auto t = lookup(c.scene, slot, hit.uv);
+    const float x = (2 * t[0] - 1) * scale, y = (2 * t[1] - 1) * scale, z = 2 * t[2] - 1;
+    const Vec3 b = cross(ns_mesh, tangent) * tangent_sign;
+    const Vec3 n = tangent * x + b * y + ns_mesh * z;
+    return length_squared(n) > 1e-12f && is_finite(n) ? normalize(n) : ns_mesh;
+  };
+  if (mat.normal_texture.valid()) ns = mapped_normal(mat.normal_texture, mat.normal_scale);
   // A shading normal that reflects the viewer into the surface (interpolation, normal maps) is
   // bent towards the geometric one until it does not (shading_normal.h): no black rims.
   ns = bend_shading_normal(ns, sh->ng, wo_world);
@@ -124,6 +127,12 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
   }
   if (mat.transmission_texture.valid())
     m.spec_trans = std::clamp(m.spec_trans * lookup(c.scene, mat.transmission_texture, hit.uv)[0], 0.0f, 1.0f);
+  if (mat.clearcoat_normal_texture.valid() && m.clearcoat > 0) {
+    // The coat's normal in the shading frame, kept at least 3° above the base's horizon.
+    Vec3 nc = frame.to_local(mapped_normal(mat.clearcoat_normal_texture, mat.clearcoat_normal_scale));
+    if (nc.z < 0.05f) nc = normalize(Vec3{nc.x, nc.y, 0.0f} * (std::sqrt(1.0f - 0.05f * 0.05f) / std::max(1e-6f, std::hypot(nc.x, nc.y))) + Vec3{0, 0, 0.05f});
+    m.coat_normal = normalize(nc);
+  }
   BrdfOptions o = mat.spec.options;
   if (c.settings.model) o.model = *c.settings.model;
   if (trans) {

@@ -301,6 +301,12 @@ struct GltfLoader {
         d.clearcoat_gloss = clearcoat_gloss_from_roughness(m.clearcoat_roughness);
         m.clearcoat_texture = extension_slot(*e, "clearcoatTexture", at);
         m.clearcoat_roughness_texture = extension_slot(*e, "clearcoatRoughnessTexture", at);
+        m.clearcoat_normal_texture = extension_slot(*e, "clearcoatNormalTexture", at);
+        if (m.clearcoat_normal_texture.valid()) {
+          const tinygltf::Value& t = e->Get("clearcoatNormalTexture");
+          m.clearcoat_normal_scale = float(number(t, "scale", 1.0));
+          if (!std::isfinite(m.clearcoat_normal_scale)) fail(at + ".clearcoatNormalTexture", "scale is NaN or infinite");
+        }
       }
       if (const auto* e = ext("KHR_materials_sheen")) {
         const auto c = numbers(*e, "sheenColorFactor");
@@ -353,7 +359,7 @@ struct GltfLoader {
         note(fmt::format("ignored: {}: {}", at, name));
       } else if (name == "KHR_materials_clearcoat") {
         note(fmt::format("approximated: {}: KHR_materials_clearcoat as Disney's GTR1 coat (0.25 x clearcoat, alpha = roughness^2){}", at,
-                         has("clearcoatNormalTexture") ? "; clearcoatNormalTexture ignored (the coat shares the base's normal)" : ""));
+                         has("clearcoatNormalTexture") ? "; clearcoatNormalTexture tilts the coat's lobe (its layering then approximate)" : ""));
       } else if (name == "KHR_materials_sheen") {
         note(fmt::format("approximated: {}: KHR_materials_sheen as Disney's sheen (sheenRoughnessFactor{} ignored)", at,
                          has("sheenRoughnessTexture") ? " and sheenRoughnessTexture" : ""));

@@ -129,6 +129,10 @@ struct Material {
   TextureSlot clearcoat_texture, clearcoat_roughness_texture, sheen_color_texture;
   float clearcoat_roughness = 0;  // the factor the roughness texture multiplies
   Rgb sheen_color{0.0f};          // the factor the sheen colour texture multiplies
+  // The coat's own normal map (clearcoatNormalTexture), in the mesh's tangent space as
+  // normal_texture is, with its scale: DisneyMaterial::coat_normal per shading point.
+  TextureSlot clearcoat_normal_texture;
+  float clearcoat_normal_scale = 1;
   // glTF alphaMode: opaque ignores alpha; mask lets rays through where alpha < alpha_cutoff;
   // blend lets each ray through with probability 1 − alpha (stochastic transparency, exact in
   // expectation). alpha = baseColorFactor[3] × texture A × COLOR_0 A.
@@ -144,7 +148,7 @@ struct Material {
   // Whether a texture changes a Disney parameter other than the base colour and metallic-roughness.
   bool lobe_textured() const {
     return clearcoat_texture.valid() || clearcoat_roughness_texture.valid() || sheen_color_texture.valid() ||
-           transmission_texture.valid();
+           transmission_texture.valid() || clearcoat_normal_texture.valid();
   }
 };
 
