@@ -39,9 +39,7 @@ int main(int argc, char** argv) {
     job.env_path = path;
     job.samples = samples;
     const Environment env = load_bake_environment(job);
-    int n0 = 1;
-    while (n0 < std::max(job.size, env.map->width / 4)) n0 *= 2;
-    const MipCubemap src(cubemap_from_environment(env, n0, 0));
+    const MipCubemap src(cubemap_from_environment(env, bake_source_size(job, env), 0));
     Pcg32 rng(1);
     std::vector<Vec3> dirs;
     for (int i = 0; i < directions; ++i) {

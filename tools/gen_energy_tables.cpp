@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "facet/math/quadrature.h"
 #include "facet/bsdf/brdf.h"
 #include "facet/bsdf/conversions.h"
 #include "facet/bsdf/dielectric.h"
@@ -219,28 +220,6 @@ void compute(Tables& t, double tol) {
 //   E(wo) = ∫ G2(wo, wi)/G1(wo) dD_wo(m),   wi = reflect(wo, m),
 // whose integrand is bounded by 1 and continuous (G2 → 0 as wi reaches the horizon), integrated
 // with a product Gauss–Legendre rule on the unit square of sample_vndf_ggx's inputs.
-struct GaussLegendre {
-  std::vector<double> x, w;  // on [0, 1]
-  explicit GaussLegendre(int n) : x(n), w(n) {
-    for (int i = 0; i < n; ++i) {
-      double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 1;
-      for (int it = 0; it < 100; ++it) {
-        double p1 = 1, p2 = 0;
-        for (int j = 0; j < n; ++j) {
-          const double p3 = p2;
-          p2 = p1;
-          p1 = ((2 * j + 1) * z * p2 - j * p3) / (j + 1);
-        }
-        dp = n * (z * p1 - p2) / (z * z - 1);
-        const double z1 = z;
-        z = z1 - p1 / dp;
-        if (std::abs(z - z1) < 1e-15) break;
-      }
-      x[i] = 0.5 * (1 - z);
-      w[i] = 1.0 / ((1 - z * z) * dp * dp);
-    }
-  }
-};
 
 void aniso_albedo(Vec3 wo, AlphaXY a, const GaussLegendre& q, double* e, double* es) {
   const float lo = lambda_ggx(wo, a.x, a.y);

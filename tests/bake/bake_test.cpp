@@ -15,13 +15,6 @@
 namespace facet {
 namespace {
 
-Environment uniform_env(Rgb c) {
-  Environment e;
-  e.kind = Environment::Kind::uniform;
-  e.color = c;
-  return e;
-}
-
 // An equirectangular map environment whose radiance is fn(direction) at each texel centre.
 template <typename Fn>
 Environment map_env(int w, Fn fn) {
@@ -189,7 +182,9 @@ TEST(Bake, SplitSumWhiteFurnaceReadsOne) {
         m.base_color = Rgb(1.0f), m.metallic = metallic, m.roughness = r;
         const Vec3 n{0, 0, 1}, v{std::sqrt(1 - mu * mu), 0, mu};
         EXPECT_NEAR(shade_split_sum(a, m, n, v).g, 1.0f, 0.01f) << metallic << " " << r << " " << mu;
-        if (metallic == 1 && r == 1.0f) EXPECT_LT(shade_split_sum(a, m, n, v, {false, true}).g, 0.7f);
+        if (metallic == 1 && r == 1.0f) {
+          EXPECT_LT(shade_split_sum(a, m, n, v, {false, true}).g, 0.7f);
+        }
       }
 }
 

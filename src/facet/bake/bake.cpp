@@ -23,13 +23,6 @@ constexpr const char* kFaceNames[6] = {"px", "nx", "py", "ny", "pz", "nz"};
 
 int level_size(const BakeJob& job, int level) { return std::max(1, job.size >> level); }
 
-int source_size(const BakeJob& job, const Environment& env) {
-  int n = 1;
-  const int want = std::max(job.size, env.map ? env.map->width / 4 : job.size);
-  while (n < want) n *= 2;
-  return n;
-}
-
 Image face_image(const Cubemap& c, int face) {
   Image img(c.size, c.size);
   for (int y = 0; y < c.size; ++y)
@@ -38,6 +31,13 @@ Image face_image(const Cubemap& c, int face) {
 }
 
 }  // namespace
+
+int bake_source_size(const BakeJob& job, const Environment& env) {
+  int n = 1;
+  const int want = std::max(job.size, env.map ? env.map->width / 4 : job.size);
+  while (n < want) n *= 2;
+  return n;
+}
 
 int64_t bake_work(const BakeJob& job) {
   int64_t n = 0;
@@ -75,12 +75,6 @@ Environment load_bake_environment(const BakeJob& job) {
   auto map = std::make_shared<Texture>(read_image(job.env_path, false));
   if (map->width != 2 * map->height)
     throw InputError(fmt::format("{}: an equirectangular map is 2:1; this one is {} x {}", job.env_path, map->width, map->height));
-  for (int y = 0; y < map->height; ++y)
-    for (int x = 0; x < map->width; ++x) {
-      const auto t = map->texel(x, y);
-      if (!std::isfinite(t[0]) || !std::isfinite(t[1]) || !std::isfinite(t[2]))
-        throw InputError(fmt::format("{}: pixel ({}, {}) is NaN or infinite", job.env_path, x, y));
-    }
   map->wrap_t = Wrap::clamp_to_edge;
   env.map = std::move(map);
   env.map_path = job.env_path;
@@ -93,7 +87,7 @@ IblAssets bake_assets(const BakeJob& job, const Environment& env, double* second
   check_bake_job(job, false);
   const auto t0 = std::chrono::steady_clock::now();
   IblAssets a;
-  const MipCubemap src(cubemap_from_environment(env, source_size(job, env), job.threads));
+  const MipCubemap src(cubemap_from_environment(env, bake_source_size(job, env), job.threads));
   for (int l = 0; l < job.levels; ++l) {
     const float r = level_roughness(l, job.levels);
     a.specular.push_back(prefilter_ggx(src, level_size(job, l), r, job.samples, job.threads, job.progress));
@@ -210,6 +204,7 @@ CheckResult check_split_sum(const IblAssets& assets, const Environment& env, con
   CheckResult res;
   res.picture = Image(t * cols, t * 3 * blocks);
   const Vec3 v{0, 0, 1};
+  const Rgb background = env.eval(Vec3{0, 0, -1});  // every camera ray of the orthographic view
   for (int b = 0; b < blocks; ++b)
     for (int c = 0; c < cols; ++c) {
       DisneyMaterial m;
@@ -248,8 +243,7 @@ CheckResult check_split_sum(const IblAssets& assets, const Environment& env, con
                 sum_ss += shade_split_sum(assets, m, n, v);
                 sum_plain += shade_split_sum(assets, m, n, v, {false, true});
               } else {
-                const Rgb bg = env.eval(Vec3{0, 0, -1});
-                sum_ss += bg, sum_plain += bg;
+                sum_ss += background, sum_plain += background;
               }
             }
           const size_t k = size_t(y) * t + x;

@@ -13,7 +13,9 @@
 #include "facet/bsdf/vndf.h"
 #include "facet/math/frame.h"
 #include "facet/math/numeric.h"
+#include "facet/math/quadrature.h"
 #include "facet/parallel.h"
+#include "facet/sampling/sobol.h"
 #include "facet/sampling/warp.h"
 
 namespace facet {
@@ -85,38 +87,8 @@ namespace {
 double area_element(double x, double y) { return std::atan2(x * y, std::sqrt(x * x + y * y + 1.0)); }
 
 // Radical inverse in base 2 (Hammersley's second coordinate).
-float radical_inverse(uint32_t i) {
-  i = (i << 16) | (i >> 16);
-  i = ((i & 0x55555555u) << 1) | ((i & 0xAAAAAAAAu) >> 1);
-  i = ((i & 0x33333333u) << 2) | ((i & 0xCCCCCCCCu) >> 2);
-  i = ((i & 0x0F0F0F0Fu) << 4) | ((i & 0xF0F0F0F0u) >> 4);
-  i = ((i & 0x00FF00FFu) << 8) | ((i & 0xFF00FF00u) >> 8);
-  return float(i) * 2.3283064365386963e-10f;
-}
+float radical_inverse(uint32_t i) { return float(sobol_detail::reverse_bits(i)) * 2.3283064365386963e-10f; }
 
-// Gauss–Legendre nodes and weights on [0, 1].
-struct GaussLegendre {
-  std::vector<double> x, w;
-  explicit GaussLegendre(int n) : x(n), w(n) {
-    for (int i = 0; i < n; ++i) {
-      double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 1;
-      for (int it = 0; it < 100; ++it) {
-        double p1 = 1, p2 = 0;
-        for (int j = 0; j < n; ++j) {
-          const double p3 = p2;
-          p2 = p1;
-          p1 = ((2 * j + 1) * z * p2 - j * p3) / (j + 1);
-        }
-        dp = n * (z * p1 - p2) / (z * z - 1);
-        const double z1 = z;
-        z = z1 - p1 / dp;
-        if (std::abs(z - z1) < 1e-15) break;
-      }
-      x[i] = 0.5 * (1 - z);
-      w[i] = 1.0 / ((1 - z * z) * dp * dp);
-    }
-  }
-};
 }  // namespace
 
 double texel_solid_angle(int n, int x, int y) {

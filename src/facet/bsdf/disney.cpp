@@ -8,6 +8,7 @@
 #include "facet/bsdf/conversions.h"
 #include "facet/bsdf/diffuse.h"
 #include "facet/bsdf/fresnel.h"
+#include "facet/math/quadrature.h"
 #include "facet/bsdf/gtr.h"
 #include "facet/bsdf/smith.h"
 #include "facet/bsdf/vndf.h"
@@ -141,18 +142,15 @@ DisneyBrdf::DisneyBrdf(const DisneyMaterial& m, BrdfOptions options)
     init_energy();
     if (coat_tilted_ && clearcoat_.weight > 0 && energy_.coat_spread > 1e-7f) {
       // ∫ g_cc(n_c·wi) cosθi dωi: Gauss–Legendre in cosθi, the midpoint rule in φ (periodic).
-      static constexpr float kX[8] = {0.0198550718f, 0.1016667613f, 0.2372337950f, 0.4082826788f,
-                                      0.5917173212f, 0.7627662050f, 0.8983332387f, 0.9801449282f};
-      static constexpr float kW[8] = {0.0506142681f, 0.1111905172f, 0.1568533229f, 0.1813418917f,
-                                      0.1813418917f, 0.1568533229f, 0.1111905172f, 0.0506142681f};
+      static const GaussLegendre q(8);
       constexpr int kPhi = 32;
       double k = 0;
-      for (int i = 0; i < 8; ++i) {
-        const float mu = kX[i], st = std::sqrt(1.0f - mu * mu);
+      for (size_t i = 0; i < q.x.size(); ++i) {
+        const float mu = float(q.x[i]), st = std::sqrt(1.0f - mu * mu);
         for (int j = 0; j < kPhi; ++j) {
           const float phi = kTwoPi * (float(j) + 0.5f) / kPhi;
           const Vec3 wi{st * std::cos(phi), st * std::sin(phi), mu};
-          k += double(kW[i]) * mu * coat_g(wi);
+          k += q.w[i] * mu * coat_g(wi);
         }
       }
       k *= double(kTwoPi) / kPhi;
@@ -182,7 +180,6 @@ float DisneyBrdf::coat_g(Vec3 w) const {
 }
 
 namespace {
-
 
 float row_lerp(const float* rows, float row) {
   const float x = std::clamp(row, 0.0f, float(energy::kEnergyRows - 1));
