@@ -4,6 +4,11 @@
 #                                  and crashes land in build/fuzz/findings/NAME
 #   scripts/fuzz.sh smoke [RUNS]   every harness, RUNS executions each (default 3000) from its seeds
 #                                  (what CI runs: a regression is caught, minutes in total)
+#   scripts/fuzz.sh campaign SECONDS RUNS [NAME...]
+#                                  each harness (all by default) until RUNS executions or SECONDS,
+#                                  whichever comes first, inputs cut at 64 KB; one Markdown table row
+#                                  each (executions, edges, features, peak RSS, findings), the whole
+#                                  log in build/fuzz/campaign/NAME.log
 #   scripts/fuzz.sh list           the harness names
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,11 +22,13 @@ if [ ! -f "$build/build.ninja" ]; then
   cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
     -DFACET_FUZZ=ON -DFACET_BUILD_TESTS=OFF -DFACET_BUILD_BENCH=OFF >/dev/null
 fi
-cmake --build "$build" --parallel "$(nproc)" >/dev/null
+# FACET_FUZZ_PREBUILT=1: run the harnesses as built (a long campaign while the sources change).
+[ -n "${FACET_FUZZ_PREBUILT:-}" ] || cmake --build "$build" --parallel "$(nproc)" >/dev/null
 
 # Seeds: generated ones, the repository's scenes, and small files from ../shared/data where present.
-seeds=$build/seeds
-rm -rf "$seeds"
+# Each run writes its own seed folder (two campaigns may run side by side), removed at exit.
+seeds=$(mktemp -d "$build/seeds.XXXXXX")
+trap 'rm -rf "$seeds"' EXIT
 /usr/bin/python3 tests/fuzz/make_seeds.py "$seeds"
 cp scenes/*.json "$seeds/scene_json/"
 cp scenes/*.json "$seeds/render/"
@@ -65,6 +72,27 @@ if [ "$1" = smoke ]; then
       echo "FAILED"; echo "$out" | tail -40; exit 1
     fi
     printf '%s executions in %d s: ok\n' "$(echo "$out" | sed -n 's/^stat::number_of_executed_units: *//p')" $((SECONDS - start))
+  done
+  exit 0
+fi
+if [ "$1" = campaign ]; then
+  seconds=${2:?seconds} runs=${3:?runs}
+  shift 3
+  [ $# -gt 0 ] || set -- "${names[@]}"
+  mkdir -p "$build/campaign"
+  echo "| harness | executions | seconds | cov | ft | peak RSS (MB) | findings |"
+  for n in "$@"; do
+    log=$build/campaign/$n.log
+    start=$SECONDS
+    status=0
+    run "$n" -max_total_time="$seconds" -runs="$runs" -max_len=65536 >"$log" 2>&1 || status=$?
+    done_line=$(grep -E '^#[0-9]+[[:space:]]+DONE' "$log" | tail -1 || true)
+    findings=$(find "$build/findings/$n" -type f | wc -l || true)
+    [ "$status" -eq 0 ] || findings="$findings (exit $status)"
+    printf '| %s | %s | %d | %s | %s | %s | %s |\n' "$n" \
+      "$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")" $((SECONDS - start)) \
+      "$(echo "$done_line" | sed -n 's/.* cov: \([0-9]*\).*/\1/p')" "$(echo "$done_line" | sed -n 's/.* ft: \([0-9]*\).*/\1/p')" \
+      "$(sed -n 's/^stat::peak_rss_mb: *//p' "$log")" "$findings"
   done
   exit 0
 fi

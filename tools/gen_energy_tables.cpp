@@ -26,6 +26,7 @@
 #include "facet/bsdf/energy.h"
 #include "facet/bsdf/fresnel.h"
 #include "facet/bsdf/gtr.h"
+#include "facet/bsdf/sheen.h"
 #include "facet/bsdf/smith.h"
 #include "facet/bsdf/vndf.h"
 
@@ -139,6 +140,8 @@ struct Tables {
   double sheenw[kEnergyRows][kEnergyMu][2];
   double diffsh[kEnergyRows][kEnergyMu][3];
   double sssh[kEnergyRows][kEnergyMu][3];
+  double charlie_area[kEnergyRows][kEnergyMu];
+  double charlie_e[kEnergyRows][kEnergyMu];
 };
 
 // A diffuse shape g(wo, wi) (without ρ/π): its albedo at each node, normalised so that the
@@ -167,7 +170,27 @@ void diffuse_tables(const std::function<double(Vec3, Vec3)>& g, const AlbedoCurv
   }
 }
 
+// KHR_materials_sheen's fibre lobe (sheen.h): P(μ) exactly, then its albedo E(μ) with P read
+// from the float nodes as the library reads them.
+void compute_charlie(Tables& t, double tol) {
+  const auto rule = [&](const std::function<double(double)>& f, double a, double b) { return adaptive_simpson(f, a, b, tol, 64); };
+  for (int r = 0; r < kEnergyRows; ++r) {
+    const float alpha = charlie_alpha(float(energy::roughness_of_row(r)));
+    float p[kEnergyMu];
+    for (int k = 0; k < kEnergyMu; ++k) {
+      t.charlie_area[r][k] = charlie_projected_area(node_mu(k), alpha, rule);
+      p[k] = float(t.charlie_area[r][k]);
+    }
+    const AlbedoCurve area = AlbedoCurve::from_nodes(p, 0);
+    for (int k = 0; k < kEnergyMu; ++k)
+      t.charlie_e[r][k] = integrate_wi(node_mu(k), [&](Vec3 wo, Vec3 wi) {
+        return double(charlie_lobe(wo, wi, alpha, area.at(wo.z), area.at(wi.z))) * wi.z;
+      }, tol);
+  }
+}
+
 void compute(Tables& t, double tol) {
+  compute_charlie(t, tol);
   // The sheen albedo first: the diffuse shapes' tables are weighted by it.
   for (int k = 0; k < kEnergyMu; ++k)
     t.sheen[k] = integrate_wi(node_mu(k), [&](Vec3 wo, Vec3 wi) {
@@ -416,6 +439,9 @@ int main(int argc, char** argv) {
         err = std::max({err, std::abs(fine.diffsh[r][k][i] - coarse.diffsh[r][k][i]), std::abs(fine.sssh[r][k][i] - coarse.sssh[r][k][i])});
       for (int i = 0; i < 2; ++i) err = std::max(err, std::abs(fine.sheenw[r][k][i] - coarse.sheenw[r][k][i]));
     }
+  for (int r = 0; r < kEnergyRows; ++r)
+    for (int k = 0; k < kEnergyMu; ++k)
+      err = std::max({err, std::abs(fine.charlie_area[r][k] - coarse.charlie_area[r][k]), std::abs(fine.charlie_e[r][k] - coarse.charlie_e[r][k])});
   const AnisoTables aniso = compute_aniso(64);
   const DielectricTables diel = compute_dielectric(64);
 
@@ -459,6 +485,10 @@ int main(int argc, char** argv) {
   averages("kDiffAvg", fine.diff);
   std::fprintf(f, "};\n\nconst float kDiffNorm[kEnergyRows] = {\n");
   for (int r = 0; r < kEnergyRows; ++r) std::fprintf(f, "  %#.9gf,\n", fine.diff_norm[r]);
+  table2("kCharlieArea", fine.charlie_area);
+  averages("kCharlieAreaAvg", fine.charlie_area);
+  table2("kCharlieE", fine.charlie_e);
+  averages("kCharlieEAvg", fine.charlie_e);
   table2("kCoat", fine.coat);
   averages("kCoatAvg", fine.coat);
   std::fprintf(f, "};\n\nconst float kDiffW[kEnergyRows][kEnergyMu][3] = {\n");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -25,17 +26,17 @@ VerifyConfig small(Model model) {
 
 TEST(Verify, SweepHasEveryParameterAtThreeValuesAndRandomMaterials) {
   const auto m = verify_materials(200, 1);
-  EXPECT_EQ(m.size(), 33u + 19u + 200u);  // one at a time, corner cases, random
+  EXPECT_EQ(m.size(), 33u + 22u + 200u);  // one at a time, corner cases (3 with the KHR sheen layer), random
   // With transmission (principled): 18 glass and sheets, 2 mixed, and every fourth random one.
   const auto t = verify_materials(200, 1, true);
-  EXPECT_EQ(t.size(), 33u + 19u + 20u + 200u);
+  EXPECT_EQ(t.size(), 33u + 22u + 20u + 200u);
   int transmissive = 0;
   for (const NamedMaterial& n : t) transmissive += is_transmissive(n.material);
   EXPECT_EQ(transmissive, 20 + 50);
   EXPECT_EQ(m[0].name, "baseColor=0");
   EXPECT_EQ(m[3 * 4 + 2].name, "roughness=1");
   EXPECT_EQ(m[3 * 4 + 2].material.roughness, 1.0f);
-  const size_t first_random = 33 + 19;
+  const size_t first_random = 33 + 22;
   EXPECT_EQ(m[first_random].name, "random#0");
   EXPECT_EQ(verify_materials(5, 7)[first_random + 1].material.metallic, verify_materials(5, 7)[first_random + 1].material.metallic)
       << "the same seed gives the same materials";
@@ -167,9 +168,9 @@ TEST(Verify, PrincipledDefaultSweepMeetsTheStrictEnergyTarget) {
   c.furnace_samples = 0;
 #ifdef FACET_SANITIZED_TESTS
   c.random_materials = 20, c.samples = 20000, c.pairs = 2000;
-  const size_t expected_rows = 272u - 200u + 20u;
+  const size_t expected_rows = 275u - 200u + 20u;
 #else
-  const size_t expected_rows = 272u;
+  const size_t expected_rows = 275u;
 #endif
   const VerifyReport r = run_verify(c);
   EXPECT_EQ(r.rows.size(), expected_rows);
@@ -228,6 +229,44 @@ TEST(Verify, FailsAModelWithALobeScaledByFivePerCent) {
   c.random_materials = 4;
   c.furnace_samples = 20000;
   EXPECT_TRUE(run_verify(c).passed);
+}
+
+// The KHR sheen layer added without its albedo scaling (f_base + f_sheen): its rows must fail on a
+// gain, and only they (the layer loses by design, so a loss alone never fails it).
+BrdfFunctions unscaled_khr_sheen(const DisneyBrdf& b) {
+  BrdfFunctions fn = functions_of(b);
+  if (!b.khr_sheen().active()) return fn;
+  DisneyMaterial base = b.material();
+  base.khr_sheen_color = Rgb(0.0f);
+  const auto under = std::make_shared<const DisneyBrdf>(base, b.options());
+  const auto eval = [&b, under](Vec3 wo, Vec3 wi) {
+    return wo.z > 0 && wi.z > 0 ? under->eval(wo, wi) + b.khr_sheen().eval(wo, wi) : Rgb();
+  };
+  auto sample = fn.sample;
+  fn.sample = [sample, eval](Vec3 wo, Vec2 u, float ul) {
+    BrdfSample s = sample(wo, u, ul);
+    if (s.valid()) s.f = eval(wo, s.wi), s.weight = s.f * (std::abs(s.wi.z) / s.pdf);
+    return s;
+  };
+  fn.eval = eval;
+  return fn;
+}
+
+TEST(Verify, FailsAKhrSheenLayerWithoutAlbedoScaling) {
+  VerifyConfig c = small(Model::principled);
+  c.random_materials = 4;
+  c.furnace_samples = 0;
+  c.functions = unscaled_khr_sheen;
+  const VerifyReport r = run_verify(c);
+  EXPECT_FALSE(r.passed);
+  int sheen_failed = 0, other_failed = 0;
+  for (const MaterialVerdict& v : r.rows) {
+    const bool sheen = max_component(v.material.material.khr_sheen_color) > 0;
+    (sheen ? sheen_failed : other_failed) += !v.passed;
+    if (sheen) EXPECT_TRUE(v.energy_gain) << v.material.name;
+  }
+  EXPECT_EQ(sheen_failed, 3);
+  EXPECT_EQ(other_failed, 0);
 }
 
 // The same for transmission: the transmitted part of every transmissive material scaled by 0.95

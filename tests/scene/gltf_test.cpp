@@ -133,8 +133,11 @@ TEST(Gltf, EveryFeatureOfTheGeneratedFileLoads) {
   EXPECT_NEAR(dm.specular, 0.25f, 1e-6f);  // F0 = 0.04 · 0.5 = 0.08 · specular
   EXPECT_NEAR(dm.clearcoat, 0.8f, 1e-6f);
   EXPECT_NEAR(dm.clearcoat_gloss, (0.1f - 0.04f) / 0.099f, 1e-5f);  // α = 0.2² in both
-  EXPECT_NEAR(dm.sheen, 0.5f, 1e-6f);
-  EXPECT_NEAR(dm.sheen_tint, 0.5f, 1e-6f);
+  // KHR sheen is glTF's own fibre layer (bsdf/sheen.h), not Disney's sheen.
+  EXPECT_FLOAT_EQ(dm.khr_sheen_color.r, 0.5f);
+  EXPECT_FLOAT_EQ(dm.khr_sheen_color.g, 0.25f);
+  EXPECT_FLOAT_EQ(dm.khr_sheen_roughness, 0.0f);  // the spec's default
+  EXPECT_EQ(dm.sheen, 0.0f);
   EXPECT_NEAR(dm.anisotropic, 0.7f, 1e-6f);
   EXPECT_FLOAT_EQ(mat.emission.r, 4.0f);
   EXPECT_FLOAT_EQ(mat.emission.b, 1.0f);
@@ -530,6 +533,47 @@ TEST(GltfFeatures, ClearcoatAndSheenTexturesScaleTheirFactors) {
     EXPECT_EQ(black.pixels, off.pixels) << ext;
     EXPECT_EQ(white.pixels, on.pixels) << ext;
     EXPECT_NE(on.pixels, off.pixels) << ext << ": the lobe changes the image";
+  }
+}
+
+// sheenRoughnessTexture's alpha scales sheenRoughnessFactor per shading point (a second texture,
+// rough.png: alpha 1 at the texel the transform picks first, 0 at the other); both renders are
+// bit-identical to the factor alone and to roughness 0, which differ from each other. A sheen
+// factor out of [0, 1] is refused.
+TEST(GltfFeatures, SheenRoughnessTextureScalesItsFactorFromAlpha) {
+  const std::string d = test::temp_dir("gltf-sheen-roughness");
+  write_png16(d + "rough.png", 2, 2, 4, {65535, 65535, 65535, 65535, 0, 0, 0, 0, 0, 0, 0, 0, 65535, 65535, 65535, 0});
+  const auto picked = [](double u, double v) {
+    return json{{"index", 1}, {"extensions", {{"KHR_texture_transform", {{"offset", {u, v}}, {"scale", {0.0, 0.0}}}}}}};
+  };
+  const auto material = [&](double roughness, const json* texture) {
+    json e = {{"sheenColorFactor", {1.0, 0.8, 0.6}}, {"sheenRoughnessFactor", roughness}};
+    if (texture) e["sheenRoughnessTexture"] = *texture;
+    return json{{"pbrMetallicRoughness", {{"baseColorFactor", {0.3, 0.3, 0.3, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.5}}},
+                {"extensions", {{"KHR_materials_sheen", e}}}};
+  };
+  const auto file = [&](const json& m) {
+    json g = quad_file(m, false, {1, 1, 1, 1}, false);
+    g["extensionsUsed"].push_back("KHR_materials_sheen");
+    g["images"].push_back({{"uri", "rough.png"}});
+    g["textures"].push_back({{"source", 1}, {"sampler", 0}});
+    return write_gltf(d, g);
+  };
+  const json opaque = picked(0.25, 0.25), clear = picked(0.75, 0.75);
+  const Image factor = render_front(file(material(0.8, nullptr)), 4), zero = render_front(file(material(0.0, nullptr)), 4);
+  EXPECT_EQ(render_front(file(material(0.8, &opaque)), 4).pixels, factor.pixels);
+  EXPECT_EQ(render_front(file(material(0.8, &clear)), 4).pixels, zero.pixels);
+  EXPECT_NE(factor.pixels, zero.pixels) << "sheen roughness changes the image";
+  const LoadedScene ls = load_scene(file(material(0.8, &opaque)));
+  EXPECT_TRUE(ls.scene.materials[0].sheen_roughness_texture.valid());
+  EXPECT_FLOAT_EQ(ls.scene.materials[0].spec.material.khr_sheen_roughness, 0.8f);
+  json bad = material(0.8, nullptr);
+  bad["extensions"]["KHR_materials_sheen"]["sheenColorFactor"] = {1.5, 0.0, 0.0};
+  try {
+    load_scene(file(bad));
+    ADD_FAILURE() << "a sheen colour of 1.5 loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sheenColorFactor 1.5 is not in [0, 1]"), std::string::npos) << e.what();
   }
 }
 

@@ -104,5 +104,24 @@ TEST(MaterialSpec, TransmissionKeys) {
   EXPECT_NE(error_of([] { parse_material_json(json::parse(R"({"ior": "glass"})"), "m.json"); }).find("\"ior\" must be a number"), std::string::npos);
 }
 
+// glTF's sheen layer (bsdf/sheen.h): inline as r/g/b or one grey value, in JSON as an array; it
+// prints back, and out-of-range values are errors naming the key.
+TEST(MaterialSpec, KhrSheenKeys) {
+  using nlohmann::json;
+  const MaterialSpec a = parse_material_inline("khrSheenColor=1/0.5/0.25,khrSheenRoughness=0.3");
+  EXPECT_FLOAT_EQ(a.material.khr_sheen_color.g, 0.5f);
+  EXPECT_FLOAT_EQ(a.material.khr_sheen_roughness, 0.3f);
+  EXPECT_FLOAT_EQ(parse_material_inline("khrSheenColor=0.7").material.khr_sheen_color.b, 0.7f);
+  const MaterialSpec back = parse_material_json(material_to_json(a), "test");
+  EXPECT_FLOAT_EQ(back.material.khr_sheen_color.b, 0.25f);
+  EXPECT_FLOAT_EQ(back.material.khr_sheen_roughness, 0.3f);
+  EXPECT_FALSE(material_to_json(parse_material_inline("roughness=0.2")).contains("khrSheenColor"));
+  EXPECT_TRUE(brdf_of(a).disney()->khr_sheen().active());
+  EXPECT_NE(error_of([] { parse_material_inline("khrSheenRoughness=2"); }).find("khrSheenRoughness = 2 is out of range"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_material_inline("khrSheenColor=1/0.5"); }).find("khrSheenColor = '1/0.5' must be r/g/b"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_material_json(json::parse(R"({"khrSheenColor": 1})"), "m.json"); }).find("must be an array of 3 numbers"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace facet

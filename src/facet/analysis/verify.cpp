@@ -45,7 +45,7 @@ Vec3 direction_cos_phi(float c, float phi_deg) {
 
 MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& fn, const BrdfFunctions& white_fn,
                                  bool energy_conserving, const VerifyConfig& cfg, uint64_t seed, int chi2_tests,
-                                 const Chi2Runner& chi2 = {}, bool check_coloured = true) {
+                                 const Chi2Runner& chi2 = {}, bool check_coloured = true, bool loss_fails = true) {
   MaterialVerdict v;
   v.material = nm;
   v.pairs = check_pairs(fn, cfg.pairs, mix_seed(seed, 1));
@@ -128,6 +128,8 @@ MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& f
     }
   }
 
+  // A layer that loses by design (KHR sheen's albedo scaling, bsdf/sheen.h) is held to no gain only.
+  v.energy_loss = v.energy_loss && loss_fails;
   const bool energy_ok = v.albedo_finite && (!energy_conserving || (!v.energy_gain && !v.energy_loss));
   v.passed = v.pairs.negative == 0 && v.pairs.non_finite == 0 &&
              v.pairs.worst_reciprocity <= cfg.reciprocity_tolerance && energy_ok && chi2_ok && norm_ok;
@@ -180,7 +182,8 @@ MaterialVerdict verify_one(const NamedMaterial& nm, const VerifyConfig& cfg, uin
   white.base_color = Rgb(1.0f);
   const DisneyBrdf white_brdf(white, cfg.options);
   const auto fns = cfg.functions ? cfg.functions : [](const DisneyBrdf& b) { return functions_of(b); };
-  return verify_functions(nm, fns(brdf), fns(white_brdf), brdf.energy_conserving(), cfg, seed, chi2_tests);
+  return verify_functions(nm, fns(brdf), fns(white_brdf), brdf.energy_conserving(), cfg, seed, chi2_tests, {}, true,
+                          !brdf.khr_sheen().active());
 }
 
 }  // namespace
@@ -247,6 +250,16 @@ std::vector<NamedMaterial> verify_materials(int random_count, uint64_t seed, boo
     DisneyMaterial smooth;
     smooth.roughness = 0, smooth.anisotropic = 1, smooth.subsurface = 1, smooth.sheen = 1;
     out.push_back({"r=0,aniso=1,ss=1,sheen=1", smooth});
+    // KHR_materials_sheen's fibre layer (glTF materials), white, sharp to rough, over a dielectric,
+    // an anisotropic metal and a coat: it loses what the fibres scatter twice, and must never gain.
+    DisneyMaterial fibre;
+    fibre.khr_sheen_color = Rgb(1.0f), fibre.khr_sheen_roughness = 0;
+    out.push_back({"khrSheen r=0", fibre});
+    fibre.khr_sheen_roughness = 0.4f, fibre.metallic = 1, fibre.anisotropic = 0.8f, fibre.roughness = 0.42f;
+    out.push_back({"khrSheen r=.4,aniso metal", fibre});
+    fibre = DisneyMaterial{};
+    fibre.khr_sheen_color = Rgb(1.0f), fibre.khr_sheen_roughness = 1, fibre.clearcoat = 1, fibre.base_color = {0.8f, 0.3f, 0.2f};
+    out.push_back({"khrSheen r=1,coat", fibre});
   }
   if (transmission) {
     for (bool thin : {false, true})

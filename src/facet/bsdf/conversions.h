@@ -11,8 +11,6 @@
 //   f0_from_ior(η) (fresnel.h), ior_from_f0(F0)         F0 = ((η − 1)/(η + 1))², η = (1 + √F0)/(1 − √F0)
 //   specular_from_ior(η), ior_from_specular(s)          the two composed: ior 1.5 ↔ specular 0.5
 //   roughness_from_phong(Ns)                            Blinn–Phong exponent → roughness, α² = 2/(Ns + 2)
-//   sheen_from_colour(c)                                glTF's sheen colour → sheen = max component,
-//                                                       sheenTint = its chroma (max − min)/max
 //   absorption_from_attenuation(c, d)                   KHR_materials_volume's attenuation colour
 //                                                       and distance → Beer–Lambert σ = −ln(c)/d
 // Out-of-range inputs are clamped to the parameter's range: the callers validate first.
@@ -50,14 +48,6 @@ inline float ior_from_specular(float specular) { return ior_from_f0(f0_from_spec
 
 inline float roughness_from_phong(float ns) {
   return std::clamp(std::pow(2.0f / (std::max(0.0f, ns) + 2.0f), 0.25f), 0.0f, 1.0f);
-}
-
-struct SheenFromColour {
-  float sheen = 0, tint = 0;
-};
-inline SheenFromColour sheen_from_colour(Rgb c) {
-  const float mx = std::max({c.r, c.g, c.b}), mn = std::min({c.r, c.g, c.b});
-  return {std::clamp(mx, 0.0f, 1.0f), mx > 0 ? std::clamp((mx - mn) / mx, 0.0f, 1.0f) : 0.0f};
 }
 
 // The transmittance after distance d is c: exp(−σ d) = c, per channel (c clamped to [10⁻⁶, 1]).

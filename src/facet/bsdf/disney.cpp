@@ -137,6 +137,8 @@ DisneyBrdf::DisneyBrdf(const DisneyMaterial& m, BrdfOptions options)
   // (1 − cosθd)⁵ is of that order). Only the ratio of the estimates matters.
   diffuse_estimate_ =
       diffuse_.weight * (disney_luminance(c) + 0.1f * m.sheen * disney_luminance(diffuse_.c_sheen));
+  if (std::max({m.khr_sheen_color.r, m.khr_sheen_color.g, m.khr_sheen_color.b}) > 0)
+    khr_sheen_ = CharlieSheen(m.khr_sheen_color, m.khr_sheen_roughness);
 
   if (options.model == Model::principled) {
     init_energy();
@@ -476,15 +478,15 @@ Rgb DisneyBrdf::eval(Vec3 wo, Vec3 wi) const {
     // The principled layers take cos θd = |wo + wi|/2 themselves and read no half vector (only a
     // tilted coat does): not building h saves its root and three divisions. The same floats.
     const HalfVector hv{{0.0f, 0.0f, 1.0f}, 0.0f};
-    return clearcoat_.weight > 0 ? eval_principled<true, false>(wo, wi, hv) : eval_principled<false, false>(wo, wi, hv);
+    return with_khr_sheen(clearcoat_.weight > 0 ? eval_principled<true, false>(wo, wi, hv) : eval_principled<false, false>(wo, wi, hv), wo, wi);
   }
-  return eval_half(wo, wi, half_vector(wo, wi));
+  return with_khr_sheen(eval_half(wo, wi, half_vector(wo, wi)), wo, wi);
 }
 
 EvalPdf DisneyBrdf::eval_pdf(Vec3 wo, Vec3 wi) const {
   if (wo.z <= 0 || wi.z <= 0) return {};
   const HalfVector hv = half_vector(wo, wi);
-  return {eval_half(wo, wi, hv), pdf_mixture(wo, wi, hv.h, lobe_probabilities(wo))};
+  return {with_khr_sheen(eval_half(wo, wi, hv), wo, wi), pdf_mixture(wo, wi, hv.h, lobe_probabilities(wo))};
 }
 
 Rgb DisneyBrdf::eval_half(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
@@ -518,8 +520,16 @@ LobeProbabilities DisneyBrdf::lobe_probabilities(Vec3 wo) const {
     // The clearcoat's separable term is cosine-distributed too; the base under it is scaled.
     if (clearcoat_.weight > 0) cosine = cosine * energy_.coat_c + energy_.coat_g_estimate;
   }
-  const float total = cosine + spec_p + cc;
-  return {cosine / total, spec_p / total, cc / total};
+  float cc_p = cc;
+  if (khr_sheen_.active()) {
+    // The KHR sheen layer reflects C E(μo) (cosine-sampled, with the diffuse lobe) and passes at
+    // most 1 − c E(μo) to everything below.
+    const float pass = khr_sheen_.pass(wo.z);
+    cosine = cosine * pass + disney_luminance(khr_sheen_.color()) * khr_sheen_.albedo(wo.z);
+    spec_p *= pass, cc_p *= pass;
+  }
+  const float total = cosine + spec_p + cc_p;
+  return {cosine / total, spec_p / total, cc_p / total};
 }
 
 float DisneyBrdf::pdf_mixture(Vec3 wo, Vec3 wi, Vec3 h, const LobeProbabilities& p) const {
@@ -566,7 +576,7 @@ BrdfSample DisneyBrdf::sample(Vec3 wo, Vec2 u, float u_lobe) const {
   const HalfVector hv = half_vector(wo, wi);
   s.pdf = pdf_mixture(wo, wi, hv.h, p);
   if (!(s.pdf > 0) || !std::isfinite(s.pdf)) return {};
-  s.f = eval_half(wo, wi, hv);
+  s.f = with_khr_sheen(eval_half(wo, wi, hv), wo, wi);
   s.weight = s.f * (wi.z / s.pdf);
   s.lobe = lobe;
   return s;

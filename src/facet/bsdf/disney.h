@@ -28,6 +28,7 @@
 
 #include "facet/bsdf/brdf.h"
 #include "facet/bsdf/energy.h"
+#include "facet/bsdf/sheen.h"
 #include "facet/bsdf/material.h"
 #include "facet/math/frame.h"
 
@@ -110,6 +111,8 @@ class DisneyBrdf {
   const DiffuseLobe& diffuse() const { return diffuse_; }
   const SpecularLobe& specular() const { return specular_; }
   const ClearcoatLobe& clearcoat() const { return clearcoat_; }
+  // KHR_materials_sheen's fibre layer over the rest (inactive unless khr_sheen_color > 0).
+  const CharlieSheen& khr_sheen() const { return khr_sheen_; }
 
  private:
   // Precomputed per material for `principled` (docs/brdf.md, "Energy"). Names follow the layers:
@@ -170,6 +173,10 @@ class DisneyBrdf {
   void init_energy();
   float pdf_mixture(Vec3 wo, Vec3 wi, Vec3 h, const LobeProbabilities& p) const;
   Rgb eval_half(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
+  // f of the layers below, with the KHR sheen layer over them when it is active.
+  Rgb with_khr_sheen(Rgb below, Vec3 wo, Vec3 wi) const {
+    return khr_sheen_.active() ? below * khr_sheen_.base_scale(wo, wi) + khr_sheen_.eval(wo, wi) : below;
+  }
 
   DisneyMaterial material_;
   BrdfOptions options_;
@@ -182,6 +189,7 @@ class DisneyBrdf {
   // is then evaluated, sampled and its density taken in this frame (tilted_coat).
   bool coat_tilted_ = false;
   Frame coat_frame_;
+  CharlieSheen khr_sheen_;
 };
 
 }  // namespace facet

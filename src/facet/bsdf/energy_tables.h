@@ -33,6 +33,9 @@
 //          kSpecAnisoColumnAvg holds each column's average over μ (exact_average); with the
 //          column weights w_j = (2/π)∫hat_j(q(φ)) dφ of kAnisoColumnWeight (per anisotropic row,
 //          as they depend on the aspect only) they give the hemispherical average.
+//   charlie  KHR_materials_sheen's fibre lobe (sheen.h) at sheen roughness r (α = charlie_alpha(r)):
+//          kCharlieArea the projected area P(μ) = μ(1 + Λ(μ)), exact by a 1D integral; kCharlieE the
+//          lobe's albedo E(μ), integrated with P read from kCharlieArea as the library reads it
 //   dielectric  the rough dielectric's single-scattering flux albedo (dielectric.h,
 //          dielectric_albedo_sample): [r][ior][side][x = √μ], side 0 seen from the index-1 side
 //          (relative index η = ior), side 1 from inside (1/ior); ior rows uniform in ln(ior − 1)
@@ -94,6 +97,10 @@ extern const float kCoatMax[kEnergyRows];
 extern const float kSheenW[kEnergyRows][kEnergyMu][2];
 extern const float kDiffWSh[kEnergyRows][kEnergyMu][3];
 extern const float kSSWSh[kEnergyRows][kEnergyMu][3];
+extern const float kCharlieArea[kEnergyRows][kEnergyMu];
+extern const float kCharlieAreaAvg[kEnergyRows];
+extern const float kCharlieE[kEnergyRows][kEnergyMu];
+extern const float kCharlieEAvg[kEnergyRows];
 extern const float kAnisoColumnWeight[kAnisoRows][kAnisoT];  // the φ-average: Σ_j w_j E_j
 extern const float kSpecAniso[kAnisoRows][kEnergyRows][kEnergyMu][kAnisoT][2];
 extern const float kSpecAnisoColumnAvg[kAnisoRows][kEnergyRows][kAnisoT][2];

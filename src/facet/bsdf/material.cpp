@@ -67,6 +67,11 @@ std::string validate_material(const DisneyMaterial& m) {
     if (!std::isfinite(v)) return fmt::format("{} is {} (must be a finite number)", name, v);
     if (v < 0.0f || v > 1.0f) return fmt::format("{} = {} is out of range [0, 1]", name, v);
   }
+  for (const auto& [name, v] : {std::pair{"khrSheenColor red", m.khr_sheen_color.r}, std::pair{"khrSheenColor green", m.khr_sheen_color.g},
+                                std::pair{"khrSheenColor blue", m.khr_sheen_color.b}, std::pair{"khrSheenRoughness", m.khr_sheen_roughness}}) {
+    if (!std::isfinite(v)) return fmt::format("{} is {} (must be a finite number)", name, v);
+    if (v < 0.0f || v > 1.0f) return fmt::format("{} = {} is out of range [0, 1]", name, v);
+  }
   if (!(m.ior >= 1.0f && m.ior <= 3.0f)) return fmt::format("ior = {} is out of range [1, 3]", m.ior);
   const Vec3 nc = m.coat_normal;
   if (!is_finite(nc) || !(nc.z > 0) || std::abs(length_squared(nc) - 1.0f) > 1e-3f)

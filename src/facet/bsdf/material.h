@@ -40,6 +40,11 @@ struct DisneyMaterial {
   float diff_trans = 0.0f;  // thin sheets: Lambertian transmission in place of diffuse
   float ior = 1.5f;         // [1, 3]; the dielectric's index (its F0 replaces `specular`'s there)
   bool thin = false;        // thin-walled: transmission without refraction or volume
+  // KHR_materials_sheen (glTF materials; sheen.h): the fibre layer's colour (linear; 0: no layer)
+  // and perceptual roughness, albedo-scaled over everything above. Not among the MaterialParams:
+  // Disney's own sheen is `sheen` / `sheen_tint`.
+  Rgb khr_sheen_color{0.0f};
+  float khr_sheen_roughness = 0.0f;
   // The clearcoat's own normal in the shading frame (+z: the base's), from a coat normal map
   // (glTF clearcoatNormalTexture). Per shading point, not a parameter of the CSV contract or the
   // fits; unit, z > 0.

@@ -186,6 +186,15 @@ void check_exr_header(const std::string& path, const std::string& b) {
     }
     if (takes != size_t(size))
       bad(value - 4, fmt::format("attribute '{}' of type {} declares {} bytes but takes {}", printable(name, 40), printable(type, 40), size, takes));
+    // The data window sizes OpenEXR's line buffers, which its reader allocates on opening the file
+    // (a window 11 M pixels wide took 2 GB there): checked here, before OpenEXR sees it.
+    if (name == "dataWindow" && type == "box2i") {
+      int32_t box[4];
+      std::memcpy(box, b.data() + pos, 16);
+      const long long w = (long long)box[2] - box[0] + 1, h = (long long)box[3] - box[1] + 1;
+      if (!(w > 0 && h > 0 && w <= 65536 && h <= 65536 && size_t(w) * size_t(h) <= kMaxImagePixels))
+        bad(value - 4, fmt::format("dataWindow: image size {}x{} is empty or too large (at most {} pixels)", w, h, kMaxImagePixels));
+    }
     pos += size_t(size);
   }
 }

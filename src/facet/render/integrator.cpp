@@ -122,9 +122,11 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
   }
   if (mat.sheen_color_texture.valid()) {
     const auto t = lookup(c.scene, mat.sheen_color_texture, hit.uv);
-    const SheenFromColour sc = sheen_from_colour(mat.sheen_color * Rgb(t[0], t[1], t[2]));
-    m.sheen = sc.sheen, m.sheen_tint = sc.tint;
+    const Rgb sc = mat.sheen_color * Rgb(t[0], t[1], t[2]);
+    m.khr_sheen_color = {clamp01(sc.r), clamp01(sc.g), clamp01(sc.b)};
   }
+  if (mat.sheen_roughness_texture.valid())
+    m.khr_sheen_roughness = std::clamp(m.khr_sheen_roughness * lookup(c.scene, mat.sheen_roughness_texture, hit.uv)[3], 0.0f, 1.0f);
   if (mat.transmission_texture.valid())
     m.spec_trans = std::clamp(m.spec_trans * lookup(c.scene, mat.transmission_texture, hit.uv)[0], 0.0f, 1.0f);
   if (mat.clearcoat_normal_texture.valid() && m.clearcoat > 0) {

@@ -309,12 +309,14 @@ struct GltfLoader {
         }
       }
       if (const auto* e = ext("KHR_materials_sheen")) {
+        // The fibre layer itself (bsdf/sheen.h), not Disney's sheen: sheenColor and sheenRoughness
+        // as the spec defines them, the colour texture's RGB and the roughness texture's A.
         const auto c = numbers(*e, "sheenColorFactor");
-        if (c.size() == 3) m.sheen_color = Rgb(float(c[0]), float(c[1]), float(c[2]));
-        if (!is_finite(m.sheen_color)) fail(at, "sheenColorFactor is NaN or infinite");
-        const SheenFromColour sh = sheen_from_colour(m.sheen_color);  // chroma → tint
-        d.sheen = sh.sheen, d.sheen_tint = sh.tint;
+        if (c.size() == 3) m.sheen_color = {unit(c[0], "sheenColorFactor"), unit(c[1], "sheenColorFactor"), unit(c[2], "sheenColorFactor")};
+        d.khr_sheen_color = m.sheen_color;
+        d.khr_sheen_roughness = unit(number(*e, "sheenRoughnessFactor", 0.0), "sheenRoughnessFactor");
         m.sheen_color_texture = extension_slot(*e, "sheenColorTexture", at);
+        m.sheen_roughness_texture = extension_slot(*e, "sheenRoughnessTexture", at);
       }
       // KHR_materials_transmission: the weight of the rough dielectric (Disney's specTrans). Without
       // KHR_materials_volume (or with thickness 0) glTF's surface is thin-walled; with it, the mesh
@@ -361,8 +363,11 @@ struct GltfLoader {
         note(fmt::format("approximated: {}: KHR_materials_clearcoat as Disney's GTR1 coat (0.25 x clearcoat, alpha = roughness^2){}", at,
                          has("clearcoatNormalTexture") ? "; clearcoatNormalTexture tilts the coat's lobe (its layering then approximate)" : ""));
       } else if (name == "KHR_materials_sheen") {
-        note(fmt::format("approximated: {}: KHR_materials_sheen as Disney's sheen (sheenRoughnessFactor{} ignored)", at,
-                         has("sheenRoughnessTexture") ? " and sheenRoughnessTexture" : ""));
+        // The fibre layer is glTF's own; only its place in the stack differs where there is a coat.
+        if (g.extensions.count("KHR_materials_clearcoat"))
+          note(fmt::format("approximated: {}: KHR_materials_sheen lies over the clearcoat (glTF puts the coat on top)", at));
+        if (g.extensions.count("KHR_materials_transmission"))
+          note(fmt::format("approximated: {}: KHR_materials_sheen covers the opaque part only, not the transmission", at));
       } else if (name == "KHR_materials_anisotropy") {
         note(fmt::format("approximated: {}: KHR_materials_anisotropy as Disney's anisotropic{}", at,
                          has("anisotropyRotation") || has("anisotropyTexture") ? " (rotation and texture ignored)" : ""));

@@ -20,7 +20,7 @@ namespace {
 std::string scalar_names() {
   std::string s;
   for (MaterialParam p : all_params()) s += fmt::format("{}{}", s.empty() ? "" : ", ", param_name(p));
-  return s + ", specTrans, diffTrans, ior, thin, baseColor, model, gRemap, name";
+  return s + ", specTrans, diffTrans, ior, thin, khrSheenColor, khrSheenRoughness, baseColor, model, gRemap, name";
 }
 
 float checked_value(double v, const std::string& key, const std::string& where) {
@@ -90,17 +90,19 @@ MaterialSpec parse_material_inline(std::string_view text, const BrdfOptions& def
       if (value != "0" && value != "1" && value != "true" && value != "false")
         throw InputError(fmt::format("{}: gRemap = '{}' must be true or false", where, value));
       spec.options.g_remap = value == "1" || value == "true";
-    } else if (key == "baseColor") {
+    } else if (key == "baseColor" || key == "khrSheenColor") {
       // r/g/b, or one grey value
       std::vector<float> c;
       for (size_t p = 0; p <= value.size();) {
         const size_t slash = std::min(value.find('/', p), value.size());
-        c.push_back(checked_value(parse_double(value.substr(p, slash - p), "baseColor", where), "baseColor", where));
+        c.push_back(checked_value(parse_double(value.substr(p, slash - p), key, where), key, where));
         p = slash + 1;
       }
       if (c.size() == 1) c = {c[0], c[0], c[0]};
-      if (c.size() != 3) throw InputError(fmt::format("{}: baseColor = '{}' must be r/g/b or one value", where, value));
-      spec.material.base_color = {c[0], c[1], c[2]};
+      if (c.size() != 3) throw InputError(fmt::format("{}: {} = '{}' must be r/g/b or one value", where, key, value));
+      (key == "baseColor" ? spec.material.base_color : spec.material.khr_sheen_color) = {c[0], c[1], c[2]};
+    } else if (key == "khrSheenRoughness") {
+      spec.material.khr_sheen_roughness = checked_value(parse_double(value, key, where), key, where);
     } else if (key == "thin") {
       if (value != "0" && value != "1" && value != "true" && value != "false")
         throw InputError(fmt::format("{}: thin = '{}' must be true or false", where, value));
@@ -132,12 +134,15 @@ MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& whe
     } else if (key == "gRemap") {
       if (!value.is_boolean()) throw InputError(at + " must be true or false");
       spec.options.g_remap = value.get<bool>();
-    } else if (key == "baseColor") {
+    } else if (key == "baseColor" || key == "khrSheenColor") {
       if (!value.is_array() || value.size() != 3 || !value[0].is_number() || !value[1].is_number() || !value[2].is_number())
         throw InputError(at + " must be an array of 3 numbers (linear RGB)");
-      spec.material.base_color = {checked_value(value[0].get<double>(), key, where),
-                                  checked_value(value[1].get<double>(), key, where),
-                                  checked_value(value[2].get<double>(), key, where)};
+      (key == "baseColor" ? spec.material.base_color : spec.material.khr_sheen_color) = {
+          checked_value(value[0].get<double>(), key, where), checked_value(value[1].get<double>(), key, where),
+          checked_value(value[2].get<double>(), key, where)};
+    } else if (key == "khrSheenRoughness") {
+      if (!value.is_number()) throw InputError(at + " must be a number");
+      spec.material.khr_sheen_roughness = checked_value(value.get<double>(), key, where);
     } else if (key == "thin") {
       if (!value.is_boolean()) throw InputError(at + " must be true or false");
       spec.material.thin = value.get<bool>();
@@ -192,6 +197,10 @@ nlohmann::json material_to_json(const MaterialSpec& spec) {
   for (MaterialParam p : all_params()) {
     if (p == MaterialParam::base_color_r || p == MaterialParam::base_color_g || p == MaterialParam::base_color_b) continue;
     j[std::string(param_name(p))] = get_param(m, p);
+  }
+  if (max_component(m.khr_sheen_color) > 0) {
+    j["khrSheenColor"] = {m.khr_sheen_color.r, m.khr_sheen_color.g, m.khr_sheen_color.b};
+    j["khrSheenRoughness"] = m.khr_sheen_roughness;
   }
   if (is_transmissive(m)) {
     j["specTrans"] = m.spec_trans, j["diffTrans"] = m.diff_trans, j["ior"] = m.ior;

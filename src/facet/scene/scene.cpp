@@ -232,7 +232,8 @@ void Scene::finalize(const std::string& source) {
   for (size_t i = 0; i < materials.size(); ++i) {
     const Material& m = materials[i];
     for (const TextureSlot* t : {&m.base_color_texture, &m.metallic_roughness_texture, &m.normal_texture, &m.emission_texture,
-                                 &m.clearcoat_texture, &m.clearcoat_roughness_texture, &m.sheen_color_texture})
+                                 &m.clearcoat_texture, &m.clearcoat_roughness_texture, &m.sheen_color_texture,
+                                 &m.sheen_roughness_texture, &m.transmission_texture, &m.clearcoat_normal_texture})
       if (t->index >= int(textures.size())) throw InputError(fmt::format("{}: material {} ('{}') refers to texture {} of {}", source, i, m.spec.name, t->index, textures.size()));
     if (!is_finite(m.emission) || min_component(m.emission) < 0) throw InputError(fmt::format("{}: material {} ('{}') has a negative or NaN emission", source, i, m.spec.name));
   }

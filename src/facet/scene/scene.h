@@ -125,8 +125,8 @@ struct Material {
   float normal_scale = 1;
   TextureSlot emission_texture;            // RGB multiplies emission (sRGB-decoded)
   // KHR_materials_clearcoat / _sheen textures: R × clearcoat, G × the coat's roughness (then
-  // clearcoatGloss from it), RGB × the sheen colour (then sheen and sheenTint from it).
-  TextureSlot clearcoat_texture, clearcoat_roughness_texture, sheen_color_texture;
+  // clearcoatGloss from it), RGB × the sheen colour, A × the sheen roughness (khr_sheen_*).
+  TextureSlot clearcoat_texture, clearcoat_roughness_texture, sheen_color_texture, sheen_roughness_texture;
   float clearcoat_roughness = 0;  // the factor the roughness texture multiplies
   Rgb sheen_color{0.0f};          // the factor the sheen colour texture multiplies
   // The coat's own normal map (clearcoatNormalTexture), in the mesh's tangent space as
@@ -148,7 +148,7 @@ struct Material {
   // Whether a texture changes a Disney parameter other than the base colour and metallic-roughness.
   bool lobe_textured() const {
     return clearcoat_texture.valid() || clearcoat_roughness_texture.valid() || sheen_color_texture.valid() ||
-           transmission_texture.valid() || clearcoat_normal_texture.valid();
+           sheen_roughness_texture.valid() || transmission_texture.valid() || clearcoat_normal_texture.valid();
   }
 };
 

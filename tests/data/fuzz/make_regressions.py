@@ -81,3 +81,13 @@ head = (attr(b"channels", b"chlist", chl) + attr(b"compression", b"compression",
         attr(b"screenWindowWidth", b"float", struct.pack("<f", 1)) + b"\0")
 start = 8 + len(head) + 512 * 8
 w("exr_short_8192.exr", b"\x76\x2f\x31\x01\x02\x00\x00\x00" + head + b"".join(struct.pack("<Q", start + 16 * i) for i in range(512)))
+
+# EXR (found by the fuzz campaign): a data window 11 075 588 pixels wide and 4 high (ZIP): OpenEXR's
+# decompressor allocated 2 GB for 16 such lines in RgbaInputFile's constructor, before the size
+# check after it. The header walk checks the window's size now, before OpenEXR sees the file.
+wide = (attr(b"channels", b"chlist", chl) + attr(b"compression", b"compression", b"\3") +
+        attr(b"dataWindow", b"box2i", struct.pack("<iiii", 2, 0, 11075589, 3)) +
+        attr(b"displayWindow", b"box2i", struct.pack("<iiii", 0, 0, 7, 3)) + attr(b"lineOrder", b"lineOrder", b"\0") +
+        attr(b"pixelAspectRatio", b"float", struct.pack("<f", 1)) + attr(b"screenWindowCenter", b"v2f", struct.pack("<ff", 0, 0)) +
+        attr(b"screenWindowWidth", b"float", struct.pack("<f", 1)) + b"\0")
+w("exr_wide_window.exr", b"\x76\x2f\x31\x01\x02\x00\x00\x00" + wide + struct.pack("<Q", 8 + len(wide) + 8))
