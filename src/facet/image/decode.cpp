@@ -3,6 +3,7 @@
 // object with a destructor (so the jump skips none), then throws.
 #include "facet/image/decode.h"
 
+#include <algorithm>
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
@@ -58,7 +59,29 @@ void png_on_warning(png_structp, png_const_charp) {}
 
 // Returns false with source->message set on a decoding error, or with it empty and the header's
 // size in `out` when that size is beyond the limit (the caller reports it: check_image_size).
+// libpng allocates a chunk's declared length before it reads the chunk (a 108-byte file declaring a
+// 1.8 GB tEXt chunk took 1.8 GB): the chunks are walked first, and one that claims more bytes than
+// the file has left is refused.
+bool png_chunks_fit(PngSource* source) {
+  size_t pos = 8;
+  while (source->size - pos >= 8) {
+    const uint8_t* c = source->bytes + pos;
+    const uint32_t length = uint32_t(c[0]) << 24 | uint32_t(c[1]) << 16 | uint32_t(c[2]) << 8 | c[3];
+    if (length > source->size - pos - 8) {
+      char type[5] = {};
+      for (int i = 0; i < 4; ++i) type[i] = c[4 + i] >= 0x20 && c[4 + i] < 0x7f ? char(c[4 + i]) : '?';
+      std::snprintf(source->message, sizeof source->message, "byte %zu: chunk '%s' declares %u bytes, %zu are left (truncated)", pos,
+                    type, unsigned(length), source->size - pos - 8);
+      return false;
+    }
+    if (std::memcmp(c + 4, "IEND", 4) == 0) break;
+    pos += 12 + size_t(length);  // length, type, data, CRC
+  }
+  return true;
+}
+
 bool decode_png(PngSource* source, DecodedImage* out) {
+  if (!png_chunks_fit(source)) return false;
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, source, png_on_error, png_on_warning);
   if (!png) return std::snprintf(source->message, sizeof source->message, "out of memory"), false;
   png_infop info = png_create_info_struct(png);
@@ -72,6 +95,7 @@ bool decode_png(PngSource* source, DecodedImage* out) {
   }
   png_set_read_fn(png, source, png_read_memory);
   png_set_user_limits(png, 65536, 65536);
+  png_set_chunk_malloc_max(png, size_t(32) << 20);  // decompressed metadata (zTXt, iTXt, iCCP)
   png_read_info(png, info);
   const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
   out->width = int(w), out->height = int(h);  // at most 65536 (png_set_user_limits)

@@ -91,3 +91,8 @@ wide = (attr(b"channels", b"chlist", chl) + attr(b"compression", b"compression",
         attr(b"pixelAspectRatio", b"float", struct.pack("<f", 1)) + attr(b"screenWindowCenter", b"v2f", struct.pack("<ff", 0, 0)) +
         attr(b"screenWindowWidth", b"float", struct.pack("<f", 1)) + b"\0")
 w("exr_wide_window.exr", b"\x76\x2f\x31\x01\x02\x00\x00\x00" + wide + struct.pack("<Q", 8 + len(wide) + 8))
+
+# PNG (found by the fuzz campaign): after a valid header, a tEXt chunk declaring 1.86 GB in a file
+# of 80 bytes; libpng allocated the declared length before reading it.
+w("png_huge_chunk.png", b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1024, 1024, 8, 6, 0, 0, 0)) +
+  struct.pack(">I", 0x6f000019) + b"tEXtSoftware\0" + b"x" * 16)
