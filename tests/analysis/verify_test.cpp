@@ -253,6 +253,9 @@ BrdfFunctions unscaled_khr_sheen(const DisneyBrdf& b) {
 }
 
 TEST(Verify, FailsAKhrSheenLayerWithoutAlbedoScaling) {
+#ifdef FACET_SANITIZED_TESTS
+  GTEST_SKIP() << "statistics: the release build's job (the verify code paths run in the other verify tests)";
+#endif
   VerifyConfig c = small(Model::principled);
   c.random_materials = 4;
   c.furnace_samples = 0;
