@@ -64,7 +64,7 @@ void png_on_warning(png_structp, png_const_charp) {}
 // the file has left is refused.
 bool png_chunks_fit(PngSource* source) {
   size_t pos = 8;
-  while (source->size - pos >= 8) {
+  while (pos <= source->size && source->size - pos >= 8) {  // pos passes the end by up to 4 (a last CRC cut off)
     const uint8_t* c = source->bytes + pos;
     const uint32_t length = uint32_t(c[0]) << 24 | uint32_t(c[1]) << 16 | uint32_t(c[2]) << 8 | c[3];
     if (length > source->size - pos - 8) {

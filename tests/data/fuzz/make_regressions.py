@@ -96,3 +96,7 @@ w("exr_wide_window.exr", b"\x76\x2f\x31\x01\x02\x00\x00\x00" + wide + struct.pac
 # of 80 bytes; libpng allocated the declared length before reading it.
 w("png_huge_chunk.png", b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1024, 1024, 8, 6, 0, 0, 0)) +
   struct.pack(">I", 0x6f000019) + b"tEXtSoftware\0" + b"x" * 16)
+
+# PNG (found by the fuzz campaign, in facet's own chunk walk above): the last chunk's CRC cut off,
+# so the walk's position passed the end of the file; it read past the buffer (ASan) until fixed.
+w("png_cut_crc.png", (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1, 1, 8, 0, 0, 0, 0)))[:-2])
