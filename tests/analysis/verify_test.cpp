@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -182,6 +183,18 @@ TEST(Verify, PrincipledDefaultSweepMeetsTheStrictEnergyTarget) {
 #endif
 }
 
+// fn with its eval replaced, the sampler unchanged: each sample's f and weight come from the new eval.
+BrdfFunctions with_eval(BrdfFunctions fn, const std::function<Rgb(Vec3, Vec3)>& eval) {
+  auto sample = fn.sample;
+  fn.sample = [sample, eval](Vec3 wo, Vec2 u, float ul) {
+    BrdfSample s = sample(wo, u, ul);
+    if (s.valid()) s.f = eval(wo, s.wi), s.weight = s.f * (std::abs(s.wi.z) / s.pdf);
+    return s;
+  };
+  fn.eval = eval;
+  return fn;
+}
+
 // verify must fail a model that is wrong by a few per cent: the specular lobe scaled by 0.95 (a
 // loss) or by 1.05 (a gain), f = f_principled + (s − 1) f_spec, with the sampler unchanged.
 BrdfFunctions scaled_specular(const DisneyBrdf& b, float scale) {
@@ -193,14 +206,7 @@ BrdfFunctions scaled_specular(const DisneyBrdf& b, float scale) {
     const Rgb g = f + spec * (scale - 1.0f);
     return Rgb(std::max(0.0f, g.r), std::max(0.0f, g.g), std::max(0.0f, g.b));
   };
-  auto sample = fn.sample;
-  fn.sample = [sample, eval](Vec3 wo, Vec2 u, float ul) {
-    BrdfSample s = sample(wo, u, ul);
-    if (s.valid()) s.f = eval(wo, s.wi), s.weight = s.f * (std::abs(s.wi.z) / s.pdf);
-    return s;
-  };
-  fn.eval = eval;
-  return fn;
+  return with_eval(fn, eval);
 }
 
 TEST(Verify, FailsAModelWithALobeScaledByFivePerCent) {
@@ -242,14 +248,7 @@ BrdfFunctions unscaled_khr_sheen(const DisneyBrdf& b) {
   const auto eval = [&b, under](Vec3 wo, Vec3 wi) {
     return wo.z > 0 && wi.z > 0 ? under->eval(wo, wi) + b.khr_sheen().eval(wo, wi) : Rgb();
   };
-  auto sample = fn.sample;
-  fn.sample = [sample, eval](Vec3 wo, Vec2 u, float ul) {
-    BrdfSample s = sample(wo, u, ul);
-    if (s.valid()) s.f = eval(wo, s.wi), s.weight = s.f * (std::abs(s.wi.z) / s.pdf);
-    return s;
-  };
-  fn.eval = eval;
-  return fn;
+  return with_eval(fn, eval);
 }
 
 TEST(Verify, FailsAKhrSheenLayerWithoutAlbedoScaling) {
@@ -280,14 +279,7 @@ BrdfFunctions scaled_transmission(const AnyBrdf& b, float scale) {
     const Rgb f = b.eval(wo, wi);
     return wo.z * wi.z < 0 ? f * scale : f;
   };
-  auto sample = fn.sample;
-  fn.sample = [sample, eval](Vec3 wo, Vec2 u, float ul) {
-    BrdfSample s = sample(wo, u, ul);
-    if (s.valid()) s.f = eval(wo, s.wi), s.weight = s.f * (std::abs(s.wi.z) / s.pdf);
-    return s;
-  };
-  fn.eval = eval;
-  return fn;
+  return with_eval(fn, eval);
 }
 
 TEST(Verify, FailsATransmissionScaledByFivePerCent) {
