@@ -85,6 +85,7 @@ add_library(facet
   src/facet/sampling/warp.cpp
   src/facet/bsdf/material.cpp
   src/facet/bsdf/dielectric.cpp
+  src/facet/bsdf/random_walk.cpp
   src/facet/bsdf/disney.cpp
   src/facet/bsdf/transmissive.cpp
   src/facet/bsdf/merl.cpp

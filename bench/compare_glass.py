@@ -3,14 +3,17 @@
 
     /usr/bin/python3 bench/compare_glass.py [--facet build/release/facet] [--blender blender]
         [--env ../shared/data/env/museum.exr | --env uniform] [--size 192] [--spp 256] [--cycles-spp 256]
-        [--out build/compare_glass]
+        [--out build/compare_glass] [--walk] [--no-cycles]
 
 The scene (bench/glass_cycles.py says it for Cycles): 3 x 3 clear glass spheres, rows ior 1.1,
 1.5, 2.4, columns roughness 0, 0.3, 0.6, under the environment map, camera at (0, 0, 6), 40
 degrees. facet renders it twice (seeds 1 and 2: the noise floor), Cycles once. For each sphere,
 the mean radiance over the pixels whose centre ray hits the sphere within 0.9 of its radius, in
-both renderers, their ratio, and facet's seed-to-seed difference. Prints a Markdown table;
-writes the images under --out. Needs Debian's blender and python3-numpy.
+both renderers, their ratio, and facet's seed-to-seed difference. With --walk, a third image:
+facet with `--glass-walk` (the microfacet random walk of Heitz et al. 2016 sampling the glass,
+BRDF sampling only, the reference for rough glass) and both renderers' ratios to it. Prints a
+Markdown table; writes the images under --out. Needs Debian's blender (not with --no-cycles) and
+python3-numpy.
 """
 import argparse
 import json
@@ -61,6 +64,9 @@ def main():
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "compare_glass"))
     ap.add_argument("--lambert", action="store_true", help="white Lambertian spheres: checks that both see the same light")
+    ap.add_argument("--walk", action="store_true", help="also render the random-walk reference (facet --glass-walk)")
+    ap.add_argument("--walk-spp", type=int, default=0, help="its samples per pixel (default: 4 x --spp)")
+    ap.add_argument("--no-cycles", action="store_true", help="facet and the walk only")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     env = args.env if args.env == "uniform" else os.path.abspath(args.env)
@@ -86,25 +92,49 @@ def main():
         out = os.path.join(args.out, "glass.facet%d.pfm" % seed)
         subprocess.run([args.facet, "render", sj, "-o", out, "-s", str(seed), "-q", "-j", str(args.threads)], check=True)
         facet.append(read_pfm(out))
-    cy = os.path.join(args.out, "glass.cycles.pfm")
-    cmd = [args.blender, "-b", "--factory-startup", "-noaudio", "--python-exit-code", "1", "-P", os.path.join(HERE, "glass_cycles.py"), "--",
-           "--env", env, "--size", str(args.size), "--spp", str(args.cycles_spp), "--threads", str(args.threads), "--out", cy]
-    if args.lambert:
-        cmd.append("--lambert")
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit("compare_glass: Blender failed:\n%s" % (r.stdout + r.stderr)[-3000:])
-    t_cycles = float(re.search(r"CYCLES_RENDER_SECONDS (\S+)", r.stdout).group(1))
-    cycles = read_pfm(cy)
+    walk = None
+    if args.walk:
+        out = os.path.join(args.out, "glass.walk.pfm")
+        subprocess.run([args.facet, "render", sj, "-o", out, "-s", "3", "-q", "-j", str(args.threads), "--glass-walk",
+                        "--light-sampling", "brdf", "--spp", str(args.walk_spp or 4 * args.spp)], check=True)
+        walk = read_pfm(out)
+    cycles, t_cycles = None, 0.0
+    if not args.no_cycles:
+        cy = os.path.join(args.out, "glass.cycles.pfm")
+        cmd = [args.blender, "-b", "--factory-startup", "-noaudio", "--python-exit-code", "1", "-P", os.path.join(HERE, "glass_cycles.py"),
+               "--", "--env", env, "--size", str(args.size), "--spp", str(args.cycles_spp), "--threads", str(args.threads), "--out", cy]
+        if args.lambert:
+            cmd.append("--lambert")
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            sys.exit("compare_glass: Blender failed:\n%s" % (r.stdout + r.stderr)[-3000:])
+        t_cycles = float(re.search(r"CYCLES_RENDER_SECONDS (\S+)", r.stdout).group(1))
+        cycles = read_pfm(cy)
     masks = sphere_masks(args.size, 40.0, 6.0, centres, 0.4)
-    print("| ior | roughness | facet mean | Cycles mean | facet/Cycles − 1 | facet seed 1/seed 2 − 1 |")
-    print("|---|---|---|---|---|---|")
+    cols = ["ior", "roughness", "facet mean"]
+    if cycles is not None:
+        cols += ["Cycles mean", "facet/Cycles − 1"]
+    if walk is not None:
+        cols += ["walk mean", "facet/walk − 1"] + (["Cycles/walk − 1"] if cycles is not None else [])
+    cols += ["facet seed 1/seed 2 − 1"]
+    print("| " + " | ".join(cols) + " |")
+    print("|" + "---|" * len(cols))
     for k, m in enumerate(masks):
-        a, b, c = facet[0][m].mean(), facet[1][m].mean(), cycles[m].mean()
-        print("| %g | %g | %.4f | %.4f | %+.1f %% | %+.1f %% |" % (IORS[k // 3], ROUGHNESS[k % 3], a, c, 100 * (a / c - 1), 100 * (a / b - 1)))
-    print("\nbackground (outside the spheres): facet %.4f, Cycles %.4f; Cycles render %.1f s" %
-          (facet[0][~np.any(masks, axis=0)].mean(), cycles[~np.any(masks, axis=0)].mean(), t_cycles))
-
+        a, b = facet[0][m].mean(), facet[1][m].mean()
+        row = ["%g" % IORS[k // 3], "%g" % ROUGHNESS[k % 3], "%.4f" % a]
+        if cycles is not None:
+            c = cycles[m].mean()
+            row += ["%.4f" % c, "%+.1f %%" % (100 * (a / c - 1))]
+        if walk is not None:
+            wm = walk[m].mean()
+            row += ["%.4f" % wm, "%+.1f %%" % (100 * (a / wm - 1))]
+            if cycles is not None:
+                row += ["%+.1f %%" % (100 * (c / wm - 1))]
+        row += ["%+.1f %%" % (100 * (a / b - 1))]
+        print("| " + " | ".join(row) + " |")
+    bg = ~np.any(masks, axis=0)
+    print("\nbackground (outside the spheres): facet %.4f%s" % (facet[0][bg].mean(),
+          "" if cycles is None else ", Cycles %.4f; Cycles render %.1f s" % (cycles[bg].mean(), t_cycles)))
 
 if __name__ == "__main__":
     main()

@@ -29,6 +29,8 @@ ap.add_argument("--threads", type=int, default=0)
 ap.add_argument("--size", type=int, default=256)
 ap.add_argument("--seed", type=int, default=1)
 ap.add_argument("--out", required=True)
+ap.add_argument("--distribution", default="GGX", choices=["GGX", "MULTI_GGX"],
+                help="GGX: single scattering (facet --model disney2012's physics); MULTI_GGX: Cycles' random walk")
 args = ap.parse_args(argv)
 
 # An empty scene.
@@ -48,7 +50,7 @@ for row in range(5):
         mat = bpy.data.materials.new("grid_%d_%d" % (row, col))
         mat.use_nodes = True
         bsdf = mat.node_tree.nodes["Principled BSDF"]
-        bsdf.distribution = "GGX"
+        bsdf.distribution = args.distribution
         bsdf.inputs["Base Color"].default_value = (0.8, 0.8, 0.8, 1.0)
         bsdf.inputs["Metallic"].default_value = 0.25 * row
         bsdf.inputs["Roughness"].default_value = 0.1 + 0.2 * col

@@ -3,12 +3,14 @@
 benchmark) in facet and in Blender 3.4 Cycles, timed in the same run on the same cores.
 
     python3 bench/render_bench.py [--facet build/release/facet] [--blender blender] [--threads N]
-                                  [--spp 64] [--ref-factor 16] [--out bench/out]
+                                  [--spp 64] [--ref-factor 16] [--repeats 3] [--pairing MODEL] [--out bench/out]
 
-Reports, for facet and Cycles: render time at equal samples per pixel (Cycles: the render call
-only, not Blender's start; facet: the whole render including its BVH), camera samples/s (and
-rays/s for facet), the speed ratio, and the error at equal time: each renderer's RMSE against its
-own converged reference (ref-factor x the samples), facet at the spp that fits Cycles' time.
+Two like-for-like pairings (the same physics in both): facet `--model disney2012` against Cycles'
+Principled "GGX" (single scattering), and facet `principled` against "MULTI_GGX" (multiple
+scattering). For each: render time at equal samples per pixel (Cycles: the render call only, not
+Blender's start; facet: the whole render including its BVH), camera samples/s (and rays/s for
+facet), the speed ratio, each renderer's MSE against its own converged reference (ref-factor x the
+samples), their ratio, and the efficiency ratio 1/(MSE x time), facet over Cycles (the goal is 2).
 Also each sphere's mean radiance in both, as a check that the two scenes agree. Needs the
 Debian package `blender`; prints a one-line reason and exits 2 without it.
 """
@@ -68,9 +70,9 @@ def sphere_means(w, h, px):
     return out
 
 
-def run_facet(args, spp, out, seed=1):
+def run_facet(args, spp, out, seed=1, model="principled"):
     cmd = [args.facet, "render", "--builtin", "grid", "--width", "256", "--height", "256", "--spp", str(spp),
-           "--max-depth", "64", "--filter", "box", "--seed", str(seed), "--out", out]
+           "--max-depth", "64", "--filter", "box", "--seed", str(seed), "--model", model, "--out", out]
     if args.threads:
         cmd += ["--threads", str(args.threads)]
     r = subprocess.run(cmd, capture_output=True, text=True, check=True)
@@ -78,9 +80,10 @@ def run_facet(args, spp, out, seed=1):
     return float(m.group(1)), float(m.group(2)), float(m.group(3))
 
 
-def run_cycles(args, spp, out, seed=1):
+def run_cycles(args, spp, out, seed=1, distribution="GGX"):
     cmd = [args.blender, "-b", "--factory-startup", "-noaudio", "--python-exit-code", "1", "-P",
-           os.path.join(HERE, "grid_cycles.py"), "--", "--spp", str(spp), "--out", out, "--seed", str(seed)]
+           os.path.join(HERE, "grid_cycles.py"), "--", "--spp", str(spp), "--out", out, "--seed", str(seed),
+           "--distribution", distribution]
     if args.threads:
         cmd += ["--threads", str(args.threads)]
     r = subprocess.run(cmd, capture_output=True, text=True)
@@ -88,6 +91,10 @@ def run_cycles(args, spp, out, seed=1):
     if r.returncode != 0 or not m:
         sys.exit("render_bench: Blender failed: " + (r.stderr.strip().splitlines() or ["?"])[-1])
     return float(m.group(1))
+
+
+# The like-for-like pairings (issue 19): the same physics in both renderers.
+PAIRINGS = (("disney2012", "GGX", "single-scattering GGX"), ("principled", "MULTI_GGX", "multiple scattering"))
 
 
 def main():
@@ -98,6 +105,8 @@ def main():
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--ref-factor", type=int, default=16, help="reference renders use this many times --spp")
     ap.add_argument("--repeats", type=int, default=3, help="timed runs of each renderer (the best counts)")
+    ap.add_argument("--pairing", choices=[p[0] for p in PAIRINGS], action="append",
+                    help="only this pairing (by facet's model; repeatable); default both")
     ap.add_argument("--out", default=os.path.join(HERE, "out"))
     args = ap.parse_args()
     if not shutil.which(args.blender):
@@ -109,49 +118,47 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     o = lambda name: os.path.join(args.out, name)
     cores = args.threads or os.cpu_count()
-
-    # Equal samples: the best of a few runs each, interleaved so that both see the same machine.
-    ft, ct = [], []
-    for _ in range(args.repeats):
-        ft.append(run_facet(args, args.spp, o("facet.pfm")))
-        ct.append(run_cycles(args, args.spp, o("cycles.pfm")))
-    f_time, f_cs, f_rays = min(ft)
-    c_time = min(ct)
     pixels = 256 * 256
-    print("grid scene, 256x256, %d spp, max depth 64, box filter, %d threads" % (args.spp, cores))
-    print("  facet : %.3f s  %.3g camera samples/s  %.3g rays/s" % (f_time, f_cs, f_rays))
-    print("  Cycles: %.3f s  %.3g camera samples/s" % (c_time, pixels * args.spp / c_time))
-    print("  speed ratio (Cycles time / facet time): %.2f  (goal >= 1.5)" % (c_time / f_time))
-
-    # Equal time: facet with as many samples as fit in Cycles' time, each against its own reference.
     ref_spp = args.spp * args.ref_factor
-    run_facet(args, ref_spp, o("facet_ref.pfm"), seed=7)
-    run_cycles(args, ref_spp, o("cycles_ref.pfm"), seed=7)
-    eq_spp = max(1, int(args.spp * c_time / f_time))
-    eq_time = run_facet(args, eq_spp, o("facet_eq.pfm"))[0]
-    for _ in range(3):  # equal time means no more time than Cycles: fewer samples if it ran over
-        if eq_time <= c_time or eq_spp == 1:
-            break
-        eq_spp = max(1, int(eq_spp * c_time / eq_time))
-        eq_time = run_facet(args, eq_spp, o("facet_eq.pfm"))[0]
-    _, _, fr = read_pfm(o("facet_ref.pfm"))
-    _, _, cr = read_pfm(o("cycles_ref.pfm"))
-    _, _, fe = read_pfm(o("facet_eq.pfm"))
-    _, _, cc = read_pfm(o("cycles.pfm"))
-    e_f, e_c = rmse(fe, fr), rmse(cc, cr)
-    print("  equal time: facet %d spp in %.3f s, RMSE %.5f vs its %d-spp reference; Cycles %d spp in %.3f s, RMSE %.5f vs its own"
-          % (eq_spp, eq_time, e_f, ref_spp, args.spp, c_time, e_c))
-    print("  error ratio (Cycles / facet) at equal time: %.2f  (goal > 1)" % (e_c / e_f))
-    r_f, r_c = rel_rmse(fe, fr), rel_rmse(cc, cr)
-    print("  relative RMSE at equal time: facet %.5f, Cycles %.5f, ratio (Cycles / facet) %.2f" % (r_f, r_c, r_c / r_f))
-
-    w, h, _ = read_pfm(o("facet_ref.pfm"))
-    mf, mc = sphere_means(w, h, fr), sphere_means(w, h, cr)
-    print("  per-sphere mean radiance (references), facet / Cycles; rows metallic 0..1, columns roughness .1...9:")
-    for row in range(5):
-        print("   " + "  ".join("%.3f/%.3f" % (mf[row * 5 + c], mc[row * 5 + c]) for c in range(5)))
+    print("grid scene, 256x256, %d spp, max depth 64, box filter, %d threads; each renderer against its own %d-spp reference"
+          % (args.spp, cores, ref_spp))
+    rows = []
+    for model, dist, what in PAIRINGS:
+        if args.pairing and model not in args.pairing:
+            continue
+        # Equal samples: the best of a few runs each, interleaved so that both see the same machine.
+        ft, ct = [], []
+        for _ in range(args.repeats):
+            ft.append(run_facet(args, args.spp, o("facet_%s.pfm" % model), model=model))
+            ct.append(run_cycles(args, args.spp, o("cycles_%s.pfm" % dist), distribution=dist))
+        f_time, f_cs, f_rays = min(ft)
+        c_time = min(ct)
+        run_facet(args, ref_spp, o("facet_%s_ref.pfm" % model), seed=7, model=model)
+        run_cycles(args, ref_spp, o("cycles_%s_ref.pfm" % dist), seed=7, distribution=dist)
+        _, _, fr = read_pfm(o("facet_%s_ref.pfm" % model))
+        _, _, cr = read_pfm(o("cycles_%s_ref.pfm" % dist))
+        _, _, fe = read_pfm(o("facet_%s.pfm" % model))
+        _, _, ce = read_pfm(o("cycles_%s.pfm" % dist))
+        # The reference's own noise is 1/ref_factor of a render's: MSE = E|render − ref|² overstates
+        # the render's by that factor, the same for both renderers.
+        mse_f, mse_c = rmse(fe, fr) ** 2, rmse(ce, cr) ** 2
+        eff = (mse_c * c_time) / (mse_f * f_time)  # efficiency 1/(MSE x time), facet over Cycles
+        print("\n%s: facet --model %s vs Cycles Principled %s" % (what, model, dist))
+        print("  facet : %.3f s  %.3g camera samples/s  %.3g rays/s   MSE %.3g" % (f_time, f_cs, f_rays, mse_f))
+        print("  Cycles: %.3f s  %.3g camera samples/s                 MSE %.3g" % (c_time, pixels * args.spp / c_time, mse_c))
+        print("  speed (Cycles time / facet time) %.2f; MSE at equal spp, facet / Cycles %.2f; efficiency facet / Cycles %.2f (goal >= 2)"
+              % (c_time / f_time, mse_f / mse_c, eff))
+        w, h, _ = read_pfm(o("facet_%s_ref.pfm" % model))
+        mf, mc = sphere_means(w, h, fr), sphere_means(w, h, cr)
+        print("  per-sphere mean radiance (references), facet / Cycles; rows metallic 0..1, columns roughness .1...9:")
+        for row in range(5):
+            print("   " + "  ".join("%.3f/%.3f" % (mf[row * 5 + c], mc[row * 5 + c]) for c in range(5)))
+        rows.append((what, model, dist, c_time / f_time, mse_f / mse_c, eff))
+    print("\n| pairing (same physics) | speed at equal spp | MSE at equal spp, facet / Cycles | efficiency facet / Cycles |")
+    print("|---|---|---|---|")
+    for what, model, dist, sp, mr, eff in rows:
+        print("| facet `%s` vs Cycles %s | %.2fx | %.2f | %.2fx |" % (model, dist, sp, mr, eff))
     return 0
-
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -37,7 +37,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     uint64_t seed = 1;
     float exposure = 0, env_strength = 1, env_rotation = 0;
     double film_limit_gb = 4, time_limit = 0;
-    bool quiet = false, force = false, info = false, stats = false;
+    bool quiet = false, force = false, info = false, stats = false, glass_walk = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* sub = root.add_subcommand("render", "Path-trace a scene: a facet JSON scene, glTF 2.0 (.gltf/.glb) or OBJ; default: the built-in default scene (--builtin)");
@@ -62,6 +62,8 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
   sub->add_option("--exposure", a->exposure, "PNG exposure in stops")->capture_default_str()->check(CLI::Range(-20.0, 20.0));
   sub->add_option("--tonemap", a->tonemap, "PNG tone mapping: none, clamp or neutral (Khronos PBR Neutral)")->capture_default_str();
   sub->add_option("--film-limit-gb", a->film_limit_gb, "refuse films needing more memory than this (GiB)")->capture_default_str()->check(CLI::Range(0.0, 1e6));
+  sub->add_flag("--glass-walk", a->glass_walk,
+                 "reference: sample clear glass by the microfacet random walk (Heitz 2016), with --light-sampling brdf");
   sub->add_flag("--force", a->force, "render even past --film-limit-gb");
   sub->add_flag("-q,--quiet", a->quiet, "print nothing (no progress, no statistics)");
   CLI::Option* o_time = sub->add_option("--time", a->time_limit, "render for about this many seconds: passes until the budget is spent (--spp, if given, caps them); the true spp goes in the metadata")
@@ -102,6 +104,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     else if (a->strategy == "light") st.strategy = LightStrategy::light;
     else if (a->strategy == "brdf") st.strategy = LightStrategy::brdf;
     else throw InputError(fmt::format("--light-sampling: '{}' is not mis, light or brdf", a->strategy));
+    st.glass_walk = a->glass_walk;
     if (a->env_sampling == "importance") st.env_importance = true;
     else if (a->env_sampling == "uniform") st.env_importance = false;
     else throw InputError(fmt::format("--env-sampling: '{}' is not importance or uniform", a->env_sampling));

@@ -265,7 +265,9 @@ TEST(Verify, FailsAKhrSheenLayerWithoutAlbedoScaling) {
   for (const MaterialVerdict& v : r.rows) {
     const bool sheen = max_component(v.material.material.khr_sheen_color) > 0;
     (sheen ? sheen_failed : other_failed) += !v.passed;
-    if (sheen) EXPECT_TRUE(v.energy_gain) << v.material.name;
+    if (sheen) {
+      EXPECT_TRUE(v.energy_gain) << v.material.name;
+    }
   }
   EXPECT_EQ(sheen_failed, 3);
   EXPECT_EQ(other_failed, 0);

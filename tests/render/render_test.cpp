@@ -211,6 +211,40 @@ TEST(Render, GlassSlabFollowsFresnelAndBeerLambert) {
   }
 }
 
+// The random-walk glass reference (RenderSettings::glass_walk): the same slab series at roughness
+// 0 (the walk at the smallest α is smooth glass: Fresnel, the η² of radiance, Beer–Lambert), and
+// the white furnace of rough spheres, each of which the walk carries without loss.
+TEST(Render, GlassWalkReferenceFollowsTheSlabAndTheFurnace) {
+  const float R = F_dielectric(1.0f, 1.5f), T = 1 - R, a = 0.5f;
+  RenderSettings st;
+  st.width = st.height = 16, st.spp = 256, st.max_depth = 64, st.seed = 9;
+  st.glass_walk = true, st.strategy = LightStrategy::brdf;
+  const Image img = render(slab_scene(a), st);
+  double sum = 0;
+  for (const Rgb& p : img.pixels) sum += p.g;
+  const double expected = R + T * T * a / (1 - R * R * a * a) + T * T * R * a * a / (1 - R * R * a * a);
+  std::printf("slab by the walk, attenuation %.2f: %.4f (series %.4f)\n", a, sum / double(img.pixels.size()), expected);
+  EXPECT_NEAR(sum / double(img.pixels.size()), expected, 0.004);
+
+  // Every walk's weight is 1/η² going in and η² coming out: a white path carries exactly 1, so,
+  // unlike the compensated model's (WhiteFurnaceClearGlass), these means have no heavy tail.
+  Scene s = glass_furnace_scene();
+  st.width = 240, st.height = 160, st.spp = 32, st.seed = 5, st.max_depth = 1024;
+  const std::vector<Mean> m = sphere_means(s, render(s, st));
+  for (size_t k = 0; k < m.size(); ++k) {
+    std::printf("walk, glass sphere %zu: %.4f ± %.4f\n", k, m[k].mean, m[k].se);
+    EXPECT_NEAR(m[k].mean, 1.0, 0.01 + 3 * m[k].se) << "sphere " << k;
+  }
+
+  // Sample-only: with light sampling it is refused, as is a material that is not all glass.
+  st.width = st.height = 8, st.spp = 1;
+  st.strategy = LightStrategy::mis;
+  EXPECT_THROW(render(s, st), InputError);
+  st.strategy = LightStrategy::brdf;
+  s.materials[size_t(s.spheres[3].material)].spec.material.spec_trans = 0.5f;
+  EXPECT_THROW(render(s, st), InputError);
+}
+
 TEST(Render, TransmissiveMaterialWithDisney2012IsAnError) {
   const Scene s = glass_furnace_scene();
   RenderSettings st;

@@ -3,8 +3,10 @@
 #include "facet/bsdf/dielectric.h"
 
 #include <algorithm>
+#include <cstring>
 
 #include "facet/bsdf/gtr.h"
+#include "facet/bsdf/random_walk.h"
 #include "facet/sampling/warp.h"
 
 namespace facet {
@@ -152,10 +154,30 @@ EvalPdf DielectricBsdf::eval_pdf(Vec3 wo, Vec3 wi) const {
 }
 
 BrdfSample DielectricBsdf::sample(Vec3 wo, Vec2 u, float u_lobe) const {
+  if (walk_) return sample_walk(wo, u, u_lobe);
   if (wo.z > 0) return sample_canonical(wo, u, u_lobe, eta_, top_, bottom_, c_transmit_, false);
   if (!(wo.z < 0)) return {};
   BrdfSample s = sample_canonical(flip_z(wo), u, u_lobe, thin_ ? eta_ : 1 / eta_, bottom_, top_, thin_ ? c_transmit_ : c_transmit_ * eta_ * eta_, true);
   s.wi = flip_z(s.wi);
+  return s;
+}
+
+// The walk draws as many numbers as it scatters: they come from a PCG32 stream keyed by the
+// sample's three (the Sobol point of this vertex), so the estimator stays deterministic.
+BrdfSample DielectricBsdf::sample_walk(Vec3 wo, Vec2 u, float u_lobe) const {
+  if (wo.z == 0) return {};
+  const auto bits = [](float x) { uint32_t b; std::memcpy(&b, &x, sizeof b); return uint64_t(b); };
+  Pcg32 rng(bits(u.x) | bits(u.y) << 32, bits(u_lobe));
+  const bool below = wo.z < 0;
+  const DielectricWalk w = dielectric_walk(below ? flip_z(wo) : wo, alpha_, below ? 1 / eta_ : eta_, rng);
+  if (!w.valid || w.wi.z == 0) return {};
+  BrdfSample s;
+  s.wi = below ? flip_z(w.wi) : w.wi;
+  const bool through = w.wi.z < 0;
+  s.weight = (through ? tint_ : Rgb(1.0f)) * (1 / flux_scale(wo, s.wi));
+  s.f = s.weight;  // not a density: the walk's f is not evaluated (sample-only)
+  s.pdf = std::abs(s.wi.z);
+  s.lobe = through ? Lobe::transmission : Lobe::specular;
   return s;
 }
 

@@ -106,6 +106,13 @@ class DielectricBsdf {
   // The single-scattering albedo seen from the side of wo (flux; the energy tables).
   float single_albedo(Vec3 wo) const;
 
+  // Reference mode: sample() follows the microfacet random walk instead (random_walk.h; every
+  // order of scattering simulated, weight 1/flux_scale, tint on a crossing). Sample-only — eval
+  // and pdf keep the compensated model — so only a BRDF-sampling estimator may use it
+  // (RenderSettings::glass_walk). Solid interfaces only.
+  void set_walk_reference(bool on) { walk_ = on && !thin_; }
+  bool walk_reference() const { return walk_; }
+
  private:
   struct Side {
     AlbedoCurve e;      // single-scattering flux albedo E(μ) seen from this side
@@ -125,9 +132,10 @@ class DielectricBsdf {
   EvalPdf eval_canonical(Vec3 wo, Vec3 wi, float eta, const Side& top, const Side& bottom, float c, bool flipped) const;
   BrdfSample sample_canonical(Vec3 wo, Vec2 u, float u_lobe, float eta, const Side& top, const Side& bottom, float c,
                               bool flipped) const;
+  BrdfSample sample_walk(Vec3 wo, Vec2 u, float u_lobe) const;
 
   float alpha_ = kAlphaMin, eta_ = 1.5f;
-  bool thin_ = false;
+  bool thin_ = false, walk_ = false;
   Rgb tint_{1.0f};
   Side top_, bottom_;  // seen from +z (index 1) and from −z (index η)
   float c_transmit_ = 0;  // the symmetric transmission kernel's constant c (S_ms = c (1 − E_o)(1 − E_i)/π)

@@ -37,7 +37,15 @@ EvalPdf TransmissiveBsdf::eval_pdf(Vec3 wo, Vec3 wi, bool inside) const {
   return r;
 }
 
+bool TransmissiveBsdf::set_walk_reference() {
+  if (out_.thin() || w_glass_ < 1) return false;
+  out_.set_walk_reference(true);
+  in_.set_walk_reference(true);
+  return true;
+}
+
 BrdfSample TransmissiveBsdf::sample(Vec3 wo, Vec2 u, float u_lobe, bool inside) const {
+  if (out_.walk_reference()) return (inside ? in_ : out_).sample(wo, u, u_lobe);
   Vec3 wi;
   Lobe lobe;
   if (u_lobe < w_glass_) {

@@ -42,6 +42,9 @@ class TransmissiveBsdf {
   float diffuse_transmission_weight() const { return w_diff_; }
   // Beer–Lambert inside a solid object is the renderer's (scene Material), not the BSDF's.
   bool thin() const { return out_.thin(); }
+  // The random-walk reference for clear solid glass (DielectricBsdf::set_walk_reference): false
+  // where the material is not all rough dielectric (specTrans 1, metallic 0, not thin).
+  bool set_walk_reference();
 
  private:
   DisneyBrdf opaque_;

@@ -309,7 +309,12 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats, R
     if (o.model == Model::disney2012)
       throw InputError(fmt::format("material '{}' is transmissive: --model disney2012 has no transmission (use principled)", m.spec.name));
     transmissive[i] = std::make_unique<TransmissiveBsdf>(m.spec.material, o);
+    if (st.glass_walk && !transmissive[i]->set_walk_reference())
+      throw InputError(fmt::format("material '{}': the random-walk reference covers clear solid glass only (specTrans 1, "
+                                   "metallic 0, not thin)", m.spec.name));
   }
+  if (st.glass_walk && st.strategy != LightStrategy::brdf)
+    throw InputError("the random-walk glass reference samples only: it needs BRDF sampling alone (--light-sampling brdf)");
   const Accel accel(scene);
   const LightSampler lights(scene, accel, st.env_importance);
   const Context ctx{scene, accel, lights, brdfs, transmissive, st};

@@ -45,6 +45,10 @@ struct RenderSettings {
   // Gaussian: σ = 0.5 px, truncated at 1.5 px, sampled exactly (filter importance sampling).
   LightStrategy strategy = LightStrategy::mis;
   bool env_importance = true;  // false: uniform directions for the environment
+  // Reference images of rough glass: every transmissive material (each must be clear solid glass,
+  // specTrans 1) is sampled by the microfacet random walk (bsdf/random_walk.h) instead of the
+  // energy-compensated model; needs strategy brdf (the walk is sample-only).
+  bool glass_walk = false;
   const std::atomic<bool>* cancel = nullptr;   // set it to stop after the current pass
   double time_limit_s = 0;  // > 0: stop after the pass that ends past this many seconds (a budget)
   std::atomic<int64_t>* progress = nullptr;    // camera samples done, for progress displays

@@ -618,9 +618,27 @@ bool gltf_write_file(std::string* err, const std::string&, const std::vector<uns
 }
 
 // Images through facet's decoders (image/decode.h), not tinygltf's stb_image.
+// tinygltf hands an image stored in a bufferView over as a pointer into the buffer and the view's
+// byteLength without checking that the view lies inside the buffer (a GLB whose bufferView ends
+// past its buffer's bytes had the PNG decoder read beyond the allocation: found by the gltf fuzz
+// campaign). `user` is the model being loaded, its buffers and views already parsed: the view is
+// checked here, before a byte of it is read.
 bool gltf_decode_image(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
-                       const unsigned char* bytes, int size, void*) {
+                       const unsigned char* bytes, int size, void* user) {
   try {
+    const auto* model = static_cast<const tinygltf::Model*>(user);
+    if (model && image->bufferView >= 0) {
+      const auto where = fmt::format("images[{}]: bufferView {}", index, image->bufferView);
+      if (size_t(image->bufferView) >= model->bufferViews.size()) throw InputError(where + " does not exist");
+      const tinygltf::BufferView& view = model->bufferViews[size_t(image->bufferView)];
+      if (view.buffer < 0 || size_t(view.buffer) >= model->buffers.size()) throw InputError(where + ": its buffer does not exist");
+      const std::vector<unsigned char>& data = model->buffers[size_t(view.buffer)].data;
+      if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset)
+        throw InputError(fmt::format("{} (bytes {} + {}) lies outside its buffer of {} bytes", where, view.byteOffset,
+                                     view.byteLength, data.size()));
+      if (view.byteLength > size_t(std::numeric_limits<int>::max()) || size != int(view.byteLength))
+        throw InputError(where + ": image too large");
+    }
     DecodedImage d = decode_image(bytes, size_t(std::max(0, size)), fmt::format("images[{}]", index));
     image->width = d.width, image->height = d.height, image->component = d.channels, image->bits = d.bits;
     image->pixel_type = d.bits == 16 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
@@ -639,7 +657,7 @@ bool append_gltf(const std::string& path, const Affine& to_world, Scene& scene, 
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   loader.SetFsCallbacks({gltf_file_exists, gltf_expand_path, gltf_read_file, gltf_write_file, nullptr});
-  loader.SetImageLoader(gltf_decode_image, nullptr);
+  loader.SetImageLoader(gltf_decode_image, &model);
   std::string err, warn;
   const std::string bytes = read_input_file(path, "glTF file");
   const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;

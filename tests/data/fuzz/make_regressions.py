@@ -100,3 +100,19 @@ w("png_huge_chunk.png", b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBB
 # PNG (found by the fuzz campaign, in facet's own chunk walk above): the last chunk's CRC cut off,
 # so the walk's position passed the end of the file; it read past the buffer (ASan) until fixed.
 w("png_cut_crc.png", (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1, 1, 8, 0, 0, 0, 0)))[:-2])
+
+# GLB (found by the gltf campaign): an image's bufferView ends past its buffer's byteLength (the
+# BIN chunk is longer). tinygltf passed the view's bytes to the image decoder unchecked, and the
+# PNG chunk walk read past the allocation (ASan) until load_gltf checked the view first.
+png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1, 1, 8, 0, 0, 0, 0)) + chunk(b"IDAT", zlib.compress(b"\0\0")) + chunk(b"IEND", b"")
+png += b"\0" * (-len(png) % 4)
+g = json.loads(json.dumps(TRI))
+g["buffers"] = [{"byteLength": 8}]
+g["bufferViews"] = [{"buffer": 0, "byteOffset": 0, "byteLength": len(png)}]
+g["images"] = [{"bufferView": 0, "mimeType": "image/png"}]
+g["textures"] = [{"source": 0}]
+g["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+g["meshes"][0]["primitives"][0]["material"] = 0
+js = json.dumps(g).encode(); js += b" " * (-len(js) % 4)
+body = struct.pack("<II", len(js), 0x4E4F534A) + js + struct.pack("<II", len(png), 0x004E4942) + png
+w("glb_image_view_outside_buffer.glb", b"glTF" + struct.pack("<II", 2, 12 + len(body)) + body)
