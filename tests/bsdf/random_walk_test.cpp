@@ -80,6 +80,8 @@ constexpr int kWalks = 40000;
 #else
 constexpr int kWalks = 400000;
 #endif
+// An albedo estimated from kWalks trials: quadrature of the tables (0.002) and four standard errors.
+const double kAlbedoTolerance = 0.002 + 4 * std::sqrt(0.25 / kWalks);
 
 TEST(RandomWalk, FirstOrderIsTheSingleScatteringLobeAndAllOrdersConserveEnergy) {
   Pcg32 rng(2016, 3);
@@ -122,9 +124,9 @@ TEST(RandomWalk, FirstOrderIsTheSingleScatteringLobeAndAllOrdersConserveEnergy) 
     const float e_table = it.bsdf.single_albedo(it.wo);
     std::printf("r %.2f eta %.3f mu %.2f: single scattering walk %.4f, table %.4f; all orders %.5f; worst cell %.1f sigma\n",
                 c.roughness, c.eta, c.mu, e1, e_table, double(escaped) / kWalks, worst);
-    EXPECT_NEAR(e1, e_table, 0.005) << "roughness " << c.roughness << " eta " << c.eta << " mu " << c.mu;
+    EXPECT_NEAR(e1, e_table, kAlbedoTolerance) << "roughness " << c.roughness << " eta " << c.eta << " mu " << c.mu;
     EXPECT_NEAR(double(escaped) / kWalks, 1.0, 1e-4);  // a white microsurface loses nothing
-    EXPECT_NEAR(higher / kWalks, 1 - e_table, 0.005);
+    EXPECT_NEAR(higher / kWalks, 1 - e_table, kAlbedoTolerance);
     (void)inside;
   }
 }
@@ -167,7 +169,9 @@ TEST(RandomWalk, CompensationAgainstTheWalksMultipleScattering) {
                 "distance full %.4f, single only %.4f, noise %.4f\n",
                 c.roughness, c.eta, c.mu, walk.total(false), facet.total(false), walk_ms / kWalks,
                 walk_ms > 0 ? 100 * walk_ms_r / walk_ms : 0.0, d_full, d_single, noise);
-    EXPECT_NEAR(facet.total(false) + facet.total(true), 1.0, 0.01);
+    double var_total = 0;  // Σ of the cells' variances bounds the total's (one cell per sample)
+    for (int k = 0; k < kCells; ++k) var_total += facet.var(k);
+    EXPECT_NEAR(facet.total(false) + facet.total(true), 1.0, 0.002 + 4 * std::sqrt(var_total));
     const bool low_ior = std::abs(c.eta - 1.1f) < 1e-3f || std::abs(c.eta - 1 / 1.1f) < 1e-3f;
     if (!low_ior) {
       EXPECT_LT(d_full, d_single + 2.5 * noise) << "roughness " << c.roughness << " eta " << c.eta << " mu " << c.mu;
