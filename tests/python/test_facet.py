@@ -396,8 +396,11 @@ def test_render_matches_the_cli(tmp_path):
     run_cli(["render", str(scene), "--spp", "4", "--width", "40", "--height", "30", "--out", str(tmp_path / "s.pfm")])
     np.testing.assert_array_equal(img, read_pfm(tmp_path / "s.pfm"))
     np.testing.assert_array_equal(facet.render(str(scene), spp=4, width=40, height=30, threads=1), img)
-    # Uniform light 0.5 on gold: every sphere pixel between 0 and 0.5, the background 0.5.
-    assert img[0, 0, 0] == pytest.approx(0.5) and 0.05 < img[15, 20, 0] < 0.5
+    # Uniform light 0.5 on gold: the sphere darker than the background (0.5). One 4-spp pixel may
+    # exceed the albedo by its noise (a BRDF sample's weight is not exactly the albedo); the centre
+    # block's mean may not.
+    assert img[0, 0, 0] == pytest.approx(0.5) and 0.05 < img[15, 20, 0] < 0.55
+    assert 0.05 < img[13:18, 18:23, 0].mean() < 0.5
 
 
 def test_keyboard_interrupt_stops_a_render():

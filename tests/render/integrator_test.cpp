@@ -3,6 +3,8 @@
 // area light (the differential-area form factor) under all three light strategies, environment
 // importance vs uniform sampling, normal maps without light leaks, instancing, cancellation.
 // Tolerances are stated per test and derived from the pixels' own spread where noise enters.
+#include <cstdio>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -234,6 +236,44 @@ TEST(Integrator, EnvironmentImportanceAndUniformSamplingAndAllStrategiesAgree) {
     const Stat d = whole(diff);
     EXPECT_NEAR(d.mean, 0.0, 4 * d.se + 1e-3 * r.mean) << "importance " << v.importance << " strategy " << int(v.strategy);
     EXPECT_LT(d.se, 0.02 * r.mean);  // the comparison is tight enough to mean something
+  }
+}
+
+// Under MIS a constant environment is sampled as a light only at vertices at least
+// kEnvNeeRoughness rough (the smoother ones leave it to BRDF sampling, and the environment's MIS
+// weight at the next miss is 1 there): smooth and rough spheres that see each other, in front of a
+// white wall, agree with light sampling alone and BRDF sampling alone.
+TEST(Integrator, ConstantEnvironmentLeftToBrdfSamplingOnSmoothVerticesStaysUnbiased) {
+  Scene s;
+  s.environment.kind = Environment::Kind::uniform;
+  s.environment.color = {0.9f, 0.8f, 0.7f};
+  DisneyMaterial smooth, rough;
+  smooth.base_color = {0.8f, 0.6f, 0.4f}, smooth.roughness = 0.2f, smooth.metallic = 0.5f;
+  rough.base_color = {0.5f, 0.7f, 0.9f}, rough.roughness = 0.8f;
+  s.spheres.push_back({{-0.55f, 0, 0}, 0.5f, s.add_material("smooth", smooth)});
+  s.spheres.push_back({{0.55f, 0, 0}, 0.5f, s.add_material("rough", rough)});
+  const int wall = lambert(s, Rgb(0.7f));
+  Mesh m;
+  m.positions = {{-3, -3, -1}, {3, -3, -1}, {3, 3, -1}, {-3, 3, -1}};
+  m.indices = {0, 1, 2, 0, 2, 3};
+  m.material = wall;
+  s.add_mesh(std::move(m));
+  s.camera.position = {0, 0, 3.5f};
+  s.camera.fov_deg = 40;
+  s.finalize("test");
+  RenderSettings st;
+  st.width = st.height = 24, st.spp = 256, st.max_depth = 8;
+  const Image ref = render(s, st);
+  const Stat r = whole(ref);
+  for (const LightStrategy strategy : {LightStrategy::light, LightStrategy::brdf}) {
+    st.strategy = strategy, st.seed = 11;
+    const Image img = render(s, st);
+    Image diff(st.width, st.height);
+    for (size_t i = 0; i < img.pixels.size(); ++i) diff.pixels[i] = img.pixels[i] - ref.pixels[i];
+    const Stat d = whole(diff);
+    std::printf("strategy %d against MIS: %+.5f ± %.5f (mean %.4f)\n", int(strategy), d.mean, d.se, r.mean);
+    EXPECT_NEAR(d.mean, 0.0, 4 * d.se + 1e-3 * r.mean) << "strategy " << int(strategy);
+    EXPECT_LT(d.se, 0.01 * r.mean);
   }
 }
 

@@ -140,7 +140,10 @@ DisneyBrdf::DisneyBrdf(const DisneyMaterial& m, BrdfOptions options)
   if (std::max({m.khr_sheen_color.r, m.khr_sheen_color.g, m.khr_sheen_color.b}) > 0)
     khr_sheen_ = CharlieSheen(m.khr_sheen_color, m.khr_sheen_roughness);
 
-  if (options.model == Model::principled) {
+  if (options.model != Model::principled) {
+    // disney2012 samples its specular lobe by what it reflects, F·E_ss(μo) (lobe_probabilities).
+    energy_.spec_e = AlbedoCurve::from_table(energy::kSpec, energy::kSpecAvg, energy::roughness_row(m.roughness), 0);
+  } else {
     init_energy();
     if (coat_tilted_ && clearcoat_.weight > 0 && energy_.coat_spread > 1e-7f) {
       // ∫ g_cc(n_c·wi) cosθi dωi: Gauss–Legendre in cosθi, the midpoint rule in φ (periodic).
@@ -519,6 +522,8 @@ LobeProbabilities DisneyBrdf::lobe_probabilities(Vec3 wo) const {
     cosine -= diffuse_estimate_ * std::min(1.0f, disney_luminance(mix(energy_.f0_dielectric, Rgb(1.0f), s)) * e_ss);
     // The clearcoat's separable term is cosine-distributed too; the base under it is scaled.
     if (clearcoat_.weight > 0) cosine = cosine * energy_.coat_c + energy_.coat_g_estimate;
+  } else {
+    spec_p = spec * energy_.spec_e.at(CurvePosition(wo.z));
   }
   float cc_p = cc;
   if (khr_sheen_.active()) {

@@ -53,6 +53,8 @@ struct Shading {
   Vec3 ng;  // geometric normal on the side of wo
   bool transmissive = false;
   bool inside = false;  // wo is on the side opposite the geometric normal (inside a closed object)
+  // The specular roughness at this hit (textures applied): 0 for Lambert, 1 for measured data.
+  float roughness = 1;
   std::optional<TransmissiveBsdf> own;
   Shading() = default;
   Shading(const Shading&) = delete;  // bsdf may point at own
@@ -99,8 +101,10 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
   const bool vertex_colour = hit.color[0] != 1 || hit.color[1] != 1 || hit.color[2] != 1;
   if (mat.lambert) {
     sh->bsdf = Bsdf(frame, AnyBrdf(LambertBrdf{base}));
+    sh->roughness = 0;
     return;
   }
+  sh->roughness = mat.spec.material.roughness;
   const TransmissiveBsdf* trans = c.transmissive[size_t(hit.material)].get();
   sh->transmissive = trans != nullptr;
   sh->inside = flip;
@@ -114,6 +118,7 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
     const auto t = lookup(c.scene, mat.metallic_roughness_texture, hit.uv);
     m.roughness = std::clamp(m.roughness * t[1], 0.0f, 1.0f);
     m.metallic = std::clamp(m.metallic * t[2], 0.0f, 1.0f);
+    sh->roughness = m.roughness;
   }
   if (mat.clearcoat_texture.valid()) m.clearcoat = std::clamp(m.clearcoat * lookup(c.scene, mat.clearcoat_texture, hit.uv)[0], 0.0f, 1.0f);
   if (mat.clearcoat_roughness_texture.valid()) {
@@ -157,6 +162,8 @@ Rgb beer_lambert(Rgb sigma, float distance) {
   return {std::exp(-sigma.r * distance), std::exp(-sigma.g * distance), std::exp(-sigma.b * distance)};
 }
 
+constexpr float kEnvNeeRoughness = 0.6f;
+
 // One camera path: L = Σ β Le w, with β the product of f cos / pdf and w the MIS weight.
 // What a denoiser wants of the camera ray's first hit (RenderSettings::aovs).
 struct FirstHit {
@@ -176,13 +183,20 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
   // (η_inside/η_outside)² of the interfaces crossed: radiance inside glass is β/η² of what it
   // carries, so Russian roulette weighs β·eta_scale (the flux), not β (pbrt-v4's etaScale).
   float eta_scale = 1;
+  // A constant environment is left to BRDF sampling alone at vertices smoother than
+  // kEnvNeeRoughness (MIS only): its term is f·cos·V times a constant, which the BRDF sampler
+  // importance-samples nearly exactly there, and a light sample that ignores the BRDF only adds
+  // variance (docs/renderer.md, "Where the variance comes from"). env_nee: whether the vertex that
+  // produced `ray` sampled the environment as a light (its MIS weight needs the light's pdf).
+  const bool constant_env = c.scene.environment.kind == Environment::Kind::uniform && strategy == LightStrategy::mis;
+  bool env_nee = true;
   for (int depth = 0; depth <= c.settings.max_depth; ++depth) {
     ++*rays;
     const Hit hit = c.accel.intersect(ray, 0.0f);  // origins are already offset off the surface
     if (hit.valid() && max_component(medium) > 0) beta = beta * beer_lambert(medium, hit.t);
     if (!hit.valid()) {
       float w = 1;
-      if (brdf_pdf > 0 && use_lights) {
+      if (brdf_pdf > 0 && use_lights && env_nee) {
         w = strategy == LightStrategy::light ? 0.0f : power_heuristic(brdf_pdf, c.lights.pdf_environment(ray.dir, prev_n));
       }
       if (w > 0) L += beta * c.scene.environment.eval(ray.dir) * w;
@@ -217,11 +231,13 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
     const Vec3 origin_below = hit.p - sh.ng * eps;  // for directions through a transmissive surface
 
     // Next-event estimation: one light, one point or direction on it.
+    env_nee = !(constant_env && sh.roughness < kEnvNeeRoughness);
     if (use_lights) {
       LightSample ls;
       const float u_sel = rng.next_1d();
       const Vec2 u_l = rng.next_2d();
-      if (c.lights.sample(origin, sh.bsdf.normal(), u_sel, u_l, &ls) && (sh.transmissive || dot(ls.wi, sh.ng) > 0)) {
+      if (c.lights.sample(origin, sh.bsdf.normal(), u_sel, u_l, &ls) && (env_nee || !ls.environment) &&
+          (sh.transmissive || dot(ls.wi, sh.ng) > 0)) {
         const WorldEval e = sh.bsdf.eval_pdf(wo_world, ls.wi);
         const Rgb f = e.f;
         if (same_side(sh, ls.wi, e.cos_i) && max_component(f) > 0 && max_component(ls.L) > 0) {

@@ -178,6 +178,7 @@ bool LightSampler::sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* o
     out->pdf = pdf * sel;
     out->distance = std::numeric_limits<float>::infinity();
     out->L = scene_.environment.eval(out->wi);
+    out->environment = true;
     return true;
   }
   if (k < punctual_begin_) {

@@ -59,6 +59,7 @@ struct LightSample {
   Rgb L;                 // radiance arriving along −wi (delta lights: I/d², or E)
   float pdf = 0;         // solid-angle density, selection included; 0 for a delta light
   float selection = 0;   // the probability of the chosen light
+  bool environment = false;  // the environment was chosen
   bool delta() const { return pdf == 0; }
 };
 
