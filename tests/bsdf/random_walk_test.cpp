@@ -87,7 +87,6 @@ TEST(RandomWalk, FirstOrderIsTheSingleScatteringLobeAndAllOrdersConserveEnergy) 
   Pcg32 rng(2016, 3);
   for (const Config& c : kConfigs) {
     const Interface it = interface_of(c);
-    const bool inside = c.eta < 1;
     const float alpha = it.bsdf.alpha();
     Histogram walk1, ref;
     walk1.n = ref.n = kWalks;
@@ -127,7 +126,6 @@ TEST(RandomWalk, FirstOrderIsTheSingleScatteringLobeAndAllOrdersConserveEnergy) 
     EXPECT_NEAR(e1, e_table, kAlbedoTolerance) << "roughness " << c.roughness << " eta " << c.eta << " mu " << c.mu;
     EXPECT_NEAR(double(escaped) / kWalks, 1.0, 1e-4);  // a white microsurface loses nothing
     EXPECT_NEAR(higher / kWalks, 1 - e_table, kAlbedoTolerance);
-    (void)inside;
   }
 }
 
