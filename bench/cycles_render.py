@@ -4,6 +4,10 @@ scripts (bench/grid_cycles.py, bench/gltf_cycles.py), which import it from their
     render_to_pfm(scene, spp=..., seed=..., threads=..., width=..., height=..., out=...)
     set_world(scene, env, turn_deg)   an equirectangular map (or "uniform": radiance 1), turned
                                       about the vertical by turn_deg (-90: facet's orientation)
+    to_blender(v)                     facet (x, y, z), y up  ->  Blender (x, -z, y), z up
+    look_at_camera(scene, pos, look, up, fov_deg)
+                                      facet's perspective camera (vertical field of view), in
+                                      facet's coordinates
 
 Principled BSDFs as each script sets them; CPU, box filter 1 px, no adaptive sampling, no
 denoising, no clamping, depth 64 for every bounce kind but volumes, caustics on, no glossy blur,
@@ -16,6 +20,33 @@ import struct
 import time
 
 import bpy
+from mathutils import Matrix, Vector
+
+
+def to_blender(v):
+    return Vector((v[0], -v[2], v[1]))
+
+
+def look_at_camera(scene, pos, look, up, fov_deg):
+    pos, look, up = to_blender(pos), to_blender(look), to_blender(up)
+    forward = (look - pos).normalized()
+    right = forward.cross(up).normalized()
+    true_up = right.cross(forward)
+    # A Blender camera looks down its local -z with +y up: its columns are right, up, -forward.
+    rot = Matrix((right, true_up, -forward)).transposed()
+    cam_data = bpy.data.cameras.new("camera")
+    cam_data.sensor_fit = "VERTICAL"
+    cam_data.angle_y = math.radians(fov_deg)
+    # A path tracer has no clipping planes; Blender's default near plane (0.1 m) would clip
+    # millimetre models such as MetalRoughSpheresNoTextures: both planes follow the distance.
+    dist = (look - pos).length
+    cam_data.clip_start = 1e-4 * dist
+    cam_data.clip_end = 1e4 * dist
+    cam = bpy.data.objects.new("camera", cam_data)
+    cam.matrix_world = Matrix.Translation(pos) @ rot.to_4x4()
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    return cam
 
 
 def set_world(scene, env, turn_deg=-90.0):

@@ -14,7 +14,7 @@ What is matched: facet's camera (position, look-at, up, vertical field of view, 
 Blender's z up, as the glTF importer converts the asset), the equirectangular environment (facet's
 u = 1/2 + atan2(x, -z)/(2 pi) is Blender's with the direction turned 90 degrees about the vertical:
 a Mapping node), Principled BSDFs switched to Multiscatter GGX (facet's `principled` compensates
-multiple scattering too), box filter 1 px, no denoising, no adaptive sampling, no clamping,
+multiple scattering too; `--distribution GGX` for `--model disney2012`), box filter 1 px, no denoising, no adaptive sampling, no clamping,
 Standard view transform, depth 64, caustics on. Imported lights and cameras are removed (the
 compared assets have none). The linear result is written as PFM.
 """
@@ -31,8 +31,7 @@ if not hasattr(numpy, "bool"):
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cycles_render import render_to_pfm, set_world  # noqa: E402  (the shared settings and PFM output)
-from mathutils import Matrix, Vector
+from cycles_render import look_at_camera, render_to_pfm, set_world  # noqa: E402  (the shared settings and PFM output)
 
 argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 ap = argparse.ArgumentParser()
@@ -47,6 +46,8 @@ ap.add_argument("--threads", type=int, default=0)
 ap.add_argument("--seed", type=int, default=1)
 ap.add_argument("--env-turn", type=float, default=-90.0, help="degrees about the vertical (see above)")
 ap.add_argument("--out", required=True)
+ap.add_argument("--distribution", default="MULTI_GGX", choices=["GGX", "MULTI_GGX"],
+                help="MULTI_GGX (facet principled's physics, the default) or GGX (facet --model disney2012's)")
 args = ap.parse_args(argv)
 
 for obj in list(bpy.data.objects):
@@ -62,32 +63,10 @@ if args.gltf:
         if mat.use_nodes:
             for node in mat.node_tree.nodes:
                 if node.type == "BSDF_PRINCIPLED":
-                    node.distribution = "MULTI_GGX"
+                    node.distribution = args.distribution
 
 
-def to_blender(v):  # facet (x, y, z), y up  ->  Blender (x, -z, y), z up
-    return Vector((v[0], -v[2], v[1]))
-
-
-pos, look, up = to_blender(args.camera[0:3]), to_blender(args.camera[3:6]), to_blender(args.camera[6:9])
-forward = (look - pos).normalized()
-right = forward.cross(up).normalized()
-true_up = right.cross(forward)
-# A Blender camera looks down its local -z with +y up: its columns are right, up, -forward.
-rot = Matrix((right, true_up, -forward)).transposed()
-cam_data = bpy.data.cameras.new("camera")
-cam_data.sensor_fit = "VERTICAL"
-cam_data.angle_y = math.radians(args.fov)
-# A path tracer has no clipping planes; Blender's default near plane (0.1 m) would clip millimetre
-# models such as MetalRoughSpheresNoTextures: both planes follow the camera's distance.
-dist = (look - pos).length
-cam_data.clip_start = 1e-4 * dist
-cam_data.clip_end = 1e4 * dist
-cam = bpy.data.objects.new("camera", cam_data)
-cam.matrix_world = Matrix.Translation(pos) @ rot.to_4x4()
-scene.collection.objects.link(cam)
-scene.camera = cam
-
+look_at_camera(scene, args.camera[0:3], args.camera[3:6], args.camera[6:9], args.fov)
 set_world(scene, args.env, args.env_turn)
 
 render_to_pfm(scene, spp=args.spp, seed=args.seed, threads=args.threads, width=args.width, height=args.height, out=args.out)

@@ -169,9 +169,11 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     if (!a->quiet) {
       std::string files;
       for (const auto& f : r.written) files += (files.empty() ? "" : ", ") + f;
-      fmt::print(std::cout, "facet render: {}x{}, {} spp{} in {:.2f} s: {:.3g} camera samples/s, {:.3g} rays/s -> {}\n",
+      // The rates are over the passes alone; the setup (BVH, light sampler) is given apart.
+      const double tracing = std::max(1e-9, s.seconds - s.setup_seconds);
+      fmt::print(std::cout, "facet render: {}x{}, {} spp{} in {:.2f} s: {:.3g} camera samples/s, {:.3g} rays/s (setup {:.2f} s) -> {}\n",
                  p.settings.width, p.settings.height, s.spp, s.cancelled ? fmt::format(" (interrupted; {} requested)", p.settings.spp) : "",
-                 s.seconds, double(s.camera_samples) / s.seconds, double(s.rays) / s.seconds, files);
+                 s.seconds, double(s.camera_samples) / tracing, double(s.rays) / tracing, s.setup_seconds, files);
     }
     if (a->stats)
       fmt::print(std::cout,

@@ -406,6 +406,50 @@ TEST(Accel, InstancesShareAMeshAndReportWorldSpaceAttributes) {
   EXPECT_FALSE(accel.intersect({{0, 0, 5}, {0, 0, -1}}, 0).valid());
 }
 
+// A mesh drawn once goes into the top level in world space, a mesh drawn twice into a shared BVH
+// placed by instances (accel.h): the two must hit alike. The quad is single-sided (its hits
+// filtered) and placed by a mirroring transform, whose negative determinant keeps the object's
+// front the front (glTF's rule): seen from +z it is hit, from −z it is not, either way.
+TEST(Accel, AMeshDrawnOnceInWorldSpaceHitsAsItsInstancedTwin) {
+  const Affine place = Affine::translate({0.5f, 0, -1}) * Affine::scale({-2, 1, 1});
+  const auto build = [&](bool twice) {
+    Scene s;
+    Mesh m;
+    m.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+    m.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+    m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+    m.indices = {0, 1, 2, 0, 2, 3};
+    m.material = s.add_material("one-sided", DisneyMaterial{});
+    s.materials[0].double_sided = false;
+    s.add_mesh(std::move(m), place);
+    if (twice) s.instances.push_back({0, Affine::translate({100, 0, 0})});
+    s.finalize("test");
+    return s;
+  };
+  const Scene once = build(false), twice = build(true);
+  const Accel a(once), b(twice);
+  for (float x : {-1.2f, 0.0f, 0.7f, 2.1f}) {
+    const Hit front_a = a.intersect({{x, 0.3f, 5}, {0, 0, -1}}, 0), front_b = b.intersect({{x, 0.3f, 5}, {0, 0, -1}}, 0);
+    ASSERT_TRUE(front_a.valid()) << x;
+    ASSERT_TRUE(front_b.valid()) << x;
+    EXPECT_EQ(front_a.instance, 0);
+    EXPECT_NEAR(front_a.t, 6, 1e-5f);
+    EXPECT_NEAR(front_a.t, front_b.t, 1e-5f);
+    EXPECT_NEAR(front_a.ng.z, front_b.ng.z, 1e-6f);
+    EXPECT_NEAR(front_a.ng.z, -1, 1e-6f);  // the world winding's normal (Affine::normal, the cofactor): mirrored
+    EXPECT_NEAR(front_a.ns.z, front_b.ns.z, 1e-6f);
+    EXPECT_NEAR(front_a.uv.set[0].x, front_b.uv.set[0].x, 1e-5f);
+    EXPECT_NEAR(front_a.uv.set[0].x, 0.5f - 0.5f * (x - 0.5f) / 2, 1e-5f);  // mirrored: u runs against x
+    EXPECT_NEAR(front_a.p.x, x, 1e-5f);
+    // From behind, the single-sided quad lets the ray through in both layouts.
+    EXPECT_FALSE(a.intersect({{x, 0.3f, -5}, {0, 0, 1}}, 0).valid()) << x;
+    EXPECT_FALSE(b.intersect({{x, 0.3f, -5}, {0, 0, 1}}, 0).valid()) << x;
+    EXPECT_FALSE(a.occluded({x, 0.3f, -5}, {0, 0, 1}, 0, 10)) << x;
+    EXPECT_TRUE(a.occluded({x, 0.3f, 5}, {0, 0, -1}, 0, 10)) << x;
+  }
+  EXPECT_FALSE(a.intersect({{3.0f, 0.3f, 5}, {0, 0, -1}}, 0).valid());  // beyond the mirrored quad (x in [-1.5, 2.5])
+}
+
 TEST(Integrator, GaussianFilterKeepsAUniformImageUniform) {
   Scene s;
   s.environment.color = Rgb(0.7f);
