@@ -7,3 +7,9 @@ add_executable(bake_accuracy bake_accuracy.cpp)
 target_link_libraries(bake_accuracy PRIVATE facet)
 add_executable(trace_bench trace_bench.cpp)
 target_link_libraries(trace_bench PRIVATE facet)
+if(FACET_BUILD_TESTS)
+  # facet's Accel and raw Embree agree ray by ray on a small copy of the large benchmark scene.
+  add_test(NAME bench.trace_bench_agrees_with_raw_embree
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/bench/test_trace_bench.py $<TARGET_FILE:trace_bench> $<TARGET_FILE:facet_cli>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/trace_bench_test)
+endif()

@@ -22,9 +22,13 @@ Cycles' Principled "GGX" (single scattering), and facet `principled` against "MU
 scattering); the default scene has glass, which disney2012 does not model, so it has the second
 only. For each: render time at equal samples per pixel (Cycles: the render call only, not
 Blender's start or import; facet: the whole render including its BVH, not the file's load), the
-speed ratio, each renderer's MSE against its own converged reference (ref-factor x the samples),
-their ratio, and the efficiency ratio 1/(MSE x time), facet over Cycles (the goal is 2). The
-reference's own noise adds the same 1/ref-factor to both MSEs: the ratios do not depend on it.
+speed ratio, each renderer's MSE against its own converged reference (the mean of two renders of
+ref-factor x the samples, seeds 7 and 8), their ratio, and the efficiency ratio 1/(MSE x time),
+facet over Cycles (the goal is 2). The reference's own noise adds the same 1/(2 ref-factor) to both
+MSEs: the ratios do not depend on it. Beside each, the same from the references: the variance per
+sample from their difference (E|A - B|^2 = 2 var / n), which rests on 2 x ref-factor times the
+samples and so sees the rare fireflies of a heavy-tailed estimator that one timed image may miss
+(Cycles' MULTI_GGX has them on the grid: docs/renderer.md).
 Then facet's thread scaling: camera samples/s over the passes (setup excluded) with all threads
 against one (the goal for two threads is 1.9). Needs Debian's blender and python3-numpy; prints a
 one-line reason and exits 2 without them.
@@ -164,7 +168,7 @@ def bench_scene(args, sc):
             continue
         if sc.glass and model == "disney2012":
             print("%s: n/a (the scene has glass; disney2012 has no transmission, a transmissive material is an error there)" % what)
-            rows.append((sc.name, model, dist, None, None, None))
+            rows.append((sc.name, model, dist, None, None, None, None, None))
             continue
         ft, ct = [], []
         for _ in range(args.repeats):  # interleaved, so that both see the same machine; the best counts
@@ -172,20 +176,31 @@ def bench_scene(args, sc):
             ct.append(run_cycles(args, sc, args.spp, o("cycles_%s.pfm" % dist), distribution=dist))
         f = min(ft, key=lambda r: r["time"])
         c_time = min(ct)
-        run_facet(args, sc, ref_spp, o("facet_%s_ref.pfm" % model), seed=7, model=model)
-        run_cycles(args, sc, ref_spp, o("cycles_%s_ref.pfm" % dist), seed=7, distribution=dist)
-        fr, cr = read_pfm(o("facet_%s_ref.pfm" % model)), read_pfm(o("cycles_%s_ref.pfm" % dist))
+        # Two independent references per renderer (seeds 7 and 8): their mean is the reference
+        # the timed image is measured against, and their difference estimates the variance per
+        # sample from 2 x ref_spp samples a pixel, E|A - B|^2 = 2 var / ref_spp, which a heavy tail
+        # (rare fireflies a single 64-spp image seldom shows) cannot hide from as easily.
+        refs = {}
+        for who, render, name in (("facet", lambda spp, out, seed: run_facet(args, sc, spp, out, seed=seed, model=model), model),
+                                  ("cycles", lambda spp, out, seed: run_cycles(args, sc, spp, out, seed=seed, distribution=dist), dist)):
+            pair = []
+            for seed in (7, 8):
+                render(ref_spp, o("%s_%s_ref%d.pfm" % (who, name, seed)), seed)
+                pair.append(read_pfm(o("%s_%s_ref%d.pfm" % (who, name, seed))))
+            refs[who] = (0.5 * (pair[0] + pair[1]), ref_spp * mse(pair[0], pair[1]) / 2 / args.spp)
+        (fr, var_f), (cr, var_c) = refs["facet"], refs["cycles"]
         mse_f = mse(read_pfm(o("facet_%s.pfm" % model)), fr)
         mse_c = mse(read_pfm(o("cycles_%s.pfm" % dist)), cr)
         eff = (mse_c * c_time) / (mse_f * f["time"])
+        eff_var = (var_c * c_time) / (var_f * f["time"])
         print("%s: facet --model %s vs Cycles %s" % (what, model, dist))
-        print("  facet : %.3f s (setup %.2f s)  %.3g camera samples/s  %.3g rays/s   MSE %.3g   mean %.4f"
-              % (f["time"], f["setup"], f["cs"], f["rays"], mse_f, float(np.mean(fr))))
-        print("  Cycles: %.3f s              %.3g camera samples/s                 MSE %.3g   mean %.4f"
-              % (c_time, pixels * args.spp / c_time, mse_c, float(np.mean(cr))))
-        print("  speed %.2fx; MSE at equal spp, facet / Cycles %.2f; efficiency facet / Cycles %.2fx (goal >= 2)"
-              % (c_time / f["time"], mse_f / mse_c, eff))
-        rows.append((sc.name, model, dist, c_time / f["time"], mse_f / mse_c, eff))
+        print("  facet : %.3f s (setup %.2f s)  %.3g camera samples/s  %.3g rays/s   MSE %.3g (from the references %.3g)   mean %.4f"
+              % (f["time"], f["setup"], f["cs"], f["rays"], mse_f, var_f, float(np.mean(fr))))
+        print("  Cycles: %.3f s              %.3g camera samples/s                 MSE %.3g (from the references %.3g)   mean %.4f"
+              % (c_time, pixels * args.spp / c_time, mse_c, var_c, float(np.mean(cr))))
+        print("  speed %.2fx; MSE at equal spp, facet / Cycles %.2f (from the references %.2f); efficiency facet / Cycles %.2fx "
+              "(from the references %.2fx; goal >= 2)" % (c_time / f["time"], mse_f / mse_c, var_f / var_c, eff, eff_var))
+        rows.append((sc.name, model, dist, c_time / f["time"], mse_f / mse_c, eff, var_f / var_c, eff_var))
         last = f
     scaling = None
     if not args.no_scaling:
@@ -255,13 +270,14 @@ def main():
         rows += r
         if s:
             scal.append((name, s))
-    print("\n| scene | pairing (same physics) | speed at equal spp | MSE at equal spp, facet / Cycles | efficiency facet / Cycles |")
+    print("\n| scene | pairing (same physics) | speed at equal spp | MSE at equal spp, facet / Cycles: image (references) "
+          "| efficiency facet / Cycles: image (references) |")
     print("|---|---|---|---|---|")
-    for name, model, dist, sp, mr, eff in rows:
+    for name, model, dist, sp, mr, eff, vr, ev in rows:
         if sp is None:
             print("| %s | facet `%s` vs Cycles %s | n/a (glass) | | |" % (name, model, dist))
         else:
-            print("| %s | facet `%s` vs Cycles %s | %.2fx | %.2f | %.2fx |" % (name, model, dist, sp, mr, eff))
+            print("| %s | facet `%s` vs Cycles %s | %.2fx | %.2f (%.2f) | %.2fx (%.2fx) |" % (name, model, dist, sp, mr, vr, eff, ev))
     if scal:
         print("\n| scene | threads | camera samples/s vs 1 thread (passes) | whole render vs 1 thread |")
         print("|---|---|---|---|")

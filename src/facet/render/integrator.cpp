@@ -331,6 +331,9 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats, R
   }
   if (st.glass_walk && st.strategy != LightStrategy::brdf)
     throw InputError("the random-walk glass reference samples only: it needs BRDF sampling alone (--light-sampling brdf)");
+  // The thread limit holds for the setup too (Embree builds its BVHs with TBB).
+  std::optional<tbb::global_control> limit;
+  if (st.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(st.threads));
   const Accel accel(scene);
   const LightSampler lights(scene, accel, st.env_importance);
   const Context ctx{scene, accel, lights, brdfs, transmissive, st};
@@ -349,8 +352,6 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats, R
   // are not dominated by scheduling.
   const int pass_spp = std::clamp(int((262144 + pixels - 1) / pixels), 1, std::max(1, st.spp));
 
-  std::optional<tbb::global_control> limit;
-  if (st.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(st.threads));
   const auto cancelled = [&] { return st.cancel && st.cancel->load(std::memory_order_relaxed); };
   int done = 0, passes = 0;
   bool stopped = false, time_limited = false;
