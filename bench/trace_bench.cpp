@@ -5,15 +5,17 @@
 //
 // Loads SCENE with facet's loader, then builds two acceleration structures over its geometry:
 // facet's Accel (render/accel.h: every mesh its own BVH placed by instances, spheres as
-// sphere points) and a raw Embree 3 scene built the way an Embree program would: a mesh drawn
-// once at the identity attached directly to the top level, a mesh drawn several times placed by
-// instances of one BVH, the spheres as sphere points; default build quality; no filter functions
+// sphere points) and raw Embree 3 scenes in two layouts: a mesh drawn once attached directly to
+// the top level in world space, a mesh drawn several times placed by instances of one BVH (what
+// an Embree program would first write), and every mesh instanced (facet's layout, which measured
+// faster here); the spheres as sphere points; default build quality; no filter functions
 // (so scenes whose materials are single-sided or alpha-tested are refused: facet must filter
 // those hits and the two would not trace the same rays). The ray stream is a path tracer's
 // first two segments: N x N x spp camera rays (the scene's camera, jittered) and, from each first
 // hit, a cosine-distributed bounce (Pcg32, fixed seed). Both trace the whole stream on one thread
 // (rtcIntersect1; Accel::intersect, which also builds the Hit's surface attributes); prints each
-// one's rays/s, their ratio, that the nearest hits agree, and the build times.
+// one's rays/s, facet's against the faster raw layout, that the nearest hits agree, and the
+// build times.
 #include <embree3/rtcore.h>
 
 #include <chrono>
@@ -42,7 +44,9 @@ struct RawEmbree {
   RTCScene top = rtcNewScene(device);
   std::vector<RTCScene> blas;
 
-  explicit RawEmbree(const Scene& s) {
+  // flat: a mesh drawn once goes into the top level in world space (no instance); otherwise every
+  // mesh is its own BVH placed by instances, as facet's Accel does.
+  RawEmbree(const Scene& s, bool flat) {
     std::vector<int> uses(s.meshes.size(), 0);
     for (const Instance& in : s.instances) ++uses[size_t(in.mesh)];
     const auto triangles = [&](RTCScene target, const Mesh& m) {
@@ -54,7 +58,7 @@ struct RawEmbree {
       rtcReleaseGeometry(g);
     };
     for (size_t k = 0; k < s.meshes.size(); ++k) {
-      if (uses[k] > 1) {
+      if (uses[k] > 1 || !flat) {
         RTCScene b = rtcNewScene(device);
         triangles(b, s.meshes[k]);
         rtcCommitScene(b);
@@ -146,8 +150,9 @@ int main(int argc, char** argv) {
     const Accel accel(scene);
     const double facet_build_s = since(t0);
     t0 = Clock::now();
-    auto raw = std::make_unique<RawEmbree>(scene);
+    auto raw = std::make_unique<RawEmbree>(scene, true);
     const double raw_build_s = since(t0);
+    auto raw_instanced = std::make_unique<RawEmbree>(scene, false);
 
     // The ray stream: camera rays, then a cosine bounce from each first hit (found by facet).
     Pcg32 rng(seed);
@@ -173,18 +178,22 @@ int main(int argc, char** argv) {
     // Agreement: the nearest distance, ray by ray.
     size_t differ = 0, hits = 0;
     for (size_t i = 0; i < rays.size(); ++i) {
-      const float a = accel.intersect(rays[i], tmins[i]).t, b = raw->intersect(rays[i], tmins[i]);
+      const float a = accel.intersect(rays[i], tmins[i]).t, b = raw->intersect(rays[i], tmins[i]), c = raw_instanced->intersect(rays[i], tmins[i]);
       hits += b >= 0;
-      if ((a >= 0) != (b >= 0) || std::abs(a - b) > 1e-3f * std::max(1.0f, std::abs(b))) ++differ;
+      const auto same = [](float x, float y) { return (x >= 0) == (y >= 0) && std::abs(x - y) <= 1e-3f * std::max(1.0f, std::abs(y)); };
+      if (!same(a, b) || !same(c, b)) ++differ;
     }
 
-    double best_raw = 1e30, best_facet = 1e30;
+    double best_flat = 1e30, best_inst = 1e30, best_facet = 1e30;
     volatile float sink = 0;
     for (int rep = 0; rep < 3; ++rep) {
       t0 = Clock::now();
       float acc = 0;
       for (size_t i = 0; i < rays.size(); ++i) acc += raw->intersect(rays[i], tmins[i]);
-      best_raw = std::min(best_raw, since(t0));
+      best_flat = std::min(best_flat, since(t0));
+      t0 = Clock::now();
+      for (size_t i = 0; i < rays.size(); ++i) acc += raw_instanced->intersect(rays[i], tmins[i]);
+      best_inst = std::min(best_inst, since(t0));
       t0 = Clock::now();
       for (size_t i = 0; i < rays.size(); ++i) acc += accel.intersect(rays[i], tmins[i]).t;
       best_facet = std::min(best_facet, since(t0));
@@ -196,7 +205,10 @@ int main(int argc, char** argv) {
     std::printf("build: facet Accel %.2f s, raw Embree %.2f s\n", facet_build_s, raw_build_s);
     std::printf("rays: %zu (%d x %d x %d camera rays and their first bounces), %zu hit; %zu nearest hits differ\n", rays.size(), size, size, spp,
                 hits, differ);
-    std::printf("one thread: raw rtcIntersect1 %.3g rays/s, facet Accel::intersect %.3g rays/s: %.0f %% of raw\n", double(rays.size()) / best_raw,
+    const double best_raw = std::min(best_flat, best_inst);
+    std::printf("one thread: raw rtcIntersect1 %.3g rays/s (unique meshes in the top level %.3g, every mesh instanced %.3g), "
+                "facet Accel::intersect %.3g rays/s: %.0f %% of the faster raw\n",
+                double(rays.size()) / best_raw, double(rays.size()) / best_flat, double(rays.size()) / best_inst,
                 double(rays.size()) / best_facet, 100.0 * best_raw / best_facet);
     std::printf("TRACE_BENCH raw_rays_per_s %.6g facet_rays_per_s %.6g differ %zu\n", double(rays.size()) / best_raw, double(rays.size()) / best_facet,
                 differ);

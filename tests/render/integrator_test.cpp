@@ -406,11 +406,11 @@ TEST(Accel, InstancesShareAMeshAndReportWorldSpaceAttributes) {
   EXPECT_FALSE(accel.intersect({{0, 0, 5}, {0, 0, -1}}, 0).valid());
 }
 
-// A mesh drawn once goes into the top level in world space, a mesh drawn twice into a shared BVH
-// placed by instances (accel.h): the two must hit alike. The quad is single-sided (its hits
-// filtered) and placed by a mirroring transform, whose negative determinant keeps the object's
-// front the front (glTF's rule): seen from +z it is hit, from −z it is not, either way.
-TEST(Accel, AMeshDrawnOnceInWorldSpaceHitsAsItsInstancedTwin) {
+// A single-sided quad placed by a mirroring transform, drawn alone and beside a second instance of
+// its mesh: the mirror's negative determinant keeps the object's front the front (glTF's rule;
+// the hit filter works in object space), so seen from +z it is hit, from −z it is not, in both
+// scenes alike, with the same attributes.
+TEST(Accel, AMirroringInstanceKeepsTheObjectsFrontFace) {
   const Affine place = Affine::translate({0.5f, 0, -1}) * Affine::scale({-2, 1, 1});
   const auto build = [&](bool twice) {
     Scene s;

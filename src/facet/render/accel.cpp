@@ -22,11 +22,6 @@ struct FilterData {
   const Mesh* mesh;
   const Material* material;
   const Scene* scene;
-  // A mesh drawn once lies in the top level in world space (no instance): the filter then sees
-  // world rays, and places the triangle by to_world; winding is the sign of its determinant
-  // (a mirroring transform turns the object's counter-clockwise front clockwise, as glTF says).
-  const Affine* to_world = nullptr;
-  float winding = 1;
 };
 
 // A uniform number in [0, 1) from the ray and the primitive (SplitMix64 of their bits): the
@@ -58,10 +53,9 @@ void surface_filter(const RTCFilterFunctionNArguments* args) {
     const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
     const uint32_t i0 = mesh.indices[3 * size_t(prim)], i1 = mesh.indices[3 * size_t(prim) + 1], i2 = mesh.indices[3 * size_t(prim) + 2];
     if (!f.material->double_sided) {
-      Vec3 p0 = mesh.positions[i0], p1 = mesh.positions[i1], p2 = mesh.positions[i2];
-      if (f.to_world) p0 = f.to_world->point(p0), p1 = f.to_world->point(p1), p2 = f.to_world->point(p2);
+      const Vec3 p0 = mesh.positions[i0], p1 = mesh.positions[i1], p2 = mesh.positions[i2];
       const Vec3 d{RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i)};
-      if (f.winding * dot(cross(p1 - p0, p2 - p0), d) > 0) {
+      if (dot(cross(p1 - p0, p2 - p0), d) > 0) {
         args->valid[i] = 0;
         continue;
       }
@@ -83,7 +77,7 @@ struct Accel::Impl {
   std::vector<RTCScene> mesh_scenes;
   const Scene* source = nullptr;
   unsigned sphere_geom = RTC_INVALID_GEOMETRY_ID;
-  std::vector<int> instance_of_geom;  // top-level geomID → Scene::instances index (instances and meshes drawn once)
+  std::vector<int> instance_of_geom;  // top-level geomID → Scene::instances index
   std::vector<std::unique_ptr<FilterData>> filters;
 };
 
@@ -113,64 +107,42 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     m.sphere_geom = rtcAttachGeometry(m.scene, g);
     rtcReleaseGeometry(g);
   }
-  // A mesh drawn by one instance goes straight into the top level, its vertices placed in world
-  // space as they are copied: one BVH traversal fewer per ray than an instance (raw Embree's
-  // layout for unique geometry; bench/trace_bench.cpp). Repeated meshes share one BVH each,
-  // placed by instances.
-  std::vector<int> uses(scene.meshes.size(), 0);
-  for (const Instance& in : scene.instances) ++uses[size_t(in.mesh)];
-  const auto triangles = [&](RTCScene target, const Mesh& mesh, const Affine* to_world) {
-    RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                          3 * sizeof(float), mesh.positions.size()));
-    for (size_t k = 0; k < mesh.positions.size(); ++k) {
-      const Vec3 p = to_world ? to_world->point(mesh.positions[k]) : mesh.positions[k];
-      v[3 * k] = p.x, v[3 * k + 1] = p.y, v[3 * k + 2] = p.z;
+  for (const Mesh& mesh : scene.meshes) {
+    RTCScene ms = rtcNewScene(m.device);
+    if (mesh.triangle_count() > 0) {
+      RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+      auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                            3 * sizeof(float), mesh.positions.size()));
+      for (size_t k = 0; k < mesh.positions.size(); ++k)
+        v[3 * k] = mesh.positions[k].x, v[3 * k + 1] = mesh.positions[k].y, v[3 * k + 2] = mesh.positions[k].z;
+      auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(unsigned), mesh.triangle_count()));
+      std::copy(mesh.indices.begin(), mesh.indices.end(), idx);
+      const Material& mat = scene.materials[size_t(mesh.material)];
+      if (!mat.double_sided || mat.alpha_mode != AlphaMode::opaque) {
+        m.filters.push_back(std::make_unique<FilterData>(FilterData{&mesh, &mat, &scene}));
+        rtcSetGeometryUserData(g, m.filters.back().get());
+        rtcSetGeometryIntersectFilterFunction(g, surface_filter);
+        rtcSetGeometryOccludedFilterFunction(g, surface_filter);
+      }
+      rtcCommitGeometry(g);
+      rtcAttachGeometry(ms, g);
+      rtcReleaseGeometry(g);
     }
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                               3 * sizeof(unsigned), mesh.triangle_count()));
-    std::copy(mesh.indices.begin(), mesh.indices.end(), idx);
-    const Material& mat = scene.materials[size_t(mesh.material)];
-    if (!mat.double_sided || mat.alpha_mode != AlphaMode::opaque) {
-      m.filters.push_back(std::make_unique<FilterData>(FilterData{&mesh, &mat, &scene, to_world,
-                                                                  to_world && to_world->determinant() < 0 ? -1.0f : 1.0f}));
-      rtcSetGeometryUserData(g, m.filters.back().get());
-      rtcSetGeometryIntersectFilterFunction(g, surface_filter);
-      rtcSetGeometryOccludedFilterFunction(g, surface_filter);
-    }
-    rtcCommitGeometry(g);
-    const unsigned id = rtcAttachGeometry(target, g);
-    rtcReleaseGeometry(g);
-    return id;
-  };
-  for (size_t k = 0; k < scene.meshes.size(); ++k) {
-    const Mesh& mesh = scene.meshes[k];
-    RTCScene ms = nullptr;
-    if (uses[k] > 1) {
-      ms = rtcNewScene(m.device);
-      if (mesh.triangle_count() > 0) triangles(ms, mesh, nullptr);
-      rtcCommitScene(ms);
-    }
+    rtcCommitScene(ms);
     m.mesh_scenes.push_back(ms);
   }
-  const auto record = [&](unsigned id, size_t instance) {
-    if (m.instance_of_geom.size() <= id) m.instance_of_geom.resize(id + 1, -1);
-    m.instance_of_geom[id] = static_cast<int>(instance);
-  };
   for (size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& in = scene.instances[i];
-    const Mesh& mesh = scene.meshes[size_t(in.mesh)];
-    for (const Vec3& p : mesh.positions) grow(in.to_world.point(p), 0);
-    if (!m.mesh_scenes[size_t(in.mesh)]) {
-      if (mesh.triangle_count() > 0) record(triangles(m.scene, mesh, &in.to_world), i);
-      continue;
-    }
     RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(g, m.mesh_scenes[size_t(in.mesh)]);
     rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, &in.to_world.m[0][0]);
     rtcCommitGeometry(g);
-    record(rtcAttachGeometry(m.scene, g), i);
+    const unsigned id = rtcAttachGeometry(m.scene, g);
     rtcReleaseGeometry(g);
+    if (m.instance_of_geom.size() <= id) m.instance_of_geom.resize(id + 1, -1);
+    m.instance_of_geom[id] = static_cast<int>(i);
+    for (const Vec3& p : scene.meshes[size_t(in.mesh)].positions) grow(in.to_world.point(p), 0);
   }
   rtcCommitScene(m.scene);
   if (lo.x <= hi.x) {
@@ -180,8 +152,7 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
 
 Accel::~Accel() {
   if (impl_->scene) rtcReleaseScene(impl_->scene);
-  for (RTCScene s : impl_->mesh_scenes)
-    if (s) rtcReleaseScene(s);
+  for (RTCScene s : impl_->mesh_scenes) rtcReleaseScene(s);
   if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
@@ -202,8 +173,7 @@ Hit Accel::intersect(const Ray& ray, float tmin) const {
   h.t = rh.ray.tfar;
   const Scene& s = *impl_->source;
   h.prim = int(rh.hit.primID);
-  const bool instanced = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID;
-  if (!instanced && rh.hit.geomID == impl_->sphere_geom) {
+  if (rh.hit.instID[0] == RTC_INVALID_GEOMETRY_ID) {
     const Sphere& sp = s.spheres[rh.hit.primID];
     h.p = ray.origin + ray.dir * h.t;
     h.ng = h.ns = normalize(h.p - sp.center);  // exact, rather than Embree's single-precision Ng
@@ -217,7 +187,7 @@ Hit Accel::intersect(const Ray& ray, float tmin) const {
     }
     return h;
   }
-  h.instance = impl_->instance_of_geom[instanced ? rh.hit.instID[0] : rh.hit.geomID];
+  h.instance = impl_->instance_of_geom[rh.hit.instID[0]];
   const Instance& in = s.instances[size_t(h.instance)];
   const Mesh& mesh = s.meshes[size_t(in.mesh)];
   const uint32_t i0 = mesh.indices[3 * size_t(h.prim)], i1 = mesh.indices[3 * size_t(h.prim) + 1], i2 = mesh.indices[3 * size_t(h.prim) + 2];

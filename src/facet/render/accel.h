@@ -1,8 +1,7 @@
 // facet/render/accel.h — ray intersection with Embree 3, the only place facet talks to Embree.
-// A mesh drawn more than once is its own Embree scene, placed in the top-level scene by one
-// instance per Scene::instances entry (so repeated meshes share their BVH); a mesh drawn once is
-// put into the top level in world space (no instance to traverse); all spheres are one
-// sphere-point geometry at the top level.
+// Every mesh is its own Embree scene, placed in the top-level scene by one instance per
+// Scene::instances entry (so repeated meshes share their BVH); all spheres are one sphere-point
+// geometry at the top level.
 //
 //   Accel(scene)                    builds the BVHs
 //   intersect(ray, tmin)            the nearest Hit, with its surface attributes in world space
