@@ -4,7 +4,7 @@ the same cores (issue 19).
 
     /usr/bin/python3 bench/render_bench.py [--scene grid|default|helmet|large ...] [--facet build/release/facet]
         [--blender blender] [--threads N] [--spp 64] [--ref-factor 16] [--repeats 3]
-        [--pairing MODEL] [--no-scaling] [--out bench/out]
+        [--pairing MODEL] [--no-scaling] [--out build/bench]
 
 The scenes, each with its Cycles twin:
   grid     facet's `--builtin grid` (5 x 5 spheres, metallic x roughness, a white furnace), 256 x 256;
@@ -211,10 +211,10 @@ def bench_scene(args, sc):
         print("thread scaling (principled): %d threads / 1: %.2fx camera samples/s over the passes; whole render %.2fx (with setup)"
               % (cores, scaling[1], scaling[3]))
     extra = {}
-    if sc.name == "large":
+    if sc.name == "large" and rows and rows[-1][3] is not None:
         rss = facet_rss(last["cmd"])
         tb = os.path.join(os.path.dirname(args.facet), "bench", "trace_bench")
-        drawn = unique = 0
+        drawn = 0
         info = subprocess.run([args.facet, "render", "--info", sc.facet_args[0]], capture_output=True, text=True).stdout
         m = re.search(r"([0-9]+) triangles", info)
         if m:
@@ -228,12 +228,10 @@ def bench_scene(args, sc):
             m = re.search(r"raw_rays_per_s (\S+) facet_rays_per_s (\S+)", r.stdout)
             if m:
                 raw, acc = float(m.group(1)), float(m.group(2))
-                one_rays = None
-                if scaling:
-                    one_rays = run_facet(args, sc, args.spp, o("scaling.pfm"), threads=1)["rays"]
+                one_rays = run_facet(args, sc, args.spp, o("scaling.pfm"), threads=1)["rays"]
                 extra["trace"] = (raw, acc, one_rays)
                 print("  facet's renderer, one thread: %.3g rays/s = %.0f %% of raw rtcIntersect1 (shading, sampling and film included)"
-                      % (one_rays or 0, 100 * (one_rays or 0) / raw))
+                      % (one_rays, 100 * one_rays / raw))
     return rows, scaling, extra
 
 
@@ -249,7 +247,7 @@ def main():
     ap.add_argument("--pairing", choices=[p[0] for p in PAIRINGS], action="append",
                     help="only this pairing (by facet's model; repeatable); default both")
     ap.add_argument("--no-scaling", action="store_true", help="skip the thread-scaling runs")
-    ap.add_argument("--out", default=os.path.join(HERE, "out"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "build", "bench"))
     args = ap.parse_args()
     if not shutil.which(args.blender):
         print("render_bench: '%s' not found (install the Debian package blender)" % args.blender, file=sys.stderr)
