@@ -48,18 +48,12 @@ except ImportError:
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+from compare_gltf import facet_camera, read_pfm  # noqa: E402  (the camera from --info; PFM, top row first)
+from make_large_scene import CAMERA  # noqa: E402
 SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data")
 MUSEUM = os.path.join(SHARED, "env", "museum.exr")
 HELMET = os.path.join(SHARED, "gltf", "DamagedHelmet.glb")
-
-
-def read_pfm(path):
-    with open(path, "rb") as f:
-        kind = f.readline().strip()
-        w, h = map(int, f.readline().split())
-        scale = float(f.readline())
-        data = np.frombuffer(f.read(), dtype="<f4" if scale < 0 else ">f4")
-    return data.reshape(h, w, 3 if kind == b"PF" else 1)[::-1].astype(np.float64)  # top row first
 
 
 def mse(a, b):
@@ -89,14 +83,12 @@ class Scene:
     def __init__(self, name, width, height, facet_args, cycles_script, cycles_args, note="", glass=False):
         self.name, self.width, self.height, self.glass = name, width, height, glass
         self.facet_args, self.cycles_script, self.cycles_args, self.note = facet_args, cycles_script, cycles_args, note
-        self.triangles = 0
 
 
-def facet_camera(facet, asset):
-    out = subprocess.run([facet, "render", "--info", asset], capture_output=True, text=True, check=True).stdout
-    m = re.search(r"camera: perspective, fov (\S+) \(.*?\), position (\S+) (\S+) (\S+), lookAt (\S+) (\S+) (\S+), up (\S+) (\S+) (\S+)", out)
-    v = [float(x) for x in m.groups()]
-    return {"fov": v[0], "position": v[1:4], "lookAt": v[4:7], "up": v[7:10]}
+def facet_camera_dict(facet, asset):
+    """facet's own framing of asset (`facet render --info`), as a JSON scene's camera."""
+    fov, pos, look, up = facet_camera(facet, asset)
+    return {"fov": fov, "position": pos, "lookAt": look, "up": up}
 
 
 def gltf_scene(args, name, asset, camera, env, size, note):
@@ -119,13 +111,11 @@ def make_scenes(args):
     }
     env = MUSEUM if os.path.exists(MUSEUM) else "uniform"
     if os.path.exists(HELMET) and os.path.exists(MUSEUM):
-        scenes["helmet"] = gltf_scene(args, "helmet", HELMET, facet_camera(args.facet, HELMET), MUSEUM, 192, "")
+        scenes["helmet"] = gltf_scene(args, "helmet", HELMET, facet_camera_dict(args.facet, HELMET), MUSEUM, 192, "")
     if "large" in args.scene:
         glb = os.path.join(args.out, "large.glb")
         if not os.path.exists(glb):
             subprocess.run([sys.executable, os.path.join(HERE, "make_large_scene.py"), "--out", glb], check=True, stdout=subprocess.DEVNULL)
-        sys.path.insert(0, HERE)
-        from make_large_scene import CAMERA
         scenes["large"] = gltf_scene(args, "large", glb, dict(CAMERA), env, 192, "under %s" % os.path.basename(env))
     return scenes
 
@@ -207,10 +197,9 @@ def bench_scene(args, sc):
         cores = args.threads or os.cpu_count()
         one = min((run_facet(args, sc, args.spp, o("scaling.pfm"), threads=1) for _ in range(2)), key=lambda r: r["time"])
         alln = min((run_facet(args, sc, args.spp, o("scaling.pfm"), threads=cores) for _ in range(2)), key=lambda r: r["time"])
-        scaling = (cores, alln["cs"] / one["cs"], (one["time"] - one["setup"]) / (alln["time"] - alln["setup"]), one["time"] / alln["time"])
+        scaling = (cores, alln["cs"] / one["cs"], one["time"] / alln["time"])
         print("thread scaling (principled): %d threads / 1: %.2fx camera samples/s over the passes; whole render %.2fx (with setup)"
-              % (cores, scaling[1], scaling[3]))
-    extra = {}
+              % scaling)
     if sc.name == "large" and rows and rows[-1][3] is not None:
         rss = facet_rss(last["cmd"])
         tb = os.path.join(os.path.dirname(args.facet), "bench", "trace_bench")
@@ -221,18 +210,16 @@ def bench_scene(args, sc):
             drawn = int(m.group(1))
         print("large: load %.2f s, setup (BVH, lights) %.2f s, peak RSS %.0f MB (%.0f bytes per triangle drawn: %s)"
               % (last["load"], last["setup"], rss / 2**20, rss / max(drawn, 1), drawn or "?"))
-        extra["rss"] = rss
         if os.path.exists(tb):
             r = subprocess.run([tb, sc.facet_args[0], "--size", "256", "--spp", "4"], capture_output=True, text=True)
             print("  " + "\n  ".join(r.stdout.strip().splitlines()[:-1]))
-            m = re.search(r"raw_rays_per_s (\S+) facet_rays_per_s (\S+)", r.stdout)
+            m = re.search(r"raw_rays_per_s (\S+)", r.stdout)
             if m:
-                raw, acc = float(m.group(1)), float(m.group(2))
+                raw = float(m.group(1))
                 one_rays = run_facet(args, sc, args.spp, o("scaling.pfm"), threads=1)["rays"]
-                extra["trace"] = (raw, acc, one_rays)
                 print("  facet's renderer, one thread: %.3g rays/s = %.0f %% of raw rtcIntersect1 (shading, sampling and film included)"
                       % (one_rays, 100 * one_rays / raw))
-    return rows, scaling, extra
+    return rows, scaling
 
 
 def main():
@@ -264,7 +251,7 @@ def main():
         if name not in scenes:
             print("\n== %s: skipped (../shared/data absent)" % name)
             continue
-        r, s, _ = bench_scene(args, scenes[name])
+        r, s = bench_scene(args, scenes[name])
         rows += r
         if s:
             scal.append((name, s))
@@ -279,7 +266,7 @@ def main():
     if scal:
         print("\n| scene | threads | camera samples/s vs 1 thread (passes) | whole render vs 1 thread |")
         print("|---|---|---|---|")
-        for name, (n, cs, _, whole) in scal:
+        for name, (n, cs, whole) in scal:
             print("| %s | %d | %.2fx | %.2fx |" % (name, n, cs, whole))
     return 0
 

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """bench/trace_bench against a small copy of the large benchmark scene: facet's Accel and the raw
-Embree scene built beside it must find the same nearest hit for every ray (a unique mesh drawn
-once in the top level, a repeated one through instances; trace_bench exits 1 when more than 0.1 %
-differ), and the stream must be a real one (hits and misses both).
+Embree scenes built beside it (a unique mesh in the top level or behind an instance, a repeated
+one through instances) must find the same nearest hit for every ray (trace_bench exits 1 when
+more than 0.1 % differ), and the stream must be a real one (hits and misses both).
 
     /usr/bin/python3 tests/bench/test_trace_bench.py TRACE_BENCH FACET SOURCE_DIR WORK_DIR
 """

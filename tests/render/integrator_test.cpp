@@ -376,13 +376,19 @@ TEST(Integrator, NormalMappedMetalIsNotBlackWhereItsNormalFacesAway) {
   EXPECT_LE(w.mean, 1.0 + 4 * w.se);
 }
 
-TEST(Accel, InstancesShareAMeshAndReportWorldSpaceAttributes) {
-  Scene s;
+// The square [−1, 1]² at z = 0 facing +z, with normals and UVs (v down): the Accel tests' mesh.
+Mesh unit_quad() {
   Mesh m;
   m.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
   m.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
   m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
   m.indices = {0, 1, 2, 0, 2, 3};
+  return m;
+}
+
+TEST(Accel, InstancesShareAMeshAndReportWorldSpaceAttributes) {
+  Scene s;
+  Mesh m = unit_quad();
   s.add_mesh(std::move(m), Affine::translate({-3, 0, 0}));
   s.instances.push_back({0, Affine::translate({3, 0, -2}) * Affine::rotate({0, 1, 0}, kPi / 2) * Affine::scale({2, 2, 2})});
   s.finalize("test");
@@ -414,11 +420,7 @@ TEST(Accel, AMirroringInstanceKeepsTheObjectsFrontFace) {
   const Affine place = Affine::translate({0.5f, 0, -1}) * Affine::scale({-2, 1, 1});
   const auto build = [&](bool twice) {
     Scene s;
-    Mesh m;
-    m.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
-    m.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
-    m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
-    m.indices = {0, 1, 2, 0, 2, 3};
+    Mesh m = unit_quad();
     m.material = s.add_material("one-sided", DisneyMaterial{});
     s.materials[0].double_sided = false;
     s.add_mesh(std::move(m), place);
@@ -441,7 +443,7 @@ TEST(Accel, AMirroringInstanceKeepsTheObjectsFrontFace) {
     EXPECT_NEAR(front_a.uv.set[0].x, front_b.uv.set[0].x, 1e-5f);
     EXPECT_NEAR(front_a.uv.set[0].x, 0.5f - 0.5f * (x - 0.5f) / 2, 1e-5f);  // mirrored: u runs against x
     EXPECT_NEAR(front_a.p.x, x, 1e-5f);
-    // From behind, the single-sided quad lets the ray through in both layouts.
+    // From behind, the single-sided quad lets the ray through in both scenes.
     EXPECT_FALSE(a.intersect({{x, 0.3f, -5}, {0, 0, 1}}, 0).valid()) << x;
     EXPECT_FALSE(b.intersect({{x, 0.3f, -5}, {0, 0, 1}}, 0).valid()) << x;
     EXPECT_FALSE(a.occluded({x, 0.3f, -5}, {0, 0, 1}, 0, 10)) << x;
