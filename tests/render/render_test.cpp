@@ -154,7 +154,9 @@ TEST(Render, WhiteFurnaceClearGlass) {
       // 1.000), but their products over tens of bounces are not: at roughness 1 the 99th
       // percentile of a path's value is 25× its median and one path in 10⁶ exceeds 10⁴. Up to
       // roughness 0.5 the 1 % bound is held within three standard errors; beyond, the estimate
-      // is too heavy-tailed for a test of this size to resolve 1 % (issue 13's open item).
+      // is too heavy-tailed for a test of this size to resolve 1 % (issue 13's open item): the
+      // second moment of a weight that stays inside is 1.002 (r 0.75) and 1.094 (r 1) per
+      // bounce, so the variance is unbounded (docs/brdf.md, "Why the render furnace …").
       if (k <= 12) {
         EXPECT_LT(m[k].se, 0.02) << "sphere " << k;
         EXPECT_NEAR(m[k].mean, 1.0, 0.01 + 3 * m[k].se) << "sphere " << k;
