@@ -100,6 +100,7 @@ add_library(facet
   src/facet/plot/canvas.cpp
   src/facet/plot/axes.cpp
   src/facet/plot/table.cpp
+  src/facet/plot/data.cpp
   src/facet/plot/polar.cpp
   src/facet/plot/slice.cpp
   src/facet/plot/lobe.cpp

@@ -22,3 +22,7 @@ if [ "$config" = release ] && [ -f "build/$config/python/facet/__init__.py" ]; t
     echo "facet build: not installing the Python module into '${dest:-?}' (not writable): use PYTHONPATH=$PWD/build/$config/python" >&2
   fi
 fi
+# The BRDF explorer's WebAssembly module and page (docs/explorer.md), where emscripten is installed.
+if [ "$config" = release ] && command -v emcmake >/dev/null; then
+  bash scripts/web.sh >/dev/null
+fi

@@ -3,6 +3,8 @@
 # package is already installed it only asks dpkg and returns (well under a second).
 #   scripts/setup.sh        the build, the tests and the benchmarks
 #   scripts/setup.sh fuzz   and clang with libFuzzer (tests/fuzz, scripts/fuzz.sh)
+#   scripts/setup.sh web    and emscripten, chromium and python3-websocket: the WebAssembly
+#                           explorer (scripts/web.sh) and its browser test (tests/web)
 set -euo pipefail
 
 packages=(
@@ -22,6 +24,9 @@ packages=(
 
 if [ "${1:-}" = fuzz ]; then
   packages+=(clang libclang-rt-14-dev)
+fi
+if [ "${1:-}" = web ]; then
+  packages+=(emscripten chromium python3-websocket)
 fi
 
 missing=()

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 config=${1:-release}
-bash scripts/setup.sh
+bash scripts/setup.sh web  # the packages, and those of the explorer's browser test
 bash scripts/build.sh "$config"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"

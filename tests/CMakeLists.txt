@@ -70,6 +70,14 @@ if(NOT FACET_SANITIZE)
   add_test(NAME cli.docs_images
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_docs_images.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 endif()
+# The BRDF explorer in headless Chromium (tests/web/test_explorer.py): the WebAssembly module
+# scripts/web.sh builds (build.sh runs it where emscripten is installed) against the native CLI.
+# Skipped (exit 77) without the site, chromium or python3-websocket; a release-build check.
+if(NOT FACET_SANITIZE)
+  add_test(NAME web.explorer_in_chromium
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/test_explorer.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR}/build/web/site)
+  set_tests_properties(web.explorer_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
 add_test(NAME cli.bake
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bake.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.render

@@ -14,6 +14,7 @@
 #include <fmt/ostream.h>
 
 #include "facet/error.h"
+#include "facet/math/from_chars.h"
 
 namespace facet {
 
@@ -170,7 +171,7 @@ class Reader {
     double v = 0;
     const char* begin = text.data();
     if (*begin == '+') ++begin;  // from_chars does not accept a leading '+'
-    const auto [ptr, ec] = std::from_chars(begin, text.data() + text.size(), v);
+    const auto [ptr, ec] = from_chars_double(begin, text.data() + text.size(), v);
     if (ec == std::errc::result_out_of_range)
       fail(line_no, col, fmt::format("'{}' in column '{}' is out of the range of a number", text, columns_[col].name));
     if (ec != std::errc() || ptr != text.data() + text.size())

@@ -225,9 +225,9 @@ struct SpecAlbedo {
 inline constexpr float kLog2C[5] = {1.44191691f, -0.709095241f, 0.415602609f, -0.193571785f, 0.0451475099f};
 inline Float4 log2_approx(Float4 x) {
   using Int4 = std::int32_t __attribute__((vector_size(16)));
-  const Int4 bits = std::bit_cast<Int4>(x);
+  const Int4 bits = __builtin_bit_cast(Int4, x);  // std::bit_cast's builtin (emscripten 3.1.6's libc++ lacks it)
   const Float4 e = __builtin_convertvector((bits >> 23) - 127, Float4);
-  const Float4 t = std::bit_cast<Float4>((bits & 0x007fffff) | 0x3f800000) - 1.0f, t2 = t * t;
+  const Float4 t = __builtin_bit_cast(Float4, (bits & 0x007fffff) | 0x3f800000) - 1.0f, t2 = t * t;
   return e + t * ((kLog2C[0] + kLog2C[1] * t) + t2 * ((kLog2C[2] + kLog2C[3] * t) + t2 * kLog2C[4]));
 }
 

@@ -12,43 +12,6 @@
 
 namespace facet::plot {
 
-Table albedo_data(const std::vector<MaterialSpec>& materials, const AlbedoOptions& o) {
-  Table t;
-  t.columns = {"material", "theta_o_deg", "albedo_r", "albedo_g", "albedo_b", "se_r", "se_g", "se_b", "value",
-               "reflectance", "transmittance"};
-  const int n = static_cast<int>(std::floor(88.0 / o.step + 1e-6));
-  for (size_t mi = 0; mi < materials.size(); ++mi) {
-    MaterialSpec spec = materials[mi];
-    if (o.white) spec.material.base_color = Rgb(1.0f);  // a measured BRDF is plotted as measured
-    const AnyBrdf brdf = brdf_of(spec);
-    const BrdfFunctions fn = functions_of(brdf);
-    for (int k = 0; k <= n + 1; ++k) {
-      const double theta = k <= n ? k * o.step : 89.0;  // the last point close to grazing
-      const AlbedoEstimate e = directional_albedo(fn, dir_deg(theta, 0), o.samples, o.seed + 7919 * k);
-      const auto value = [&](Rgb a) { return o.channels == Channels::rgb ? double(max_component(a)) : double(disney_luminance(a)); };
-      const double v = value(e.mean);
-      // A BSDF's two halves, each by the same estimator restricted to its side (flux).
-      double reflectance = v, transmittance = 0;
-      if (fn.sphere()) {
-        const auto half = [&](bool below) {
-          BrdfFunctions h = fn;
-          h.eval = [&fn, below](Vec3 wo, Vec3 wi) { return (wi.z < 0) == below ? fn.eval(wo, wi) : Rgb(); };
-          h.sample = [&fn, below](Vec3 wo, Vec2 u, float ul) {
-            BrdfSample s = fn.sample(wo, u, ul);
-            if (s.valid() && (s.wi.z < 0) != below) s.f = Rgb(), s.weight = Rgb();
-            return s;
-          };
-          return value(directional_albedo(h, dir_deg(theta, 0), o.samples, o.seed + 7919 * k).mean);
-        };
-        reflectance = half(false), transmittance = half(true);
-      }
-      t.labels.push_back(materials[mi].name);
-      t.rows.push_back({theta, e.mean.r, e.mean.g, e.mean.b, e.std_error.r, e.std_error.g, e.std_error.b, v, reflectance, transmittance});
-    }
-  }
-  return t;
-}
-
 void plot_albedo(const std::vector<MaterialSpec>& materials, const AlbedoOptions& o, const Output& out) {
   const Table t = albedo_data(materials, o);
   double ymax = 1.1;

@@ -17,6 +17,8 @@
 
 namespace facet::plot {
 
+inline constexpr double kLogDecades = 4;  // the slice's log scale: its span below its top
+
 inline double deg(double d) { return d * M_PI / 180.0; }
 
 inline Vec3 dir_deg(double theta, double phi) {

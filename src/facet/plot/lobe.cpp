@@ -12,25 +12,6 @@
 
 namespace facet::plot {
 
-Table lobe_data(const MaterialSpec& m, const LobeOptions& o) {
-  Table t;
-  t.columns = {"theta_deg", "phi_deg", "wo_x", "wo_y", "wo_z", "wi_x", "wi_y", "wi_z", "f_r", "f_g", "f_b", "value"};
-  const AnyBrdf brdf = brdf_of(m);
-  const Vec3 wi = dir_deg(o.theta_i, o.phi_i);
-  const int nt = o.resolution, np = 2 * o.resolution;
-  const int rows = brdf.transmissive() ? 2 * nt : nt;  // θo to 180° for a BSDF
-  for (int i = 0; i <= rows; ++i) {
-    for (int j = 0; j <= np; ++j) {
-      const double theta = 90.0 * i / nt, phi = 360.0 * j / np;
-      const Vec3 wo = dir_deg(theta, phi);
-      const Rgb f = brdf.eval(wo, wi);
-      const double v = disney_luminance(f) * (o.times_cos ? std::abs(wo.z) : 1.0f);
-      t.rows.push_back({theta, phi, wo.x, wo.y, wo.z, wi.x, wi.y, wi.z, f.r, f.g, f.b, v});
-    }
-  }
-  return t;
-}
-
 namespace {
 
 struct Camera {

@@ -17,34 +17,6 @@ constexpr Color kChannel[] = {{0.85, 0.15, 0.15}, {0.15, 0.65, 0.2}, {0.15, 0.3,
 
 }  // namespace
 
-double polar_span(const std::vector<MaterialSpec>& materials) {
-  for (const MaterialSpec& m : materials)
-    if (!m.measured && is_transmissive(m.material)) return 180.0;
-  return 90.0;
-}
-
-Table polar_data(const std::vector<MaterialSpec>& materials, const PolarOptions& o) {
-  Table t;
-  t.columns = {"material", "theta_deg", "wo_x", "wo_y", "wo_z", "wi_x", "wi_y", "wi_z",
-               "f_r", "f_g", "f_b", "value_r", "value_g", "value_b", "value_lum"};
-  const Vec3 wi = dir_deg(-o.theta_i, o.phi_i);
-  const double span = polar_span(materials);
-  const int n = static_cast<int>(std::lround(2 * span / o.step));
-  for (const MaterialSpec& m : materials) {
-    const AnyBrdf brdf = brdf_of(m);
-    for (int k = 0; k <= n; ++k) {
-      const double theta = -span + 2 * span * k / n;
-      const Vec3 wo = dir_deg(theta, o.phi_i);
-      const Rgb f = brdf.eval(wo, wi);
-      const Rgb v = o.times_cos ? f * std::abs(wo.z) : f;
-      t.labels.push_back(m.name);
-      t.rows.push_back({theta, wo.x, wo.y, wo.z, wi.x, wi.y, wi.z, f.r, f.g, f.b, v.r, v.g, v.b,
-                        double(disney_luminance(v))});
-    }
-  }
-  return t;
-}
-
 void plot_polar(const std::vector<MaterialSpec>& materials, const PolarOptions& o, const Output& out) {
   const Table t = polar_data(materials, o);
   Canvas c(out.path, out.width, out.height);

@@ -11,43 +11,6 @@
 
 namespace facet::plot {
 
-Table slice_data(const MaterialSpec& m, const SliceOptions& o) {
-  Table t;
-  t.columns = {"theta_h_deg", "theta_d_deg", "phi_d_deg", "wo_x", "wo_y", "wo_z", "wi_x", "wi_y", "wi_z",
-               "f_r", "f_g", "f_b", "value"};
-  const AnyBrdf brdf = brdf_of(m);
-  const int n = o.resolution;
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      const double th = 90.0 * (i + 0.5) / n, td = 90.0 * (j + 0.5) / n;
-      HalfDiff hd;
-      hd.theta_h = static_cast<float>(deg(th));
-      hd.theta_d = static_cast<float>(deg(td));
-      hd.phi_h = static_cast<float>(deg(o.phi_h));
-      hd.phi_d = static_cast<float>(deg(o.phi_d));
-      const DirectionPair p = directions_from_half_diff(hd);
-      const bool valid = p.wi.z > 0 && p.wo.z > 0;
-      const Rgb f = valid ? brdf.eval(p.wo, p.wi) : Rgb();
-      t.rows.push_back({th, td, o.phi_d, p.wo.x, p.wo.y, p.wo.z, p.wi.x, p.wi.y, p.wi.z, f.r, f.g, f.b,
-                        valid ? channel_value(f, o.channel) : NAN});
-    }
-  }
-  return t;
-}
-
-namespace {
-constexpr double kLogDecades = 4;  // the log scale's span below its top
-}  // namespace
-
-double slice_display(double v, const SliceOptions& o, double log_top) {
-  if (!(v > 0)) return 0.0;
-  // Linear (the default) is BRDF Explorer's display: (f·2^exposure)^(1/gamma), clipped at 1, so
-  // the diffuse level (≈ 1/π) sits mid-scale and the grazing peaks saturate instead of
-  // darkening everything else. Log: four decades below log_top.
-  if (!o.log) return std::min(1.0, std::pow(v * std::pow(2.0, double(o.exposure)), 1.0 / double(o.gamma)));
-  return std::clamp(std::log10(v / log_top) / kLogDecades + 1.0, 0.0, 1.0);
-}
-
 void plot_slice(const std::vector<MaterialSpec>& materials, const SliceOptions& o, const Output& out) {
   Table all;
   std::vector<Table> tables;

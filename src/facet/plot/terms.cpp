@@ -14,38 +14,6 @@
 
 namespace facet::plot {
 
-namespace {
-
-float eta_from_f0(float f0) {
-  const float s = std::sqrt(std::clamp(f0, 0.0f, 0.999f));
-  return (1 + s) / (1 - s);
-}
-
-}  // namespace
-
-Table terms_data(const TermsOptions& o) {
-  Table t;
-  t.columns = {"angle_deg", "D_gtr2", "D_gtr1", "F_schlick", "F_exact", "G1_i", "G1_v", "G_separable",
-               "G_correlated", "Fd_factor", "Fd_factor_r0", "Fd_factor_r1", "G_separable_r1", "G_correlated_r1"};
-  const float alpha = alpha_from_roughness(o.roughness);
-  const float alpha_cc = clearcoat_alpha(o.clearcoat_gloss);
-  const float eta = eta_from_f0(o.f0);
-  const Vec3 wo = dir_deg(o.theta_v, 0);
-  for (int k = 0; k <= 179; ++k) {
-    const double a = 0.5 * k;  // up to 89.5°: the terms are singular or zero at 90°
-    const Vec3 h = dir_deg(a, 0);
-    const Vec3 wi = dir_deg(a, 180);  // in the plane of incidence, opposite wo
-    // Fd in the retro-reflection configuration wi = wo = (θ, 0): θd = 0, so FD90 = 0.5 + 2r.
-    const float c = h.z;
-    t.rows.push_back({a, D_gtr2(h, alpha), D_gtr1(h, alpha_cc), F_schlick(o.f0, h.z), F_dielectric(h.z, eta),
-                      G1_ggx(wi, alpha, alpha), G1_ggx(wo, alpha, alpha), G2_separable(wo, wi, alpha, alpha),
-                      G2_correlated(wo, wi, alpha, alpha), burley_retro_factor(c, c, 1.0f, o.roughness),
-                      burley_retro_factor(c, c, 1.0f, 0.0f), burley_retro_factor(c, c, 1.0f, 1.0f),
-                      G2_separable(wo, wi, 1.0f, 1.0f), G2_correlated(wo, wi, 1.0f, 1.0f)});
-  }
-  return t;
-}
-
 void plot_terms(const TermsOptions& o, const Output& out) {
   const Table t = terms_data(o);
   Canvas c(out.path, out.width, out.height);
@@ -76,7 +44,7 @@ void plot_terms(const TermsOptions& o, const Output& out) {
     p.draw_frame();
     p.series(x, column(3), palette(0));
     p.series(x, column(4), palette(1), 1.6, true);
-    p.legend({{"Schlick (eq. 4)", palette(0)}, {fmt::format("exact dielectric, η = {:.3g}", eta_from_f0(o.f0)), palette(1), true}},
+    p.legend({{"Schlick (eq. 4)", palette(0)}, {fmt::format("exact dielectric, η = {:.3g}", ior_from_f0(o.f0)), palette(1), true}},
              false, true);
   }
   {  // G, eqs. (5)-(6): at the chosen roughness and at roughness 1, where the two forms part

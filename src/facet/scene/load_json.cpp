@@ -199,7 +199,7 @@ struct Loader {
       else if (k == "normalScale") m.normal_scale = c.number(-10, 10);
       else if (k == "emissionTexture") m.emission_texture.index = texture(c, true);
       else if (k == "attenuationColor") attenuation_colour = c.color();
-      else if (k == "attenuationDistance") attenuation_distance = c.number(1e-6, 1e30);
+      else if (k == "attenuationDistance") attenuation_distance = c.number(1e-6f, 1e30f);
       else if (k == "measured") {
         const std::string path = resolve(c.string());
         m.measured = nested(c, [&] { return std::make_shared<const MerlBrdf>(MerlBrdf::load(path)); });

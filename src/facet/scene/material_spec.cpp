@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "facet/error.h"
+#include "facet/math/from_chars.h"
 #include "facet/file.h"
 
 namespace facet {
@@ -33,7 +34,7 @@ double parse_double(std::string_view text, const std::string& key, const std::st
   double v = 0;
   const char* begin = text.data();
   if (!text.empty() && *begin == '+') ++begin;
-  const auto [ptr, ec] = std::from_chars(begin, text.data() + text.size(), v);
+  const auto [ptr, ec] = from_chars_double(begin, text.data() + text.size(), v);
   if (text.empty() || ec != std::errc() || ptr != text.data() + text.size())
     throw InputError(fmt::format("{}: {} = '{}' is not a number", where, key, text));
   return v;

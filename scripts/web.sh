@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Builds the BRDF explorer (docs/explorer.md): facet's BSDF core compiled to WebAssembly with
+# Debian's emscripten, from the same sources as the native library, into a static folder.
+#   scripts/web.sh            build into build/web/site (any static web server can host it)
+#   scripts/web.sh serve      build, then serve it on http://localhost:8765/ (PORT=… to change)
+# Needs the native build's generated energy tables (scripts/build.sh release makes them).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if ! command -v emcmake >/dev/null; then
+  echo "facet web: emscripten is not installed (scripts/setup.sh installs it)" >&2
+  exit 1
+fi
+tables=build/release/generated/energy_tables_data.cpp
+if [ ! -f "$tables" ]; then
+  echo "facet web: $tables is missing: run scripts/build.sh release first" >&2
+  exit 1
+fi
+# Debian installs the JavaScript modules emscripten runs (acorn) under /usr/share/nodejs, where
+# its own nodejs looks; a node from elsewhere (nodesource) needs to be told.
+export NODE_PATH=${NODE_PATH:+$NODE_PATH:}/usr/share/nodejs
+mkdir -p build/web
+emcmake cmake -S web -B build/web/cmake -G Ninja -DCMAKE_BUILD_TYPE=Release -DFACET_ENERGY_TABLES="$PWD/$tables" >/dev/null
+cmake --build build/web/cmake --parallel "$(nproc)"
+site=build/web/site
+rm -rf "$site.tmp"
+mkdir -p "$site.tmp"
+cp web/www/* "$site.tmp/"
+cp build/web/cmake/facet_explorer.js build/web/cmake/facet_explorer.wasm "$site.tmp/"
+rm -rf "$site"
+mv "$site.tmp" "$site"
+echo "facet web: $site"
+if [ "${1:-}" = serve ]; then
+  port=${PORT:-8765}
+  echo "facet explorer: http://localhost:$port/"
+  exec /usr/bin/python3 -m http.server "$port" --bind 127.0.0.1 --directory "$site"
+fi

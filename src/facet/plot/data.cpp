@@ -1,0 +1,158 @@
+// facet/plot/data.cpp — the numbers behind each view (views.h, the *_data functions), apart from
+// the drawing: no Cairo here, so the WebAssembly explorer (web/) computes every view from this
+// same file (docs/explorer.md).
+#include <algorithm>
+#include <cmath>
+
+#include "facet/analysis/checks.h"
+#include "facet/bsdf/conversions.h"
+#include "facet/bsdf/diffuse.h"
+#include "facet/bsdf/fresnel.h"
+#include "facet/bsdf/gtr.h"
+#include "facet/bsdf/rusinkiewicz.h"
+#include "facet/bsdf/smith.h"
+#include "facet/plot/common.h"
+
+namespace facet::plot {
+
+double polar_span(const std::vector<MaterialSpec>& materials) {
+  for (const MaterialSpec& m : materials)
+    if (!m.measured && is_transmissive(m.material)) return 180.0;
+  return 90.0;
+}
+
+Table polar_data(const std::vector<MaterialSpec>& materials, const PolarOptions& o) {
+  Table t;
+  t.columns = {"material", "theta_deg", "wo_x", "wo_y", "wo_z", "wi_x", "wi_y", "wi_z",
+               "f_r", "f_g", "f_b", "value_r", "value_g", "value_b", "value_lum"};
+  const Vec3 wi = dir_deg(-o.theta_i, o.phi_i);
+  const double span = polar_span(materials);
+  const int n = static_cast<int>(std::lround(2 * span / o.step));
+  for (const MaterialSpec& m : materials) {
+    const AnyBrdf brdf = brdf_of(m);
+    for (int k = 0; k <= n; ++k) {
+      const double theta = -span + 2 * span * k / n;
+      const Vec3 wo = dir_deg(theta, o.phi_i);
+      const Rgb f = brdf.eval(wo, wi);
+      const Rgb v = o.times_cos ? f * std::abs(wo.z) : f;
+      t.labels.push_back(m.name);
+      t.rows.push_back({theta, wo.x, wo.y, wo.z, wi.x, wi.y, wi.z, f.r, f.g, f.b, v.r, v.g, v.b,
+                        double(disney_luminance(v))});
+    }
+  }
+  return t;
+}
+
+Table slice_data(const MaterialSpec& m, const SliceOptions& o) {
+  Table t;
+  t.columns = {"theta_h_deg", "theta_d_deg", "phi_d_deg", "wo_x", "wo_y", "wo_z", "wi_x", "wi_y", "wi_z",
+               "f_r", "f_g", "f_b", "value"};
+  const AnyBrdf brdf = brdf_of(m);
+  const int n = o.resolution;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const double th = 90.0 * (i + 0.5) / n, td = 90.0 * (j + 0.5) / n;
+      HalfDiff hd;
+      hd.theta_h = static_cast<float>(deg(th));
+      hd.theta_d = static_cast<float>(deg(td));
+      hd.phi_h = static_cast<float>(deg(o.phi_h));
+      hd.phi_d = static_cast<float>(deg(o.phi_d));
+      const DirectionPair p = directions_from_half_diff(hd);
+      const bool valid = p.wi.z > 0 && p.wo.z > 0;
+      const Rgb f = valid ? brdf.eval(p.wo, p.wi) : Rgb();
+      t.rows.push_back({th, td, o.phi_d, p.wo.x, p.wo.y, p.wo.z, p.wi.x, p.wi.y, p.wi.z, f.r, f.g, f.b,
+                        valid ? channel_value(f, o.channel) : NAN});
+    }
+  }
+  return t;
+}
+
+double slice_display(double v, const SliceOptions& o, double log_top) {
+  if (!(v > 0)) return 0.0;
+  // Linear (the default) is BRDF Explorer's display: (f·2^exposure)^(1/gamma), clipped at 1, so
+  // the diffuse level (≈ 1/π) sits mid-scale and the grazing peaks saturate instead of
+  // darkening everything else. Log: four decades below log_top.
+  if (!o.log) return std::min(1.0, std::pow(v * std::pow(2.0, double(o.exposure)), 1.0 / double(o.gamma)));
+  return std::clamp(std::log10(v / log_top) / kLogDecades + 1.0, 0.0, 1.0);
+}
+
+Table albedo_data(const std::vector<MaterialSpec>& materials, const AlbedoOptions& o) {
+  Table t;
+  t.columns = {"material", "theta_o_deg", "albedo_r", "albedo_g", "albedo_b", "se_r", "se_g", "se_b", "value",
+               "reflectance", "transmittance"};
+  const int n = static_cast<int>(std::floor(88.0 / o.step + 1e-6));
+  for (size_t mi = 0; mi < materials.size(); ++mi) {
+    MaterialSpec spec = materials[mi];
+    if (o.white) spec.material.base_color = Rgb(1.0f);  // a measured BRDF is plotted as measured
+    const AnyBrdf brdf = brdf_of(spec);
+    const BrdfFunctions fn = functions_of(brdf);
+    for (int k = 0; k <= n + 1; ++k) {
+      const double theta = k <= n ? k * o.step : 89.0;  // the last point close to grazing
+      const AlbedoEstimate e = directional_albedo(fn, dir_deg(theta, 0), o.samples, o.seed + 7919 * k);
+      const auto value = [&](Rgb a) { return o.channels == Channels::rgb ? double(max_component(a)) : double(disney_luminance(a)); };
+      const double v = value(e.mean);
+      // A BSDF's two halves, each by the same estimator restricted to its side (flux).
+      double reflectance = v, transmittance = 0;
+      if (fn.sphere()) {
+        const auto half = [&](bool below) {
+          BrdfFunctions h = fn;
+          h.eval = [&fn, below](Vec3 wo, Vec3 wi) { return (wi.z < 0) == below ? fn.eval(wo, wi) : Rgb(); };
+          h.sample = [&fn, below](Vec3 wo, Vec2 u, float ul) {
+            BrdfSample s = fn.sample(wo, u, ul);
+            if (s.valid() && (s.wi.z < 0) != below) s.f = Rgb(), s.weight = Rgb();
+            return s;
+          };
+          return value(directional_albedo(h, dir_deg(theta, 0), o.samples, o.seed + 7919 * k).mean);
+        };
+        reflectance = half(false), transmittance = half(true);
+      }
+      t.labels.push_back(materials[mi].name);
+      t.rows.push_back({theta, e.mean.r, e.mean.g, e.mean.b, e.std_error.r, e.std_error.g, e.std_error.b, v, reflectance, transmittance});
+    }
+  }
+  return t;
+}
+
+Table lobe_data(const MaterialSpec& m, const LobeOptions& o) {
+  Table t;
+  t.columns = {"theta_deg", "phi_deg", "wo_x", "wo_y", "wo_z", "wi_x", "wi_y", "wi_z", "f_r", "f_g", "f_b", "value"};
+  const AnyBrdf brdf = brdf_of(m);
+  const Vec3 wi = dir_deg(o.theta_i, o.phi_i);
+  const int nt = o.resolution, np = 2 * o.resolution;
+  const int rows = brdf.transmissive() ? 2 * nt : nt;  // θo to 180° for a BSDF
+  for (int i = 0; i <= rows; ++i) {
+    for (int j = 0; j <= np; ++j) {
+      const double theta = 90.0 * i / nt, phi = 360.0 * j / np;
+      const Vec3 wo = dir_deg(theta, phi);
+      const Rgb f = brdf.eval(wo, wi);
+      const double v = disney_luminance(f) * (o.times_cos ? std::abs(wo.z) : 1.0f);
+      t.rows.push_back({theta, phi, wo.x, wo.y, wo.z, wi.x, wi.y, wi.z, f.r, f.g, f.b, v});
+    }
+  }
+  return t;
+}
+
+Table terms_data(const TermsOptions& o) {
+  Table t;
+  t.columns = {"angle_deg", "D_gtr2", "D_gtr1", "F_schlick", "F_exact", "G1_i", "G1_v", "G_separable",
+               "G_correlated", "Fd_factor", "Fd_factor_r0", "Fd_factor_r1", "G_separable_r1", "G_correlated_r1"};
+  const float alpha = alpha_from_roughness(o.roughness);
+  const float alpha_cc = clearcoat_alpha(o.clearcoat_gloss);
+  const float eta = ior_from_f0(o.f0);
+  const Vec3 wo = dir_deg(o.theta_v, 0);
+  for (int k = 0; k <= 179; ++k) {
+    const double a = 0.5 * k;  // up to 89.5°: the terms are singular or zero at 90°
+    const Vec3 h = dir_deg(a, 0);
+    const Vec3 wi = dir_deg(a, 180);  // in the plane of incidence, opposite wo
+    // Fd in the retro-reflection configuration wi = wo = (θ, 0): θd = 0, so FD90 = 0.5 + 2r.
+    const float c = h.z;
+    t.rows.push_back({a, D_gtr2(h, alpha), D_gtr1(h, alpha_cc), F_schlick(o.f0, h.z), F_dielectric(h.z, eta),
+                      G1_ggx(wi, alpha, alpha), G1_ggx(wo, alpha, alpha), G2_separable(wo, wi, alpha, alpha),
+                      G2_correlated(wo, wi, alpha, alpha), burley_retro_factor(c, c, 1.0f, o.roughness),
+                      burley_retro_factor(c, c, 1.0f, 0.0f), burley_retro_factor(c, c, 1.0f, 1.0f),
+                      G2_separable(wo, wi, 1.0f, 1.0f), G2_correlated(wo, wi, 1.0f, 1.0f)});
+  }
+  return t;
+}
+
+}  // namespace facet::plot

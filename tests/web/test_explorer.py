@@ -1,0 +1,218 @@
+#!/usr/bin/python3
+"""The BRDF explorer (web/, docs/explorer.md) in a real browser: Debian's chromium, headless,
+driven over the DevTools protocol (python3-websocket).
+
+  test_explorer.py FACET SITE [--screenshots DIR]
+
+FACET is the native CLI, SITE the folder scripts/web.sh builds (build/web/site). The page's own
+self test (explorer.js, `?selftest`) runs in the browser: every view drawn and not blank, a
+roughness slider moved (every view changes), the URL state round-tripped, a MERL file made here by
+`facet brdf tabulate` added as a drop would add it. This script then checks that no console error
+or exception was reported and that the WebAssembly module's `brdf eval` values equal the native
+CLI's for the same CSV (to 1e-6 relative: they are the same code), prints the redraw time, and
+with --screenshots saves the page at 1280×800 and at a phone's 390×844.
+
+Exit 77 (CTest: skipped) when the site has not been built or chromium is not installed.
+"""
+import argparse
+import base64
+import functools
+import http.server
+import json
+import os
+import shutil
+import socketserver
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import urllib.parse
+import urllib.request
+
+try:
+    import websocket  # python3-websocket
+except ImportError:
+    websocket = None
+
+
+def skip(msg):
+    print(f"SKIP: {msg}")
+    sys.exit(77)
+
+
+class Cdp:
+    """A minimal DevTools protocol client for one page target."""
+
+    def __init__(self, ws_url):
+        self.ws = websocket.create_connection(ws_url, timeout=60)
+        self.next_id = 0
+        self.events = []
+
+    def call(self, method, **params):
+        self.next_id += 1
+        my_id = self.next_id
+        self.ws.send(json.dumps({"id": my_id, "method": method, "params": params}))
+        while True:
+            msg = json.loads(self.ws.recv())
+            if msg.get("id") == my_id:
+                if "error" in msg:
+                    raise RuntimeError(f"{method}: {msg['error']}")
+                return msg.get("result", {})
+            if "method" in msg:
+                self.events.append(msg)
+
+    def evaluate(self, expression):
+        r = self.call("Runtime.evaluate", expression=expression, returnByValue=True, awaitPromise=True)
+        if "exceptionDetails" in r:
+            raise RuntimeError(f"evaluate {expression!r}: {r['exceptionDetails']}")
+        return r["result"].get("value")
+
+
+def start_chromium(profile):
+    exe = shutil.which("chromium")
+    if not exe:
+        skip("chromium is not installed (scripts/setup.sh web installs it)")
+    proc = subprocess.Popen([exe, "--headless=new", "--no-sandbox", "--disable-gpu", "--no-first-run",
+                             "--remote-debugging-port=0", f"--user-data-dir={profile}", "about:blank"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    port_file = os.path.join(profile, "DevToolsActivePort")
+    for _ in range(300):
+        if os.path.exists(port_file):
+            lines = open(port_file).read().split()
+            if len(lines) >= 1 and lines[0].isdigit():
+                return proc, int(lines[0])
+        if proc.poll() is not None:
+            raise RuntimeError("chromium exited before opening its DevTools port")
+        time.sleep(0.1)
+    proc.kill()
+    raise RuntimeError("chromium did not open its DevTools port within 30 s")
+
+
+def page_target(port):
+    with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list") as r:
+        targets = json.load(r)
+    for t in targets:
+        if t.get("type") == "page":
+            return t["webSocketDebuggerUrl"]
+    raise RuntimeError("no page target")
+
+
+class QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+def serve(folder):
+    handler = functools.partial(QuietHandler, directory=folder)
+    httpd = socketserver.TCPServer(("127.0.0.1", 0), handler)
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    return httpd
+
+
+def compare_csv(native, wasm, label):
+    a = [r.split(",") for r in native.strip().splitlines()]
+    b = [r.split(",") for r in wasm.strip().splitlines()]
+    assert a[0] == b[0], f"{label}: header {a[0]} vs {b[0]}"
+    assert len(a) == len(b), f"{label}: {len(a)} vs {len(b)} rows"
+    worst = 0.0
+    for ra, rb in zip(a[1:], b[1:]):
+        for x, y in zip(ra, rb):
+            x, y = float(x), float(y)
+            rel = abs(x - y) / max(abs(x), 1e-30)
+            worst = max(worst, rel)
+            assert rel <= 1e-6, f"{label}: native {x} vs WebAssembly {y}"
+    return worst
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("facet")
+    ap.add_argument("site")
+    ap.add_argument("--screenshots", help="save the page's screenshots into this folder")
+    args = ap.parse_args()
+    if websocket is None:
+        skip("python3-websocket is not installed (scripts/setup.sh web installs it)")
+    if not os.path.exists(os.path.join(args.site, "facet_explorer.wasm")):
+        skip(f"{args.site} has no facet_explorer.wasm (scripts/web.sh builds it)")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        site = os.path.join(tmp, "site")
+        shutil.copytree(args.site, site)
+        subprocess.run([args.facet, "brdf", "tabulate", "metallic=1,roughness=0.35,baseColor=0.95/0.64/0.54",
+                        "-o", os.path.join(site, "selftest.binary")], check=True)
+        httpd = serve(site)
+        proc, port = start_chromium(os.path.join(tmp, "profile"))
+        try:
+            cdp = Cdp(page_target(port))
+            cdp.call("Runtime.enable")
+            cdp.call("Page.enable")
+            cdp.call("Log.enable")
+            cdp.call("Emulation.setDeviceMetricsOverride", width=1280, height=800, deviceScaleFactor=1, mobile=False)
+            base = f"http://127.0.0.1:{httpd.server_address[1]}/index.html"
+            cdp.call("Page.navigate", url=base + "?selftest=1")
+            result = None
+            for _ in range(600):
+                text = cdp.evaluate("(document.getElementById('selftest') || {}).textContent || null")
+                if text:
+                    result = json.loads(text)
+                    break
+                time.sleep(0.1)
+            assert result is not None, "the page's self test did not finish within 60 s: " + str(
+                cdp.evaluate("document.getElementById('error').textContent"))
+            # Anything the page reported as an error or threw.
+            problems = []
+            for e in cdp.events:
+                m, p = e["method"], e.get("params", {})
+                if m == "Runtime.exceptionThrown":
+                    problems.append(json.dumps(p.get("exceptionDetails", {}))[:300])
+                elif m == "Runtime.consoleAPICalled" and p.get("type") in ("error", "assert"):
+                    problems.append(json.dumps(p.get("args", []))[:300])
+                elif m == "Log.entryAdded" and p.get("entry", {}).get("level") == "error":
+                    problems.append(p["entry"].get("text", "")[:300])
+            assert not problems, "console errors: " + "; ".join(problems)
+            assert result["ok"], "self test: " + "; ".join(result["errors"])
+            for view, colours in result["nonblank"].items():
+                assert colours >= 20, f"the {view} view is blank ({colours} colours)"
+            assert all(result["changed"].values()), result["changed"]
+            assert result["url_roundtrip"]
+            assert result.get("merl_added"), "the MERL file was not added"
+            for model in ("principled", "disney2012"):
+                native = subprocess.run([args.facet, "brdf", "eval", "--model", model], input=result["eval_input"],
+                                        capture_output=True, text=True, check=True).stdout
+                worst = compare_csv(native, result[f"eval_{model}"], model)
+                print(f"brdf eval, {model}: WebAssembly = native (worst relative difference {worst:.1e})")
+            print(f"redraw after a slider move (polar, 90x90 slice, albedo, terms; one material; the lobe follows "
+                  f"in the next frame): "
+                  f"{result['redraw_ms_median']:.1f} ms median of 12; the last, per view: "
+                  + ", ".join(f"{k} {v:.1f} ms" for k, v in result["view_ms"].items()))
+            print("WebAssembly DisneyBrdf::eval, ns per call (bench_brdf's BM_eval inputs): "
+                  + ", ".join(f"{k} {v:.1f}" for k, v in result["eval_ns"].items()))
+            if args.screenshots:
+                os.makedirs(args.screenshots, exist_ok=True)
+                # Two materials overlaid, the furnace on: principled keeps E = 1 on rough metal, disney2012 loses.
+                state = {"v": {"thetaI": 45, "polarLog": False, "exposure": 0, "gamma": 2.2, "sliceLog": False, "white": True},
+                         "s": 0, "m": [{"n": "principled gold", "i": "model=principled,metallic=1,roughness=0.6,baseColor=1/0.71/0.29"},
+                                       {"n": "disney2012 gold", "i": "model=disney2012,metallic=1,roughness=0.6,baseColor=1/0.71/0.29"}]}
+                cdp.call("Page.navigate", url=base + "#" + urllib.parse.quote(json.dumps(state, separators=(",", ":")), safe=""))
+                time.sleep(0.5)
+                for _ in range(100):
+                    if cdp.evaluate("document.getElementById('status').textContent.startsWith('facet 0')"):
+                        break
+                    time.sleep(0.1)
+                for name, w, h, mobile in (("explorer.png", 1280, 800, False), ("explorer-phone.png", 390, 844, True)):
+                    cdp.call("Emulation.setDeviceMetricsOverride", width=w, height=h, deviceScaleFactor=1, mobile=mobile)
+                    time.sleep(0.5)
+                    shot = cdp.call("Page.captureScreenshot", format="png")
+                    with open(os.path.join(args.screenshots, name), "wb") as f:
+                        f.write(base64.b64decode(shot["data"]))
+                    print(f"wrote {os.path.join(args.screenshots, name)}")
+        finally:
+            proc.kill()
+            proc.wait()
+            httpd.shutdown()
+    print("explorer: OK")
+
+
+if __name__ == "__main__":
+    main()

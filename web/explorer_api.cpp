@@ -1,0 +1,258 @@
+// web/explorer_api.cpp — the C entry points of facet's WebAssembly module (the BRDF explorer,
+// docs/explorer.md). Every number the page shows comes through here from the library's own code:
+// materials are parsed by parse_material_inline / parse_material_json (scene/material_spec.h), the
+// views' numbers are the plot *_data functions (plot/data.cpp), `fx_batch` is the CSV contract of
+// `facet brdf eval | sample | pdf | albedo` (analysis/brdf_batch.h) and the lit sphere samples
+// the BSDF with its own sampler. Nothing here evaluates a formula itself.
+//
+// Conventions: a function returning const char* returns "" on success or a one-line error; data
+// are left in a per-slot buffer of doubles, read by the page from the module's heap
+// (fx_data / fx_rows / fx_cols).
+#include <emscripten/emscripten.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "facet/analysis/brdf_batch.h"
+#include "facet/bsdf/bsdf.h"
+#include "facet/bsdf/conversions.h"
+#include "facet/bsdf/merl.h"
+#include "facet/error.h"
+#include "facet/plot/common.h"
+#include "facet/plot/views.h"
+#include "facet/sampling/pcg32.h"
+#include "facet/sampling/warp.h"
+#include "facet/scene/material_spec.h"
+
+using namespace facet;
+
+namespace {
+
+constexpr int kSlots = 8;
+MaterialSpec g_spec[kSlots];
+bool g_set[kSlots] = {};
+std::string g_error, g_text;
+std::vector<double> g_data;
+std::vector<unsigned char> g_bytes;
+int g_rows = 0, g_cols = 0;
+
+bool slot_ok(int s) { return s >= 0 && s < kSlots && g_set[s]; }
+
+// Flattens a Table's numeric rows (the material label column, when there is one, is left out).
+void keep(const plot::Table& t) {
+  g_rows = int(t.rows.size());
+  g_cols = g_rows ? int(t.rows[0].size()) : 0;
+  g_data.clear();
+  g_data.reserve(size_t(g_rows) * size_t(g_cols));
+  for (const auto& r : t.rows) g_data.insert(g_data.end(), r.begin(), r.end());
+}
+
+template <class F>
+const char* guarded(F&& f) {
+  try {
+    f();
+    g_error.clear();
+  } catch (const std::exception& e) {
+    g_error = e.what();
+  }
+  return g_error.c_str();
+}
+
+}  // namespace
+
+extern "C" {
+
+EMSCRIPTEN_KEEPALIVE const char* fx_version() { return FACET_VERSION; }
+
+// A material from the CLI's inline syntax ("roughness=0.3,metallic=1,model=disney2012").
+EMSCRIPTEN_KEEPALIVE const char* fx_set_inline(int slot, const char* text) {
+  return guarded([&] {
+    if (slot < 0 || slot >= kSlots) throw InputError("material slot out of range");
+    g_spec[slot] = parse_material_inline(text);
+    g_set[slot] = true;
+  });
+}
+
+// A material from a JSON object (a material file, or the output of `facet fit`).
+EMSCRIPTEN_KEEPALIVE const char* fx_set_json(int slot, const char* text, const char* source) {
+  return guarded([&] {
+    if (slot < 0 || slot >= kSlots) throw InputError("material slot out of range");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(std::string(source) + ": not JSON (" + e.what() + ")");
+    }
+    g_spec[slot] = parse_material_json(j, source);
+    g_set[slot] = true;
+  });
+}
+
+// A measured MERL BRDF from a file the page wrote into the module's file system.
+EMSCRIPTEN_KEEPALIVE const char* fx_set_merl(int slot, const char* path, const char* name) {
+  return guarded([&] {
+    if (slot < 0 || slot >= kSlots) throw InputError("material slot out of range");
+    MaterialSpec m;
+    m.name = name;
+    m.measured = std::make_shared<const MerlBrdf>(MerlBrdf::load(path));
+    g_spec[slot] = m;
+    g_set[slot] = true;
+  });
+}
+
+// The slot's material as JSON (material_to_json), for the page's state and for export.
+EMSCRIPTEN_KEEPALIVE const char* fx_material_json(int slot) {
+  g_text = slot_ok(slot) && !g_spec[slot].measured ? material_to_json(g_spec[slot]).dump() : "";
+  return g_text.c_str();
+}
+
+EMSCRIPTEN_KEEPALIVE int fx_transmissive(int slot) {
+  return slot_ok(slot) && !g_spec[slot].measured && is_transmissive(g_spec[slot].material) ? 1 : 0;
+}
+
+// f(wo, wi) of one pair into fx_data (3 values).
+EMSCRIPTEN_KEEPALIVE const char* fx_eval(int slot, double wox, double woy, double woz, double wix, double wiy, double wiz) {
+  return guarded([&] {
+    if (!slot_ok(slot)) throw InputError("no material in that slot");
+    const AnyBrdf b = brdf_of(g_spec[slot]);
+    const Rgb f = b.eval(Vec3{float(wox), float(woy), float(woz)}, Vec3{float(wix), float(wiy), float(wiz)});
+    g_data = {f.r, f.g, f.b};
+    g_rows = 1, g_cols = 3;
+  });
+}
+
+// `facet brdf <query>` on a CSV text, the same contract and code as the CLI; the output CSV is
+// returned by fx_text().
+EMSCRIPTEN_KEEPALIVE const char* fx_batch(const char* query, const char* model, const char* csv) {
+  return guarded([&] {
+    const std::string q = query;
+    const BrdfQuery bq = q == "eval" ? BrdfQuery::eval : q == "pdf" ? BrdfQuery::pdf : q == "sample" ? BrdfQuery::sample : BrdfQuery::albedo;
+    if (q != "eval" && q != "pdf" && q != "sample" && q != "albedo") throw InputError("unknown query '" + q + "'");
+    BrdfOptions o;
+    o.model = std::string(model) == "disney2012" ? Model::disney2012 : Model::principled;
+    std::istringstream in(csv);
+    std::ostringstream out;
+    run_brdf_batch(bq, o, in, "<page>", out);
+    g_text = out.str();
+  });
+}
+EMSCRIPTEN_KEEPALIVE const char* fx_text() { return g_text.c_str(); }
+
+// The views' numbers (plot/views.h), one material each: the page overlays them.
+EMSCRIPTEN_KEEPALIVE const char* fx_polar(int slot, double theta_i, double step, int times_cos) {
+  return guarded([&] {
+    if (!slot_ok(slot)) throw InputError("no material in that slot");
+    plot::PolarOptions o;
+    o.theta_i = float(theta_i), o.step = float(step), o.times_cos = times_cos != 0;
+    keep(plot::polar_data({g_spec[slot]}, o));
+  });
+}
+
+EMSCRIPTEN_KEEPALIVE const char* fx_slice(int slot, double phi_d, int resolution) {
+  return guarded([&] {
+    if (!slot_ok(slot)) throw InputError("no material in that slot");
+    plot::SliceOptions o;
+    o.phi_d = float(phi_d), o.resolution = resolution;
+    keep(plot::slice_data(g_spec[slot], o));
+  });
+}
+
+EMSCRIPTEN_KEEPALIVE const char* fx_albedo(int slot, double step, int samples, int white) {
+  return guarded([&] {
+    if (!slot_ok(slot)) throw InputError("no material in that slot");
+    plot::AlbedoOptions o;
+    o.step = float(step), o.samples = samples, o.white = white != 0;
+    keep(plot::albedo_data({g_spec[slot]}, o));
+  });
+}
+
+EMSCRIPTEN_KEEPALIVE const char* fx_lobe(int slot, double theta_i, int resolution) {
+  return guarded([&] {
+    if (!slot_ok(slot)) throw InputError("no material in that slot");
+    plot::LobeOptions o;
+    o.theta_i = float(theta_i), o.resolution = resolution;
+    keep(plot::lobe_data(g_spec[slot], o));
+  });
+}
+
+// The seed's terms (eqs. 3–9) for the slot's roughness, specular F0 and clearcoat gloss.
+EMSCRIPTEN_KEEPALIVE const char* fx_terms(int slot, double theta_v) {
+  return guarded([&] {
+    if (!slot_ok(slot)) throw InputError("no material in that slot");
+    plot::TermsOptions o;
+    const DisneyMaterial& m = g_spec[slot].material;
+    o.roughness = m.roughness, o.clearcoat_gloss = m.clearcoat_gloss, o.theta_v = float(theta_v);
+    o.f0 = f0_from_specular(m.specular);
+    keep(plot::terms_data(o));
+  });
+}
+
+// The θh × θd slice as an RGBA image (res × res, θd up), coloured as `facet plot slice` colours
+// it: slice_display's linear (f·2^exposure)^(1/gamma) (or log, four decades below the 99th
+// percentile) through the same cubehelix map; cells outside the hemisphere are grey.
+EMSCRIPTEN_KEEPALIVE const char* fx_slice_rgba(int slot, double phi_d, int resolution, double exposure, double gamma, int log) {
+  return guarded([&] {
+    if (!slot_ok(slot)) throw InputError("no material in that slot");
+    if (resolution < 2 || resolution > 1024) throw InputError("slice resolution out of range [2, 1024]");
+    plot::SliceOptions o;
+    o.phi_d = float(phi_d), o.resolution = resolution, o.exposure = float(exposure), o.gamma = float(gamma), o.log = log != 0;
+    const plot::Table t = plot::slice_data(g_spec[slot], o);
+    std::vector<double> v;
+    for (const auto& r : t.rows)
+      if (r.back() > 0) v.push_back(r.back());
+    double top = 1;
+    if (!v.empty()) {
+      const size_t k = size_t(0.99 * double(v.size() - 1));
+      std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
+      top = v[k];
+    }
+    g_bytes.assign(size_t(resolution) * size_t(resolution) * 4, 255);
+    for (int j = 0; j < resolution; ++j)
+      for (int i = 0; i < resolution; ++i) {
+        const double value = t.rows[size_t(j) * size_t(resolution) + size_t(i)].back();
+        unsigned char* px = &g_bytes[(size_t(resolution - 1 - j) * size_t(resolution) + size_t(i)) * 4];
+        if (std::isnan(value)) {
+          px[0] = px[1] = px[2] = 90;
+          continue;
+        }
+        const plot::Color c = plot::colormap(plot::slice_display(value, o, top));
+        px[0] = plot::to_byte(c.r), px[1] = plot::to_byte(c.g), px[2] = plot::to_byte(c.b);
+      }
+    g_rows = resolution, g_cols = resolution;
+  });
+}
+EMSCRIPTEN_KEEPALIVE const unsigned char* fx_bytes() { return g_bytes.data(); }
+
+// ns per DisneyBrdf::eval call on the slot's material, timed in the module over n calls on the
+// directions bench/bench_brdf.cpp uses (4096 cosine-distributed pairs from Pcg32(1)), so that the
+// figure sits beside the native BM_eval's.
+EMSCRIPTEN_KEEPALIVE double fx_bench_eval(int slot, int n) {
+  if (!slot_ok(slot) || g_spec[slot].measured || n <= 0) return -1;
+  const DisneyBrdf brdf(g_spec[slot].material, g_spec[slot].options);
+  constexpr int kInputs = 4096;
+  std::vector<Vec3> wo, wi;
+  Pcg32 rng(1);
+  for (int i = 0; i < kInputs; ++i) {
+    wo.push_back(square_to_cosine_hemisphere({rng.next_float(), rng.next_float()}));
+    wi.push_back(square_to_cosine_hemisphere({rng.next_float(), rng.next_float()}));
+    rng.next_float(), rng.next_float(), rng.next_float();  // the bench's u and ul, drawn in the same order
+  }
+  volatile float sink = 0;
+  const double t0 = emscripten_get_now();
+  for (int k = 0; k < n; ++k) sink = sink + brdf.eval(wo[size_t(k & (kInputs - 1))], wi[size_t(k & (kInputs - 1))]).g;
+  return (emscripten_get_now() - t0) * 1e6 / n;
+}
+
+EMSCRIPTEN_KEEPALIVE const double* fx_data() { return g_data.data(); }
+EMSCRIPTEN_KEEPALIVE int fx_rows() { return g_rows; }
+EMSCRIPTEN_KEEPALIVE int fx_cols() { return g_cols; }
+
+}  // extern "C"

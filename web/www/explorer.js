@@ -1,0 +1,634 @@
+// facet BRDF explorer (docs/explorer.md). Every number drawn here comes from facet's own C++
+// compiled to WebAssembly (web/explorer_api.cpp): materials are parsed by the library's material
+// parser, the views' numbers are its plot *_data functions, the slice's colours its slice_display
+// and colour map. This file only lays out controls and draws lines.
+'use strict';
+
+const PARAMS = [
+  // key, label, min, max, step
+  ['baseColor_r', 'baseColor r', 0, 1, 0.01], ['baseColor_g', 'baseColor g', 0, 1, 0.01],
+  ['baseColor_b', 'baseColor b', 0, 1, 0.01], ['metallic', 'metallic', 0, 1, 0.01],
+  ['subsurface', 'subsurface', 0, 1, 0.01], ['specular', 'specular', 0, 1, 0.01],
+  ['roughness', 'roughness', 0, 1, 0.01], ['specularTint', 'specularTint', 0, 1, 0.01],
+  ['anisotropic', 'anisotropic', 0, 1, 0.01], ['sheen', 'sheen', 0, 1, 0.01],
+  ['sheenTint', 'sheenTint', 0, 1, 0.01], ['clearcoat', 'clearcoat', 0, 1, 0.01],
+  ['clearcoatGloss', 'clearcoatGloss', 0, 1, 0.01], ['specTrans', 'specTrans', 0, 1, 0.01],
+  ['ior', 'ior', 1, 3, 0.01],
+];
+const COLOURS = ['#6cb6ff', '#ff9e64', '#9ece6a', '#f7768e', '#bb9af7', '#e0af68', '#7dcfff', '#c0caf5'];
+const MAX_MATERIALS = 8;
+
+let M = null;           // the WebAssembly module
+let api = null;         // its wrapped functions
+let defaults = null;    // the library's default material (material_to_json of an empty spec)
+const state = {
+  materials: [],        // {name, model, params} or {name, kind: 'merl' | 'json', ...}
+  selected: 0,
+  view: { thetaI: 45, polarLog: false, exposure: 0, gamma: 2.2, sliceLog: false, white: false, elevation: 25, azimuth: -60 },
+};
+const lastData = {};    // the numbers behind each view, for CSV export
+
+function $(id) { return document.getElementById(id); }
+function setStatus(text) { $('status').textContent = text; }
+function showError(text) { $('error').textContent = text || ''; }
+
+// ---- the module ------------------------------------------------------------------------------
+
+function wrap() {
+  const s = (name, args) => M.cwrap(name, 'string', args);
+  return {
+    version: s('fx_version', []),
+    setInline: s('fx_set_inline', ['number', 'string']),
+    setJson: s('fx_set_json', ['number', 'string', 'string']),
+    setMerl: s('fx_set_merl', ['number', 'string', 'string']),
+    materialJson: s('fx_material_json', ['number']),
+    transmissive: M.cwrap('fx_transmissive', 'number', ['number']),
+    batch: s('fx_batch', ['string', 'string', 'string']),
+    text: s('fx_text', []),
+    polar: s('fx_polar', ['number', 'number', 'number', 'number']),
+    sliceRgba: s('fx_slice_rgba', ['number', 'number', 'number', 'number', 'number', 'number']),
+    albedo: s('fx_albedo', ['number', 'number', 'number', 'number']),
+    terms: s('fx_terms', ['number', 'number']),
+    lobe: s('fx_lobe', ['number', 'number', 'number']),
+  };
+}
+
+// The last result's rows × cols doubles, copied out of the heap.
+function table() {
+  const rows = M._fx_rows(), cols = M._fx_cols(), ptr = M._fx_data() / 8;
+  const flat = M.HEAPF64.slice(ptr, ptr + rows * cols);
+  const out = [];
+  for (let r = 0; r < rows; ++r) out.push(flat.subarray(r * cols, (r + 1) * cols));
+  return out;
+}
+
+function check(err) { if (err) throw new Error(err); }
+
+// The inline text of a Disney material: the CLI's own syntax, parsed by the library.
+function inlineOf(m) {
+  const p = m.params;
+  const parts = [`model=${m.model}`, `baseColor=${p.baseColor_r}/${p.baseColor_g}/${p.baseColor_b}`];
+  for (const [key] of PARAMS) if (!key.startsWith('baseColor')) parts.push(`${key}=${p[key]}`);
+  return parts.join(',');
+}
+
+// Puts material i into module slot i; returns an error message or ''.
+function upload(i) {
+  const m = state.materials[i];
+  if (m.kind === 'merl') return api.setMerl(i, m.path, m.name);
+  if (m.kind === 'json') return api.setJson(i, m.text, m.name);
+  return api.setInline(i, inlineOf(m));
+}
+
+// ---- drawing ---------------------------------------------------------------------------------
+
+function clear(ctx) {
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  ctx.fillStyle = '#111';
+  ctx.fillRect(0, 0, ctx.canvas.width, ctx.canvas.height);
+  ctx.font = '11px system-ui, sans-serif';
+}
+
+// Axes for a line chart over [x0, x1] × [y0, y1] in the box b; returns the mapping.
+function axes(ctx, b, x0, x1, y0, y1, xticks, yticks, log) {
+  const X = x => b.x + (x - x0) / (x1 - x0) * b.w;
+  const Y = y => b.y + b.h - ((log ? Math.log10(Math.max(y, 1e-12)) : y) - y0) / (y1 - y0) * b.h;
+  ctx.strokeStyle = '#444'; ctx.fillStyle = '#999'; ctx.lineWidth = 1;
+  ctx.strokeRect(b.x, b.y, b.w, b.h);
+  for (const t of xticks) { ctx.fillText(String(t), X(t) - 6, b.y + b.h + 13); }
+  for (const t of yticks) {
+    const y = b.y + b.h - (t - y0) / (y1 - y0) * b.h;
+    ctx.fillText(log ? `1e${t}` : String(t), b.x - 30, y + 4);
+    ctx.beginPath(); ctx.moveTo(b.x, y); ctx.lineTo(b.x + 4, y); ctx.stroke();
+  }
+  return { X, Y };
+}
+
+function line(ctx, pts, colour, dash) {
+  ctx.strokeStyle = colour; ctx.lineWidth = 1.6; ctx.setLineDash(dash || []);
+  ctx.beginPath();
+  let pen = false;
+  for (const [x, y] of pts) {
+    if (!isFinite(x) || !isFinite(y)) { pen = false; continue; }
+    if (pen) ctx.lineTo(x, y); else ctx.moveTo(x, y);
+    pen = true;
+  }
+  ctx.stroke(); ctx.setLineDash([]);
+}
+
+function drawPolar() {
+  const ctx = $('polar').getContext('2d');
+  clear(ctx);
+  const W = ctx.canvas.width, H = ctx.canvas.height, v = state.view;
+  const cx = W / 2, cy = H - 24, R = Math.min(W / 2 - 20, H - 40);
+  const curves = [];
+  let vmax = 0, vmin = Infinity;
+  state.materials.forEach((m, i) => {
+    check(api.polar(i, v.thetaI, 0.5, 0));
+    const rows = table();
+    curves.push(rows);
+    for (const r of rows) { vmax = Math.max(vmax, r[13]); if (r[13] > 0) vmin = Math.min(vmin, r[13]); }
+  });
+  lastData.polar = { columns: 'material,theta_deg,value_lum', rows: curves.flatMap((rows, i) => rows.map(r => [i, r[0], r[13]])) };
+  const logTop = Math.log10(Math.max(vmax, 1e-6)), logBottom = logTop - 4;
+  const radius = val => v.polarLog ? Math.max(0, (Math.log10(Math.max(val, 1e-12)) - logBottom) / (logTop - logBottom)) * R
+                                   : val / Math.max(vmax, 1e-12) * R;
+  ctx.strokeStyle = '#333';
+  for (let k = 1; k <= 4; ++k) { ctx.beginPath(); ctx.arc(cx, cy, R * k / 4, Math.PI, 2 * Math.PI); ctx.stroke(); }
+  ctx.beginPath(); ctx.moveTo(cx - R, cy); ctx.lineTo(cx + R, cy); ctx.stroke();
+  // wi and its mirror direction (the plot's θ is wo's angle from the normal, wi on the left).
+  const t = v.thetaI * Math.PI / 180;
+  ctx.strokeStyle = '#aaa'; ctx.setLineDash([4, 3]);
+  ctx.beginPath(); ctx.moveTo(cx, cy); ctx.lineTo(cx - R * Math.sin(t), cy - R * Math.cos(t)); ctx.stroke();
+  ctx.strokeStyle = '#666';
+  ctx.beginPath(); ctx.moveTo(cx, cy); ctx.lineTo(cx + R * Math.sin(t), cy - R * Math.cos(t)); ctx.stroke();
+  ctx.setLineDash([]);
+  curves.forEach((rows, i) => {
+    const pts = rows.map(r => {
+      const th = r[0] * Math.PI / 180, rr = radius(r[13]);
+      return [cx + rr * Math.sin(th), cy - rr * Math.cos(th)];
+    });
+    line(ctx, pts, COLOURS[i]);
+  });
+  ctx.fillStyle = '#999';
+  ctx.fillText(v.polarLog ? `log, 4 decades below ${vmax.toPrecision(3)}` : `max f = ${vmax.toPrecision(3)} 1/sr`, 8, 14);
+  ctx.fillText('wi', cx - (R + 10) * Math.sin(t) - 6, cy - (R + 10) * Math.cos(t));
+}
+
+function drawSlice() {
+  const canvas = $('slice'), ctx = canvas.getContext('2d'), v = state.view, i = state.selected;
+  const n = 90;
+  check(api.sliceRgba(i, 90, n, v.exposure, v.gamma, v.sliceLog ? 1 : 0));
+  const ptr = M._fx_bytes();
+  const img = new ImageData(new Uint8ClampedArray(M.HEAPU8.slice(ptr, ptr + n * n * 4)), n, n);
+  const tmp = document.createElement('canvas');
+  tmp.width = tmp.height = n;
+  tmp.getContext('2d').putImageData(img, 0, 0);
+  clear(ctx);
+  ctx.imageSmoothingEnabled = false;
+  ctx.drawImage(tmp, 20, 0, canvas.width - 20, canvas.height - 20);
+  ctx.fillStyle = '#999';
+  ctx.fillText('θh →', canvas.width - 40, canvas.height - 6);
+  ctx.save(); ctx.translate(12, 40); ctx.rotate(-Math.PI / 2); ctx.fillText('θd →', -20, 0); ctx.restore();
+  lastData.slice = { columns: 'rgba_bytes', rows: [] };
+}
+
+// The selected material's lobe: lobe_data's surface f·wo over the sphere of wo (the upper half
+// for a BRDF), scaled to unit size, drawn back to front with Lambert shading under an orbit
+// camera, as `facet plot lobe` draws it; the horizon circle, the normal and wi.
+function drawLobe() {
+  const ctx = $('lobe').getContext('2d'), v = state.view, i = state.selected;
+  clear(ctx);
+  const res = 24;
+  check(api.lobe(i, v.thetaI, res));
+  const rows = table();
+  const np = 2 * res + 1, nt = rows.length / np;
+  let vmax = 0;
+  for (const r of rows) vmax = Math.max(vmax, r[11]);
+  if (!(vmax > 0)) vmax = 1;
+  const el = v.elevation * Math.PI / 180, az = v.azimuth * Math.PI / 180;
+  const fwd = [Math.cos(el) * Math.cos(az), Math.cos(el) * Math.sin(az), Math.sin(el)];
+  const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+  const norm = a => { const l = Math.hypot(a[0], a[1], a[2]) || 1; return [a[0] / l, a[1] / l, a[2] / l]; };
+  const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  const right = norm(cross([0, 0, 1], fwd)), up = cross(fwd, right);
+  const W = ctx.canvas.width, H = ctx.canvas.height, scale = Math.min(W, H) * 0.4, cx = W / 2, cy = H * 0.62;
+  const proj = p => [cx + scale * dot(p, right), cy - scale * dot(p, up), dot(p, fwd)];
+  const point = r => { const s = r[11] / vmax; return [r[2] * s, r[3] * s, r[4] * s]; };
+  const light = norm([fwd[0] + 0.6 * up[0] - 0.4 * right[0], fwd[1] + 0.6 * up[1] - 0.4 * right[1], fwd[2] + 0.6 * up[2] - 0.4 * right[2]]);
+  const quads = [];
+  for (let a = 0; a + 1 < nt; ++a)
+    for (let b = 0; b + 1 < np; ++b) {
+      const P = [rows[a * np + b], rows[a * np + b + 1], rows[(a + 1) * np + b + 1], rows[(a + 1) * np + b]].map(point);
+      const n = norm(cross([P[2][0] - P[0][0], P[2][1] - P[0][1], P[2][2] - P[0][2]], [P[3][0] - P[1][0], P[3][1] - P[1][1], P[3][2] - P[1][2]]));
+      const q = P.map(proj);
+      quads.push({ q, depth: (q[0][2] + q[1][2] + q[2][2] + q[3][2]) / 4, shade: 0.25 + 0.75 * Math.abs(dot(n, light)) });
+    }
+  quads.sort((x, y) => x.depth - y.depth);
+  // The horizon circle and the normal behind the lobe.
+  ctx.strokeStyle = '#555';
+  ctx.beginPath();
+  for (let k = 0; k <= 96; ++k) { const t = 2 * Math.PI * k / 96, p = proj([Math.cos(t), Math.sin(t), 0]); k ? ctx.lineTo(p[0], p[1]) : ctx.moveTo(p[0], p[1]); }
+  ctx.stroke();
+  const base = COLOURS[i].match(/\w\w/g).map(h => parseInt(h, 16));
+  for (const { q, shade } of quads) {
+    ctx.fillStyle = `rgb(${base.map(c => Math.round(c * shade)).join(',')})`;
+    ctx.beginPath(); ctx.moveTo(q[0][0], q[0][1]);
+    for (let k = 1; k < 4; ++k) ctx.lineTo(q[k][0], q[k][1]);
+    ctx.closePath(); ctx.fill();
+  }
+  const o = proj([0, 0, 0]);
+  const wi = rows[0].subarray(5, 8), pw = proj([wi[0] * 1.2, wi[1] * 1.2, wi[2] * 1.2]), pn = proj([0, 0, 1.15]);
+  ctx.setLineDash([4, 3]); ctx.strokeStyle = '#ddd';
+  ctx.beginPath(); ctx.moveTo(o[0], o[1]); ctx.lineTo(pw[0], pw[1]); ctx.stroke();
+  ctx.setLineDash([]); ctx.strokeStyle = '#888';
+  ctx.beginPath(); ctx.moveTo(o[0], o[1]); ctx.lineTo(pn[0], pn[1]); ctx.stroke();
+  ctx.fillStyle = '#bbb'; ctx.fillText('wi', pw[0] + 4, pw[1]); ctx.fillText('n', pn[0] + 4, pn[1]);
+  ctx.fillText(`max f = ${vmax.toPrecision(3)} 1/sr · elevation ${v.elevation}°, azimuth ${v.azimuth}°`, 8, 14);
+}
+
+// The lobe (a few thousand quads, the slowest view to draw) follows in the next animation frame,
+// so that dragging a slider redraws the other views at once; moves in between coalesce.
+let lobePending = false;
+function scheduleLobe() {
+  if (lobePending) return;
+  lobePending = true;
+  requestAnimationFrame(flushLobe);
+}
+function flushLobe() {
+  if (!lobePending) return;
+  lobePending = false;
+  const t = performance.now();
+  try { drawLobe(); } catch (e) { showError(e.message); }
+  viewMs.lobe = performance.now() - t;
+}
+
+function drawAlbedo() {
+  const ctx = $('albedo').getContext('2d'), v = state.view;
+  clear(ctx);
+  const b = { x: 40, y: 10, w: ctx.canvas.width - 50, h: ctx.canvas.height - 34 };
+  const all = state.materials.map((m, i) => { check(api.albedo(i, 4, 2000, v.white ? 1 : 0)); return table(); });
+  let ymax = 1.1;
+  for (const rows of all) for (const r of rows) ymax = Math.max(ymax, r[7] * 1.05);
+  const { X, Y } = axes(ctx, b, 0, 90, 0, ymax, [0, 30, 60, 90], [0, 0.5, 1].filter(t => t <= ymax));
+  line(ctx, [[X(0), Y(1)], [X(90), Y(1)]], '#888', [5, 4]);
+  all.forEach((rows, i) => {
+    line(ctx, rows.map(r => [X(r[0]), Y(r[7])]), COLOURS[i]);
+    if (api.transmissive(i)) {
+      line(ctx, rows.map(r => [X(r[0]), Y(r[8])]), COLOURS[i], [2, 3]);
+      line(ctx, rows.map(r => [X(r[0]), Y(r[9])]), COLOURS[i], [6, 3]);
+    }
+  });
+  ctx.fillStyle = '#999'; ctx.fillText('θo (°)', b.x + b.w - 36, b.y + b.h - 4); ctx.fillText('E = 1', X(2), Y(1) - 4);
+  lastData.albedo = { columns: 'material,theta_o_deg,albedo,reflectance,transmittance', rows: all.flatMap((rows, i) => rows.map(r => [i, r[0], r[7], r[8], r[9]])) };
+}
+
+function drawTerms() {
+  const ctx = $('terms').getContext('2d');
+  clear(ctx);
+  check(api.terms(state.selected, 45));
+  const rows = table();
+  const W = ctx.canvas.width, H = ctx.canvas.height;
+  // Left: D (GTR2 base, GTR1 clearcoat) on a log scale; right: F, G, Fd, linear.
+  const bl = { x: 40, y: 10, w: W / 2 - 56, h: H - 34 }, br = { x: W / 2 + 30, y: 10, w: W / 2 - 40, h: H - 34 };
+  const L = axes(ctx, bl, 0, 90, -2, 3, [0, 45, 90], [-2, 0, 2], true);
+  line(ctx, rows.map(r => [L.X(r[0]), L.Y(r[1])]), COLOURS[0]);
+  line(ctx, rows.map(r => [L.X(r[0]), L.Y(r[2])]), COLOURS[1]);
+  const Rt = axes(ctx, br, 0, 90, 0, 1.6, [0, 45, 90], [0, 0.5, 1, 1.5]);
+  line(ctx, rows.map(r => [Rt.X(r[0]), Rt.Y(r[3])]), COLOURS[2]);
+  line(ctx, rows.map(r => [Rt.X(r[0]), Rt.Y(r[8])]), COLOURS[3]);
+  line(ctx, rows.map(r => [Rt.X(r[0]), Rt.Y(r[9])]), COLOURS[4]);
+  ctx.fillStyle = COLOURS[0]; ctx.fillText('D GTR2 (θh)', bl.x + 6, bl.y + 14);
+  ctx.fillStyle = COLOURS[1]; ctx.fillText('D GTR1 coat', bl.x + 6, bl.y + 28);
+  ctx.fillStyle = COLOURS[2]; ctx.fillText('F Schlick (θd)', br.x + 6, br.y + 14);
+  ctx.fillStyle = COLOURS[3]; ctx.fillText('G Smith (θ, 45°)', br.x + 6, br.y + 28);
+  ctx.fillStyle = COLOURS[4]; ctx.fillText('Fd factor', br.x + 6, br.y + 42);
+  lastData.terms = { columns: 'angle_deg,D_gtr2,D_gtr1,F_schlick,G_correlated,Fd_factor', rows: rows.map(r => [r[0], r[1], r[2], r[3], r[8], r[9]]) };
+}
+
+const viewMs = {};     // the last redraw's time per view
+function redraw() {
+  const t0 = performance.now();
+  try {
+    for (const [name, draw] of [['polar', drawPolar], ['slice', drawSlice], ['albedo', drawAlbedo], ['terms', drawTerms]]) {
+      const t = performance.now();
+      draw();
+      viewMs[name] = performance.now() - t;
+    }
+    showError('');
+  } catch (e) { showError(e.message); }
+  scheduleLobe();
+  const ms = performance.now() - t0;
+  setStatus(`facet ${api.version()} · redraw ${ms.toFixed(1)} ms`);
+  return ms;
+}
+
+// ---- controls --------------------------------------------------------------------------------
+
+function newMaterial(name) {
+  const p = {};
+  for (const [key] of PARAMS) p[key] = defaults[key];
+  return { name, model: 'principled', params: p };
+}
+
+function renderList() {
+  const list = $('materials');
+  list.innerHTML = '';
+  state.materials.forEach((m, i) => {
+    const d = document.createElement('div');
+    d.className = 'material'; d.tabIndex = 0; d.setAttribute('role', 'option');
+    d.setAttribute('aria-selected', String(i === state.selected));
+    d.innerHTML = `<span class="swatch" style="background:${COLOURS[i]}"></span>`;
+    d.appendChild(document.createTextNode(m.name + (m.kind ? ` (${m.kind})` : '')));
+    const pick = () => { state.selected = i; renderList(); renderParams(); redraw(); saveState(); };
+    d.addEventListener('click', pick);
+    d.addEventListener('keydown', e => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); pick(); } });
+    list.appendChild(d);
+  });
+}
+
+function renderParams() {
+  const box = $('params');
+  box.innerHTML = '';
+  const m = state.materials[state.selected];
+  $('model').disabled = !!m.kind;
+  if (m.kind) { box.textContent = `${m.name}: ${m.kind === 'merl' ? 'measured (MERL)' : 'from JSON'}, no sliders`; return; }
+  $('model').value = m.model;
+  for (const [key, label, min, max, step] of PARAMS) {
+    const row = document.createElement('div');
+    row.className = 'param';
+    const id = `p-${key}`;
+    row.innerHTML = `<label for="${id}">${label}</label><input id="${id}" type="range" min="${min}" max="${max}" step="${step}">` +
+                    `<input type="number" aria-label="${label}" min="${min}" max="${max}" step="${step}">`;
+    const [range, num] = row.querySelectorAll('input');
+    range.value = m.params[key];
+    num.value = Number(m.params[key].toFixed(4));
+    const set = val => {
+      const x = Math.min(max, Math.max(min, Number(val)));
+      if (!isFinite(x)) return;
+      m.params[key] = x; range.value = x; num.value = Number(x.toFixed(4));
+      const err = upload(state.selected);
+      if (err) { showError(err); return; }
+      redraw(); saveState();
+    };
+    range.addEventListener('input', () => set(range.value));
+    num.addEventListener('change', () => set(num.value));
+    box.appendChild(row);
+  }
+}
+
+function uploadAll() {
+  for (let i = 0; i < state.materials.length; ++i) {
+    const err = upload(i);
+    if (err) throw new Error(err);
+  }
+}
+
+// ---- state in the URL ------------------------------------------------------------------------
+
+function encodeState() {
+  const s = { v: state.view, s: state.selected,
+              m: state.materials.filter(m => !m.kind || m.kind === 'json').map(m => m.kind ? { n: m.name, j: m.text } : { n: m.name, i: inlineOf(m) }) };
+  return '#' + encodeURIComponent(JSON.stringify(s));
+}
+
+// The URL follows the state, at most every 200 ms while a slider is dragged (replaceState costs
+// milliseconds, and the browser throttles bursts of it).
+let saveTimer = 0;
+function saveState() {
+  if (saveTimer) return;
+  saveTimer = setTimeout(() => { saveTimer = 0; history.replaceState(null, '', encodeState()); }, 200);
+}
+
+// Parses an inline material back into sliders (the library validates it first).
+function fromInline(name, text) {
+  check(api.setInline(0, text));
+  const j = JSON.parse(api.materialJson(0));
+  const m = newMaterial(name);
+  m.model = j.model || 'principled';
+  for (const [key] of PARAMS) {
+    if (key.startsWith('baseColor_')) m.params[key] = j.baseColor['rgb'.indexOf(key.slice(-1))];
+    else if (key in j) m.params[key] = j[key];
+  }
+  return m;
+}
+
+function loadState(hash) {
+  if (!hash || hash.length < 2 || hash.includes('selftest')) return false;
+  const s = JSON.parse(decodeURIComponent(hash.slice(1)));
+  state.view = Object.assign(state.view, s.v || {});
+  state.materials = (s.m || []).slice(0, MAX_MATERIALS).map(x => x.j ? { name: x.n, kind: 'json', text: x.j } : fromInline(x.n, x.i));
+  if (!state.materials.length) return false;
+  state.selected = Math.min(s.s || 0, state.materials.length - 1);
+  return true;
+}
+
+function syncViewControls() {
+  const v = state.view;
+  $('theta-i').value = v.thetaI; $('polar-log').checked = v.polarLog;
+  $('exposure').value = v.exposure; $('gamma').value = v.gamma; $('slice-log').checked = v.sliceLog;
+  $('albedo-white').checked = v.white;
+  for (const o of document.querySelectorAll('output')) o.textContent = $(o.htmlFor.value || o.getAttribute('for')).value;
+}
+
+// ---- files: MERL tables and facet fit JSON ---------------------------------------------------
+
+function addFile(name, bytes) {
+  if (state.materials.length >= MAX_MATERIALS) throw new Error(`at most ${MAX_MATERIALS} materials`);
+  let m;
+  if (name.toLowerCase().endsWith('.json')) {
+    m = { name, kind: 'json', text: new TextDecoder().decode(bytes) };
+  } else {
+    M.FS.mkdirTree('/dropped');
+    const path = `/dropped/${state.materials.length}-${name.replace(/[^A-Za-z0-9._-]/g, '_')}`;
+    M.FS.writeFile(path, bytes);
+    m = { name, kind: 'merl', path };
+  }
+  state.materials.push(m);
+  const err = upload(state.materials.length - 1);
+  if (err) { state.materials.pop(); throw new Error(err); }
+  state.selected = state.materials.length - 1;
+  renderList(); renderParams(); redraw(); saveState();
+}
+
+// ---- export ----------------------------------------------------------------------------------
+
+function download(name, href) {
+  const a = document.createElement('a');
+  a.href = href; a.download = name; document.body.appendChild(a); a.click(); a.remove();
+}
+
+function exportCsv() {
+  let text = '';
+  for (const [view, d] of Object.entries(lastData)) {
+    if (!d.rows.length) continue;
+    text += `# ${view}\n${d.columns}\n` + d.rows.map(r => Array.from(r).join(',')).join('\n') + '\n';
+  }
+  download('facet-explorer.csv', URL.createObjectURL(new Blob([text], { type: 'text/csv' })));
+}
+
+function exportPng() {
+  for (const id of ['polar', 'slice', 'lobe', 'albedo', 'terms']) download(`facet-${id}.png`, $(id).toDataURL('image/png'));
+}
+
+// ---- self test (run by tests/web/test_explorer.py in headless Chromium) ----------------------
+
+function canvasHash(id) {
+  const c = $(id), d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  let h = 2166136261;
+  for (let i = 0; i < d.length; i += 7) h = Math.imul(h ^ d[i], 16777619) >>> 0;
+  return h;
+}
+
+function nonBlank(id) {
+  const c = $(id), d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  const seen = new Set();
+  for (let i = 0; i < d.length; i += 4 * 13) seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+  return seen.size;
+}
+
+const SELFTEST_CSV = [
+  'baseColor_r,baseColor_g,baseColor_b,metallic,roughness,anisotropic,clearcoat,sheen,subsurface,wo_x,wo_y,wo_z,wi_x,wi_y,wi_z',
+  '0.8,0.2,0.1,0,0.3,0,0,0,0,0,0.6,0.8,0,-0.6,0.8',
+  '0.9,0.6,0.2,1,0.5,0.7,0,0,0,0.3,0.2,0.932738,-0.5,0.1,0.860233',
+  '0.5,0.5,0.5,0,0.8,0,1,0.5,0.3,0.8,0,0.6,0.1,0.1,0.989949',
+  '0.2,0.7,0.3,0.3,0.05,0,0.5,0,0,0.05,0.1,0.993730,-0.05,-0.1,0.993730',
+].join('\n') + '\n';
+
+async function selftest() {
+  const out = { ok: true, errors: [] };
+  const fail = msg => { out.ok = false; out.errors.push(msg); };
+  out.version = api.version();
+  for (const model of ['principled', 'disney2012']) {
+    const err = api.batch('eval', model, SELFTEST_CSV);
+    if (err) fail(err);
+    out[`eval_${model}`] = api.text();
+  }
+  out.eval_input = SELFTEST_CSV;
+  flushLobe();
+  out.nonblank = Object.fromEntries(['polar', 'slice', 'lobe', 'albedo', 'terms'].map(id => [id, nonBlank(id)]));
+  // Moving the roughness slider changes every view of the selected material.
+  const before = Object.fromEntries(['polar', 'slice', 'lobe', 'albedo'].map(id => [id, canvasHash(id)]));
+  const range = $('p-roughness');
+  const times = [];
+  for (let k = 0; k < 12; ++k) {
+    range.value = String(0.2 + 0.05 * k);
+    const t0 = performance.now();
+    range.dispatchEvent(new Event('input'));
+    times.push(performance.now() - t0);
+  }
+  flushLobe();
+  times.sort((a, b) => a - b);
+  out.redraw_ms_median = times[times.length >> 1];
+  out.view_ms = Object.assign({}, viewMs);
+  // The module's eval cost per call, as bench/bench_brdf.cpp's BM_eval measures it natively.
+  out.eval_ns = {};
+  const all = 'metallic=0.3,subsurface=0.5,roughness=0.35,specularTint=0.4,anisotropic=0.6,sheen=0.8,clearcoat=1,clearcoatGloss=0.6';
+  for (const model of ['disney2012', 'principled'])
+    for (const [label, text] of [['defaults', ''], ['all lobes', all]]) {
+      check(api.setInline(7, `model=${model}` + (text ? ',' + text : '')));
+      M._fx_bench_eval(7, 200000);  // warm up
+      out.eval_ns[`${model} ${label}`] = M._fx_bench_eval(7, 2000000);
+    }
+  out.changed = Object.fromEntries(Object.keys(before).map(id => [id, canvasHash(id) !== before[id]]));
+  for (const [id, c] of Object.entries(out.changed)) if (!c) fail(`${id} did not change with roughness`);
+  // The arrow keys rotate the lobe.
+  const lobeBefore = canvasHash('lobe');
+  $('lobe').dispatchEvent(new KeyboardEvent('keydown', { key: 'ArrowLeft' }));
+  flushLobe();
+  out.changed.lobe_rotated = canvasHash('lobe') !== lobeBefore;
+  if (!out.changed.lobe_rotated) fail('the lobe did not rotate');
+  // The URL round-trips the state: encode, reload from it, encode again.
+  state.materials.push(fromInline('second', 'metallic=1,roughness=0.4,baseColor=0.9/0.6/0.2,model=disney2012'));
+  uploadAll();
+  state.view.thetaI = 30;
+  const hash = encodeState();
+  const saved = JSON.stringify(state.materials.map(inlineOf));
+  state.materials = [];
+  loadState(hash);
+  uploadAll();
+  out.url_roundtrip = JSON.stringify(state.materials.map(inlineOf)) === saved && encodeState() === hash && state.view.thetaI === 30;
+  if (!out.url_roundtrip) fail('URL state did not round-trip');
+  // A MERL file, as a drop would add it (the test serves one made by `facet brdf tabulate`).
+  try {
+    const resp = await fetch('selftest.binary');
+    if (resp.ok) {
+      const polarBefore = canvasHash('polar');
+      addFile('selftest.binary', new Uint8Array(await resp.arrayBuffer()));
+      flushLobe();
+      out.merl_added = state.materials[state.materials.length - 1].kind === 'merl' && canvasHash('polar') !== polarBefore;
+      if (!out.merl_added) fail('the MERL file did not appear in the polar view');
+    }
+  } catch (e) { fail(`MERL: ${e.message}`); }
+  $('error').textContent && fail(`page error: ${$('error').textContent}`);
+  const pre = document.createElement('pre');
+  pre.id = 'selftest';
+  pre.textContent = JSON.stringify(out);
+  document.body.appendChild(pre);
+}
+
+// ---- start -----------------------------------------------------------------------------------
+
+async function main() {
+  M = await createFacet();
+  api = wrap();
+  check(api.setInline(0, 'name=default'));
+  const j = JSON.parse(api.materialJson(0));
+  defaults = { baseColor_r: j.baseColor[0], baseColor_g: j.baseColor[1], baseColor_b: j.baseColor[2] };
+  // An opaque material's JSON leaves the transmission keys out; a glass one has the default ior.
+  check(api.setInline(0, 'specTrans=1'));
+  const glass = JSON.parse(api.materialJson(0));
+  for (const [key] of PARAMS) if (!key.startsWith('baseColor')) defaults[key] = key in j ? j[key] : key === 'specTrans' ? 0 : glass[key];
+  let restored = false;
+  try { restored = loadState(location.hash); } catch (e) { showError(`link: ${e.message}`); }
+  if (!restored) state.materials = [newMaterial('material 1')];
+  uploadAll();
+  syncViewControls();
+  renderList(); renderParams(); redraw();
+
+  const bindView = (id, key, parse) => $(id).addEventListener('input', () => {
+    state.view[key] = parse($(id));
+    syncViewControls(); redraw(); saveState();
+  });
+  bindView('theta-i', 'thetaI', e => Number(e.value));
+  bindView('polar-log', 'polarLog', e => e.checked);
+  bindView('exposure', 'exposure', e => Number(e.value));
+  bindView('gamma', 'gamma', e => Number(e.value));
+  bindView('slice-log', 'sliceLog', e => e.checked);
+  bindView('albedo-white', 'white', e => e.checked);
+  $('model').addEventListener('change', () => {
+    const m = state.materials[state.selected];
+    m.model = $('model').value;
+    const err = upload(state.selected);
+    showError(err); redraw(); saveState();
+  });
+  $('add').addEventListener('click', () => {
+    if (state.materials.length >= MAX_MATERIALS) return showError(`at most ${MAX_MATERIALS} materials`);
+    state.materials.push(newMaterial(`material ${state.materials.length + 1}`));
+    state.selected = state.materials.length - 1; uploadAll(); renderList(); renderParams(); redraw(); saveState();
+  });
+  $('duplicate').addEventListener('click', () => {
+    if (state.materials.length >= MAX_MATERIALS) return showError(`at most ${MAX_MATERIALS} materials`);
+    const c = JSON.parse(JSON.stringify(state.materials[state.selected]));
+    c.name += ' copy';
+    state.materials.push(c);
+    state.selected = state.materials.length - 1; uploadAll(); renderList(); renderParams(); redraw(); saveState();
+  });
+  $('remove').addEventListener('click', () => {
+    if (state.materials.length <= 1) return;
+    state.materials.splice(state.selected, 1);
+    state.selected = Math.max(0, state.selected - 1); uploadAll(); renderList(); renderParams(); redraw(); saveState();
+  });
+  // The lobe rotates by dragging, or by the arrow keys when focused.
+  const rotate = (de, da) => {
+    state.view.elevation = Math.max(-10, Math.min(89, state.view.elevation + de));
+    state.view.azimuth = ((state.view.azimuth + da + 540) % 360) - 180;
+    scheduleLobe(); saveState();
+  };
+  let drag = null;
+  $('lobe').addEventListener('pointerdown', e => { drag = [e.clientX, e.clientY]; $('lobe').setPointerCapture(e.pointerId); });
+  $('lobe').addEventListener('pointermove', e => {
+    if (!drag) return;
+    rotate(Math.round((e.clientY - drag[1]) * 0.5), Math.round(-(e.clientX - drag[0]) * 0.5));
+    drag = [e.clientX, e.clientY];
+  });
+  $('lobe').addEventListener('pointerup', () => { drag = null; });
+  $('lobe').addEventListener('keydown', e => {
+    const step = { ArrowUp: [5, 0], ArrowDown: [-5, 0], ArrowLeft: [0, 5], ArrowRight: [0, -5] }[e.key];
+    if (step) { e.preventDefault(); rotate(step[0], step[1]); }
+  });
+  $('export-csv').addEventListener('click', exportCsv);
+  $('export-png').addEventListener('click', exportPng);
+  $('copy-link').addEventListener('click', () => navigator.clipboard && navigator.clipboard.writeText(location.href));
+  document.addEventListener('dragover', e => { e.preventDefault(); document.body.classList.add('dragging'); });
+  document.addEventListener('dragleave', () => document.body.classList.remove('dragging'));
+  document.addEventListener('drop', async e => {
+    e.preventDefault(); document.body.classList.remove('dragging');
+    for (const f of e.dataTransfer.files) {
+      try { addFile(f.name, new Uint8Array(await f.arrayBuffer())); } catch (err) { showError(`${f.name}: ${err.message}`); }
+    }
+  });
+  if (new URLSearchParams(location.search).has('selftest')) await selftest();
+}
+
+main().catch(e => { showError(e.message); setStatus('facet failed to load'); console.error(e); });
