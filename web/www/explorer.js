@@ -120,7 +120,9 @@ function drawPolar() {
   const ctx = $('polar').getContext('2d');
   clear(ctx);
   const W = ctx.canvas.width, H = ctx.canvas.height, v = state.view;
-  const cx = W / 2, cy = H - 24, R = Math.min(W / 2 - 20, H - 40);
+  // The upper half of the plane of incidence, or the whole circle when a material transmits.
+  const full = state.materials.some((m, i) => api.transmissive(i));
+  const cx = W / 2, cy = full ? H / 2 : H - 24, R = full ? H / 2 - 16 : Math.min(W / 2 - 20, H - 40);
   const curves = [];
   let vmax = 0, vmin = Infinity;
   state.materials.forEach((m, i) => {
@@ -134,7 +136,7 @@ function drawPolar() {
   const radius = val => v.polarLog ? Math.max(0, (Math.log10(Math.max(val, 1e-12)) - logBottom) / (logTop - logBottom)) * R
                                    : val / Math.max(vmax, 1e-12) * R;
   ctx.strokeStyle = '#333';
-  for (let k = 1; k <= 4; ++k) { ctx.beginPath(); ctx.arc(cx, cy, R * k / 4, Math.PI, 2 * Math.PI); ctx.stroke(); }
+  for (let k = 1; k <= 4; ++k) { ctx.beginPath(); ctx.arc(cx, cy, R * k / 4, full ? 0 : Math.PI, 2 * Math.PI); ctx.stroke(); }
   ctx.beginPath(); ctx.moveTo(cx - R, cy); ctx.lineTo(cx + R, cy); ctx.stroke();
   // wi and its mirror direction (the plot's θ is wo's angle from the normal, wi on the left).
   const t = v.thetaI * Math.PI / 180;
