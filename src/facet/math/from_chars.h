@@ -18,8 +18,8 @@ inline std::from_chars_result from_chars_double(const char* first, const char* l
 #if defined(__cpp_lib_to_chars) || defined(__GLIBCXX__)
   return std::from_chars(first, last, value);
 #else
-  // strtod accepts what from_chars does not: leading whitespace, a '+', hexadecimal without
-  // "0x" … only the first two matter for facet's inputs; both are refused here.
+  // strtod accepts more than from_chars: leading whitespace and a '+' (refused here, as
+  // from_chars refuses them) and hexadecimal with "0x" (left accepted: a number either way).
   if (first == last || *first == '+' || *first == ' ' || *first == '\t' || *first == '\n' || *first == '\r')
     return {first, std::errc::invalid_argument};
   const std::string copy(first, last);
