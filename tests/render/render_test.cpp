@@ -255,6 +255,37 @@ TEST(Render, TransmissiveMaterialWithDisney2012IsAnError) {
   EXPECT_THROW(render(s, st), InputError);
 }
 
+// The camera inside clear glass (a sphere of radius 2 around it) in a uniform environment of
+// radiance 1 sees η² (the n²-law of radiance: in equilibrium a medium of index n holds n² L),
+// whatever the roughness — the first hit is the surface from inside, so this holds the inside
+// view (flipped interface, f = η_o² S) and the flux bookkeeping of paths that start in glass.
+// Both samplers: the compensated model and the microfacet random walk. (Seen to fail with the
+// inside view given the outside interface, TransmissiveBsdf's in_ unflipped: it reads 1/η².)
+TEST(Render, CameraInsideGlassSeesEtaSquared) {
+  for (float ior : {1.1f, 1.5f})
+    for (float r : {0.0f, 0.5f, 1.0f})
+      for (bool walk : {false, true}) {
+        Scene s;
+        s.environment.kind = Environment::Kind::uniform;
+        s.environment.color = Rgb(1.0f);
+        s.camera.position = {0, 0, 0.3f}, s.camera.look_at = {0, 0, -1}, s.camera.up = {0, 1, 0};
+        s.camera.fov_deg = 60;
+        DisneyMaterial m;
+        m.base_color = Rgb(1.0f), m.spec_trans = 1, m.roughness = r, m.ior = ior;
+        s.spheres.push_back({{0, 0, 0}, 2.0f, s.add_material("glass", m)});
+        s.finalize("inside");
+        RenderSettings st;
+        st.width = st.height = 24, st.spp = 64, st.seed = 3, st.max_depth = 256;
+        if (walk) st.glass_walk = true, st.strategy = LightStrategy::brdf;
+        const Image img = render(s, st);
+        double sum = 0, sum2 = 0;
+        for (const Rgb& p : img.pixels) sum += p.g, sum2 += double(p.g) * p.g;
+        const double n = double(img.pixels.size()), mean = sum / n, se = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+        std::printf("inside glass, ior %.1f, r %.1f, %s: %.4f ± %.4f (η² %.4f)\n", ior, r, walk ? "walk" : "model", mean, se, ior * ior);
+        EXPECT_NEAR(mean / (ior * ior), 1.0, 0.01 + 4 * se / (ior * ior)) << "ior " << ior << " r " << r << " walk " << walk;
+      }
+}
+
 TEST(Render, WhiteFurnaceDisney2012LosesEnergyOnRoughMetal) {
   const Scene s = furnace_scene(Model::disney2012);
   RenderSettings st;
