@@ -10,7 +10,6 @@
 // (fx_data / fx_rows / fx_cols).
 #include <emscripten/emscripten.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -46,6 +45,19 @@ int g_rows = 0, g_cols = 0;
 
 bool slot_ok(int s) { return s >= 0 && s < kSlots && g_set[s]; }
 
+// The material in a slot, for the views; an InputError when the slot holds none.
+const MaterialSpec& spec_at(int slot) {
+  if (!slot_ok(slot)) throw InputError("no material in that slot");
+  return g_spec[slot];
+}
+
+// Stores a material in a slot (the page's add, drop and every slider move).
+void put(int slot, MaterialSpec spec) {
+  if (slot < 0 || slot >= kSlots) throw InputError("material slot out of range");
+  g_spec[slot] = std::move(spec);
+  g_set[slot] = true;
+}
+
 // Flattens a Table's numeric rows (the material label column, when there is one, is left out).
 void keep(const plot::Table& t) {
   g_rows = int(t.rows.size());
@@ -75,36 +87,30 @@ EMSCRIPTEN_KEEPALIVE const char* fx_version() { return FACET_VERSION; }
 // A material from the CLI's inline syntax ("roughness=0.3,metallic=1,model=disney2012").
 EMSCRIPTEN_KEEPALIVE const char* fx_set_inline(int slot, const char* text) {
   return guarded([&] {
-    if (slot < 0 || slot >= kSlots) throw InputError("material slot out of range");
-    g_spec[slot] = parse_material_inline(text);
-    g_set[slot] = true;
+    put(slot, parse_material_inline(text));
   });
 }
 
 // A material from a JSON object (a material file, or the output of `facet fit`).
 EMSCRIPTEN_KEEPALIVE const char* fx_set_json(int slot, const char* text, const char* source) {
   return guarded([&] {
-    if (slot < 0 || slot >= kSlots) throw InputError("material slot out of range");
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(text);
     } catch (const nlohmann::json::exception& e) {
       throw InputError(std::string(source) + ": not JSON (" + e.what() + ")");
     }
-    g_spec[slot] = parse_material_json(j, source);
-    g_set[slot] = true;
+    put(slot, parse_material_json(j, source));
   });
 }
 
 // A measured MERL BRDF from a file the page wrote into the module's file system.
 EMSCRIPTEN_KEEPALIVE const char* fx_set_merl(int slot, const char* path, const char* name) {
   return guarded([&] {
-    if (slot < 0 || slot >= kSlots) throw InputError("material slot out of range");
     MaterialSpec m;
     m.name = name;
     m.measured = std::make_shared<const MerlBrdf>(MerlBrdf::load(path));
-    g_spec[slot] = m;
-    g_set[slot] = true;
+    put(slot, std::move(m));
   });
 }
 
@@ -118,17 +124,6 @@ EMSCRIPTEN_KEEPALIVE int fx_transmissive(int slot) {
   return slot_ok(slot) && !g_spec[slot].measured && is_transmissive(g_spec[slot].material) ? 1 : 0;
 }
 
-// f(wo, wi) of one pair into fx_data (3 values).
-EMSCRIPTEN_KEEPALIVE const char* fx_eval(int slot, double wox, double woy, double woz, double wix, double wiy, double wiz) {
-  return guarded([&] {
-    if (!slot_ok(slot)) throw InputError("no material in that slot");
-    const AnyBrdf b = brdf_of(g_spec[slot]);
-    const Rgb f = b.eval(Vec3{float(wox), float(woy), float(woz)}, Vec3{float(wix), float(wiy), float(wiz)});
-    g_data = {f.r, f.g, f.b};
-    g_rows = 1, g_cols = 3;
-  });
-}
-
 // `facet brdf <query>` on a CSV text, the same contract and code as the CLI; the output CSV is
 // returned by fx_text().
 EMSCRIPTEN_KEEPALIVE const char* fx_batch(const char* query, const char* model, const char* csv) {
@@ -137,7 +132,9 @@ EMSCRIPTEN_KEEPALIVE const char* fx_batch(const char* query, const char* model, 
     const BrdfQuery bq = q == "eval" ? BrdfQuery::eval : q == "pdf" ? BrdfQuery::pdf : q == "sample" ? BrdfQuery::sample : BrdfQuery::albedo;
     if (q != "eval" && q != "pdf" && q != "sample" && q != "albedo") throw InputError("unknown query '" + q + "'");
     BrdfOptions o;
-    o.model = std::string(model) == "disney2012" ? Model::disney2012 : Model::principled;
+    const auto m = parse_model(model);
+    if (!m) throw InputError("unknown model '" + std::string(model) + "'");
+    o.model = *m;
     std::istringstream in(csv);
     std::ostringstream out;
     run_brdf_batch(bq, o, in, "<page>", out);
@@ -149,46 +146,33 @@ EMSCRIPTEN_KEEPALIVE const char* fx_text() { return g_text.c_str(); }
 // The views' numbers (plot/views.h), one material each: the page overlays them.
 EMSCRIPTEN_KEEPALIVE const char* fx_polar(int slot, double theta_i, double step, int times_cos) {
   return guarded([&] {
-    if (!slot_ok(slot)) throw InputError("no material in that slot");
     plot::PolarOptions o;
     o.theta_i = float(theta_i), o.step = float(step), o.times_cos = times_cos != 0;
-    keep(plot::polar_data({g_spec[slot]}, o));
-  });
-}
-
-EMSCRIPTEN_KEEPALIVE const char* fx_slice(int slot, double phi_d, int resolution) {
-  return guarded([&] {
-    if (!slot_ok(slot)) throw InputError("no material in that slot");
-    plot::SliceOptions o;
-    o.phi_d = float(phi_d), o.resolution = resolution;
-    keep(plot::slice_data(g_spec[slot], o));
+    keep(plot::polar_data({spec_at(slot)}, o));
   });
 }
 
 EMSCRIPTEN_KEEPALIVE const char* fx_albedo(int slot, double step, int samples, int white) {
   return guarded([&] {
-    if (!slot_ok(slot)) throw InputError("no material in that slot");
     plot::AlbedoOptions o;
     o.step = float(step), o.samples = samples, o.white = white != 0;
-    keep(plot::albedo_data({g_spec[slot]}, o));
+    keep(plot::albedo_data({spec_at(slot)}, o));
   });
 }
 
 EMSCRIPTEN_KEEPALIVE const char* fx_lobe(int slot, double theta_i, int resolution) {
   return guarded([&] {
-    if (!slot_ok(slot)) throw InputError("no material in that slot");
     plot::LobeOptions o;
     o.theta_i = float(theta_i), o.resolution = resolution;
-    keep(plot::lobe_data(g_spec[slot], o));
+    keep(plot::lobe_data(spec_at(slot), o));
   });
 }
 
 // The seed's terms (eqs. 3–9) for the slot's roughness, specular F0 and clearcoat gloss.
 EMSCRIPTEN_KEEPALIVE const char* fx_terms(int slot, double theta_v) {
   return guarded([&] {
-    if (!slot_ok(slot)) throw InputError("no material in that slot");
     plot::TermsOptions o;
-    const DisneyMaterial& m = g_spec[slot].material;
+    const DisneyMaterial& m = spec_at(slot).material;
     o.roughness = m.roughness, o.clearcoat_gloss = m.clearcoat_gloss, o.theta_v = float(theta_v);
     o.f0 = f0_from_specular(m.specular);
     keep(plot::terms_data(o));
@@ -200,20 +184,14 @@ EMSCRIPTEN_KEEPALIVE const char* fx_terms(int slot, double theta_v) {
 // percentile) through the same cubehelix map; cells outside the hemisphere are grey.
 EMSCRIPTEN_KEEPALIVE const char* fx_slice_rgba(int slot, double phi_d, int resolution, double exposure, double gamma, int log) {
   return guarded([&] {
-    if (!slot_ok(slot)) throw InputError("no material in that slot");
     if (resolution < 2 || resolution > 1024) throw InputError("slice resolution out of range [2, 1024]");
     plot::SliceOptions o;
     o.phi_d = float(phi_d), o.resolution = resolution, o.exposure = float(exposure), o.gamma = float(gamma), o.log = log != 0;
-    const plot::Table t = plot::slice_data(g_spec[slot], o);
-    std::vector<double> v;
-    for (const auto& r : t.rows)
-      if (r.back() > 0) v.push_back(r.back());
-    double top = 1;
-    if (!v.empty()) {
-      const size_t k = size_t(0.99 * double(v.size() - 1));
-      std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
-      top = v[k];
-    }
+    const plot::Table t = plot::slice_data(spec_at(slot), o);
+    std::vector<double> values;
+    values.reserve(t.rows.size());
+    for (const auto& r : t.rows) values.push_back(r.back());
+    const double top = plot::slice_log_top(std::move(values));
     g_bytes.assign(size_t(resolution) * size_t(resolution) * 4, 255);
     for (int j = 0; j < resolution; ++j)
       for (int i = 0; i < resolution; ++i) {

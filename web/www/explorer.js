@@ -172,7 +172,6 @@ function drawSlice() {
   ctx.fillStyle = '#999';
   ctx.fillText('θh →', canvas.width - 40, canvas.height - 6);
   ctx.save(); ctx.translate(12, 40); ctx.rotate(-Math.PI / 2); ctx.fillText('θd →', -20, 0); ctx.restore();
-  lastData.slice = { columns: 'rgba_bytes', rows: [] };
 }
 
 // The selected material's lobe: lobe_data's surface f·wo over the sphere of wo (the upper half

@@ -76,6 +76,14 @@ double slice_display(double v, const SliceOptions& o, double log_top) {
   return std::clamp(std::log10(v / log_top) / kLogDecades + 1.0, 0.0, 1.0);
 }
 
+double slice_log_top(std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !(std::isfinite(v) && v > 0); }), values.end());
+  if (values.empty()) return 1;
+  const size_t at = std::min(values.size() - 1, static_cast<size_t>(0.99 * double(values.size())));
+  std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(at), values.end());
+  return values[at];
+}
+
 Table albedo_data(const std::vector<MaterialSpec>& materials, const AlbedoOptions& o) {
   Table t;
   t.columns = {"material", "theta_o_deg", "albedo_r", "albedo_g", "albedo_b", "se_r", "se_g", "se_b", "value",

@@ -18,7 +18,7 @@ void plot_slice(const std::vector<MaterialSpec>& materials, const SliceOptions& 
   for (const MaterialSpec& m : materials) {
     tables.push_back(slice_data(m, o));
     for (const auto& row : tables.back().rows)
-      if (std::isfinite(row[12]) && row[12] > 0) values.push_back(row[12]);
+      values.push_back(row[12]);
     all.columns = {"material"};
     for (const auto& col : tables.back().columns) all.columns.push_back(col);
     for (const auto& row : tables.back().rows) {
@@ -28,12 +28,7 @@ void plot_slice(const std::vector<MaterialSpec>& materials, const SliceOptions& 
   }
   // The log scale's top: the 99th percentile, not the largest value — the grazing row reaches
   // 10⁴ and would push everything else below the scale's four decades. Above it: saturated.
-  double vmax = 1;
-  if (!values.empty()) {
-    const size_t at = std::min(values.size() - 1, static_cast<size_t>(0.99 * double(values.size())));
-    std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(at), values.end());
-    vmax = values[at];
-  }
+  const double vmax = slice_log_top(std::move(values));
   const double vmin = vmax * std::pow(10.0, -kLogDecades);
   const double vsat = 1.0 / std::pow(2.0, double(o.exposure));  // the top of the linear scale
   auto normalised = [&](double v) { return slice_display(v, o, vmax); };
