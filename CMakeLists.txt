@@ -107,17 +107,23 @@ add_library(facet
   src/facet/plot/albedo.cpp
   src/facet/plot/terms.cpp
   src/facet/plot/sphere.cpp
+  src/facet/plot/sphere_trace.cpp
   src/facet/image/decode.cpp
   src/facet/image/image.cpp
+  src/facet/image/tone.cpp
   src/facet/image/stb_image_write.cpp
   src/facet/image/texture.cpp
+  src/facet/image/hdr.cpp
+  src/facet/image/read_image.cpp
   src/facet/scene/scene.cpp
+  src/facet/scene/environment.cpp
   src/facet/scene/load_json.cpp
   src/facet/scene/load_gltf.cpp
   src/facet/scene/load_obj.cpp
   src/facet/scene/load_scene.cpp
   src/facet/render/accel.cpp
   src/facet/render/lights.cpp
+  src/facet/render/environment_sampler.cpp
   src/facet/render/job.cpp
   src/facet/render/compare.cpp
   src/facet/render/integrator.cpp

@@ -3,7 +3,7 @@
 
     /usr/bin/python3 bench/compare_glass.py [--facet build/release/facet] [--blender blender]
         [--env ../shared/data/env/museum.exr | --env uniform] [--size 192] [--spp 256] [--cycles-spp 256]
-        [--out build/compare_glass] [--walk] [--no-cycles]
+        [--out build/compare_glass] [--walk] [--no-cycles] [--absorbing]
 
 The scene (bench/glass_cycles.py says it for Cycles): 3 x 3 clear glass spheres, rows ior 1.1,
 1.5, 2.4, columns roughness 0, 0.3, 0.6, under the environment map, camera at (0, 0, 6), 40
@@ -14,6 +14,12 @@ facet with `--glass-walk` (the microfacet random walk of Heitz et al. 2016 sampl
 BRDF sampling only, the reference for rough glass) and both renderers' ratios to it. Prints a
 Markdown table; writes the images under --out. Needs Debian's blender (not with --no-cycles) and
 python3-numpy.
+
+With --absorbing the rows are coloured glass of ior 1.5 absorbing by Beer-Lambert inside (facet's
+`attenuationColor` c after `attenuationDistance` d, sigma = -ln(c)/d; Cycles' Volume Absorption,
+whose coefficient is (1 - colour) x density: density max(sigma), colour 1 - sigma/density):
+amber c = (0.9, 0.5, 0.2) at d = 0.8 (the sphere's diameter) and at d = 0.2, and blue-green
+c = (0.3, 0.7, 0.9) at d = 0.8.
 """
 import argparse
 import json
@@ -33,6 +39,7 @@ ROOT = os.path.dirname(HERE)
 SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data")
 IORS = (1.1, 1.5, 2.4)
 ROUGHNESS = (0.0, 0.3, 0.6)
+ABSORBING = (((0.9, 0.5, 0.2), 0.8), ((0.9, 0.5, 0.2), 0.2), ((0.3, 0.7, 0.9), 0.8))  # (c, d) per row, ior 1.5
 
 
 def sphere_masks(size, fov_deg, cam_z, centres, radius):
@@ -67,6 +74,7 @@ def main():
     ap.add_argument("--walk", action="store_true", help="also render the random-walk reference (facet --glass-walk)")
     ap.add_argument("--walk-spp", type=int, default=0, help="its samples per pixel (default: 4 x --spp)")
     ap.add_argument("--no-cycles", action="store_true", help="facet and the walk only")
+    ap.add_argument("--absorbing", action="store_true", help="rows of absorbing coloured glass (ior 1.5) instead")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     env = args.env if args.env == "uniform" else os.path.abspath(args.env)
@@ -77,6 +85,9 @@ def main():
             name = "glass_%d_%d" % (row, col)
             materials[name] = {"baseColor": [1, 1, 1], "model": "lambert"} if args.lambert else \
                 {"baseColor": [1, 1, 1], "specTrans": 1, "roughness": r, "ior": ior}
+            if args.absorbing:
+                c, d = ABSORBING[row]
+                materials[name].update({"ior": 1.5, "attenuationColor": list(c), "attenuationDistance": d})
             c = [col - 1.0, 1.0 - row, 0.0]
             centres.append(c)
             shapes.append({"type": "sphere", "center": c, "radius": 0.4, "material": name})
@@ -105,6 +116,8 @@ def main():
                "--", "--env", env, "--size", str(args.size), "--spp", str(args.cycles_spp), "--threads", str(args.threads), "--out", cy]
         if args.lambert:
             cmd.append("--lambert")
+        if args.absorbing:
+            cmd.append("--absorbing")
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
             sys.exit("compare_glass: Blender failed:\n%s" % (r.stdout + r.stderr)[-3000:])
@@ -121,7 +134,8 @@ def main():
     print("|" + "---|" * len(cols))
     for k, m in enumerate(masks):
         a, b = facet[0][m].mean(), facet[1][m].mean()
-        row = ["%g" % IORS[k // 3], "%g" % ROUGHNESS[k % 3], "%.4f" % a]
+        label = "%g" % IORS[k // 3] if not args.absorbing else "1.5, c %s d %g" % ("/".join("%g" % x for x in ABSORBING[k // 3][0]), ABSORBING[k // 3][1])
+        row = [label, "%g" % ROUGHNESS[k % 3], "%.4f" % a]
         if cycles is not None:
             c = cycles[m].mean()
             row += ["%.4f" % c, "%+.1f %%" % (100 * (a / c - 1))]

@@ -30,10 +30,12 @@ ap.add_argument("--size", type=int, default=192)
 ap.add_argument("--seed", type=int, default=1)
 ap.add_argument("--out", required=True)
 ap.add_argument("--lambert", action="store_true", help="white Lambertian spheres instead (checks the lighting)")
+ap.add_argument("--absorbing", action="store_true", help="rows of absorbing coloured glass (compare_glass.py --absorbing)")
 args = ap.parse_args(argv)
 
 IORS = (1.1, 1.5, 2.4)
 ROUGHNESS = (0.0, 0.3, 0.6)
+ABSORBING = (((0.9, 0.5, 0.2), 0.8), ((0.9, 0.5, 0.2), 0.2), ((0.3, 0.7, 0.9), 0.8))  # as compare_glass.py's
 
 for obj in list(bpy.data.objects):
     bpy.data.objects.remove(obj, do_unlink=True)
@@ -66,6 +68,18 @@ for row, ior in enumerate(IORS):
         bsdf.inputs["Roughness"].default_value = r
         bsdf.inputs["Transmission"].default_value = 1.0
         bsdf.inputs["IOR"].default_value = ior
+        if args.absorbing:
+            # Beer-Lambert inside: Cycles' absorption coefficient is (1 - colour) x density.
+            c, d = ABSORBING[row]
+            sigma = [-math.log(x) / d for x in c]
+            density = max(sigma)
+            bsdf.inputs["IOR"].default_value = 1.5
+            nodes = mat.node_tree.nodes
+            absorb = nodes.new("ShaderNodeVolumeAbsorption")
+            absorb.inputs["Color"].default_value = tuple(1.0 - s / density for s in sigma) + (1.0,)
+            absorb.inputs["Density"].default_value = density
+            mat.node_tree.links.new(absorb.outputs["Volume"], nodes["Material Output"].inputs["Volume"])
+            mat.cycles.homogeneous_volume = True
         obj.data.materials.append(mat)
 
 cam_data = bpy.data.cameras.new("camera")

@@ -55,14 +55,21 @@ add_executable(facet_explorer
   ${FACET_ROOT}/src/facet/scene/material_spec.cpp
   ${FACET_ROOT}/src/facet/plot/table.cpp
   ${FACET_ROOT}/src/facet/plot/data.cpp
+  ${FACET_ROOT}/src/facet/plot/sphere_trace.cpp
+  ${FACET_ROOT}/src/facet/render/environment_sampler.cpp
+  ${FACET_ROOT}/src/facet/scene/environment.cpp
+  ${FACET_ROOT}/src/facet/image/texture.cpp
+  ${FACET_ROOT}/src/facet/image/hdr.cpp
+  ${FACET_ROOT}/src/facet/image/tone.cpp
 )
 target_include_directories(facet_explorer PRIVATE ${FACET_ROOT}/src ${header_dir})
 target_compile_definitions(facet_explorer PRIVATE FMT_HEADER_ONLY FACET_VERSION="${FACET_VERSION}")
 target_compile_options(facet_explorer PRIVATE -Wall -Wextra -fwasm-exceptions -msimd128)
 set(exports _fx_version _fx_set_inline _fx_set_json _fx_set_merl _fx_material_json _fx_transmissive
     _fx_batch _fx_text _fx_polar _fx_albedo _fx_lobe _fx_terms _fx_data _fx_rows _fx_cols _fx_slice_rgba _fx_bytes _fx_bench_eval
+    _fx_sphere_env _fx_sphere_begin _fx_sphere_pass _fx_sphere_buffer _fx_sphere_rgba
     _malloc _free)
 list(JOIN exports "," exports_list)
 target_link_options(facet_explorer PRIVATE -fwasm-exceptions -sMODULARIZE=1 -sEXPORT_NAME=createFacet
   -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=web,worker,node -sEXPORTED_FUNCTIONS=${exports_list}
-  -sEXPORTED_RUNTIME_METHODS=ccall,cwrap,UTF8ToString,FS,HEAPF64,HEAPU8 -sFORCE_FILESYSTEM=1)
+  -sEXPORTED_RUNTIME_METHODS=ccall,cwrap,UTF8ToString,FS,HEAPF64,HEAPF32,HEAPU8 -sFORCE_FILESYSTEM=1)

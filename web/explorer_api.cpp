@@ -25,6 +25,8 @@
 #include "facet/bsdf/conversions.h"
 #include "facet/bsdf/merl.h"
 #include "facet/error.h"
+#include "facet/image/image.h"
+#include "facet/image/texture.h"
 #include "facet/plot/common.h"
 #include "facet/plot/views.h"
 #include "facet/sampling/pcg32.h"
@@ -77,6 +79,14 @@ const char* guarded(F&& f) {
   }
   return g_error.c_str();
 }
+
+// The lit sphere (plot::SphereTracer, the estimator of `facet plot sphere`): its environment, the
+// tracer for the material of one slot, and the pass just computed. The page runs it in Web Workers,
+// one module each, and sums the passes in pass order.
+Environment g_env;
+bool g_env_map = false;  // g_env lights the sphere; otherwise the uniform ambient does
+std::unique_ptr<plot::SphereTracer> g_tracer;
+std::vector<float> g_pass;  // RGB per pixel, 0 off the sphere
 
 }  // namespace
 
@@ -227,6 +237,92 @@ EMSCRIPTEN_KEEPALIVE double fx_bench_eval(int slot, int n) {
   const double t0 = emscripten_get_now();
   for (int k = 0; k < n; ++k) sink = sink + brdf.eval(wo[size_t(k & (kInputs - 1))], wi[size_t(k & (kInputs - 1))]).g;
   return (emscripten_get_now() - t0) * 1e6 / n;
+}
+
+// The sphere's environment: "uniform" (none: the ambient radiance of fx_sphere_begin), "sky"
+// (the renderer's procedural sky), or "map": a Radiance .hdr file in the module's file system,
+// read by the renderer's reader (image/hdr.cpp) and sampled by its EnvironmentSampler.
+EMSCRIPTEN_KEEPALIVE const char* fx_sphere_env(const char* kind, const char* path, double rotation_deg, double strength) {
+  return guarded([&] {
+    const std::string k = kind;
+    g_tracer.reset();  // it points at the environment
+    if (k == "uniform") {
+      g_env_map = false;
+      return;
+    }
+    if (k == "sky") {
+      g_env = Environment{};
+      g_env.kind = Environment::Kind::sky;
+      g_env.rotation_deg = float(rotation_deg), g_env.strength = float(strength);
+    } else if (k == "map") {
+      g_env = environment_from_map(read_hdr(path), path, float(rotation_deg), float(strength));
+    } else {
+      throw InputError("unknown environment kind '" + k + "' (uniform, sky or map)");
+    }
+    g_env_map = true;
+  });
+}
+
+// The tracer for the slot's material at `resolution`² pixels, with `samples` stratified BSDF
+// samples a pass (each with a map sample under a map), the directional light (θ, φ in the view
+// frame, irradiance `light`) and, without a map, a uniform environment of radiance `ambient`.
+EMSCRIPTEN_KEEPALIVE const char* fx_sphere_begin(int slot, int resolution, double light_theta, double light_phi, double light,
+                                                 double ambient, int samples) {
+  return guarded([&] {
+    if (resolution < 8 || resolution > 2048) throw InputError("sphere resolution out of range [8, 2048]");
+    if (samples < 1 || samples > 4096) throw InputError("sphere samples out of range [1, 4096]");
+    plot::SphereOptions o;
+    o.light_theta = float(light_theta), o.light_phi = float(light_phi), o.light_intensity = float(light);
+    o.ambient = float(ambient), o.ambient_samples = samples;
+    o.environment = g_env_map ? &g_env : nullptr;
+    g_tracer = std::make_unique<plot::SphereTracer>(spec_at(slot), o, resolution);
+    g_pass.assign(size_t(resolution) * size_t(resolution) * 3, 0.0f);
+  });
+}
+
+// Pass `pass` of rows [row0, row1) into the pass buffer (fx_sphere_buffer): the radiance estimates
+// SphereTracer::pixel gives `facet plot sphere` for that pass.
+EMSCRIPTEN_KEEPALIVE const char* fx_sphere_pass(int pass, int row0, int row1) {
+  return guarded([&] {
+    if (!g_tracer) throw InputError("no sphere: fx_sphere_begin first");
+    const int res = g_tracer->resolution();
+    for (int py = std::max(0, row0); py < std::min(res, row1); ++py)
+      for (int px = 0; px < res; ++px) {
+        plot::SpherePixel p;
+        float* out = &g_pass[(size_t(py) * size_t(res) + size_t(px)) * 3];
+        if (g_tracer->pixel(px, py, pass, &p)) out[0] = p.L.r, out[1] = p.L.g, out[2] = p.L.b;
+      }
+  });
+}
+EMSCRIPTEN_KEEPALIVE float* fx_sphere_buffer() { return g_pass.data(); }
+
+// The picture of `passes` summed passes (`sum`: RGB floats, resolution² pixels, in the module's
+// heap): their mean, as sphere_data takes it, times 2^exposure, through the renderer's tone curve
+// (Khronos PBR Neutral) and sRGB encoding, as `facet plot sphere` draws it; off the sphere the
+// background grey `background` (0–1). RGBA in fx_bytes; the mean's RGB in fx_data when `keep_mean`.
+EMSCRIPTEN_KEEPALIVE const char* fx_sphere_rgba(const float* sum, int resolution, int passes, double exposure, double background,
+                                                int keep_mean) {
+  return guarded([&] {
+    if (resolution < 1 || passes < 1) throw InputError("sphere picture: no passes");
+    const float gain = float(std::pow(2.0, exposure));
+    const size_t n = size_t(resolution) * size_t(resolution);
+    g_bytes.assign(n * 4, 255);
+    if (keep_mean) g_data.assign(n * 3, 0.0);
+    for (int py = 0; py < resolution; ++py)
+      for (int px = 0; px < resolution; ++px) {
+        const size_t i = size_t(py) * size_t(resolution) + size_t(px);
+        unsigned char* out = &g_bytes[i * 4];
+        if (!plot::SphereTracer::on_sphere(px, py, resolution)) {
+          out[0] = out[1] = out[2] = plot::to_byte(background);
+          continue;
+        }
+        const Rgb mean = Rgb(sum[3 * i], sum[3 * i + 1], sum[3 * i + 2]) / float(passes);
+        if (keep_mean) g_data[3 * i] = mean.r, g_data[3 * i + 1] = mean.g, g_data[3 * i + 2] = mean.b;
+        const Rgb mapped = tone_map(mean * gain, ToneMap::neutral);
+        for (int ch = 0; ch < 3; ++ch) out[ch] = plot::to_byte(srgb_from_linear(mapped[ch]));
+      }
+    g_rows = keep_mean ? int(n) : 0, g_cols = keep_mean ? 3 : 0;
+  });
 }
 
 EMSCRIPTEN_KEEPALIVE const double* fx_data() { return g_data.data(); }

@@ -190,6 +190,11 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
     s->add_option("--env-strength", *env_strength, "environment radiance scale")->capture_default_str()->check(CLI::Range(0.0f, 1e30f));
     CLI::Option* o_samples = s->add_option("--samples", o->ambient_samples, "environment samples per rendered pixel (2 x 2 per drawn pixel); "
                                                    "default 16, with --env 64, each a BRDF and a map sample")->check(CLI::Range(1, 1 << 20));
+    s->add_option("--passes", o->passes, "sample sets of --samples each, averaged (the explorer's progressive sphere adds "
+                                         "one per pass; its picture after k passes is this one with --passes k)")
+        ->capture_default_str()->check(CLI::Range(1, 1 << 16));
+    s->add_option("--resolution", o->resolution, "rendered pixels across each sphere (default: twice the drawn size)")
+        ->check(CLI::Range(8, 8192));
     add_threads_option(s, o->threads, "threads (0: all cores); the image does not depend on it");
     auto quiet = std::make_shared<bool>(false);
     add_quiet_flag(s, *quiet);

@@ -372,6 +372,54 @@ TEST(Plot, SphereUnderAConstantMapIsTheUniformAmbient) {
   }
 }
 
+// The explorer's progressive sphere: passes are independent sample sets (seeded by pixel and pass),
+// sphere_data with passes = k is their mean in pass order (what the page's worker sum gives), and
+// the mean converges: the white principled furnace (E = 1 under radiance 0.5) is closer to 0.5
+// after 16 passes than after 1, by about the √16 of independent passes, and its mean is the furnace's.
+TEST(Plot, SpherePassesAreIndependentSampleSetsAveraged) {
+  const MaterialSpec m = parse_material_inline("baseColor=1,metallic=1,roughness=0.7,anisotropic=0.5");
+  SphereOptions o;
+  o.light_intensity = 0, o.ambient = 0.5f, o.ambient_samples = 4;
+  const int res = 24;
+  const SphereTracer tracer(m, o, res);
+  o.passes = 3;
+  const Table t = sphere_data(m, o, res);
+  size_t row = 0, differ = 0;
+  for (int py = 0; py < res; ++py)
+    for (int px = 0; px < res; ++px) {
+      SpherePixel p[3];
+      if (!tracer.pixel(px, py, 0, &p[0])) {
+        EXPECT_FALSE(SphereTracer::on_sphere(px, py, res));
+        continue;
+      }
+      EXPECT_TRUE(SphereTracer::on_sphere(px, py, res));
+      tracer.pixel(px, py, 1, &p[1]);
+      tracer.pixel(px, py, 2, &p[2]);
+      differ += p[0].L.g != p[1].L.g;
+      const Rgb mean = (p[0].L + p[1].L + p[2].L) / 3.0f;
+      ASSERT_LT(row, t.rows.size());
+      EXPECT_EQ(t.rows[row][0], px);
+      EXPECT_EQ(t.rows[row][1], py);
+      EXPECT_EQ(float(t.rows[row][12]), mean.g);
+      ++row;
+    }
+  EXPECT_EQ(row, t.rows.size());
+  EXPECT_GT(differ, row * 9 / 10);  // other random numbers each pass
+  double mean16 = 0;
+  const auto rms_error = [&](int passes) {
+    o.passes = passes;
+    const Table u = sphere_data(m, o, res);
+    double e = 0;
+    mean16 = 0;
+    for (const auto& r : u.rows) e += (r[12] - 0.5) * (r[12] - 0.5), mean16 += r[12] / double(u.rows.size());
+    return std::sqrt(e / double(u.rows.size()));
+  };
+  const double one = rms_error(1), sixteen = rms_error(16);  // measured 0.090 and 0.022
+  EXPECT_GT(one, 0.0);
+  EXPECT_LT(sixteen, 0.4 * one) << one << " " << sixteen;
+  EXPECT_NEAR(mean16, 0.5, 0.005);  // no bias: the furnace
+}
+
 // The title is not cut for one material on the default 260-pixel-wide picture.
 TEST(Plot, SphereTitleFitsOneMaterial) {
   const std::string path = testing::TempDir() + "facet_sphere_one.png";

@@ -16,6 +16,7 @@ Exit 77 (CTest: skipped) when the site has not been built or chromium is not ins
 """
 import argparse
 import base64
+import csv as csv_module
 import functools
 import http.server
 import json
@@ -125,6 +126,36 @@ def compare_csv(native, wasm, label):
     return worst
 
 
+def compare_sphere(facet, site, result):
+    """The page's 4-pass sphere against the native estimator with the same passes: the same code
+    on the same seeds, so the same numbers up to the last bits of libm's transcendentals."""
+    with tempfile.TemporaryDirectory() as tmp:
+        csv = os.path.join(tmp, "sphere.csv")
+        subprocess.run([facet, "plot", "sphere", result["sphere_material"], "--env", os.path.join(site, "env", "studio.hdr"),
+                        "--light", "0", "--samples", "16", "--passes", "4", "--resolution", "64", "--quiet",
+                        "-o", os.path.join(tmp, "sphere.png"), "--csv", csv], check=True)
+        with open(csv, newline="") as f:
+            lines = list(csv_module.reader(f))
+    cols = lines[0]
+    ix, iy, il = cols.index("px"), cols.index("py"), cols.index("L_r")
+    mean = result["sphere_mean"]
+    assert len(mean) == 64 * 64 * 3, len(mean)
+    worst, count, off = 0.0, 0, 0
+    for r in lines[1:]:
+        i = (int(float(r[iy])) * 64 + int(float(r[ix]))) * 3
+        for ch in range(3):
+            x, y = float(r[il + ch]), mean[i + ch]
+            rel = abs(x - y) / max(abs(x), 1e-6)
+            worst = max(worst, rel)
+            off += rel > 1e-5
+        count += 1
+    assert count > 2500, f"only {count} sphere pixels in the native table"
+    # A last-bit difference in a transcendental can move one sample across a lobe's boundary:
+    # a few channels may differ by more than rounding, never many.
+    assert off <= 3, f"{off} sphere channels differ from the native by more than 1e-5 relative (worst {worst:.2e})"
+    return worst, count, off
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("facet")
@@ -152,13 +183,13 @@ def main():
             base = f"http://127.0.0.1:{httpd.server_address[1]}/index.html"
             cdp.call("Page.navigate", url=base + "?selftest=1")
             result = None
-            for _ in range(600):
+            for _ in range(1800):
                 text = cdp.evaluate("(document.getElementById('selftest') || {}).textContent || null")
                 if text:
                     result = json.loads(text)
                     break
                 time.sleep(0.1)
-            assert result is not None, "the page's self test did not finish within 60 s: " + str(
+            assert result is not None, "the page's self test did not finish within 180 s: " + str(
                 cdp.evaluate("document.getElementById('error').textContent"))
             # Anything the page reported as an error or threw.
             problems = []
@@ -176,12 +207,20 @@ def main():
                 assert colours >= 20, f"the {view} view is blank ({colours} colours)"
             assert all(result["changed"].values()), result["changed"]
             assert result["url_roundtrip"]
+            assert result.get("lobe_webgl2"), "the lobe was not drawn with WebGL2"
             assert result.get("merl_added"), "the MERL file was not added"
+            assert result.get("merl_sphere"), "the MERL file was not drawn on the sphere"
             for model in ("principled", "disney2012"):
                 native = subprocess.run([args.facet, "brdf", "eval", "--model", model], input=result["eval_input"],
                                         capture_output=True, text=True, check=True).stdout
                 worst = compare_csv(native, result[f"eval_{model}"], model)
                 print(f"brdf eval, {model}: WebAssembly = native (worst relative difference {worst:.1e})")
+            worst, pixels, off = compare_sphere(args.facet, site, result)
+            print(f"lit sphere, 64x64, 4 passes of 16 samples under env/studio.hdr, {result['sphere']['workers']} workers: "
+                  f"WebAssembly = native `facet plot sphere --passes 4` on {pixels} pixels "
+                  f"(worst relative difference {worst:.1e}; {off} channels beyond 1e-5)")
+            print("lit sphere, 256x256 to 256 spp: "
+                  + ", ".join(f"{k[len('ms_256spp_'):]} {v / 1000:.2f} s" for k, v in result["sphere"].items() if k.startswith("ms_")))
             print(f"redraw after a slider move (polar, 90x90 slice, albedo, terms; one material; the lobe follows "
                   f"in the next frame): "
                   f"{result['redraw_ms_median']:.1f} ms median of 12; the last, per view: "
@@ -200,6 +239,10 @@ def main():
                     if cdp.evaluate("document.getElementById('status').textContent.startsWith('facet 0')"):
                         break
                     time.sleep(0.1)
+                for _ in range(300):
+                    if "done" in cdp.evaluate("document.getElementById('sphere-status').textContent"):
+                        break
+                    time.sleep(0.1)
                 for name, w, h, mobile in (("explorer.png", 1280, 800, False), ("explorer-phone.png", 390, 844, True)):
                     cdp.call("Emulation.setDeviceMetricsOverride", width=w, height=h, deviceScaleFactor=1, mobile=mobile)
                     time.sleep(0.5)
@@ -207,6 +250,15 @@ def main():
                     with open(os.path.join(args.screenshots, name), "wb") as f:
                         f.write(base64.b64decode(shot["data"]))
                     print(f"wrote {os.path.join(args.screenshots, name)}")
+                # The whole page at 1280 wide (the sphere sits below the first screen).
+                cdp.call("Emulation.setDeviceMetricsOverride", width=1280, height=800, deviceScaleFactor=1, mobile=False)
+                time.sleep(0.3)
+                size = cdp.call("Page.getLayoutMetrics")["cssContentSize"]
+                shot = cdp.call("Page.captureScreenshot", format="png", captureBeyondViewport=True,
+                                clip={"x": 0, "y": 0, "width": 1280, "height": size["height"], "scale": 1})
+                with open(os.path.join(args.screenshots, "explorer-full.png"), "wb") as f:
+                    f.write(base64.b64decode(shot["data"]))
+                print(f"wrote {os.path.join(args.screenshots, 'explorer-full.png')}")
         finally:
             proc.kill()
             proc.wait()

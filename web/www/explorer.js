@@ -24,7 +24,8 @@ let defaults = null;    // the library's default material (material_to_json of a
 const state = {
   materials: [],        // {name, model, params} or {name, kind: 'merl' | 'json', ...}
   selected: 0,
-  view: { thetaI: 45, polarLog: false, exposure: 0, gamma: 2.2, sliceLog: false, white: false, elevation: 25, azimuth: -60 },
+  view: { thetaI: 45, polarLog: false, exposure: 0, gamma: 2.2, sliceLog: false, white: false, elevation: 25, azimuth: -60,
+          sphereEnv: 'light', light: 3, lightTheta: 45, sphereExposure: 0, spp: 256 },
 };
 const lastData = {};    // the numbers behind each view, for CSV export
 
@@ -50,6 +51,7 @@ function wrap() {
     albedo: s('fx_albedo', ['number', 'number', 'number', 'number']),
     terms: s('fx_terms', ['number', 'number']),
     lobe: s('fx_lobe', ['number', 'number', 'number']),
+    sphereRgba: s('fx_sphere_rgba', ['number', 'number', 'number', 'number', 'number', 'number']),
   };
 }
 
@@ -174,58 +176,149 @@ function drawSlice() {
   ctx.save(); ctx.translate(12, 40); ctx.rotate(-Math.PI / 2); ctx.fillText('θd →', -20, 0); ctx.restore();
 }
 
-// The selected material's lobe: lobe_data's surface f·wo over the sphere of wo (the upper half
-// for a BRDF), scaled to unit size, drawn back to front with Lambert shading under an orbit
-// camera, as `facet plot lobe` draws it; the horizon circle, the normal and wi.
-function drawLobe() {
-  const ctx = $('lobe').getContext('2d'), v = state.view, i = state.selected;
-  clear(ctx);
-  const res = 24;
-  check(api.lobe(i, v.thetaI, res));
-  const rows = table();
-  const np = 2 * res + 1, nt = rows.length / np;
-  let vmax = 0;
-  for (const r of rows) vmax = Math.max(vmax, r[11]);
-  if (!(vmax > 0)) vmax = 1;
+// The lobes of every material: lobe_data's surface f·wo over the sphere of wo (the upper half for a
+// BRDF), all scaled by the largest f so that their sizes compare, under an orbit camera. WebGL2
+// draws the surfaces (the selected material opaque, the others translucent over it, flat-shaded
+// from the surface's own derivatives) into an offscreen canvas; the horizon circle, the normal, wi
+// and the labels are drawn over it in 2D, as `facet plot lobe` draws them. Without WebGL2, the
+// selected lobe alone is drawn in 2D as back-to-front shaded quads.
+const LOBE_RES = 24;
+const lobeGl = { canvas: null, gl: null, program: null, buffer: null, tried: false };
+
+function lobeCamera(W, H) {
+  const v = state.view;
   const el = v.elevation * Math.PI / 180, az = v.azimuth * Math.PI / 180;
   const fwd = [Math.cos(el) * Math.cos(az), Math.cos(el) * Math.sin(az), Math.sin(el)];
   const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
   const norm = a => { const l = Math.hypot(a[0], a[1], a[2]) || 1; return [a[0] / l, a[1] / l, a[2] / l]; };
   const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
   const right = norm(cross([0, 0, 1], fwd)), up = cross(fwd, right);
-  const W = ctx.canvas.width, H = ctx.canvas.height, scale = Math.min(W, H) * 0.4, cx = W / 2, cy = H * 0.62;
+  const scale = Math.min(W, H) * 0.4, cx = W / 2, cy = H * 0.62;
   const proj = p => [cx + scale * dot(p, right), cy - scale * dot(p, up), dot(p, fwd)];
-  const point = r => { const s = r[11] / vmax; return [r[2] * s, r[3] * s, r[4] * s]; };
   const light = norm([fwd[0] + 0.6 * up[0] - 0.4 * right[0], fwd[1] + 0.6 * up[1] - 0.4 * right[1], fwd[2] + 0.6 * up[2] - 0.4 * right[2]]);
-  const quads = [];
+  return { fwd, right, up, scale, cx, cy, proj, light, cross, norm, dot };
+}
+
+function lobeContext(W, H) {
+  if (!lobeGl.tried) {
+    lobeGl.tried = true;
+    const canvas = document.createElement('canvas');
+    const gl = canvas.getContext('webgl2', { antialias: true, premultipliedAlpha: false, preserveDrawingBuffer: true });
+    if (gl) {
+      const shader = (type, src) => {
+        const sh = gl.createShader(type);
+        gl.shaderSource(sh, src); gl.compileShader(sh);
+        if (!gl.getShaderParameter(sh, gl.COMPILE_STATUS)) throw new Error(gl.getShaderInfoLog(sh));
+        return sh;
+      };
+      const program = gl.createProgram();
+      gl.attachShader(program, shader(gl.VERTEX_SHADER, `#version 300 es
+        in vec3 p; uniform vec3 right, up, fwd; uniform vec2 scale, centre; out vec3 world;
+        void main() {
+          world = p;
+          gl_Position = vec4(centre.x + scale.x * dot(p, right), centre.y + scale.y * dot(p, up), -0.4 * dot(p, fwd), 1.0);
+        }`));
+      gl.attachShader(program, shader(gl.FRAGMENT_SHADER, `#version 300 es
+        precision highp float; in vec3 world; uniform vec3 light; uniform vec4 colour; out vec4 outColour;
+        void main() {
+          vec3 n = normalize(cross(dFdx(world), dFdy(world)));
+          outColour = vec4(colour.rgb * (0.25 + 0.75 * abs(dot(n, light))), colour.a);
+        }`));
+      gl.linkProgram(program);
+      if (!gl.getProgramParameter(program, gl.LINK_STATUS)) throw new Error(gl.getProgramInfoLog(program));
+      Object.assign(lobeGl, { canvas, gl, program, buffer: gl.createBuffer() });
+    }
+  }
+  if (lobeGl.gl && (lobeGl.canvas.width !== W || lobeGl.canvas.height !== H)) { lobeGl.canvas.width = W; lobeGl.canvas.height = H; }
+  return lobeGl.gl;
+}
+
+// Triangles of one lobe's grid (nt × np points of lobe_data), positions scaled by 1/vmax.
+function lobeTriangles(rows, vmax) {
+  const np = 2 * LOBE_RES + 1, nt = rows.length / np;
+  const out = new Float32Array((nt - 1) * (np - 1) * 18);
+  let k = 0;
+  const put = r => { const s = r[11] / vmax; out[k++] = r[2] * s; out[k++] = r[3] * s; out[k++] = r[4] * s; };
   for (let a = 0; a + 1 < nt; ++a)
     for (let b = 0; b + 1 < np; ++b) {
-      const P = [rows[a * np + b], rows[a * np + b + 1], rows[(a + 1) * np + b + 1], rows[(a + 1) * np + b]].map(point);
-      const n = norm(cross([P[2][0] - P[0][0], P[2][1] - P[0][1], P[2][2] - P[0][2]], [P[3][0] - P[1][0], P[3][1] - P[1][1], P[3][2] - P[1][2]]));
-      const q = P.map(proj);
-      quads.push({ q, depth: (q[0][2] + q[1][2] + q[2][2] + q[3][2]) / 4, shade: 0.25 + 0.75 * Math.abs(dot(n, light)) });
+      const q = [rows[a * np + b], rows[a * np + b + 1], rows[(a + 1) * np + b + 1], rows[(a + 1) * np + b]];
+      put(q[0]); put(q[1]); put(q[2]); put(q[0]); put(q[2]); put(q[3]);
     }
-  quads.sort((x, y) => x.depth - y.depth);
-  // The horizon circle and the normal behind the lobe.
+  return out;
+}
+
+function drawLobe() {
+  const ctx = $('lobe').getContext('2d'), v = state.view, sel = state.selected;
+  clear(ctx);
+  const W = ctx.canvas.width, H = ctx.canvas.height;
+  const lobes = state.materials.map((m, i) => { check(api.lobe(i, v.thetaI, LOBE_RES)); return table(); });
+  let vmax = 0;
+  for (const rows of lobes) for (const r of rows) vmax = Math.max(vmax, r[11]);
+  if (!(vmax > 0)) vmax = 1;
+  const cam = lobeCamera(W, H), { proj } = cam;
+  // The horizon circle behind the lobes.
   ctx.strokeStyle = '#555';
   ctx.beginPath();
   for (let k = 0; k <= 96; ++k) { const t = 2 * Math.PI * k / 96, p = proj([Math.cos(t), Math.sin(t), 0]); k ? ctx.lineTo(p[0], p[1]) : ctx.moveTo(p[0], p[1]); }
   ctx.stroke();
-  const base = COLOURS[i].match(/\w\w/g).map(h => parseInt(h, 16));
-  for (const { q, shade } of quads) {
-    ctx.fillStyle = `rgb(${base.map(c => Math.round(c * shade)).join(',')})`;
-    ctx.beginPath(); ctx.moveTo(q[0][0], q[0][1]);
-    for (let k = 1; k < 4; ++k) ctx.lineTo(q[k][0], q[k][1]);
-    ctx.closePath(); ctx.fill();
+  const rgb = i => COLOURS[i].match(/\w\w/g).map(h => parseInt(h, 16) / 255);
+  const gl = lobeContext(W, H);
+  lobeGl.used = !!gl;
+  if (gl) {
+    gl.viewport(0, 0, W, H);
+    gl.clearColor(0, 0, 0, 0); gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+    gl.useProgram(lobeGl.program);
+    const u = name => gl.getUniformLocation(lobeGl.program, name);
+    gl.uniform3fv(u('right'), cam.right); gl.uniform3fv(u('up'), cam.up); gl.uniform3fv(u('fwd'), cam.fwd);
+    gl.uniform3fv(u('light'), cam.light);
+    gl.uniform2f(u('scale'), 2 * cam.scale / W, 2 * cam.scale / H);
+    gl.uniform2f(u('centre'), 2 * cam.cx / W - 1, 1 - 2 * cam.cy / H);
+    gl.bindBuffer(gl.ARRAY_BUFFER, lobeGl.buffer);
+    const loc = gl.getAttribLocation(lobeGl.program, 'p');
+    gl.enableVertexAttribArray(loc);
+    gl.enable(gl.DEPTH_TEST);
+    gl.enable(gl.BLEND); gl.blendFunc(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA);
+    // The selected lobe first, opaque and in the depth buffer; the others over it, translucent.
+    const order = [sel, ...lobes.map((_, i) => i).filter(i => i !== sel)];
+    for (const i of order) {
+      const tris = lobeTriangles(lobes[i], vmax);
+      gl.bufferData(gl.ARRAY_BUFFER, tris, gl.STREAM_DRAW);
+      gl.vertexAttribPointer(loc, 3, gl.FLOAT, false, 0, 0);
+      gl.depthMask(i === sel);
+      gl.uniform4f(u('colour'), ...rgb(i), i === sel ? 1 : 0.45);
+      gl.drawArrays(gl.TRIANGLES, 0, tris.length / 3);
+    }
+    gl.depthMask(true);
+    ctx.drawImage(lobeGl.canvas, 0, 0);
+  } else {
+    const rows = lobes[sel], np = 2 * LOBE_RES + 1, nt = rows.length / np, { norm, cross, dot } = cam;
+    const point = r => { const s = r[11] / vmax; return [r[2] * s, r[3] * s, r[4] * s]; };
+    const quads = [];
+    for (let a = 0; a + 1 < nt; ++a)
+      for (let b = 0; b + 1 < np; ++b) {
+        const P = [rows[a * np + b], rows[a * np + b + 1], rows[(a + 1) * np + b + 1], rows[(a + 1) * np + b]].map(point);
+        const n = norm(cross([P[2][0] - P[0][0], P[2][1] - P[0][1], P[2][2] - P[0][2]], [P[3][0] - P[1][0], P[3][1] - P[1][1], P[3][2] - P[1][2]]));
+        const q = P.map(proj);
+        quads.push({ q, depth: (q[0][2] + q[1][2] + q[2][2] + q[3][2]) / 4, shade: 0.25 + 0.75 * Math.abs(dot(n, cam.light)) });
+      }
+    quads.sort((x, y) => x.depth - y.depth);
+    const base = rgb(sel);
+    for (const { q, shade } of quads) {
+      ctx.fillStyle = `rgb(${base.map(c => Math.round(255 * c * shade)).join(',')})`;
+      ctx.beginPath(); ctx.moveTo(q[0][0], q[0][1]);
+      for (let k = 1; k < 4; ++k) ctx.lineTo(q[k][0], q[k][1]);
+      ctx.closePath(); ctx.fill();
+    }
   }
   const o = proj([0, 0, 0]);
-  const wi = rows[0].subarray(5, 8), pw = proj([wi[0] * 1.2, wi[1] * 1.2, wi[2] * 1.2]), pn = proj([0, 0, 1.15]);
+  const wi = lobes[sel][0].subarray(5, 8), pw = proj([wi[0] * 1.2, wi[1] * 1.2, wi[2] * 1.2]), pn = proj([0, 0, 1.15]);
   ctx.setLineDash([4, 3]); ctx.strokeStyle = '#ddd';
   ctx.beginPath(); ctx.moveTo(o[0], o[1]); ctx.lineTo(pw[0], pw[1]); ctx.stroke();
   ctx.setLineDash([]); ctx.strokeStyle = '#888';
   ctx.beginPath(); ctx.moveTo(o[0], o[1]); ctx.lineTo(pn[0], pn[1]); ctx.stroke();
   ctx.fillStyle = '#bbb'; ctx.fillText('wi', pw[0] + 4, pw[1]); ctx.fillText('n', pn[0] + 4, pn[1]);
-  ctx.fillText(`max f = ${vmax.toPrecision(3)} 1/sr · elevation ${v.elevation}°, azimuth ${v.azimuth}°`, 8, 14);
+  ctx.fillText(`max f = ${vmax.toPrecision(3)} 1/sr · elevation ${v.elevation}°, azimuth ${v.azimuth}°` +
+               (gl ? '' : ' · no WebGL2: the selected lobe only'), 8, 14);
 }
 
 // The lobe (a few thousand quads, the slowest view to draw) follows in the next animation frame,
@@ -287,6 +380,116 @@ function drawTerms() {
   lastData.terms = { columns: 'angle_deg,D_gtr2,D_gtr1,F_schlick,G_correlated,Fd_factor', rows: rows.map(r => [r[0], r[1], r[2], r[3], r[8], r[9]]) };
 }
 
+// ---- the lit sphere --------------------------------------------------------------------------
+// plot::SphereTracer (`facet plot sphere`'s estimator) runs in Web Workers, one module each; worker
+// w of n computes passes w, w + n, … of `samples` stratified BSDF samples per pixel (each with a
+// map sample under a map), and the passes are summed here in pass order, in float, as sphere_data
+// sums them: after k passes the picture is `facet plot sphere --passes k`'s (to rounding: the
+// builds' libm transcendentals differ in last bits). The
+// module's fx_sphere_rgba takes the mean through the renderer's tone curve.
+
+const SPHERE_ENVS = {
+  light: { kind: 'uniform' },
+  studio: { kind: 'map', url: 'env/studio.hdr' },
+  sunset: { kind: 'map', url: 'env/sunset.hdr' },
+  sky: { kind: 'sky' },
+  hall: { kind: 'map', url: 'env/hall.hdr' },
+};
+const SPHERE_SAMPLES = 16;     // per pass: 4 × 4 strata
+const sphere = { workers: [], sent: [], job: 0, res: 256, key: '', sum: null, pending: new Map(), passes: 0, target: 16,
+                 t0: 0, ms: 0, ptr: 0, ptrSize: 0, drawPending: false, waiters: [] };
+
+function startSphereWorkers() {
+  const n = Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
+  for (let w = 0; w < n; ++w) {
+    const worker = new Worker('sphere_worker.js');
+    worker.onmessage = onSpherePass;
+    worker.onerror = e => showError(`sphere worker: ${e.message}`);
+    sphere.workers.push(worker);
+    sphere.sent.push(new Set());
+  }
+}
+
+// What a worker needs to rebuild material i (a MERL file's bytes go to each worker once).
+function sphereMaterial(i, w) {
+  const m = state.materials[i];
+  if (m.kind === 'merl') {
+    const first = !sphere.sent[w].has(m.path);
+    sphere.sent[w].add(m.path);
+    return { kind: 'merl', path: m.path, name: m.name, bytes: first ? M.FS.readFile(m.path) : null };
+  }
+  if (m.kind === 'json') return { kind: 'json', text: m.text, name: m.name };
+  return { kind: 'inline', text: inlineOf(m) };
+}
+
+// Starts the sphere over when its material or lighting changed (or `force`).
+function restartSphere(force) {
+  if (!sphere.workers.length) return;
+  const v = state.view, i = state.selected, m = state.materials[i];
+  const env = Object.assign({ rotation: 0, strength: 1 }, SPHERE_ENVS[v.sphereEnv] || SPHERE_ENVS.light);
+  const options = { resolution: sphere.res, lightTheta: v.lightTheta, lightPhi: 135, light: v.light,
+                    ambient: env.kind === 'uniform' ? 0.15 : 0, samples: SPHERE_SAMPLES };
+  const passes = Math.max(1, Math.round(v.spp / SPHERE_SAMPLES));
+  const key = JSON.stringify([m.kind ? m.path || m.text : inlineOf(m), env, options, passes]);
+  if (!force && key === sphere.key) return;
+  sphere.key = key;
+  const job = ++sphere.job;
+  const n = sphere.workers.length;
+  sphere.sum = new Float32Array(sphere.res * sphere.res * 3);
+  sphere.pending.clear();
+  sphere.passes = 0; sphere.target = passes; sphere.t0 = performance.now(); sphere.ms = 0;
+  sphere.workers.forEach((worker, w) =>
+    worker.postMessage({ type: 'start', job, first: w, stride: n, passes, env, sphere: options, material: sphereMaterial(i, w) }));
+  $('sphere-status').textContent = '0 spp';
+}
+
+function onSpherePass(e) {
+  const d = e.data;
+  if (d.job !== sphere.job) return;
+  if (d.error) { showError(`sphere: ${d.error}`); return; }
+  sphere.pending.set(d.pass, d.buf);
+  while (sphere.pending.has(sphere.passes)) {
+    const buf = sphere.pending.get(sphere.passes), sum = sphere.sum;
+    sphere.pending.delete(sphere.passes);
+    for (let k = 0; k < sum.length; ++k) sum[k] += buf[k];  // a Float32Array rounds each sum to float, as C++ does
+    ++sphere.passes;
+  }
+  if (sphere.passes >= sphere.target && !sphere.ms) sphere.ms = performance.now() - sphere.t0;
+  if (!sphere.drawPending) { sphere.drawPending = true; requestAnimationFrame(drawSphere); }
+  sphere.waiters = sphere.waiters.filter(w => !(sphere.passes >= w.passes && (w.resolve(), true)));
+}
+
+// The mean of the passes so far, tone mapped by the module (`keepMean`: its RGB also in fx_data).
+function sphereRgba(keepMean) {
+  const n = sphere.sum.length;
+  if (sphere.ptrSize < n) { if (sphere.ptr) M._free(sphere.ptr); sphere.ptr = M._malloc(4 * n); sphere.ptrSize = n; }
+  M.HEAPF32.set(sphere.sum, sphere.ptr / 4);
+  check(api.sphereRgba(sphere.ptr, sphere.res, Math.max(1, sphere.passes), state.view.sphereExposure, 0.067, keepMean ? 1 : 0));
+  const p = M._fx_bytes();
+  return new ImageData(new Uint8ClampedArray(M.HEAPU8.slice(p, p + sphere.res * sphere.res * 4)), sphere.res, sphere.res);
+}
+
+function drawSphere() {
+  sphere.drawPending = false;
+  if (!sphere.passes) return;
+  const t = performance.now();
+  const canvas = $('sphere'), ctx = canvas.getContext('2d');
+  try { ctx.putImageData(sphereRgba(false), 0, 0); } catch (e) { showError(e.message); }
+  viewMs.sphere = performance.now() - t;
+  const spp = sphere.passes * SPHERE_SAMPLES;
+  const ms = sphere.ms || performance.now() - sphere.t0;
+  $('sphere-status').textContent = `${spp} spp · ${(ms / 1000).toFixed(1)} s` + (sphere.passes >= sphere.target ? ' · done' : '');
+}
+
+// Resolves when the current job has `passes` passes (the self test's wait); fails after `ms`.
+function sphereReached(passes, ms = 60000) {
+  return new Promise((resolve, reject) => {
+    if (sphere.passes >= passes) return resolve();
+    const timer = setTimeout(() => reject(new Error(`the sphere did not reach ${passes} passes in ${ms / 1000} s (${sphere.passes})`)), ms);
+    sphere.waiters.push({ passes, resolve: () => { clearTimeout(timer); resolve(); } });
+  });
+}
+
 const viewMs = {};     // the last redraw's time per view
 function redraw() {
   const t0 = performance.now();
@@ -299,6 +502,7 @@ function redraw() {
     showError('');
   } catch (e) { showError(e.message); }
   scheduleLobe();
+  restartSphere(false);
   const ms = performance.now() - t0;
   setStatus(`facet ${api.version()} · redraw ${ms.toFixed(1)} ms`);
   return ms;
@@ -409,6 +613,8 @@ function syncViewControls() {
   $('theta-i').value = v.thetaI; $('polar-log').checked = v.polarLog;
   $('exposure').value = v.exposure; $('gamma').value = v.gamma; $('slice-log').checked = v.sliceLog;
   $('albedo-white').checked = v.white;
+  $('sphere-env').value = v.sphereEnv; $('sphere-light').value = v.light; $('sphere-theta').value = v.lightTheta;
+  $('sphere-exposure').value = v.sphereExposure; $('sphere-spp').value = String(v.spp);
   for (const o of document.querySelectorAll('output')) o.textContent = $(o.htmlFor.value || o.getAttribute('for')).value;
 }
 
@@ -449,7 +655,7 @@ function exportCsv() {
 }
 
 function exportPng() {
-  for (const id of ['polar', 'slice', 'lobe', 'albedo', 'terms']) download(`facet-${id}.png`, $(id).toDataURL('image/png'));
+  for (const id of ['polar', 'slice', 'lobe', 'sphere', 'albedo', 'terms']) download(`facet-${id}.png`, $(id).toDataURL('image/png'));
 }
 
 // ---- self test (run by tests/web/test_explorer.py in headless Chromium) ----------------------
@@ -475,6 +681,8 @@ const SELFTEST_CSV = [
   '0.5,0.5,0.5,0,0.8,0,1,0.5,0.3,0.8,0,0.6,0.1,0.1,0.989949',
   '0.2,0.7,0.3,0.3,0.05,0,0.5,0,0,0.05,0.1,0.993730,-0.05,-0.1,0.993730',
 ].join('\n') + '\n';
+
+const SPHERE_TEST = 'metallic=1,roughness=0.3,anisotropic=0.5,baseColor=0.9/0.6/0.2,clearcoat=0.5,model=principled';
 
 async function selftest() {
   const out = { ok: true, errors: [] };
@@ -519,9 +727,15 @@ async function selftest() {
   flushLobe();
   out.changed.lobe_rotated = canvasHash('lobe') !== lobeBefore;
   if (!out.changed.lobe_rotated) fail('the lobe did not rotate');
-  // The URL round-trips the state: encode, reload from it, encode again.
+  // The URL round-trips the state: encode, reload from it, encode again. The second material's lobe
+  // joins the selected one's (WebGL2 draws every material's lobe).
+  out.lobe_webgl2 = !!lobeGl.used;
+  const lobeOne = canvasHash('lobe');
   state.materials.push(fromInline('second', 'metallic=1,roughness=0.4,baseColor=0.9/0.6/0.2,model=disney2012'));
   uploadAll();
+  flushLobe(); drawLobe();
+  out.changed.lobe_overlay = canvasHash('lobe') !== lobeOne;
+  if (!out.changed.lobe_overlay) fail('a second material did not appear in the lobe view');
   state.view.thetaI = 30;
   const hash = encodeState();
   const saved = JSON.stringify(state.materials.map(inlineOf));
@@ -530,6 +744,34 @@ async function selftest() {
   uploadAll();
   out.url_roundtrip = JSON.stringify(state.materials.map(inlineOf)) === saved && encodeState() === hash && state.view.thetaI === 30;
   if (!out.url_roundtrip) fail('URL state did not round-trip');
+  // The lit sphere: the time to 256 spp at 256² under the light and uniform ambient, then under the
+  // studio map; then a 64² picture of 4 passes under the map, which the test compares with
+  // `facet plot sphere --resolution 64 --passes 4` (out.sphere_mean: its linear RGB).
+  state.materials.push(fromInline('sphere test', SPHERE_TEST));
+  state.selected = state.materials.length - 1;
+  uploadAll(); renderList(); renderParams(); redraw();
+  out.sphere = { workers: sphere.workers.length };
+  try {
+  for (const env of ['light', 'studio']) {
+    Object.assign(state.view, { sphereEnv: env, light: env === 'light' ? 3 : 0, spp: 256 });
+    restartSphere(true);
+    await sphereReached(16);
+    out.sphere[`ms_256spp_${env}`] = sphere.ms;
+  }
+  drawSphere();
+  out.nonblank.sphere = nonBlank('sphere');
+  sphere.res = 64;
+  Object.assign(state.view, { spp: 64 });
+  restartSphere(true);
+  await sphereReached(4);
+  sphereRgba(true);
+  out.sphere_mean = Array.from(M.HEAPF64.slice(M._fx_data() / 8, M._fx_data() / 8 + 64 * 64 * 3));
+  out.sphere_material = SPHERE_TEST;
+  sphere.res = 256;
+  Object.assign(state.view, { spp: 256 });
+  restartSphere(true);
+  await sphereReached(1);
+  } catch (e) { fail(`sphere: ${e.message}`); }
   // A MERL file, as a drop would add it (the test serves one made by `facet brdf tabulate`).
   try {
     const resp = await fetch('selftest.binary');
@@ -539,6 +781,12 @@ async function selftest() {
       flushLobe();
       out.merl_added = state.materials[state.materials.length - 1].kind === 'merl' && canvasHash('polar') !== polarBefore;
       if (!out.merl_added) fail('the MERL file did not appear in the polar view');
+      // Selected, it lights the sphere: the workers receive its table and trace it.
+      const sphereBefore = canvasHash('sphere');
+      await sphereReached(2);
+      drawSphere();
+      out.merl_sphere = canvasHash('sphere') !== sphereBefore;
+      if (!out.merl_sphere) fail('the MERL file did not appear on the sphere');
     }
   } catch (e) { fail(`MERL: ${e.message}`); }
   $('error').textContent && fail(`page error: ${$('error').textContent}`);
@@ -564,6 +812,7 @@ async function main() {
   try { restored = loadState(location.hash); } catch (e) { showError(`link: ${e.message}`); }
   if (!restored) state.materials = [newMaterial('material 1')];
   uploadAll();
+  startSphereWorkers();
   syncViewControls();
   renderList(); renderParams(); redraw();
 
@@ -577,6 +826,22 @@ async function main() {
   bindView('gamma', 'gamma', e => Number(e.value));
   bindView('slice-log', 'sliceLog', e => e.checked);
   bindView('albedo-white', 'white', e => e.checked);
+  bindView('sphere-light', 'light', e => Number(e.value));
+  bindView('sphere-theta', 'lightTheta', e => Number(e.value));
+  bindView('sphere-spp', 'spp', e => Number(e.value));
+  $('sphere-exposure').addEventListener('input', () => {
+    state.view.sphereExposure = Number($('sphere-exposure').value);
+    syncViewControls(); drawSphere(); saveState();
+  });
+  // A map lights the sphere by itself (the directional light off, as `facet plot sphere --env`).
+  $('sphere-env').addEventListener('change', () => {
+    const v = state.view;
+    v.sphereEnv = $('sphere-env').value;
+    v.light = v.sphereEnv === 'light' ? 3 : 0;
+    syncViewControls(); restartSphere(false); saveState();
+  });
+  fetch('env/hall.hdr', { method: 'HEAD' }).then(r => { if (!r.ok) document.querySelector('#sphere-env option[value=hall]').remove(); })
+    .catch(() => {});
   $('model').addEventListener('change', () => {
     const m = state.materials[state.selected];
     m.model = $('model').value;

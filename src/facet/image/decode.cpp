@@ -21,16 +21,7 @@ namespace {
 // The largest expansion each format's coding allows (see decode_png, decode_jpeg).
 constexpr size_t kMaxDeflateRatio = 1032, kMaxJpegRatio = 4096;
 
-bool image_size_ok(long long width, long long height) {
-  return width > 0 && height > 0 && width <= 65536 && height <= 65536 && size_t(width) * size_t(height) <= kMaxImagePixels;
-}
-
 }  // namespace
-
-void check_image_size(const std::string& name, long long width, long long height) {
-  if (!image_size_ok(width, height))
-    throw InputError(fmt::format("{}: image size {}x{} is empty or too large (at most {} pixels)", name, width, height, kMaxImagePixels));
-}
 
 namespace {
 

@@ -16,6 +16,10 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "facet/error.h"
+
 namespace facet {
 
 inline constexpr size_t kMaxImagePixels = size_t(1) << 26;
@@ -26,6 +30,13 @@ struct DecodedImage {
 };
 
 DecodedImage decode_image(const uint8_t* bytes, size_t size, const std::string& name);
-void check_image_size(const std::string& name, long long width, long long height);
+inline bool image_size_ok(long long width, long long height) {
+  return width > 0 && height > 0 && width <= 65536 && height <= 65536 && size_t(width) * size_t(height) <= kMaxImagePixels;
+}
+// Header-only (with image_size_ok), so that the readers without an image library share it.
+inline void check_image_size(const std::string& name, long long width, long long height) {
+  if (!image_size_ok(width, height))
+    throw InputError(fmt::format("{}: image size {}x{} is empty or too large (at most {} pixels)", name, width, height, kMaxImagePixels));
+}
 
 }  // namespace facet

@@ -5,7 +5,7 @@
 //     lookup(uv)             bilinear (or nearest) with the glTF sampler's wrap modes; uv (0, 0)
 //                            is the top-left corner of the image, as in glTF
 //   texture_from_8bit(...)   8- or 16-bit channels (1–4 of them) from a decoder
-//   read_image(path)         PNG / JPEG (8 bit, sRGB-decoded when asked; stb_image), Radiance HDR
+//   read_image(path)         (image/read_image.cpp) PNG / JPEG (8 bit, sRGB-decoded when asked; stb_image), Radiance HDR
 //                            (its own reader: truncation is an error), OpenEXR and PFM (linear)
 //                            into a Texture; InputError naming the file and place otherwise
 #pragma once
@@ -38,5 +38,7 @@ struct Texture {
 // `bits` 8 or 16; `srgb` decodes the colour channels (never alpha).
 Texture texture_from_pixels(const void* data, int width, int height, int channels, int bits, bool srgb);
 Texture read_image(const std::string& path, bool srgb);
+// Radiance RGBE alone (image/hdr.cpp, no image library): what the WebAssembly explorer reads.
+Texture read_hdr(const std::string& path);
 
 }  // namespace facet

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "facet/render/environment_sampler.h"
 #include "facet/scene/material_spec.h"
 #include "facet/scene/scene.h"
 
@@ -107,10 +108,40 @@ struct SphereOptions {
                                             // with a map, each is a BRDF and a map sample (MIS)
   float exposure = 0.0f;                    // stops
   int resolution = 0;                       // rendered pixels per sphere; 0: twice the drawn size
+  int passes = 1;                           // sample sets of ambient_samples each, averaged: pass k is the
+                                            // explorer's k-th progressive pass (SphereTracer::pixel)
   int threads = 0;                          // rows in parallel (0: all cores); the image does not depend on it
   std::atomic<int64_t>* progress = nullptr; // advanced by 1000 per material drawn
 };
 Table sphere_data(const MaterialSpec& material, const SphereOptions& o, int resolution);
+
+// The sphere's estimator one pixel and one pass at a time: sphere_data averages its passes, and
+// the explorer's Web Worker (web/) adds one pass after another to a running mean, so that the
+// browser's picture after k passes is the native one with passes = k (the same arithmetic on the
+// same random numbers; only the last bits of libm's transcendentals differ between the builds).
+struct SpherePixel {
+  Vec3 wo, wl;  // the view and the light in the local frame
+  Rgb f;        // f(wo, wl)
+  Rgb L;        // the radiance estimate of this pass
+};
+class SphereTracer {
+ public:
+  // `o.environment`, when set, must outlive the tracer.
+  SphereTracer(const MaterialSpec& material, const SphereOptions& o, int resolution);
+  int resolution() const { return res_; }
+  // False where pixel (px, py) (row 0 at the top) is off the sphere. Pass k's random numbers are
+  // seeded by the pixel and k alone: any order of pixels and passes gives the same picture.
+  bool pixel(int px, int py, int pass, SpherePixel* out) const;
+  // Whether pixel (px, py) of a resolution² picture is on the sphere (pixel() computes it there).
+  static bool on_sphere(int px, int py, int resolution);
+
+ private:
+  AnyBrdf brdf_;
+  SphereOptions o_;
+  Vec3 light_;
+  int strata_ = 1, res_ = 0;
+  EnvironmentSampler env_sampler_;
+};
 void plot_sphere(const std::vector<MaterialSpec>& materials, const SphereOptions& o, const Output& out);
 
 }  // namespace facet::plot

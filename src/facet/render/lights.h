@@ -1,13 +1,7 @@
 // facet/render/lights.h — the lights that next-event estimation samples, and their densities for
 // multiple importance sampling.
 //
-//   EnvironmentSampler   directions from the environment: a 2D piecewise-constant distribution
-//                        over the equirectangular (u, v) of luminance × sin θ (the Jacobian of the
-//                        map), pdf_ω = p(u, v) / (2π² sin θ); a uniform-colour environment is
-//                        sampled by the cosine about the shading normal n (its radiance is the
-//                        same everywhere, so the cosine is the whole integrand's shape for diffuse
-//                        reflection and no sample is wasted below the horizon); or, for tests,
-//                        uniform on the sphere
+//   EnvironmentSampler   (environment_sampler.h) directions from the environment
 //   EmissiveTriangle     one world-space triangle of an emissive mesh (an area light)
 //   LightSampler         picks one light in proportion to an estimate of its power (pbrt's power
 //                        light sampler), then a point or direction on it
@@ -21,28 +15,11 @@
 #include <vector>
 
 #include "facet/render/accel.h"
+#include "facet/render/environment_sampler.h"
 #include "facet/sampling/distribution.h"
 #include "facet/scene/scene.h"
 
 namespace facet {
-
-class EnvironmentSampler {
- public:
-  EnvironmentSampler() = default;
-  // `importance` false: uniform directions (for tests and comparisons).
-  EnvironmentSampler(const Environment& env, bool importance);
-  // n: the shading normal, used by the cosine sampling of a uniform-colour environment.
-  Vec3 sample(Vec2 u, Vec3 n, float* pdf) const;
-  float pdf(Vec3 dir, Vec3 n) const;
-  bool uniform() const { return uniform_; }
-  bool cosine() const { return cosine_; }
-
- private:
-  const Environment* env_ = nullptr;
-  bool uniform_ = true;
-  bool cosine_ = false;
-  Distribution2D dist_;
-};
 
 struct EmissiveTriangle {
   Vec3 p0, e1, e2;      // p0 and the two edges, world space

@@ -180,6 +180,9 @@ struct Environment {
 // An equirectangular map from a file (HDR, EXR, PFM, PNG), 2:1, as an Environment: the bake's
 // and the plot sphere's loader. InputError naming the file otherwise.
 Environment environment_from_file(const std::string& path, float rotation_deg = 0, float strength = 1);
+// The same from an image already read (`path` names it in errors): environment.cpp, which the
+// WebAssembly explorer builds without the other image formats.
+Environment environment_from_map(Texture map, const std::string& path, float rotation_deg = 0, float strength = 1);
 
 struct Scene {
   Camera camera;
