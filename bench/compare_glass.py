@@ -42,12 +42,14 @@ ROUGHNESS = (0.0, 0.3, 0.6)
 ABSORBING = (((0.9, 0.5, 0.2), 0.8), ((0.9, 0.5, 0.2), 0.2), ((0.3, 0.7, 0.9), 0.8))  # (c, d) per row, ior 1.5
 
 
-def sphere_masks(size, fov_deg, cam_z, centres, radius):
-    """Pixels whose centre ray (perspective, square image) hits each sphere within 0.9 radius."""
+def sphere_masks(size, fov_deg, cam_z, centres, radius, height=None):
+    """Pixels whose centre ray (perspective, `size` wide, `height` high, square by default;
+    fov_deg the vertical field of view) hits each sphere within 0.9 radius."""
+    height = height or size
     t = math.tan(math.radians(fov_deg) / 2)
-    ys, xs = np.mgrid[0:size, 0:size]
-    dx = ((xs + 0.5) / size * 2 - 1) * t
-    dy = (1 - (ys + 0.5) / size * 2) * t
+    ys, xs = np.mgrid[0:height, 0:size]
+    dx = ((xs + 0.5) / size * 2 - 1) * t * size / height
+    dy = (1 - (ys + 0.5) / height * 2) * t
     d = np.stack([dx, dy, -np.ones_like(dx)], axis=-1)
     d /= np.linalg.norm(d, axis=-1, keepdims=True)
     o = np.array([0.0, 0.0, cam_z])

@@ -156,7 +156,8 @@ TEST(Render, WhiteFurnaceClearGlass) {
       // roughness 0.5 the 1 % bound is held within three standard errors; beyond, the estimate
       // is too heavy-tailed for a test of this size to resolve 1 % (issue 13's open item): the
       // second moment of a weight that stays inside is 1.002 (r 0.75) and 1.094 (r 1) per
-      // bounce, so the variance is unbounded (docs/brdf.md, "Why the render furnace …").
+      // bounce, so the variance is unbounded (docs/brdf.md, "Why the render furnace …"). At
+      // 2048 spp × 4 seeds (bench/glass_furnace.py) they read 1.0035 ± 0.0022 and 1.0014 ± 0.0057.
       if (k <= 12) {
         EXPECT_LT(m[k].se, 0.02) << "sphere " << k;
         EXPECT_NEAR(m[k].mean, 1.0, 0.01 + 3 * m[k].se) << "sphere " << k;
