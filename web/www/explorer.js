@@ -183,7 +183,7 @@ function drawSlice() {
 // and the labels are drawn over it in 2D, as `facet plot lobe` draws them. Without WebGL2, the
 // selected lobe alone is drawn in 2D as back-to-front shaded quads.
 const LOBE_RES = 24;
-const lobeGl = { canvas: null, gl: null, program: null, buffer: null, tried: false };
+const lobeGl = { canvas: null, gl: null, program: null, buffer: null, tried: false, used: false };
 
 function lobeCamera(W, H) {
   const v = state.view;
@@ -752,25 +752,25 @@ async function selftest() {
   uploadAll(); renderList(); renderParams(); redraw();
   out.sphere = { workers: sphere.workers.length };
   try {
-  for (const env of ['light', 'studio']) {
-    Object.assign(state.view, { sphereEnv: env, light: env === 'light' ? 3 : 0, spp: 256 });
+    for (const env of ['light', 'studio']) {
+      Object.assign(state.view, { sphereEnv: env, light: env === 'light' ? 3 : 0, spp: 256 });
+      restartSphere(true);
+      await sphereReached(16);
+      out.sphere[`ms_256spp_${env}`] = sphere.ms;
+    }
+    drawSphere();
+    out.nonblank.sphere = nonBlank('sphere');
+    sphere.res = 64;
+    Object.assign(state.view, { spp: 64 });
     restartSphere(true);
-    await sphereReached(16);
-    out.sphere[`ms_256spp_${env}`] = sphere.ms;
-  }
-  drawSphere();
-  out.nonblank.sphere = nonBlank('sphere');
-  sphere.res = 64;
-  Object.assign(state.view, { spp: 64 });
-  restartSphere(true);
-  await sphereReached(4);
-  sphereRgba(true);
-  out.sphere_mean = Array.from(M.HEAPF64.slice(M._fx_data() / 8, M._fx_data() / 8 + 64 * 64 * 3));
-  out.sphere_material = SPHERE_TEST;
-  sphere.res = 256;
-  Object.assign(state.view, { spp: 256 });
-  restartSphere(true);
-  await sphereReached(1);
+    await sphereReached(4);
+    sphereRgba(true);
+    out.sphere_mean = Array.from(M.HEAPF64.slice(M._fx_data() / 8, M._fx_data() / 8 + 64 * 64 * 3));
+    out.sphere_material = SPHERE_TEST;
+    sphere.res = 256;
+    Object.assign(state.view, { spp: 256 });
+    restartSphere(true);
+    await sphereReached(1);
   } catch (e) { fail(`sphere: ${e.message}`); }
   // A MERL file, as a drop would add it (the test serves one made by `facet brdf tabulate`).
   try {

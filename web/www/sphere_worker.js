@@ -77,7 +77,7 @@ async function run(msg) {
 
 onmessage = async e => {
   const msg = e.data;
-  job = msg.job;  // any message supersedes the running job; 'stop' just ends it
+  job = msg.job;  // a new job supersedes the running one, which stops at its next yield
   await ready;
   if (msg.type === 'start' && job === msg.job) run(msg);
 };

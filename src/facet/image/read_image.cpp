@@ -22,7 +22,6 @@ namespace facet {
 
 namespace {
 
-
 // OpenEXR reads from the bytes facet has already read and checked (read_input_file).
 class MemoryStream : public Imf::IStream {
  public:
@@ -104,7 +103,7 @@ void check_exr_header(const std::string& path, const std::string& b) {
       int32_t box[4];
       std::memcpy(box, b.data() + pos, 16);
       const long long w = (long long)box[2] - box[0] + 1, h = (long long)box[3] - box[1] + 1;
-      if (!(w > 0 && h > 0 && w <= 65536 && h <= 65536 && size_t(w) * size_t(h) <= kMaxImagePixels))
+      if (!image_size_ok(w, h))
         bad(value - 4, fmt::format("dataWindow: image size {}x{} is empty or too large (at most {} pixels)", w, h, kMaxImagePixels));
     }
     pos += size_t(size);

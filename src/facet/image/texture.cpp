@@ -2,21 +2,9 @@
 #include "facet/image/texture.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <filesystem>
-#include <cstdio>
-#include <cstring>
-#include <stdexcept>
-#include <fstream>
-#include <iterator>
-#include <map>
-
-#include <fmt/format.h>
-
-#include "facet/error.h"
-#include "facet/file.h"
-#include "facet/image/decode.h"
-#include "facet/image/image.h"
+#include <cstdint>
 
 namespace facet {
 

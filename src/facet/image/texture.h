@@ -5,9 +5,10 @@
 //     lookup(uv)             bilinear (or nearest) with the glTF sampler's wrap modes; uv (0, 0)
 //                            is the top-left corner of the image, as in glTF
 //   texture_from_8bit(...)   8- or 16-bit channels (1–4 of them) from a decoder
-//   read_image(path)         (image/read_image.cpp) PNG / JPEG (8 bit, sRGB-decoded when asked; stb_image), Radiance HDR
-//                            (its own reader: truncation is an error), OpenEXR and PFM (linear)
-//                            into a Texture; InputError naming the file and place otherwise
+//   read_image(path)         (image/read_image.cpp) PNG / JPEG (8 bit, sRGB-decoded when asked),
+//                            Radiance HDR (read_hdr, image/hdr.cpp: truncation is an error),
+//                            OpenEXR and PFM (linear) into a Texture; InputError naming the file
+//                            and place otherwise
 #pragma once
 
 #include <array>
