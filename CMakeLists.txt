@@ -59,6 +59,8 @@ find_package(JPEG REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(TinyGLTF REQUIRED)
 find_package(Ceres REQUIRED)
+# The .brdf kind's GLSL: desktop OpenGL 4.3 compute through surfaceless EGL (gl/compute.h).
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 
 # ---- generated tables ----------------------------------------------------------------------------
 # Directional albedos for the energy-conserving model, by quadrature at build time (~6 s). The
@@ -89,6 +91,10 @@ add_library(facet
   src/facet/bsdf/disney.cpp
   src/facet/bsdf/transmissive.cpp
   src/facet/bsdf/merl.cpp
+  src/facet/bsdf/brdf_file.cpp
+  src/facet/bsdf/glsl_brdf.cpp
+  src/facet/bsdf/file_brdf.cpp
+  src/facet/gl/compute.cpp
   src/facet/bsdf/bsdf.cpp
   src/facet/analysis/chi2.cpp
   src/facet/analysis/checks.cpp
@@ -137,7 +143,8 @@ file(GLOB FACET_PLOT_SOURCES CONFIGURE_DEPENDS src/facet/plot/*.cpp)
 set_source_files_properties(${FACET_PLOT_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-conversion)
 target_compile_definitions(facet PUBLIC FACET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(facet PUBLIC fmt::fmt Threads::Threads nlohmann_json::nlohmann_json PkgConfig::CAIRO
-                      embree TBB::tbb OpenEXR::OpenEXR PkgConfig::STB PNG::PNG JPEG::JPEG TinyGLTF::TinyGLTF Ceres::ceres)
+                      embree TBB::tbb OpenEXR::OpenEXR PkgConfig::STB PNG::PNG JPEG::JPEG TinyGLTF::TinyGLTF Ceres::ceres
+                      OpenGL::OpenGL OpenGL::EGL)
 
 # ---- the command-line tool ---------------------------------------------------------------------
 add_executable(facet_cli

@@ -20,6 +20,7 @@ packages=(
   python3-pil                                   # the docs-images test reads PNGs
   glslang-tools                                 # the bake test compiles shaders/facet_ibl.glsl (GLSL ES 3.00)
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # and runs it: OpenGL ES 3 on Mesa llvmpipe, surfaceless EGL
+  libopengl-dev libgl-dev                       # .brdf files: their GLSL as desktop OpenGL 4.3 compute shaders (same llvmpipe)
 )
 
 if [ "${1:-}" = fuzz ]; then

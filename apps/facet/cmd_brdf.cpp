@@ -20,7 +20,8 @@ namespace facet::cli {
 namespace {
 
 struct BrdfArgs {
-  std::string input, output, model = "principled", measured;
+  std::string input, output, model = "principled", measured, brdf_file;
+  std::vector<std::string> params;
   bool g_remap = false, trilinear = false;
   AlbedoBatch albedo;
 };
@@ -42,6 +43,10 @@ int run_brdf(BrdfQuery query, const BrdfArgs& a) {
   std::optional<MerlBrdf> measured;
   if (!a.measured.empty()) measured.emplace(load_measured(a.measured, a.trilinear));
   const MerlBrdf* m = measured ? &*measured : nullptr;
+  if (!a.brdf_file.empty() && m) throw InputError("facet brdf: give --measured or --brdf, not both");
+  if (a.brdf_file.empty() && !a.params.empty()) throw InputError("facet brdf: --param applies to a .brdf file (--brdf FILE)");
+  std::shared_ptr<FileBrdf> brdf_file;
+  if (!a.brdf_file.empty()) brdf_file = load_file_brdfs({a.brdf_file}, parse_param_assignments(a.params)).front();
   std::istringstream file;
   std::istream* in = &std::cin;
   std::string source = "<stdin>";
@@ -52,11 +57,11 @@ int run_brdf(BrdfQuery query, const BrdfArgs& a) {
   }
   if (a.output.empty() || a.output == "-") {
     std::ostringstream buffer;  // nothing reaches stdout unless every row was valid
-    run_brdf_batch(query, options, *in, source, buffer, m, a.albedo);
+    run_brdf_batch(query, options, *in, source, buffer, m, a.albedo, brdf_file.get());
     std::cout << buffer.str() << std::flush;
   } else {
     std::ostringstream buffer;
-    run_brdf_batch(query, options, *in, source, buffer, m, a.albedo);
+    run_brdf_batch(query, options, *in, source, buffer, m, a.albedo, brdf_file.get());
     write_file_atomic(a.output, buffer.str());
   }
   return 0;
@@ -92,6 +97,8 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
     sub->add_flag("--g-remap", args->g_remap, "use the 2012 notes' specular G remap alpha_g = (0.5 + roughness/2)^2");
     sub->add_option("--measured", args->measured, "query this MERL .binary file instead of the Disney model (no material columns)");
     sub->add_flag("--trilinear", args->trilinear, "with --measured: trilinear interpolation instead of the nearest bin");
+    sub->add_option("--brdf", args->brdf_file, "query this BRDF Explorer .brdf file, evaluated by its own GLSL (no material columns)");
+    sub->add_option("--param", args->params, "NAME=VALUE: a parameter of the --brdf file (repeatable)")->type_name("NAME=VALUE");
     if (k.query == BrdfQuery::albedo) {
       sub->add_option("-n,--samples", args->albedo.samples, "samples per row")->capture_default_str()->check(CLI::Range(int64_t(1), int64_t(1) << 40));
       add_seed_option(sub, args->albedo.seed, "row r uses the stream albedo_row_seed(seed, r)");

@@ -19,6 +19,7 @@ namespace {
 struct PlotArgs {
   std::vector<std::string> materials;
   std::string out, csv, measured, model = "principled";
+  std::vector<std::string> brdf_files, params;
   int width = 0, height = 0;
 };
 
@@ -42,6 +43,8 @@ void add_common(CLI::App* sub, PlotArgs& a, const std::string& view, int w, int 
   sub->add_option("--csv", a.csv, "also write the numbers behind the plot as CSV");
   if (!materials) return;
   sub->add_option("--measured", a.measured, "a measured BRDF file (MERL .binary), drawn beside the materials");
+  sub->add_option("--brdf", a.brdf_files, "BRDF Explorer .brdf files, drawn beside the materials (a positional FILE.brdf too)");
+  sub->add_option("--param", a.params, "NAME=VALUE: a parameter of the .brdf files (every file that has it)")->type_name("NAME=VALUE");
   add_model_option(sub, a.model, "the model of every material that names none: principled or disney2012")->capture_default_str();
 }
 
@@ -49,14 +52,25 @@ void add_common(CLI::App* sub, PlotArgs& a, const std::string& view, int w, int 
 std::vector<MaterialSpec> materials_of(const PlotArgs& a) {
   const Model model = model_option(a.model);
   std::vector<MaterialSpec> out;
-  for (const std::string& m : a.materials) out.push_back(parse_material_argument(m, {model, false}));
+  std::vector<std::string> files = a.brdf_files;
+  for (const std::string& m : a.materials) {
+    if (m.size() > 5 && m.compare(m.size() - 5, 5, ".brdf") == 0) files.push_back(m);
+    else out.push_back(parse_material_argument(m, {model, false}));
+  }
+  if (files.empty() && !a.params.empty()) throw InputError("--param applies to .brdf files (--brdf FILE)");
+  for (const auto& f : load_file_brdfs(files, parse_param_assignments(a.params))) {
+    MaterialSpec spec;
+    spec.name = f->file().name;
+    spec.brdf_file = f;
+    out.push_back(std::move(spec));
+  }
   if (!a.measured.empty()) {
     MaterialSpec measured;
     measured.name = std::filesystem::path(a.measured).filename().string();
     measured.measured = std::make_shared<const MerlBrdf>(MerlBrdf::load(a.measured));
     out.push_back(std::move(measured));
   }
-  if (out.empty()) out.push_back({"defaults", DisneyMaterial{}, BrdfOptions{model, false}, nullptr});
+  if (out.empty()) out.push_back({"defaults", DisneyMaterial{}, BrdfOptions{model, false}, nullptr, nullptr});
   return out;
 }
 

@@ -17,6 +17,7 @@ namespace facet::cli {
 void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
   struct Args {
     std::string model = "principled", measured;
+    std::vector<std::string> files, params, require;
     bool g_remap = false, all = false, trilinear = false, quiet = false;
     int64_t samples = 100000, pairs = 10000, furnace_samples = VerifyConfig{}.furnace_samples;
     uint64_t seed = 1;
@@ -41,11 +42,16 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
   sub->add_flag("--all", a->all, "print a row for every random material, not only the worst");
   sub->add_option("--measured", a->measured, "check this MERL .binary file instead of the model sweep");
   sub->add_flag("--trilinear", a->trilinear, "with --measured: trilinear interpolation");
+  sub->add_option("files,--brdf", a->files, "BRDF Explorer .brdf files: one table of the seed's criteria for all of them");
+  sub->add_option("--param", a->params, "NAME=VALUE: a .brdf parameter (every file that has it)")->type_name("NAME=VALUE");
+  sub->add_option("--require", a->require, "with .brdf files: criteria that must hold (positivity, reciprocity, energy)")
+      ->delimiter(',');
   sub->footer(
       "Examples:\n"
       "  facet verify                        the principled model, default sweep\n"
       "  facet verify --model disney2012     reports Disney 2012's known energy gain\n"
-      "  facet verify --samples 1000000 --seed 7 --all");
+      "  facet verify --samples 1000000 --seed 7 --all\n"
+      "  facet verify ../shared/data/brdf-explorer/*.brdf   a table for the user's own BRDFs");
   commands.push_back({sub, [a] {
     VerifyConfig cfg;
     cfg.options.model = model_option(a->model);
@@ -56,6 +62,16 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
     cfg.random_materials = a->random;
     cfg.furnace_samples = a->furnace_samples;
     cfg.threads = a->threads;
+    if (!a->files.empty()) {
+      if (!a->measured.empty()) throw InputError("facet verify: give .brdf files or --measured, not both");
+      const auto files = load_file_brdfs(a->files, parse_param_assignments(a->params));
+      std::vector<const FileBrdf*> ptrs;
+      for (const auto& f : files) ptrs.push_back(f.get());
+      const VerifyReport report = run_verify_files(ptrs, cfg, a->require);
+      print_verify_report(report, std::cout, a->all);
+      return report.passed ? 0 : 1;
+    }
+    if (!a->params.empty() || !a->require.empty()) throw InputError("facet verify: --param and --require apply to .brdf files");
     std::optional<MerlBrdf> measured;
     if (!a->measured.empty()) {
       measured.emplace(MerlBrdf::load(a->measured));

@@ -439,7 +439,7 @@ py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t
   py::list rows;
   for (const MaterialVerdict& v : report.rows) {
     py::dict d = material_row(v);
-    MaterialSpec spec{v.material.name, v.material.material, cfg.options, nullptr};
+    MaterialSpec spec{v.material.name, v.material.material, cfg.options, nullptr, nullptr};
     d["material"] = report.measured.empty() ? py::cast(PyMaterial(spec)) : py::none();
     rows.append(d);
   }
@@ -479,7 +479,7 @@ py::tuple fit(const PyMeasured& measured, const std::string& model, const py::ob
     py::gil_scoped_release release;
     r = fit_measured(*measured.merl, o);
   }
-  MaterialSpec spec{"fit of " + measured.name, r.material, o.options, nullptr};
+  MaterialSpec spec{"fit of " + measured.name, r.material, o.options, nullptr, nullptr};
   return py::make_tuple(PyMaterial(spec), r.rms_log_error);
 }
 

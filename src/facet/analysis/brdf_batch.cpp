@@ -216,8 +216,11 @@ AlbedoEstimate contract_albedo(const AnyBrdf& brdf, Vec3 wo, const AlbedoBatch& 
 
 int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream& in,
                        const std::string& source_name, std::ostream& out, const MerlBrdf* measured,
-                       const AlbedoBatch& albedo) {
+                       const AlbedoBatch& albedo, const FileBrdf* file) {
   Reader reader(query, source_name);
+  // A .brdf file's eval and sample rows are evaluated by its GLSL in one batch at the end.
+  std::vector<Vec3> batch_wo, batch_wi;
+  std::vector<BrdfSample> batch_samples;
   std::string line;
   int64_t line_no = 0, rows = 0;
   bool have_header = false;
@@ -232,6 +235,9 @@ int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream
       if (measured && reader.material_column(&col))
         reader.fail(line_no, col, fmt::format("column '{}': material columns do not apply to a measured BRDF (--measured)",
                                                reader.material_column(&col)->name));
+      if (file && reader.material_column(&col))
+        reader.fail(line_no, col, fmt::format("column '{}': material columns do not apply to a .brdf file (its parameters: --param)",
+                                               reader.material_column(&col)->name));
       have_header = true;
       switch (query) {
         case BrdfQuery::eval: out << "f_r,f_g,f_b\n"; break;
@@ -242,7 +248,18 @@ int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream
       continue;
     }
     const Reader::Row row = reader.read_row(line, line_no);
-    const AnyBrdf brdf = measured ? AnyBrdf(measured) : AnyBrdf(DisneyBrdf(row.material, options));
+    const AnyBrdf brdf = file ? AnyBrdf(file) : measured ? AnyBrdf(measured) : AnyBrdf(DisneyBrdf(row.material, options));
+    if (file && (query == BrdfQuery::eval || query == BrdfQuery::sample)) {
+      batch_wo.push_back(row.wo);
+      if (query == BrdfQuery::eval) {
+        batch_wi.push_back(row.wi);
+      } else {
+        batch_samples.push_back(contract_sample(brdf, row.wo, row.u));
+        batch_wi.push_back(batch_samples.back().valid() ? batch_samples.back().wi : Vec3{0, 0, 1});
+      }
+      ++rows;
+      continue;
+    }
     switch (query) {
       case BrdfQuery::eval: {
         const Rgb f = brdf.eval(row.wo, row.wi);
@@ -269,6 +286,19 @@ int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream
   }
   if (in.bad()) throw InputError(fmt::format("{}: read error", source_name));
   if (!have_header) throw InputError(fmt::format("{}:1:1: empty input: expected a header row", source_name));
+  if (!batch_wo.empty()) {
+    std::vector<Rgb> f(batch_wo.size());
+    file->eval_exact(batch_wo, batch_wi, f);
+    for (size_t i = 0; i < f.size(); ++i) {
+      if (query == BrdfQuery::eval) {
+        fmt::print(out, "{:.9g},{:.9g},{:.9g}\n", f[i].r, f[i].g, f[i].b);
+        continue;
+      }
+      const BrdfSample& s = batch_samples[i];
+      const Rgb w = s.valid() ? f[i] * (std::abs(s.wi.z) / s.pdf) : Rgb();
+      fmt::print(out, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", s.wi.x, s.wi.y, s.wi.z, s.pdf, w.r, w.g, w.b);
+    }
+  }
   return rows;
 }
 

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "facet/bsdf/dielectric.h"
 #include "facet/sampling/warp.h"
@@ -22,6 +24,8 @@ BrdfFunctions functions_of(const AnyBrdf& brdf) {
     f.eta = std::sqrt(brdf.flux_scale({0, 0, 1}, {0, 0, -1}));
     f.thin = t->thin();
   }
+  if (const FileBrdf* file = brdf.file())
+    f.eval_batch = [file](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> out) { file->eval_exact(wo, wi, out); };
   return f;
 }
 
@@ -55,17 +59,18 @@ PairCheck check_pairs(const BrdfFunctions& brdf, int64_t pairs, uint64_t seed) {
   PairCheck out;
   out.pairs = pairs;
   Pcg32 rng(seed, 0xbb67ae8584caa73bULL);
-  for (int64_t i = 0; i < pairs; ++i) {
+  const auto draw = [&]() {
     Vec3 wo = test_direction(rng), wi = test_direction(rng);
     if (brdf.sphere()) {  // either side, independently
       if (rng.next_float() < 0.5f) wo.z = -wo.z;
       if (rng.next_float() < 0.5f) wi.z = -wi.z;
     }
-    const Rgb a = brdf.sphere() ? brdf.eval(wo, wi) * brdf.flux_scale(wo, wi) : brdf.eval(wo, wi);
-    const Rgb b = brdf.eval(wi, wo);
+    return std::pair{wo, wi};
+  };
+  const auto tally = [&](Vec3 wo, Vec3 wi, Rgb a, Rgb b) {
     if (!is_finite(a) || !is_finite(b)) {
       ++out.non_finite;
-      continue;
+      return;
     }
     if (min_component(a) < 0 || min_component(b) < 0) ++out.negative;
     for (int c = 0; c < 3; ++c) {
@@ -77,6 +82,26 @@ PairCheck check_pairs(const BrdfFunctions& brdf, int64_t pairs, uint64_t seed) {
         out.worst_wo = wo, out.worst_wi = wi;
       }
     }
+  };
+  if (brdf.eval_batch) {
+    // The same pairs; f(wo, wi) and f(wi, wo) in one batch of 2·pairs.
+    const size_t n = size_t(std::max<int64_t>(pairs, 0));
+    std::vector<Vec3> a(2 * n), b(2 * n);
+    for (size_t i = 0; i < n; ++i) {
+      const auto [wo, wi] = draw();
+      a[i] = wo, b[i] = wi, a[n + i] = wi, b[n + i] = wo;
+    }
+    std::vector<Rgb> f(2 * n);
+    brdf.eval_batch(a, b, f);
+    for (size_t i = 0; i < n; ++i)
+      tally(a[i], b[i], brdf.sphere() ? f[i] * brdf.flux_scale(a[i], b[i]) : f[i], f[n + i]);
+    return out;
+  }
+  for (int64_t i = 0; i < pairs; ++i) {
+    const auto [wo, wi] = draw();
+    const Rgb a = brdf.sphere() ? brdf.eval(wo, wi) * brdf.flux_scale(wo, wi) : brdf.eval(wo, wi);
+    const Rgb b = brdf.eval(wi, wo);
+    tally(wo, wi, a, b);
   }
   return out;
 }
@@ -86,7 +111,70 @@ PairCheck check_pairs(const BrdfFunctions& brdf, int64_t pairs, uint64_t seed) {
 // estimate is unbiased whatever the sampler does, and its weight f cos/p̄ ≤ 2π f stays bounded
 // where the sampler's pdf is small, so the standard error is trustworthy at 10⁵ samples even for
 // layered materials whose sampler neglects a faint lobe.
+namespace {
+
+// directional_albedo with f from eval_batch: the same samples (the same random numbers in the same
+// order), the same mixture weights, f evaluated for all of them at once.
+AlbedoEstimate directional_albedo_batched(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed) {
+  Pcg32 rng(seed, 0x3c6ef372fe94f82bULL);
+  const bool sphere = brdf.sphere();
+  const auto defensive_pdf = [sphere](Vec3 w) { return sphere ? 0.5f * std::abs(w.z) * kInvPi : pdf_cosine_hemisphere(w); };
+  std::vector<Vec3> wis;
+  std::vector<float> scale;  // |cos θi| / mixture (· flux scale)
+  wis.reserve(size_t(samples)), scale.reserve(size_t(samples));
+  int64_t failed = 0;
+  for (int64_t i = 0; i < samples; ++i) {
+    const Vec2 u{rng.next_float(), rng.next_float()};
+    const float u_lobe = rng.next_float();
+    Vec3 wi;
+    float mixture = 0;
+    if (i % 2 == 0) {
+      const BrdfSample s = brdf.sample(wo, u, u_lobe);
+      if (!s.valid()) {
+        ++failed;
+        continue;
+      }
+      wi = s.wi, mixture = 0.5f * s.pdf + 0.5f * defensive_pdf(s.wi);
+    } else {
+      wi = square_to_cosine_hemisphere(u);
+      if (sphere && u_lobe < 0.5f) wi.z = -wi.z;
+      mixture = 0.5f * brdf.pdf(wo, wi) + 0.5f * defensive_pdf(wi);
+      if (!(mixture > 0)) continue;
+    }
+    wis.push_back(wi);
+    scale.push_back(std::abs(wi.z) / mixture * (sphere ? brdf.flux_scale(wo, wi) : 1.0f));
+  }
+  const std::vector<Vec3> wos(wis.size(), wo);
+  std::vector<Rgb> f(wis.size());
+  brdf.eval_batch(wos, wis, f);
+  AlbedoEstimate out;
+  double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
+  for (size_t k = 0; k < f.size(); ++k) {
+    const Rgb weight = f[k] * scale[k];
+    if (!is_finite(weight)) out.finite = false;
+    for (int c = 0; c < 3; ++c) {
+      sum[c] += weight[c];
+      sum2[c] += double(weight[c]) * weight[c];
+    }
+  }
+  const double n = double(samples);
+  float mean[3], se[3];
+  for (int c = 0; c < 3; ++c) {
+    const double m = sum[c] / n;
+    const double var = std::max(0.0, sum2[c] / n - m * m);
+    mean[c] = static_cast<float>(m);
+    se[c] = static_cast<float>(std::sqrt(var / n));
+  }
+  out.mean = {mean[0], mean[1], mean[2]};
+  out.std_error = {se[0], se[1], se[2]};
+  out.failed_fraction = double(failed) / std::max(1.0, std::ceil(n / 2));
+  return out;
+}
+
+}  // namespace
+
 AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed) {
+  if (brdf.eval_batch) return directional_albedo_batched(brdf, wo, samples, seed);
   Pcg32 rng(seed, 0x3c6ef372fe94f82bULL);
   // A BSDF's defensive half is cosine-weighted on a side chosen with probability ½ each, and its
   // albedo is of flux: f |cos θi| (η_i/η_o)².

@@ -3,7 +3,9 @@
 // wrong. `facet verify` runs them over a sweep of materials (verify.h).
 //
 //   BrdfFunctions                eval / sample / pdf, as DisneyBrdf has them
-//   functions_of(brdf)           wraps an AnyBrdf (bsdf.h): Disney, Lambert or measured
+//   functions_of(brdf)           wraps an AnyBrdf (bsdf.h): Disney, Lambert, measured or a `.brdf`
+//                                file (whose eval_batch is its GLSL: the checks see the exact
+//                                function, its sampler is the table's)
 //   check_pairs(...)             positivity and Helmholtz reciprocity over random direction pairs
 //                                (for a BSDF: over the sphere, the generalised reciprocity)
 //   directional_albedo(...)      E(wo) = ∫ f(wo, wi) cosθi dωi, estimated with the BRDF's own
@@ -16,6 +18,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 
 #include "facet/analysis/chi2.h"
 #include "facet/bsdf/bsdf.h"
@@ -30,6 +33,10 @@ struct BrdfFunctions {
   // the flux a pair carries — the generalised reciprocity f(wo, wi)·(η_i/η_o)² = f(wi, wo) and
   // the albedo ∫ f |cos θi| (η_i/η_o)² dωi use it (dielectric.h). Null: a BRDF, the hemisphere.
   std::function<float(Vec3, Vec3)> flux_scale = nullptr;
+  // Optional: f for many pairs at once (a `.brdf` file's GLSL, one dispatch per batch). When set,
+  // check_pairs and directional_albedo draw the same directions and samples as without it, then
+  // evaluate f through it — the exact function, not eval's table — in one batch.
+  std::function<void(std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f)> eval_batch = nullptr;
   float eta = 1;      // the index below relative to above (wo's side), for χ²'s refraction cells
   bool thin = false;  // a sheet: its transmission mirrors its reflection
   bool sphere() const { return bool(flux_scale); }

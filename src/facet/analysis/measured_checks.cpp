@@ -12,7 +12,7 @@ namespace facet {
 
 Chi2Result chi2_measured(const MerlBrdf& m, Vec3 wo, int64_t samples, uint64_t seed, const Chi2Config& config) {
   constexpr int ny = MerlBrdf::kSampleTheta, nx = MerlBrdf::kSamplePhi;
-  const double c = MerlBrdf::kCosineFraction;
+  const double c = m.cosine_fraction(wo);
   // wo in its own frame (φo = 0), where the cells are defined.
   const float st = std::sqrt(std::max(0.0f, 1 - wo.z * wo.z));
   const Vec3 wl{st, 0, wo.z};
@@ -22,19 +22,24 @@ Chi2Result chi2_measured(const MerlBrdf& m, Vec3 wo, int64_t samples, uint64_t s
     const double omega = MerlBrdf::cell_solid_angle(y);
     for (int x = 0; x < nx; ++x) {
       // Over the cell, uniform in solid angle of h: the valid fraction (wo·h > 0, wi above the
-      // horizon) and the mean of the cosine branch's density in h, cos θi/π · 4 wo·h.
-      const int k = 16;
+      // horizon) and the mean of the cosine branch's density in h, cos θi/π · 4 wo·h; 16 × 16
+      // midpoints, 96 × 96 in a cell the horizon cuts (where a BRDF that stays large at grazing
+      // angles, like a Fresnel term alone, would otherwise show the quadrature's error).
       double valid = 0, cosine = 0;
-      for (int a = 0; a < k; ++a)
-        for (int b = 0; b < k; ++b) {
-          const Vec3 h = MerlBrdf::cell_half_vector(y, x, (a + 0.5) / k, (b + 0.5) / k);
-          const float oh = dot(wl, h);
-          const Vec3 wi = h * (2 * oh) - wl;
-          if (!(oh > 0) || !(wi.z > 0)) continue;
-          valid += 1;
-          cosine += wi.z * kInvPi * 4 * oh;
-        }
-      valid /= k * k, cosine /= k * k;
+      for (int k : {16, 96}) {
+        valid = 0, cosine = 0;
+        for (int a = 0; a < k; ++a)
+          for (int b = 0; b < k; ++b) {
+            const Vec3 h = MerlBrdf::cell_half_vector(y, x, (a + 0.5) / k, (b + 0.5) / k);
+            const float oh = dot(wl, h);
+            const Vec3 wi = h * (2 * oh) - wl;
+            if (!(oh > 0) || !(wi.z > 0)) continue;
+            valid += 1;
+            cosine += wi.z * kInvPi * 4 * oh;
+          }
+        valid /= k * k, cosine /= k * k;
+        if (valid == 0 || valid == 1) break;
+      }
       const double e = (1 - c) * m.tabulated_cell_probability(wo, y, x) * valid + c * cosine * omega;
       expected[size_t(y) * nx + size_t(x)] = e;
       total += e;

@@ -6,6 +6,8 @@
 #include <optional>
 
 #include "facet/analysis/measured_checks.h"
+#include "facet/error.h"
+#include "facet/gl/compute.h"
 #include "facet/parallel.h"
 
 #include <algorithm>
@@ -131,6 +133,7 @@ MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& f
   // A layer that loses by design (KHR sheen's albedo scaling, bsdf/sheen.h) is held to no gain only.
   v.energy_loss = v.energy_loss && loss_fails;
   const bool energy_ok = v.albedo_finite && (!energy_conserving || (!v.energy_gain && !v.energy_loss));
+  v.sampling_ok = chi2_ok && norm_ok;
   v.passed = v.pairs.negative == 0 && v.pairs.non_finite == 0 &&
              v.pairs.worst_reciprocity <= cfg.reciprocity_tolerance && energy_ok && chi2_ok && norm_ok;
   return v;
@@ -208,6 +211,56 @@ VerifyReport run_verify_measured(const MerlBrdf& measured, const std::string& na
   report.rows.push_back(verify_functions({name, DisneyMaterial{}}, fn, fn, true, c, mix_seed(cfg.seed, 1000), report.chi2_tests, chi2, false));
   report.passed = report.rows[0].passed;
   report.gains = report.rows[0].energy_gain ? 1 : 0;
+  return report;
+}
+
+bool holds_positivity(const MaterialVerdict& r) { return r.pairs.negative == 0 && r.pairs.non_finite == 0; }
+bool holds_reciprocity(const MaterialVerdict& r, const VerifyConfig& c) {
+  return r.pairs.non_finite == 0 && r.pairs.worst_reciprocity <= c.reciprocity_tolerance;
+}
+bool holds_energy(const MaterialVerdict& r) { return r.albedo_finite && !r.energy_gain; }
+
+VerifyReport run_verify_files(const std::vector<const FileBrdf*>& files, const VerifyConfig& cfg, const std::vector<std::string>& required) {
+  VerifyReport report;
+  report.config = cfg;
+  report.config.random_materials = 0;
+  report.config.furnace_samples = 0;
+  report.config.energy_floor = -1;
+  report.config.reciprocity_tolerance = cfg.file_reciprocity_tolerance;
+  report.files = true;
+  report.required = required;
+  for (const std::string& r : required)
+    if (r != "positivity" && r != "reciprocity" && r != "energy")
+      throw InputError(fmt::format("--require: unknown criterion '{}' (positivity, reciprocity, energy)", printable(r, 40)));
+  report.chi2_tests = static_cast<int>(cfg.chi2_theta_deg.size() * std::max<size_t>(files.size(), 1));
+  report.chi2_threshold = chi2_sidak_threshold(cfg.significance, report.chi2_tests);
+  report.passed = true;
+  for (size_t i = 0; i < files.size(); ++i) {
+    const FileBrdf& file = *files[i];
+    const AnyBrdf brdf(&file);
+    const BrdfFunctions fn = functions_of(brdf);  // eval_batch: the GLSL; sample/pdf: the table
+    const MerlBrdf& table = file.table();
+    // A test that fails is run again, independently, with 4x the samples, and that decides: a
+    // sampler that disagrees with its pdf fails it by more, while a chance low p (among the 3 per
+    // file of a table of many files, at the Sidak-corrected threshold) does not recur.
+    const Chi2Runner chi2 = [&](Vec3 wo, int64_t n, uint64_t seed, const Chi2Config& cc) {
+      const Chi2Result first = chi2_measured(table, wo, n, seed, cc);
+      if (first.passed) return first;
+      Chi2Result again = chi2_measured(table, wo, 4 * n, mix_seed(seed, 77), cc);
+      again.message += fmt::format(" (re-test with 4x the samples; the first gave p = {:.3g})", first.p_value);
+      return again;
+    };
+    MaterialVerdict v = verify_functions({file.file().name, DisneyMaterial{}}, fn, fn, false, report.config,
+                                         mix_seed(cfg.seed, 2000 + i), report.chi2_tests, chi2, false);
+    bool ok = v.sampling_ok;
+    for (const std::string& r : required)
+      ok = ok && (r == "positivity" ? holds_positivity(v) : r == "reciprocity" ? holds_reciprocity(v, report.config) : holds_energy(v));
+    v.passed = ok;
+    report.passed = report.passed && ok;
+    report.gains += v.energy_gain ? 1 : 0;
+    report.rows.push_back(std::move(v));
+    if (cfg.progress) cfg.progress->fetch_add(1);
+  }
   return report;
 }
 
@@ -422,7 +475,76 @@ void print_row(std::ostream& out, const MaterialVerdict& r, bool conserving) {
 
 }  // namespace
 
+namespace {
+
+void print_file_report(const VerifyReport& rep, std::ostream& out) {
+  const VerifyConfig& c = rep.config;
+  std::string cosines, thetas, phis, required;
+  for (float x : c.albedo_cos) cosines += fmt::format("{}{:g}", cosines.empty() ? "" : ", ", x);
+  for (float x : c.albedo_phi_deg) phis += fmt::format("{}{:g}", phis.empty() ? "" : ", ", x);
+  for (float x : c.chi2_theta_deg) thetas += fmt::format("{}{:g}", thetas.empty() ? "" : ", ", x);
+  for (const std::string& r : rep.required) required += fmt::format("{}{}", required.empty() ? "" : ", ", r);
+  fmt::print(out,
+             "facet verify: {} BRDF Explorer file{} (seed {}), evaluated by their own GLSL ({})\n"
+             "checks (per file; a file claims nothing, so each criterion is reported as held or not):\n"
+             "  f>=0           f >= 0 and finite over {} direction pairs (10% grazing, 2% normal)\n"
+             "  recip          |f(wo,wi) - f(wi,wo)| <= {:g} * max|f|, per channel, same pairs (float GLSL:\n"
+             "                 normalize(L + V) of nearly opposite grazing pairs loses digits)\n"
+             "  E<=1           directional albedo E of the file as it is, {} samples, at cos(theta_o) in\n"
+             "                 {{{}}} x phi_o in {{{}}} deg, per channel: E <= 1 + {:g} + {:g} s.e. (a bound\n"
+             "                 crossed is measured again with 10x the samples, which decides)\n"
+             "  sampling       facet's sampler for the file (its table, MERL layout, trilinear): chi-square\n"
+             "                 in its own cells, {} samples, theta_o in {{{}}} deg, Sidak-corrected alpha {:g}\n"
+             "                 over {} tests (each p >= {:.3g}; a failed one is re-run with 4x the samples, which\n"
+             "                 decides); |integral of pdf + P(failed) - 1| <= 2e-3 + 4 s.e.\n"
+             "verdict: facet's sampling must pass{}\n",
+             rep.rows.size(), rep.rows.size() == 1 ? "" : "s", c.seed, gl::ComputeProgram::renderer(), c.pairs,
+             c.reciprocity_tolerance, c.samples, cosines, phis, c.energy_margin, c.energy_sigmas, c.samples, thetas,
+             c.significance, rep.chi2_tests, rep.chi2_threshold,
+             required.empty() ? "; the criteria are reported (--require makes them decide)" : ", and " + required + " must hold");
+  fmt::print(out, "\n{:<20} {:>6} {:>9} {:<32} {:>15} {:>9} {:>17} {:<21} {}\n", "file", "f<0", "recip",
+             "albedo max (+-se @cos,phi)", "albedo range", "chi2 p", "norm err/tol", "criteria held", "verdict");
+  for (const MaterialVerdict& r : rep.rows) {
+    const auto mark = [](bool b) { return b ? "yes" : "NO"; };
+    const std::string criteria = fmt::format("f>=0 {} recip {} E<=1 {}", mark(holds_positivity(r)), mark(holds_reciprocity(r, c)), mark(holds_energy(r)));
+    std::string bad = std::to_string(r.pairs.negative);
+    if (r.pairs.non_finite > 0) bad += fmt::format("+{}nan", r.pairs.non_finite);
+    fmt::print(out, "{:<20} {:>6} {:>9.1e} {:<32} {:>7.4f}..{:<6.4f} {:>9.3g} {:>8.1e}/{:<7.1e} {:<21} {}\n", r.material.name, bad,
+               r.pairs.worst_reciprocity,
+               fmt::format("{:.4f}±{:.4f} @{:g},{:g}°{}", r.albedo_max, r.albedo_max_se, r.albedo_max_cos, r.albedo_max_phi,
+                           r.albedo_finite ? "" : " NOT FINITE"),
+               r.albedo_min, r.albedo_max, r.chi2_min_p, r.norm_error, r.norm_tolerance, criteria,
+               r.passed ? "ok" : (r.sampling_ok ? "FAIL (required)" : "FAIL (sampling)"));
+  }
+  const auto count = [&](auto pred) { return std::count_if(rep.rows.begin(), rep.rows.end(), pred); };
+  // Where each criterion that does not hold fails, so that a user can look.
+  bool any = false;
+  for (const MaterialVerdict& r : rep.rows) {
+    std::string where;
+    if (r.pairs.worst_reciprocity > c.reciprocity_tolerance)
+      where += fmt::format("  reciprocity {:.2g} at wo ({:.4f}, {:.4f}, {:.4f}), wi ({:.4f}, {:.4f}, {:.4f})", r.pairs.worst_reciprocity,
+                           r.pairs.worst_wo.x, r.pairs.worst_wo.y, r.pairs.worst_wo.z, r.pairs.worst_wi.x, r.pairs.worst_wi.y, r.pairs.worst_wi.z);
+    if (r.pairs.non_finite > 0) where += fmt::format("  {} of {} pairs not finite", r.pairs.non_finite, r.pairs.pairs);
+    if (r.pairs.negative > 0) where += fmt::format("  {} of {} pairs negative", r.pairs.negative, r.pairs.pairs);
+    if (r.energy_gain) where += fmt::format("  gain: albedo {:.4f} ± {:.4f} at cos {:g}, phi {:g} deg", r.albedo_max, r.albedo_max_se, r.albedo_max_cos, r.albedo_max_phi);
+    if (where.empty()) continue;
+    if (!any) fmt::print(out, "\nwhere the criteria fail:\n");
+    any = true;
+    fmt::print(out, "{:<20}{}\n", r.material.name, where);
+  }
+  fmt::print(out, "\nheld: f>=0 by {} of {}, reciprocity by {}, E<=1 by {}; facet's sampler passed for {}\n",
+             count([](auto& r) { return holds_positivity(r); }), rep.rows.size(), count([&](auto& r) { return holds_reciprocity(r, c); }),
+             count([](auto& r) { return holds_energy(r); }), count([](auto& r) { return r.sampling_ok; }));
+  fmt::print(out, "result: {} ({} of {} files failed)\n", rep.passed ? "PASS" : "FAIL", count([](auto& r) { return !r.passed; }), rep.rows.size());
+}
+
+}  // namespace
+
 void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_rows) {
+  if (rep.files) {
+    print_file_report(rep, out);
+    return;
+  }
   const VerifyConfig& c = rep.config;
   if (!rep.measured.empty())
     fmt::print(out, "facet verify: measured BRDF {} (seed {}); albedo is of the data as measured\n", rep.measured, c.seed);

@@ -22,6 +22,7 @@
 
 #include "facet/analysis/checks.h"
 #include "facet/bsdf/disney.h"
+#include "facet/bsdf/file_brdf.h"
 #include "facet/bsdf/merl.h"
 
 namespace facet {
@@ -41,6 +42,10 @@ struct VerifyConfig {
   std::vector<float> chi2_theta_deg = {10.0f, 50.0f, 80.0f};
   double significance = 0.01;          // χ², before the Šidák correction
   double reciprocity_tolerance = 1e-5; // relative to max|f|
+  // The same for a `.brdf` file's float GLSL: H = normalize(L + V) of two nearly opposite grazing
+  // directions (|L + V| ~ 1e-3) loses digits that a steep lobe amplifies; every violation of the
+  // shared reciprocal files (up to 2.4e-3) is at such a pair, the non-reciprocal ones differ by ~1.
+  double file_reciprocity_tolerance = 1e-2;
   double energy_sigmas = 3.0;          // albedo > 1 + margin + k·σ counts as an energy gain
   double energy_margin = 0.001;        // the energy-conserving model's bound: albedo ≤ 1.001
   double energy_floor = 0.99;          // ... and ≥ 0.99 for a white material (− k·σ): a loss fails too
@@ -101,6 +106,7 @@ struct MaterialVerdict {
   std::string chi2_message;                  // of the worst test
   double norm_error = 0;                     // worst |∫pdf + P(failed) − 1|
   double norm_tolerance = 0;
+  bool sampling_ok = true;                   // χ² and normalisation (facet's sampler)
   bool passed = false;
 };
 
@@ -115,11 +121,25 @@ struct VerifyReport {
   int gains = 0;   // materials whose albedo exceeds 1
   int losses = 0;  // white materials whose albedo is below the floor
   std::string measured;  // the file, for a measured BRDF's report
+  bool files = false;    // a report of `.brdf` files (run_verify_files)
+  std::vector<std::string> required;  // the criteria that decide a file's verdict (run_verify_files)
 };
 
 VerifyReport run_verify(const VerifyConfig& config);
 // The same checks of one measured BRDF (positivity, reciprocity, albedo ≤ 1, χ², normalisation).
 VerifyReport run_verify_measured(const MerlBrdf& measured, const std::string& name, const VerifyConfig& config);
+// `.brdf` files (bsdf/file_brdf.h), one row each: positivity, reciprocity and albedo of the file's
+// GLSL itself (evaluated in batches), χ² and normalisation of facet's tabulated sampler for it.
+// A file claims nothing, so each criterion is reported as held or not; the report fails when
+// facet's sampler fails, or when a criterion named in `required` ("positivity", "reciprocity",
+// "energy") does not hold. Energy: the albedo as the file is (no white version), ≤ 1 + margin +
+// k·σ at every (cos θo, φo) of the config.
+VerifyReport run_verify_files(const std::vector<const FileBrdf*>& files, const VerifyConfig& config,
+                              const std::vector<std::string>& required = {});
+// Which of the seed's criteria a file's row meets, as printed ("f>=0 yes, recip yes, E<=1 NO").
+bool holds_positivity(const MaterialVerdict& r);
+bool holds_reciprocity(const MaterialVerdict& r, const VerifyConfig& config);
+bool holds_energy(const MaterialVerdict& r);
 void print_verify_report(const VerifyReport& report, std::ostream& out, bool all_rows);
 
 }  // namespace facet

@@ -24,6 +24,7 @@ BrdfSample LambertBrdf::sample(Vec3 wo, Vec2 u, float) const {
 bool AnyBrdf::energy_conserving() const {
   if (const DisneyBrdf* d = disney()) return d->energy_conserving();
   if (const TransmissiveBsdf* t = transmissive()) return t->opaque().energy_conserving();
+  if (file()) return false;  // a user's function makes no claim: verify reports a gain, does not fail it
   return true;  // Lambert with albedo ≤ 1, and measured data, cannot reflect more than arrives
 }
 
@@ -42,6 +43,11 @@ float AnyBrdf::flux_scale(Vec3 wo, Vec3 wi) const {
 const DisneyBrdf* AnyBrdf::disney() const {
   if (const auto* p = std::get_if<const DisneyBrdf*>(&kind_)) return *p;
   if (const auto* d = std::get_if<DisneyBrdf>(&kind_)) return d;
+  return nullptr;
+}
+
+const FileBrdf* AnyBrdf::file() const {
+  if (const auto* p = std::get_if<const FileBrdf*>(&kind_)) return *p;
   return nullptr;
 }
 

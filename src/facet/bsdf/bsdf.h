@@ -4,7 +4,8 @@
 //   LambertBrdf        ρ/π, cosine-sampled (analytic tests, scenes' "lambert" materials)
 //   EvalPdf            f and the density of the sampling routine at one direction pair, at once
 //   AnyBrdf            a Disney BRDF (either model; owned, or shared with the material that keeps
-//                      it), a Lambertian one, or a measured table, behind eval / sample / pdf /
+//                      it), a Lambertian one, a measured table, or a user's `.brdf` file (its
+//                      table per sample; file_brdf.h), behind eval / sample / pdf /
 //                      eval_pdf in the local frame (brdf.h); the kinds are chosen in this file only,
 //                      by std::visit
 //   Bsdf               an AnyBrdf at a shading point: it owns the shading frame and is the only
@@ -16,6 +17,7 @@
 
 #include "facet/bsdf/brdf.h"
 #include "facet/bsdf/disney.h"
+#include "facet/bsdf/file_brdf.h"
 #include "facet/bsdf/merl.h"
 #include "facet/bsdf/transmissive.h"
 #include "facet/math/frame.h"
@@ -54,6 +56,7 @@ class AnyBrdf {
   // By pointer: refers to a BRDF kept alive by its owner (a scene material, a loaded file).
   explicit AnyBrdf(const DisneyBrdf* shared) : kind_(shared) {}
   explicit AnyBrdf(const MerlBrdf* shared) : kind_(shared) {}
+  explicit AnyBrdf(const FileBrdf* shared) : kind_(shared) {}
   // By value: owns a BRDF built for one shading point (a textured hit) or one query.
   explicit AnyBrdf(DisneyBrdf own) : kind_(std::move(own)) {}
   explicit AnyBrdf(LambertBrdf own) : kind_(own) {}
@@ -86,6 +89,8 @@ class AnyBrdf {
   bool energy_conserving() const;
   // The Disney BRDF, or null for the other kinds.
   const DisneyBrdf* disney() const;
+  // The `.brdf` file, or null.
+  const FileBrdf* file() const;
 
  private:
   struct OwnedTransmissive {
@@ -97,7 +102,7 @@ class AnyBrdf {
     BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const { return view().sample(wo, u, u_lobe); }
     TransmissiveView view() const { return {bsdf.get(), inside}; }
   };
-  std::variant<const DisneyBrdf*, DisneyBrdf, LambertBrdf, const MerlBrdf*, TransmissiveView, OwnedTransmissive> kind_;
+  std::variant<const DisneyBrdf*, DisneyBrdf, LambertBrdf, const MerlBrdf*, TransmissiveView, OwnedTransmissive, const FileBrdf*> kind_;
 };
 
 // The same, in world space: the shading frame is applied here and nowhere else.

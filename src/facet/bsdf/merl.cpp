@@ -104,20 +104,35 @@ bool MerlBrdf::bin_centre(int ih, int id, int ip, Vec3* wo, Vec3* wi) {
 }
 
 MerlBrdf MerlBrdf::tabulate(const std::function<Rgb(Vec3, Vec3)>& f) {
+  return tabulate_batch([&f](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> out) {
+    for (size_t k = 0; k < out.size(); ++k) out[k] = f(wo[k], wi[k]);
+  });
+}
+
+MerlBrdf MerlBrdf::tabulate_batch(const BatchEval& f) {
   MerlBrdf m;
   m.values_.assign(3 * kSamples, -1.0);
+  std::vector<Vec3> wos, wis;
+  std::vector<size_t> bins;
+  wos.reserve(kSamples), wis.reserve(kSamples), bins.reserve(kSamples);
   for (int ih = 0; ih < kThetaH; ++ih)
     for (int id = 0; id < kThetaD; ++id)
       for (int ip = 0; ip < kPhiD; ++ip) {
         Vec3 wo, wi;
-        const size_t i = index(ih, id, ip);
         if (!bin_centre(ih, id, ip, &wo, &wi)) {
           ++m.invalid_;
           continue;
         }
-        const Rgb v = f(wo, wi);
-        for (int c = 0; c < 3; ++c) m.values_[size_t(c) * kSamples + i] = double(std::max(0.0f, v[c])) / kScale[size_t(c)];
+        wos.push_back(wo), wis.push_back(wi), bins.push_back(index(ih, id, ip));
       }
+  std::vector<Rgb> v(bins.size());
+  f(wos, wis, v);
+  for (size_t k = 0; k < bins.size(); ++k)
+    for (int c = 0; c < 3; ++c) {
+      const float x = v[k][c];
+      if (!(x >= 0) || !std::isfinite(x)) ++m.clamped_;
+      m.values_[size_t(c) * kSamples + bins[k]] = double(std::isfinite(x) ? std::max(0.0f, x) : 0.0f) / kScale[size_t(c)];
+    }
   m.build_sampler();
   return m;
 }
@@ -219,6 +234,11 @@ double MerlBrdf::tabulated_cell_probability(Vec3 wo, int y, int x) const {
   const Distribution2D& d = (*sampler_)[size_t(theta_o_bin(wo, kSampleThetaO))];
   if (d.empty()) return 0;
   return d.density({(float(x) + 0.5f) / float(kSamplePhi), (float(y) + 0.5f) / float(kSampleTheta)}) / (double(kSamplePhi) * kSampleTheta);
+}
+
+double MerlBrdf::cosine_fraction(Vec3 wo) const {
+  if (sampling_ == MerlSampling::cosine || (*sampler_)[size_t(theta_o_bin(wo, kSampleThetaO))].empty()) return 1.0;
+  return kCosineFraction;
 }
 
 void MerlBrdf::build_sampler() {

@@ -23,6 +23,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,12 @@ class MerlBrdf {
 
   static MerlBrdf load(const std::string& path);
   static MerlBrdf tabulate(const std::function<Rgb(Vec3 wo, Vec3 wi)>& f);
+  // The same from a batch evaluator: f(wo, wi, out) fills out[k] = f(wo[k], wi[k]) for all the
+  // valid bins' centres at once (a GL dispatch, bsdf/glsl_brdf.h). Negative and non-finite values
+  // are stored as 0 (their count in clamped()).
+  using BatchEval = std::function<void(std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> out)>;
+  static MerlBrdf tabulate_batch(const BatchEval& f);
+  size_t clamped() const { return clamped_; }
   void save(const std::string& path) const;
 
   Rgb eval(Vec3 wo, Vec3 wi) const;
@@ -75,6 +82,9 @@ class MerlBrdf {
   // The probability that the tabulated branch (1 − kCosineFraction of the samples) picks cell
   // (y, x) for this wo; the cell's solid angle in h.
   double tabulated_cell_probability(Vec3 wo, int y, int x) const;
+  // The share of cosine-weighted samples for this wo: kCosineFraction, or 1 where the bin's table is
+  // empty (f = 0 for that θo) or sampling is cosine only.
+  double cosine_fraction(Vec3 wo) const;
   static double cell_solid_angle(int y);
   static Vec3 cell_half_vector(int y, int x, double fy, double fx);  // in wo's frame (φo = 0)
 
@@ -89,6 +99,7 @@ class MerlBrdf {
 
   std::vector<double> values_;  // 3 × kSamples, as stored in the file (before the channel scale)
   size_t invalid_ = 0;
+  size_t clamped_ = 0;
   MerlLookup lookup_ = MerlLookup::nearest;
   MerlSampling sampling_ = MerlSampling::tabulated;
   std::shared_ptr<const std::vector<Distribution2D>> sampler_;

@@ -186,6 +186,8 @@ struct Loader {
     Material m;
     bool trilinear = false;
     std::optional<Rgb> attenuation_colour;
+    std::string brdf_path;
+    FileBrdf::Params brdf_params;
     float attenuation_distance = 0;
     json disney = json::object();
     for (const auto& [k, v] : n.j.items()) {
@@ -203,6 +205,19 @@ struct Loader {
       else if (k == "measured") {
         const std::string path = resolve(c.string());
         m.measured = nested(c, [&] { return std::make_shared<const MerlBrdf>(MerlBrdf::load(path)); });
+      } else if (k == "brdf") {
+        brdf_path = resolve(c.string());
+      } else if (k == "params") {
+        if (!v.is_object()) c.fail("expected an object of the .brdf file's parameters");
+        for (const auto& [pk, pv] : v.items()) {
+          const Node pn{pv, file, c.ptr + "/" + pk};
+          if (pv.is_boolean()) brdf_params.emplace_back(pk, pv.get<bool>() ? "1" : "0");
+          else if (pv.is_number()) brdf_params.emplace_back(pk, fmt::format("{}", pn.number()));
+          else if (pv.is_array()) {
+            const Rgb col = pn.color();
+            brdf_params.emplace_back(pk, fmt::format("{},{},{}", col.r, col.g, col.b));
+          } else pn.fail("expected a number, a boolean or an [r, g, b] colour");
+        }
       } else if (k == "lookup") {
         const std::string l = c.string();
         if (l != "nearest" && l != "trilinear") c.fail("expected nearest or trilinear");
@@ -215,6 +230,8 @@ struct Loader {
       n.fail("\"attenuationColor\" and \"attenuationDistance\" go together");
     if (attenuation_colour) m.absorption = absorption_from_attenuation(*attenuation_colour, attenuation_distance);
     if (n.has("lookup") && !n.has("measured")) n.fail("\"lookup\" needs \"measured\"");
+    if (n.has("params") && !n.has("brdf")) n.fail("\"params\" needs \"brdf\"");
+    if (n.has("brdf") && n.has("measured")) n.fail("\"brdf\" and \"measured\" are two BRDFs: give one");
     if (m.measured && trilinear) {
       auto copy = std::make_shared<MerlBrdf>(*m.measured);
       copy->set_lookup(MerlLookup::trilinear);
@@ -227,8 +244,20 @@ struct Loader {
       // parse_material_json names the key; add the list of scene-only keys for unknown ones.
       std::string msg = e.what();
       if (msg.find("unknown key") != std::string::npos)
-        msg += ", emission, emissionStrength, baseColorTexture, metallicRoughnessTexture, normalTexture, normalScale, emissionTexture, attenuationColor, attenuationDistance, measured, lookup; model may also be lambert";
+        msg += ", emission, emissionStrength, baseColorTexture, metallicRoughnessTexture, normalTexture, normalScale, emissionTexture, attenuationColor, attenuationDistance, measured, lookup, brdf, params; model may also be lambert";
       throw InputError(msg);
+    }
+    if (!brdf_path.empty()) {
+      const Node c = n.at("brdf");
+      m.spec.brdf_file = nested(c, [&] {
+        BrdfFile f = load_brdf_file(brdf_path);
+        for (const auto& [pk, pv] : brdf_params) set_param(f, pk, pv);
+        return std::make_shared<const FileBrdf>(std::move(f));
+      });
+      // The render table is isotropic (MERL's layout): an anisotropic file is refused, not blurred.
+      if (!m.spec.brdf_file->isotropic())
+        c.fail(fmt::format("{} is anisotropic (f changes by {:.2g} of itself under a rotation about the normal); the renderer's "
+                           "table of a .brdf file is isotropic", brdf_path, m.spec.brdf_file->anisotropy()));
     }
     m.spec.name = name;
     scene.materials.push_back(std::move(m));

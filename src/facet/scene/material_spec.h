@@ -26,9 +26,10 @@ struct MaterialSpec {
   DisneyMaterial material;
   BrdfOptions options;
   std::shared_ptr<const MerlBrdf> measured;  // when set, replaces the Disney model
+  std::shared_ptr<const FileBrdf> brdf_file;  // a BRDF Explorer .brdf file: when set, likewise
 };
 
-// The BRDF of a spec: the measured one it refers to, or its Disney BRDF (built here, owned).
+// The BRDF of a spec: the measured or .brdf one it refers to, or its Disney BRDF (built here, owned).
 AnyBrdf brdf_of(const MaterialSpec& spec);
 
 // `defaults`: the model options of a material that names none (the CLI's --model).

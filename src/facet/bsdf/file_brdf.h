@@ -1,0 +1,66 @@
+// facet/bsdf/file_brdf.h — a `.brdf` file as a BRDF of every door: the kind behind AnyBrdf.
+//
+// Two faces of one function. Exact: eval_exact runs the file's GLSL (GlslBrdf) on a batch of
+// direction pairs — what `facet verify`'s positivity, reciprocity and albedo, `facet brdf eval`,
+// the plots and `facet fit` see. Per sample: eval / sample / pdf read a table built once per
+// material from that GLSL (MerlBrdf::tabulate_batch: 1.46 M pairs at the MERL bins' centres,
+// trilinear lookup, its tabulated exact-pdf sampler) — what the renderer sees, so that no GL call
+// happens per sample. The table is isotropic and reciprocal by construction (MERL's
+// parametrisation); `isotropic()` says whether the file's function is (checked at load on random
+// pairs rotated about the normal), and a render of an anisotropic file is refused with that reason.
+//
+//   FileBrdf::load(path, params)   parses, sets NAME=VALUE parameters, compiles and tabulates
+//   load_file_brdfs(paths, params) several, each with the parameters it has
+//   eval_exact(wo, wi, f)          the GLSL's values for a batch
+//   eval / sample / pdf / eval_pdf the table's (AnyBrdf's interface)
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "facet/bsdf/brdf.h"
+#include "facet/bsdf/brdf_file.h"
+#include "facet/bsdf/glsl_brdf.h"
+#include "facet/bsdf/merl.h"
+
+namespace facet {
+
+class FileBrdf {
+ public:
+  // The parameters as (name, value text) pairs, applied in order over the file's defaults.
+  using Params = std::vector<std::pair<std::string, std::string>>;
+  static std::shared_ptr<FileBrdf> load(const std::string& path, const Params& params = {});
+  explicit FileBrdf(BrdfFile file);
+
+  const BrdfFile& file() const { return glsl_->file(); }
+  const GlslBrdf& glsl() const { return *glsl_; }
+  const MerlBrdf& table() const { return table_; }
+  bool isotropic() const { return isotropic_; }
+  double anisotropy() const { return anisotropy_; }  // largest relative change under rotation
+
+  void eval_exact(std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) const { glsl_->eval(wo, wi, f); }
+  Rgb eval_exact(Vec3 wo, Vec3 wi) const { return glsl_->eval(wo, wi); }
+
+  Rgb eval(Vec3 wo, Vec3 wi) const { return table_.eval(wo, wi); }
+  BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const { return table_.sample(wo, u, u_lobe); }
+  float pdf(Vec3 wo, Vec3 wi) const { return table_.pdf(wo, wi); }
+  EvalPdf eval_pdf(Vec3 wo, Vec3 wi) const { return table_.eval_pdf(wo, wi); }
+
+ private:
+  static MerlBrdf build_table(const GlslBrdf& glsl);
+  std::shared_ptr<GlslBrdf> glsl_;
+  MerlBrdf table_;
+  bool isotropic_ = true;
+  double anisotropy_ = 0;
+};
+
+// "NAME=VALUE" assignments (the CLI's --param) as Params; InputError for one without '='.
+FileBrdf::Params parse_param_assignments(const std::vector<std::string>& assignments);
+// Loads every file with the assignments that name one of its parameters; an assignment that names
+// a parameter of none of them is an InputError.
+std::vector<std::shared_ptr<FileBrdf>> load_file_brdfs(const std::vector<std::string>& paths, const FileBrdf::Params& params);
+
+}  // namespace facet

@@ -1,0 +1,52 @@
+// facet/bsdf/glsl_brdf.h — a `.brdf` file's GLSL evaluated by a real GLSL implementation
+// (gl/compute.h: desktop OpenGL 4.3 compute shaders, Mesa's llvmpipe where there is no GPU), in
+// batches of direction pairs. The file's shader text is compiled as it is, in BRDF Explorer's
+// dialect (desktop GLSL: implicit int → float conversions work), with its parameters as uniforms
+// and a `#line` directive so that the compiler's messages carry the `.brdf` file's own lines.
+//
+//   GlslBrdf(file)          compiles; InputError "<file>:<line>: GLSL: <the compiler's message>"
+//                           for a compile error, or naming what is missing without EGL/Mesa
+//   eval(wo, wi, f)         f for every pair, local frame (N = +z, X = +x, Y = +y, as BRDF Explorer
+//                           draws), wo = V, wi = L; batches of up to kBatch pairs per dispatch
+//   set_param(name, value)  changes a uniform (the file's values are its parameters' at compile)
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+
+#include "facet/bsdf/brdf_file.h"
+#include "facet/math/vec.h"
+
+namespace facet {
+
+namespace gl {
+class ComputeProgram;
+}
+
+class GlslBrdf {
+ public:
+  static constexpr size_t kBatch = size_t(1) << 20;
+  static constexpr unsigned kGroup = 64;
+
+  explicit GlslBrdf(BrdfFile file);
+  ~GlslBrdf();
+  GlslBrdf(const GlslBrdf&) = delete;
+  GlslBrdf& operator=(const GlslBrdf&) = delete;
+
+  const BrdfFile& file() const { return file_; }
+  void eval(std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) const;
+  Rgb eval(Vec3 wo, Vec3 wi) const;  // one pair: a dispatch of its own (tests, tools)
+  void set_param(std::string_view name, float value);
+  void set_param(std::string_view name, std::string_view value);
+
+  // The compute shader facet compiles for `file` (tests, `facet brdf glsl`).
+  static std::string compute_source(const BrdfFile& file);
+
+ private:
+  void upload_params();
+  BrdfFile file_;
+  std::unique_ptr<gl::ComputeProgram> program_;
+};
+
+}  // namespace facet

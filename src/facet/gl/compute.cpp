@@ -1,0 +1,175 @@
+// facet/gl/compute.cpp — see compute.h.
+#include "facet/gl/compute.h"
+
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/glcorearb.h>
+
+#include <algorithm>
+#include <mutex>
+
+namespace facet::gl {
+
+namespace {
+
+const char* kPackages = "(Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri libopengl0)";
+
+// The process's one context: created on first use, never destroyed (drivers are unloaded at exit
+// in an order facet does not control; the context stays reachable, so it is no leak).
+struct Context {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLContext context = EGL_NO_CONTEXT;
+  std::string why;  // non-empty: unavailable
+  std::mutex mutex;
+
+  Context() {
+    auto get_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    if (!get_display) {
+      why = std::string("EGL has no eglGetPlatformDisplayEXT ") + kPackages;
+      return;
+    }
+    display = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    EGLint major = 0, minor = 0;
+    if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) {
+      why = std::string("no surfaceless EGL display (Mesa's EGL_MESA_platform_surfaceless) ") + kPackages;
+      display = EGL_NO_DISPLAY;
+      return;
+    }
+    if (!eglBindAPI(EGL_OPENGL_API)) {
+      why = std::string("EGL cannot bind desktop OpenGL ") + kPackages;
+      return;
+    }
+    const EGLint attrs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 3,
+                            EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+    context = eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attrs);
+    if (context == EGL_NO_CONTEXT) {
+      why = std::string("no OpenGL 4.3 core context through EGL (compute shaders) ") + kPackages;
+      return;
+    }
+  }
+};
+
+Context& context() {
+  static Context* c = new Context();  // see Context
+  return *c;
+}
+
+// Holds the mutex and the context current on this thread for one call.
+class Current {
+ public:
+  Current() : c_(context()), lock_(c_.mutex) {
+    if (!c_.why.empty()) throw std::runtime_error("OpenGL is not available: " + c_.why);
+    if (!eglMakeCurrent(c_.display, EGL_NO_SURFACE, EGL_NO_SURFACE, c_.context))
+      throw std::runtime_error("OpenGL: eglMakeCurrent failed");
+  }
+  ~Current() { eglMakeCurrent(c_.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
+  Current(const Current&) = delete;
+  Current& operator=(const Current&) = delete;
+
+ private:
+  Context& c_;
+  std::lock_guard<std::mutex> lock_;
+};
+
+std::string info_log(GLuint object, bool program) {
+  GLint length = 0;
+  if (program) glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length);
+  else glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
+  std::string log(size_t(std::max(length, 1)), '\0');
+  if (program) glGetProgramInfoLog(object, length, nullptr, log.data());
+  else glGetShaderInfoLog(object, length, nullptr, log.data());
+  while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
+  return log;
+}
+
+}  // namespace
+
+std::string gl_unavailable() { return context().why; }
+
+ComputeProgram::ComputeProgram(const std::string& source) {
+  Current current;
+  const GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
+  const char* text = source.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    const std::string log = info_log(shader, false);
+    glDeleteShader(shader);
+    throw GlslCompileError(log);
+  }
+  program_ = glCreateProgram();
+  glAttachShader(program_, shader);
+  glLinkProgram(program_);
+  glDeleteShader(shader);
+  glGetProgramiv(program_, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    const std::string log = info_log(program_, true);
+    glDeleteProgram(program_);
+    program_ = 0;
+    throw GlslCompileError(log);
+  }
+  glGenBuffers(2, buffers_);
+}
+
+ComputeProgram::~ComputeProgram() {
+  try {
+    Current current;
+    glDeleteBuffers(2, buffers_);
+    glDeleteProgram(program_);
+  } catch (...) {
+  }
+}
+
+void ComputeProgram::set_uniform(const std::string& name, float v) {
+  Current current;
+  glProgramUniform1f(program_, glGetUniformLocation(program_, name.c_str()), v);
+}
+void ComputeProgram::set_uniform(const std::string& name, bool v) {
+  Current current;
+  glProgramUniform1i(program_, glGetUniformLocation(program_, name.c_str()), v ? 1 : 0);
+}
+void ComputeProgram::set_uniform(const std::string& name, Rgb v) {
+  Current current;
+  glProgramUniform3f(program_, glGetUniformLocation(program_, name.c_str()), v.r, v.g, v.b);
+}
+void ComputeProgram::set_uniform(const std::string& name, unsigned v) {
+  Current current;
+  glProgramUniform1ui(program_, glGetUniformLocation(program_, name.c_str()), v);
+}
+
+void ComputeProgram::run(std::span<const float> in, std::span<float> out, unsigned groups) {
+  Current current;
+  const size_t in_bytes = std::max<size_t>(in.size_bytes(), 16), out_bytes = std::max<size_t>(out.size_bytes(), 16);
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffers_[0]);
+  if (capacity_[0] < in_bytes) {
+    glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(in_bytes), nullptr, GL_STREAM_DRAW);
+    capacity_[0] = in_bytes;
+  }
+  glBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, GLsizeiptr(in.size_bytes()), in.data());
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffers_[1]);
+  if (capacity_[1] < out_bytes) {
+    glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(out_bytes), nullptr, GL_STREAM_READ);
+    capacity_[1] = out_bytes;
+  }
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, buffers_[0]);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, buffers_[1]);
+  glUseProgram(program_);
+  glDispatchCompute(groups, 1, 1);
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffers_[1]);
+  glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, GLsizeiptr(out.size_bytes()), out.data());
+  glUseProgram(0);
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw std::runtime_error("OpenGL error " + std::to_string(e) + " running a compute batch");
+}
+
+std::string ComputeProgram::renderer() {
+  Current current;
+  const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  return s ? s : "?";
+}
+
+}  // namespace facet::gl
