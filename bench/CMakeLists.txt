@@ -13,3 +13,7 @@ if(FACET_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/bench/test_trace_bench.py $<TARGET_FILE:trace_bench> $<TARGET_FILE:facet_cli>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/trace_bench_test)
 endif()
+# A .brdf file's GLSL in batches (bsdf/glsl_brdf.h): evaluations per second.
+add_executable(bench_glsl bench_glsl.cpp)
+target_link_libraries(bench_glsl PRIVATE facet benchmark::benchmark)
+target_compile_definitions(bench_glsl PRIVATE FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

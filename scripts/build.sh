@@ -6,9 +6,15 @@ cd "$(dirname "$0")/.."
 config=${1:-release}
 case "$config" in
   release)  flags=(-DCMAKE_BUILD_TYPE=Release) ;;
-  sanitize) flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFACET_SANITIZE=ON) ;;
+  # The sanitizers' build is the library and the tests they run: no benchmarks (docs/testing.md).
+  sanitize) flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFACET_SANITIZE=ON -DFACET_BUILD_BENCH=OFF) ;;
   *) echo "scripts/build.sh: unknown configuration '$config' (release|sanitize)" >&2; exit 2 ;;
 esac
+# ccache when it is installed (scripts/setup.sh installs it): a rebuild of unchanged sources is a
+# cache hit; a cold cache builds as without it.
+if command -v ccache >/dev/null; then
+  flags+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
 cmake -S . -B "build/$config" -G Ninja "${flags[@]}" >/dev/null
 cmake --build "build/$config" --parallel "$(nproc)"
 # The Python module: installed for Debian's /usr/bin/python3 (its platlib, /usr/local/lib/python3.11/

@@ -9,6 +9,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config  # toolchain
+  ccache                                        # a compiler cache (scripts/build.sh uses it when present)
   libfmt-dev libcli11-dev nlohmann-json3-dev    # library and CLI
   libcairo2-dev fonts-dejavu-core               # plots: Cairo, and a font for their text
   libembree-dev libtbb-dev libopenexr-dev libstb-dev libpng-dev libjpeg-dev libtinygltf-dev  # renderer: Embree 3, oneTBB, EXR, PNG writing (stb), PNG/JPEG reading (libpng, libjpeg-turbo)

@@ -80,6 +80,10 @@ if(NOT FACET_SANITIZE)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/test_explorer.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR}/build/web/site)
   set_tests_properties(web.explorer_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+# BRDF Explorer .brdf files through the CLI (skips, 77, without OpenGL 4.3).
+add_test(NAME cli.brdf_files
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_brdf_files.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.brdf_files PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli.bake
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bake.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.render

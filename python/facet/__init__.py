@@ -13,7 +13,7 @@ over numpy arrays, with the GIL released and the rows split over threads:
     image = facet.render("scenes/cornell.json", spp=16, width=160, height=120)  # (H, W, 3)
 
 Materials: Material (the Disney parameters, as in JSON and the CSV contract), Measured (MERL
-files), material_array (a structured array of N materials, one per row). Checks: verify, fit.
+files), Brdf (BRDF Explorer .brdf files, evaluated by their GLSL), material_array (a structured array of N materials, one per row). Checks: verify, fit.
 docs/python.md has the whole reference; every function has a docstring (help(facet.eval)).
 """
 
@@ -23,6 +23,7 @@ import os as _os
 import numpy as _np
 
 from ._facet import (  # noqa: F401  (the public names)
+    Brdf,
     D_gtr,
     F_dielectric,
     F_schlick,

@@ -114,6 +114,14 @@ struct PyMeasured {
       : merl(std::move(m)), name(std::move(n)), brdf(std::make_shared<const AnyBrdf>(merl.get())) {}
 };
 
+// facet.Brdf: a BRDF Explorer .brdf file (bsdf/file_brdf.h): its GLSL for eval and albedo, its
+// table for sample and pdf.
+struct PyBrdfFile {
+  std::shared_ptr<const FileBrdf> file;
+  std::shared_ptr<const AnyBrdf> brdf;
+  explicit PyBrdfFile(std::shared_ptr<const FileBrdf> f) : file(std::move(f)), brdf(std::make_shared<const AnyBrdf>(file.get())) {}
+};
+
 BrdfOptions options_of(const std::string& model, bool g_remap) {
   const auto m = parse_model(model);
   if (!m) throw InputError(fmt::format("model: '{}' is unknown (disney2012 or principled)", model));
@@ -175,6 +183,7 @@ void structured_materials(const py::array& a, const BrdfOptions& options, Bsdfs&
 std::shared_ptr<const AnyBrdf> shared_brdf(const py::handle& m) {
   if (py::isinstance<PyMaterial>(m)) return m.cast<const PyMaterial&>().brdf;
   if (py::isinstance<PyMeasured>(m)) return m.cast<const PyMeasured&>().brdf;
+  if (py::isinstance<PyBrdfFile>(m)) return m.cast<const PyBrdfFile&>().brdf;
   return nullptr;
 }
 
@@ -187,7 +196,7 @@ Bsdfs bsdfs_of(const py::handle& m, const BrdfOptions& options) {
   } else if (py::isinstance<py::sequence>(m) && !py::isinstance<py::str>(m)) {
     for (const auto& item : m.cast<py::sequence>()) {
       auto b = shared_brdf(item);
-      if (!b) throw py::type_error("material: a sequence of materials must hold facet.Material or facet.Measured objects");
+      if (!b) throw py::type_error("material: a sequence of materials must hold facet.Material, facet.Measured or facet.Brdf objects");
       out.rows.push_back(b.get()), out.keep.push_back(std::move(b));
     }
     if (out.rows.empty()) throw py::value_error("material: an empty sequence of materials");
@@ -311,8 +320,41 @@ py::array_t<float> pair_batch(const py::object& material, const py::object& wo_i
   return out;
 }
 
+// f of a .brdf file's GLSL at the rows' (wo, wi) into out (3 floats a row): one batch, the rows
+// whose directions are not unit left as they are (raise_first_bad reports them).
+void eval_file_exact(const FileBrdf& file, const std::vector<Vec3>& wo, const std::vector<Vec3>& wi, const std::vector<char>& ok, float* out) {
+  std::vector<Vec3> a, b;
+  std::vector<size_t> at;
+  for (size_t i = 0; i < wo.size(); ++i)
+    if (ok[i]) a.push_back(wo[i]), b.push_back(wi[i]), at.push_back(i);
+  std::vector<Rgb> f(a.size());
+  file.eval_exact(a, b, f);
+  for (size_t k = 0; k < at.size(); ++k) out[3 * at[k]] = f[k].r, out[3 * at[k] + 1] = f[k].g, out[3 * at[k] + 2] = f[k].b;
+}
+
 py::array_t<float> eval(const py::object& material, const py::object& wo_in, const py::object& wi_in,
                         const std::string& model, bool g_remap, int threads) {
+  if (py::isinstance<PyBrdfFile>(material)) {  // the GLSL itself, in one batch
+    const FileBrdf& file = *material.cast<const PyBrdfFile&>().file;
+    const Rows wo(wo_in, "wo", 3), wi(wi_in, "wi", 3);
+    const py::ssize_t n = common_rows({1, wo.rows(), wi.rows()}, {"material", "wo", "wi"});
+    std::vector<Vec3> a(static_cast<size_t>(n)), b(static_cast<size_t>(n));
+    std::vector<char> ok(static_cast<size_t>(n));
+    FirstBad bad;
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const auto x = contract_direction(wo.vec3(i)), y = contract_direction(wi.vec3(i));
+      ok[size_t(i)] = x && y;
+      if (!ok[size_t(i)]) bad.note(i);
+      a[size_t(i)] = x.value_or(Vec3{}), b[size_t(i)] = y.value_or(Vec3{});
+    }
+    raise_first_bad(bad, {&wo, &wi});
+    auto out = new_array(n, 3);
+    {
+      py::gil_scoped_release release;
+      eval_file_exact(file, a, b, ok, out.mutable_data());
+    }
+    return out;
+  }
   return pair_batch(material, wo_in, wi_in, model, g_remap, threads, 3, [](const auto& brdf, Vec3 wo, Vec3 wi, float* o) {
     const Rgb f = brdf.eval(wo, wi);
     o[0] = f.r, o[1] = f.g, o[2] = f.b;
@@ -343,6 +385,23 @@ py::tuple sample(const py::object& material, const py::object& wo_in, const py::
     w[3 * i] = s.weight.r, w[3 * i + 1] = s.weight.g, w[3 * i + 2] = s.weight.b;
   });
   raise_first_bad(bad, {&wo}, &u);
+  if (py::isinstance<PyBrdfFile>(material)) {  // the weight from the GLSL's f at the sampled wi
+    const FileBrdf& file = *material.cast<const PyBrdfFile&>().file;
+    std::vector<Vec3> a(static_cast<size_t>(n)), c(static_cast<size_t>(n));
+    std::vector<char> ok(static_cast<size_t>(n));
+    for (py::ssize_t i = 0; i < n; ++i) {
+      a[size_t(i)] = *contract_direction(wo.vec3(i));
+      c[size_t(i)] = {wi[3 * i], wi[3 * i + 1], wi[3 * i + 2]};
+      ok[size_t(i)] = p[i] > 0;
+    }
+    std::vector<float> f(3 * size_t(n), 0.0f);
+    {
+      py::gil_scoped_release release;
+      eval_file_exact(file, a, c, ok, f.data());
+    }
+    for (py::ssize_t i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k) w[3 * i + k] = ok[size_t(i)] ? f[size_t(3 * i + k)] * (std::abs(c[size_t(i)].z) / p[i]) : 0.0f;
+  }
   return py::make_tuple(wi_out, pdf_out, w_out);
 }
 
@@ -646,6 +705,48 @@ Measured is accepted wherever a Material is (eval, sample, pdf, albedo, verify, 
       .def_property_readonly("invalid_samples", [](const PyMeasured& pm) { return pm.merl->invalid_samples(); },
                              "Bins marked as not measured (negative values).")
       .def("__repr__", [](const PyMeasured& pm) { return "facet.Measured('" + pm.name + "')"; });
+
+  py::class_<PyBrdfFile>(m, "Brdf", R"doc(
+A BRDF Explorer .brdf file: a parameter table and a GLSL function, evaluated by a real GLSL
+implementation (desktop OpenGL 4.3 compute on Mesa's llvmpipe where there is no GPU).
+
+Brdf.load(path, **params) reads, sets parameters (numbers, booleans, (r, g, b) colours), compiles
+and tabulates it. A Brdf is accepted wherever a Material is: eval returns the GLSL's own values,
+albedo estimates the GLSL's albedo, sample and pdf use facet's tabulated sampler for it (the
+sample's weight from the GLSL's f).
+)doc")
+      .def_static("load", [](const std::string& path, const py::kwargs& params) {
+        FileBrdf::Params ps;
+        for (const auto& [k, v] : params) {
+          const std::string name = py::str(k);
+          std::string value;
+          if (py::isinstance<py::bool_>(v)) value = v.cast<bool>() ? "1" : "0";
+          else if (py::isinstance<py::sequence>(v) && !py::isinstance<py::str>(v)) {
+            for (const auto& x : v.cast<py::sequence>()) value += (value.empty() ? "" : ",") + fmt::format("{}", x.cast<double>());
+          } else value = fmt::format("{}", v.cast<double>());
+          ps.emplace_back(name, value);
+        }
+        std::shared_ptr<const FileBrdf> f;
+        {
+          py::gil_scoped_release release;
+          f = FileBrdf::load(path, ps);
+        }
+        return PyBrdfFile(std::move(f));
+      }, py::arg("path"))
+      .def_property_readonly("name", [](const PyBrdfFile& b) { return b.file->file().name; })
+      .def_property_readonly("params", [](const PyBrdfFile& b) {
+        py::dict d;
+        for (const BrdfParam& p : b.file->file().params) {
+          if (p.type == BrdfParam::Type::color) d[py::str(p.name)] = py::make_tuple(p.value.r, p.value.g, p.value.b);
+          else if (p.type == BrdfParam::Type::boolean) d[py::str(p.name)] = p.value.r != 0;
+          else d[py::str(p.name)] = p.value.r;
+        }
+        return d;
+      }, "The parameters' values, in the file's order.")
+      .def_property_readonly("isotropic", [](const PyBrdfFile& b) { return b.file->isotropic(); })
+      .def("__repr__", [](const PyBrdfFile& b) {
+        return fmt::format("facet.Brdf.load('{}', {})", b.file->file().path, describe_params(b.file->file()));
+      });
 
   const auto kw = [] { return py::kw_only(); };
   m.def("eval", &eval, py::arg("material"), py::arg("wo"), py::arg("wi"), kw(), py::arg("model") = "principled",

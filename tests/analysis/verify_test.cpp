@@ -44,45 +44,51 @@ TEST(Verify, SweepHasEveryParameterAtThreeValuesAndRandomMaterials) {
   EXPECT_NE(verify_materials(5, 7)[first_random].material.metallic, verify_materials(5, 8)[first_random].material.metallic);
 }
 
-TEST(Verify, BothModelsPassAndDisneysGainIsReported) {
-  for (Model model : {Model::disney2012, Model::principled}) {
-    const VerifyReport r = run_verify(small(model));
-    EXPECT_TRUE(r.passed) << model_name(model);
-    std::ostringstream out;
-    print_verify_report(r, out, false);
-    EXPECT_NE(out.str().find("result: PASS"), std::string::npos);
-    EXPECT_NE(out.str().find("white furnace"), std::string::npos);
-    // Isotropic, anisotropic at φo = 0°, 45°, 90°, layered; principled adds clear glass
-    // (5 roughnesses × 3 iors × outside, inside).
-    ASSERT_EQ(r.furnace.size(), model == Model::principled ? 60u : 30u);
-    if (model == Model::disney2012) {
-      EXPECT_FALSE(r.energy_conserving_model);
-      EXPECT_GT(r.gains, 0) << "the Burley diffuse gains energy at grazing angles";
-      EXPECT_NE(out.str().find("known property"), std::string::npos);
-      // A rough white dielectric at grazing view: Disney's diffuse is the gain (≈ 1.5).
-      for (const MaterialVerdict& v : r.rows) {
-        if (v.material.name == "roughness=1") {
-          EXPECT_GT(v.albedo_max, 1.3);
-        }
+// Each model passes the reduced sweep (75 fixed materials, 12 random, 20 000 samples: albedo s.e.
+// ≤ 3e-3, furnace rows at 50 000 samples), and Disney 2012's known gain is reported as such. One
+// test per model, so that CTest runs them side by side.
+void expect_model_passes(Model model) {
+  const VerifyReport r = run_verify(small(model));
+  EXPECT_TRUE(r.passed) << model_name(model);
+  std::ostringstream out;
+  print_verify_report(r, out, false);
+  EXPECT_NE(out.str().find("result: PASS"), std::string::npos);
+  EXPECT_NE(out.str().find("white furnace"), std::string::npos);
+  // Isotropic, anisotropic at φo = 0°, 45°, 90°, layered; principled adds clear glass
+  // (5 roughnesses × 3 iors × outside, inside).
+  ASSERT_EQ(r.furnace.size(), model == Model::principled ? 60u : 30u);
+  if (model == Model::disney2012) {
+    EXPECT_FALSE(r.energy_conserving_model);
+    EXPECT_GT(r.gains, 0) << "the Burley diffuse gains energy at grazing angles";
+    EXPECT_NE(out.str().find("known property"), std::string::npos);
+    // A rough white dielectric at grazing view: Disney's diffuse is the gain (≈ 1.5).
+    for (const MaterialVerdict& v : r.rows) {
+      if (v.material.name == "roughness=1") {
+        EXPECT_GT(v.albedo_max, 1.3);
       }
-      EXPECT_LT(r.furnace[4].albedo[0], 0.32);  // white metal, roughness 1: 1 − ln 2
-    } else {
-      EXPECT_TRUE(r.energy_conserving_model);
-      EXPECT_EQ(r.gains, 0) << "no material with white baseColor reflects more than it receives";
-      for (const FurnaceRow& f : r.furnace) {
-        EXPECT_TRUE(f.passed);
-        for (double a : f.albedo) EXPECT_NEAR(a, 1.0, 0.01);
-      }
+    }
+    EXPECT_LT(r.furnace[4].albedo[0], 0.32);  // white metal, roughness 1: 1 − ln 2
+  } else {
+    EXPECT_TRUE(r.energy_conserving_model);
+    EXPECT_EQ(r.gains, 0) << "no material with white baseColor reflects more than it receives";
+    for (const FurnaceRow& f : r.furnace) {
+      EXPECT_TRUE(f.passed);
+      for (double a : f.albedo) EXPECT_NEAR(a, 1.0, 0.01);
     }
   }
 }
 
+TEST(Verify, BothModelsPassAndDisneysGainIsReported) { expect_model_passes(Model::disney2012); }
+TEST(Verify, PrincipledPassesTheReducedSweep) { expect_model_passes(Model::principled); }
+
 TEST(Verify, AnEnergyConservingModelFailsOnAGain) {
   // The furnace check of an energy-conserving model is a real check: disney2012's numbers would
-  // fail it. (Evaluated directly: the verdict logic is the one run_verify uses.)
+  // fail it. (Evaluated directly: the verdict logic is the one run_verify uses.) The furnace only.
   VerifyConfig c = small(Model::disney2012);
   c.random_materials = 0;
+  c.select = [](const std::string&, const DisneyMaterial&) { return false; };
   const VerifyReport r = run_verify(c);
+  EXPECT_TRUE(r.rows.empty());
   int outside = 0;
   for (const FurnaceRow& f : r.furnace)
     for (double a : f.albedo) outside += a < 0.99 || a > 1.001;
@@ -90,8 +96,10 @@ TEST(Verify, AnEnergyConservingModelFailsOnAGain) {
 }
 
 TEST(Verify, IsIndependentOfThreadCount) {
-  VerifyConfig a = small(Model::principled), b = a;
-  a.random_materials = b.random_materials = 3;
+  // Determinism, not statistics: few samples (the same code paths), the furnace included.
+  VerifyConfig a = small(Model::principled);
+  a.random_materials = 3, a.samples = 4000, a.pairs = 500, a.furnace_samples = 4000;
+  VerifyConfig b = a;
   a.threads = 1, b.threads = 2;
   const VerifyReport ra = run_verify(a), rb = run_verify(b);
   ASSERT_EQ(ra.rows.size(), rb.rows.size());
@@ -99,6 +107,8 @@ TEST(Verify, IsIndependentOfThreadCount) {
     EXPECT_EQ(ra.rows[i].albedo_max, rb.rows[i].albedo_max);
     EXPECT_EQ(ra.rows[i].chi2_min_p, rb.rows[i].chi2_min_p);
   }
+  ASSERT_EQ(ra.furnace.size(), rb.furnace.size());
+  for (size_t i = 0; i < ra.furnace.size(); ++i) EXPECT_EQ(ra.furnace[i].albedo, rb.furnace[i].albedo);
 }
 
 }  // namespace
@@ -107,80 +117,22 @@ TEST(Verify, IsIndependentOfThreadCount) {
 namespace facet {
 namespace {
 
-// The README's `facet verify` excerpt is this sweep's output: every line of it (but "...") is a
-// line of the report, its white-furnace rows measured here as verify measures them (the same
-// seeds, 400 000 samples; only the rows the README shows, to keep the test short).
-void expect_readme_excerpt_is_this_report(const VerifyReport& r) {
-  std::ifstream in(std::string(FACET_SOURCE_DIR) + "/README.md");
-  ASSERT_TRUE(in) << "README.md";
-  std::vector<std::string> excerpt;
-  std::string line;
-  bool section = false, block = false;
-  while (std::getline(in, line)) {
-    if (line.rfind("## ", 0) == 0) section = line.find("facet verify") != std::string::npos;
-    if (!section) continue;
-    if (line.rfind("```", 0) == 0) {
-      if (block) break;
-      block = true;
-      continue;
-    }
-    if (block && !line.empty() && line != "...") excerpt.push_back(line);
-  }
-  ASSERT_GT(excerpt.size(), 10u) << "the README's verify excerpt was not found";
-
-  VerifyReport shown = r;
-  shown.config.furnace_samples = VerifyConfig().furnace_samples;
-  shown.furnace.clear();
-  for (size_t i = 0; i < r.furnace.size(); ++i) {
-    FurnaceRow row = r.furnace[i];
-    const bool in_readme = std::any_of(excerpt.begin(), excerpt.end(), [&](const std::string& l) {
-      return l.rfind(row.name + " ", 0) == 0;
-    });
-    if (!in_readme) continue;
-    estimate_furnace_row(row, i, shown.config, r.energy_conserving_model);
-    shown.furnace.push_back(row);
-  }
-  EXPECT_FALSE(shown.furnace.empty());
-  std::ostringstream full, furnace;
-  print_verify_report(r, full, false);
-  print_verify_report(shown, furnace, false);
-  std::set<std::string> lines;
-  for (const std::string& text : {full.str(), furnace.str()}) {
-    std::istringstream s(text);
-    while (std::getline(s, line)) {
-      while (!line.empty() && line.back() == ' ') line.pop_back();
-      lines.insert(line);
-    }
-  }
-  for (std::string l : excerpt) {
-    while (!l.empty() && l.back() == ' ') l.pop_back();
-    EXPECT_TRUE(lines.count(l)) << "README.md's verify excerpt has a line that facet verify does not print today:\n" << l;
-  }
-}
-
-// Issue target, as stated: every material of the default sweep, with white baseColor, has albedo
-// in [0.99, 1.001] (± 3 standard errors) at every (θo, φo), and the whole default verify passes.
-// Under ASan + UBSan (FACET_SANITIZED_TESTS) the sweep runs every fixed material and check — the
-// code paths, which is what the sanitizers examine — with 20 random materials and a fifth of the
-// samples: ten times faster there; the statistics are the release build's job.
+// Issue target: every material of the default sweep, with white baseColor, has albedo in
+// [0.99, 1.001] (± 3 standard errors) at every (θo, φo). Here every fixed material and check with
+// 20 random materials at a fifth of the samples (albedo s.e. ≤ 3e-3 per estimate); the whole
+// default sweep (275 materials, 100 000 samples, and the furnace table) is `facet verify` itself,
+// which .ci/run runs once, and whose report tests/cli/check_verify_readme.py holds the README's
+// excerpt against (docs/testing.md).
 TEST(Verify, PrincipledDefaultSweepMeetsTheStrictEnergyTarget) {
   VerifyConfig c;
   c.options.model = Model::principled;
   c.furnace_samples = 0;
-#ifdef FACET_SANITIZED_TESTS
   c.random_materials = 20, c.samples = 20000, c.pairs = 2000;
-  const size_t expected_rows = 275u - 200u + 20u;
-#else
-  const size_t expected_rows = 275u;
-#endif
   const VerifyReport r = run_verify(c);
-  EXPECT_EQ(r.rows.size(), expected_rows);
+  EXPECT_EQ(r.rows.size(), 275u - 200u + 20u);
   EXPECT_EQ(r.gains, 0);
   EXPECT_EQ(r.losses, 0);
   EXPECT_TRUE(r.passed);
-#ifndef FACET_SANITIZED_TESTS
-  expect_readme_excerpt_is_this_report(r);
-#endif
 }
 
 // fn with its eval replaced, the sampler unchanged: each sample's f and weight come from the new eval.
@@ -209,33 +161,42 @@ BrdfFunctions scaled_specular(const DisneyBrdf& b, float scale) {
   return with_eval(fn, eval);
 }
 
-TEST(Verify, FailsAModelWithALobeScaledByFivePerCent) {
-  for (float scale : {0.95f, 1.05f}) {
-    VerifyConfig c = small(Model::principled);
-    c.random_materials = 4;
-    c.furnace_samples = 20000;
-    c.functions = [scale](const DisneyBrdf& b) { return scaled_specular(b, scale); };
-    const VerifyReport r = run_verify(c);
-    EXPECT_FALSE(r.passed) << scale;
-    if (scale < 1) {
-      EXPECT_GT(r.losses, 0);
-    } else {
-      EXPECT_GT(r.gains, 0);
-    }
-    int furnace_failed = 0;
-    for (const FurnaceRow& f : r.furnace) furnace_failed += !f.passed;
-    EXPECT_GT(furnace_failed, 5) << scale;
-    std::ostringstream out;
-    print_verify_report(r, out, false);
-    EXPECT_NE(out.str().find(scale < 1 ? "LOSS: FAIL" : "GAIN: FAIL"), std::string::npos);
-    EXPECT_NE(out.str().find("result: FAIL"), std::string::npos);
-  }
-  // The unbroken model passes the same reduced sweep.
+// The rows the broken-model tests look at: the specular lobe's (metals, roughness, anisotropy) and
+// the metal furnace rows, with their seeds in the whole sweep. A third of the sweep's work.
+VerifyConfig specular_rows() {
   VerifyConfig c = small(Model::principled);
   c.random_materials = 4;
   c.furnace_samples = 20000;
-  EXPECT_TRUE(run_verify(c).passed);
+  c.select = [](const std::string& name, const DisneyMaterial&) {
+    return name.rfind("metallic=", 0) == 0 || name.rfind("roughness=", 0) == 0 || name.rfind("aniso=1", 0) == 0 || name.rfind("random#", 0) == 0;
+  };
+  c.select_furnace = [](const std::string& row) { return row.rfind("metal", 0) == 0; };
+  return c;
 }
+
+void expect_scaled_specular_fails(float scale) {
+  VerifyConfig c = specular_rows();
+  c.functions = [scale](const DisneyBrdf& b) { return scaled_specular(b, scale); };
+  const VerifyReport r = run_verify(c);
+  EXPECT_FALSE(r.passed) << scale;
+  if (scale < 1) {
+    EXPECT_GT(r.losses, 0);
+  } else {
+    EXPECT_GT(r.gains, 0);
+  }
+  int furnace_failed = 0;
+  for (const FurnaceRow& f : r.furnace) furnace_failed += !f.passed;
+  EXPECT_GT(furnace_failed, 5) << scale;
+  std::ostringstream out;
+  print_verify_report(r, out, false);
+  EXPECT_NE(out.str().find(scale < 1 ? "LOSS: FAIL" : "GAIN: FAIL"), std::string::npos);
+  EXPECT_NE(out.str().find("result: FAIL"), std::string::npos);
+}
+
+TEST(Verify, FailsAModelWithALobeScaledByFivePerCent) { expect_scaled_specular_fails(0.95f); }
+TEST(Verify, FailsAModelWithALobeScaledUpByFivePerCent) { expect_scaled_specular_fails(1.05f); }
+// The unbroken model passes the same rows: the failures above are the scaling's.
+TEST(Verify, TheUnbrokenModelPassesTheSpecularRows) { EXPECT_TRUE(run_verify(specular_rows()).passed); }
 
 // The KHR sheen layer added without its albedo scaling (f_base + f_sheen): its rows must fail on a
 // gain, and only they (the layer loses by design, so a loss alone never fails it).
@@ -259,6 +220,10 @@ TEST(Verify, FailsAKhrSheenLayerWithoutAlbedoScaling) {
   c.random_materials = 4;
   c.furnace_samples = 0;
   c.functions = unscaled_khr_sheen;
+  // The sheen rows and, as the rows that must not fail, the base layers' one-at-a-time rows.
+  c.select = [](const std::string& name, const DisneyMaterial&) {
+    return name.find("khrSheen") != std::string::npos || name.rfind("sheen", 0) == 0 || name.rfind("metallic=", 0) == 0 || name.rfind("random#", 0) == 0;
+  };
   const VerifyReport r = run_verify(c);
   EXPECT_FALSE(r.passed);
   int sheen_failed = 0, other_failed = 0;
@@ -284,25 +249,32 @@ BrdfFunctions scaled_transmission(const AnyBrdf& b, float scale) {
   return with_eval(fn, eval);
 }
 
-TEST(Verify, FailsATransmissionScaledByFivePerCent) {
-  for (float scale : {0.95f, 1.05f}) {
-    VerifyConfig c = small(Model::principled);
-    c.random_materials = 4;
-    c.furnace_samples = 20000;
-    c.transmissive_functions = [scale](const AnyBrdf& b) { return scaled_transmission(b, scale); };
-    const VerifyReport r = run_verify(c);
-    EXPECT_FALSE(r.passed) << scale;
-    int glass_failed = 0, other_failed = 0;
-    for (const MaterialVerdict& v : r.rows) (is_transmissive(v.material.material) ? glass_failed : other_failed) += !v.passed;
-    EXPECT_GT(glass_failed, 10) << scale;
-    EXPECT_EQ(other_failed, 0) << scale;
-    int furnace_failed = 0;
-    for (const FurnaceRow& f : r.furnace) furnace_failed += !f.passed;
-    EXPECT_GT(furnace_failed, 20) << scale;
-    if (scale < 1) EXPECT_GT(r.losses, 0);
-    else EXPECT_GT(r.gains, 0);
-  }
+// Glass and sheets, the opaque rows of every third parameter (they must not fail), the glass
+// furnace rows.
+void expect_scaled_transmission_fails(float scale) {
+  VerifyConfig c = small(Model::principled);
+  c.random_materials = 4;
+  c.furnace_samples = 20000;
+  c.transmissive_functions = [scale](const AnyBrdf& b) { return scaled_transmission(b, scale); };
+  c.select = [](const std::string& name, const DisneyMaterial& m) {
+    return is_transmissive(m) || name.rfind("metallic=", 0) == 0 || name.rfind("specular=", 0) == 0 || name.rfind("random#", 0) == 0;
+  };
+  c.select_furnace = [](const std::string& row) { return row.rfind("glass", 0) == 0; };
+  const VerifyReport r = run_verify(c);
+  EXPECT_FALSE(r.passed) << scale;
+  int glass_failed = 0, other_failed = 0;
+  for (const MaterialVerdict& v : r.rows) (is_transmissive(v.material.material) ? glass_failed : other_failed) += !v.passed;
+  EXPECT_GT(glass_failed, 10) << scale;
+  EXPECT_EQ(other_failed, 0) << scale;
+  int furnace_failed = 0;
+  for (const FurnaceRow& f : r.furnace) furnace_failed += !f.passed;
+  EXPECT_GT(furnace_failed, 20) << scale;
+  if (scale < 1) EXPECT_GT(r.losses, 0);
+  else EXPECT_GT(r.gains, 0);
 }
+
+TEST(Verify, FailsATransmissionScaledByFivePerCent) { expect_scaled_transmission_fails(0.95f); }
+TEST(Verify, FailsATransmissionScaledUpByFivePerCent) { expect_scaled_transmission_fails(1.05f); }
 
 // A transmissive material's checks: the generalised reciprocity holds to float precision, the
 // flux albedo of each view is 1 for white glass, and χ² runs on both halves of the sphere.
@@ -310,6 +282,7 @@ TEST(Verify, TransmissiveRowsAreCheckedOverTheSphere) {
   VerifyConfig c = small(Model::principled);
   c.random_materials = 0;
   c.furnace_samples = 0;
+  c.select = [](const std::string&, const DisneyMaterial& m) { return is_transmissive(m); };
   const VerifyReport r = run_verify(c);
   int glass = 0;
   for (const MaterialVerdict& v : r.rows) {

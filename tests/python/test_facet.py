@@ -426,3 +426,55 @@ def test_help_is_useful():
     assert "broadcast" in facet.eval.__doc__
     assert "KeyboardInterrupt" in facet.render.__doc__
     assert os.path.exists(os.path.join(os.path.dirname(facet.__file__), "_facet.pyi"))
+
+
+# ---- BRDF Explorer .brdf files (facet.Brdf) ------------------------------------------------------
+
+WARD = os.path.join(ROOT, "tests", "data", "brdf", "ward.brdf")
+
+
+def _gl_or_skip():
+    try:
+        return facet.Brdf.load(WARD)
+    except facet.InputError as e:
+        if "OpenGL" in str(e):
+            pytest.skip(str(e))
+        raise
+
+
+def test_brdf_file_eval_is_the_clis_glsl_bit_for_bit():
+    _gl_or_skip()
+    ward = facet.Brdf.load(WARD, rho_d=0.3, alpha_x=0.5)
+    assert ward.params["rho_d"] == pytest.approx(0.3) and ward.params["alpha_x"] == pytest.approx(0.5)
+    assert ward.isotropic is False and ward.name == "ward"
+    rng = np.random.default_rng(3)
+    wo, wi = unit(rng, 200), unit(rng, 200)
+    f = facet.eval(ward, wo, wi)
+    text = "wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n" + "".join(
+        ",".join("%.9g" % x for x in np.concatenate([a, b])) + "\n" for a, b in zip(wo.astype(np.float32), wi.astype(np.float32)))
+    _, cli = csv_floats(run_cli(["brdf", "eval", "--brdf", WARD, "--param", "rho_d=0.3", "--param", "alpha_x=0.5"], stdin=text))
+    np.testing.assert_array_equal(f, cli)
+    # At normal incidence: rho_d/pi + rho_s/(4 pi ax ay).
+    f0 = facet.eval(ward, np.array([[0, 0, 1.0]]), np.array([[0, 0, 1.0]]))[0, 0]
+    assert f0 == pytest.approx(0.3 / np.pi + 0.2 / (4 * np.pi * 0.5 * 0.2), rel=1e-6)
+
+
+def test_brdf_file_sample_pdf_albedo_and_bad_input():
+    _gl_or_skip()
+    ward = facet.Brdf.load(WARD, alpha_x=0.3, alpha_y=0.3)
+    rng = np.random.default_rng(5)
+    wo = np.tile([[0.6, 0.0, 0.8]], (500, 1))
+    wi, pdf, w = facet.sample(ward, wo, rng.random((500, 3)))
+    ok = pdf > 0
+    assert ok.mean() > 0.9
+    np.testing.assert_allclose(facet.pdf(ward, wo[ok], wi[ok]), pdf[ok], rtol=1e-5)
+    f = facet.eval(ward, wo[ok], wi[ok])
+    np.testing.assert_allclose(w[ok], f * (wi[ok, 2:3] / pdf[ok, None]), rtol=1e-5)
+    albedo, se = facet.albedo(ward, [1.0], n=100000)
+    assert 0.1 < albedo[0, 0] < 1 and se[0, 0] < 0.01
+    with pytest.raises(facet.InputError, match=r"\[0.01, 1\]"):
+        facet.Brdf.load(WARD, alpha_x=5)
+    with pytest.raises(facet.InputError, match="no parameter 'beta'"):
+        facet.Brdf.load(WARD, beta=1)
+    with pytest.raises(facet.InputError, match="missing.brdf"):
+        facet.Brdf.load(os.path.join(ROOT, "missing.brdf"))

@@ -10,6 +10,9 @@
 #include <cmath>
 #include <thread>
 
+#include "facet/analysis/checks.h"
+#include "facet/bsdf/file_brdf.h"
+#include "facet/gl/compute.h"
 #include "facet/math/frame.h"
 #include "facet/math/numeric.h"
 #include "facet/render/accel.h"
@@ -355,6 +358,31 @@ TEST(ShadingNormal, BendingKeepsTheMirrorReflectionAboveTheSurface) {
     EXPECT_GT(dot(r, ng), 0.0f);
   }
   EXPECT_GT(bent, 1000);  // the sweep reaches the case it is about
+}
+
+// A `.brdf` file in the white furnace: an orthographic view straight down at a plane of ward.brdf
+// under a white sky reads the file's albedo at normal incidence, which `facet brdf albedo`'s
+// estimate (directional_albedo of the GLSL itself) gives. The render reads the file's table, so
+// this checks the table and its sampler in the renderer against the GLSL. Skips without GL 4.3.
+TEST(Integrator, BrdfFileInAFurnaceReadsItsAlbedo) {
+  if (const std::string why = gl::gl_unavailable(); !why.empty()) GTEST_SKIP() << why;
+  const auto file = FileBrdf::load(std::string(FACET_SOURCE_DIR) + "/tests/data/brdf/ward.brdf",
+                                   {{"rho_d", "0.5"}, {"rho_s", "0.4"}, {"alpha_x", "0.3"}, {"alpha_y", "0.3"}});
+  Scene s;
+  s.environment.color = Rgb(1.0f);
+  const int id = s.add_material("ward", DisneyMaterial{});
+  s.materials[size_t(id)].spec.brdf_file = file;
+  add_plane(s, id);
+  top_camera(s, 2);
+  s.finalize("test");
+  RenderSettings st;
+  st.width = st.height = 32, st.spp = 64;
+  const Stat w = whole(render(s, st));
+  const AlbedoEstimate e = directional_albedo(functions_of(AnyBrdf(file.get())), {0, 0, 1}, 400000, 5);
+  std::printf("render %.5f ± %.5f, albedo of the GLSL %.5f ± %.5f\n", w.mean, w.se, e.mean.g, e.std_error.g);
+  EXPECT_LT(w.se, 2e-3);
+  // 4 combined standard errors, plus 0.2 % for the table's trilinear reading of the lobe.
+  EXPECT_NEAR(w.mean, e.mean.g, 4 * std::hypot(w.se, double(e.std_error.g)) + 0.002);
 }
 
 // A white mirror-like metal plane whose normal map tilts the shading normal 60° away, seen from

@@ -394,19 +394,26 @@ VerifyReport run_verify(const VerifyConfig& cfg) {
                                                                    [](const NamedMaterial& m) { return is_transmissive(m.material); }));
   report.chi2_tests = static_cast<int>(views * cfg.chi2_theta_deg.size());
   report.chi2_threshold = chi2_sidak_threshold(cfg.significance, report.chi2_tests);
-  report.rows.resize(materials.size());
+  std::vector<size_t> chosen;
+  for (size_t i = 0; i < materials.size(); ++i)
+    if (!cfg.select || cfg.select(materials[i].name, materials[i].material)) chosen.push_back(i);
+  report.rows.resize(chosen.size());
 
   // Materials are independent and seeded by index, so the result does not depend on threads.
-  parallel_indices(materials.size(), cfg.threads, [&](size_t i) {
-    report.rows[i] = verify_one(materials[i], cfg, mix_seed(cfg.seed, 1000 + i), report.chi2_tests);
+  parallel_indices(chosen.size(), cfg.threads, [&](size_t k) {
+    const size_t i = chosen[k];
+    report.rows[k] = verify_one(materials[i], cfg, mix_seed(cfg.seed, 1000 + i), report.chi2_tests);
     if (cfg.progress) *cfg.progress += work_units(materials[i]);
   });
 
   // The white furnace, one row per case, in parallel too.
-  report.furnace = furnace_rows(cfg);
+  const std::vector<FurnaceRow> all_furnace = furnace_rows(cfg);
+  std::vector<size_t> furnace_index;
+  for (size_t i = 0; i < all_furnace.size(); ++i)
+    if (!cfg.select_furnace || cfg.select_furnace(all_furnace[i].name)) report.furnace.push_back(all_furnace[i]), furnace_index.push_back(i);
   if (cfg.furnace_samples > 0) {
-    parallel_indices(report.furnace.size(), cfg.threads, [&](size_t i) {
-      estimate_furnace_row(report.furnace[i], i, cfg, report.energy_conserving_model);
+    parallel_indices(report.furnace.size(), cfg.threads, [&](size_t k) {
+      estimate_furnace_row(report.furnace[k], furnace_index[k], cfg, report.energy_conserving_model);
       if (cfg.progress) ++*cfg.progress;
     });
   }
@@ -546,12 +553,15 @@ void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_ro
     return;
   }
   const VerifyConfig& c = rep.config;
+  // The random materials' rows (all of them, or those a test selected: VerifyConfig::select).
+  const size_t random_rows = size_t(std::count_if(rep.rows.begin(), rep.rows.end(),
+                                                  [](const MaterialVerdict& r) { return r.material.name.rfind("random#", 0) == 0; }));
   if (!rep.measured.empty())
     fmt::print(out, "facet verify: measured BRDF {} (seed {}); albedo is of the data as measured\n", rep.measured, c.seed);
   else
     fmt::print(out, "facet verify: model {}{}, {} materials ({} fixed: one parameter at a time and corner cases, + {} random, seed {})\n",
                model_name(c.options.model), c.options.g_remap ? " with G remap" : "", rep.rows.size(),
-               rep.rows.size() - c.random_materials, c.random_materials, c.seed);
+               rep.rows.size() - random_rows, random_rows, c.seed);
   std::string cosines, thetas, phis, coloured;
   for (float x : c.albedo_cos) cosines += fmt::format("{}{:g}", cosines.empty() ? "" : ", ", x);
   for (float x : c.albedo_phi_deg) phis += fmt::format("{}{:g}", phis.empty() ? "" : ", ", x);
@@ -588,19 +598,19 @@ void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_ro
              thetas, c.significance, rep.chi2_tests, rep.chi2_threshold);
   fmt::print(out, "\n{:<26} {:>5} {:>9} {:<34} {:>14} {:>9} {:>17} {}\n", "material", "f<0", "recip",
              "albedo max (+-se @cos,phi)", "albedo range", "chi2 p", "norm err/tol", "verdict");
-  const size_t fixed = rep.rows.size() - c.random_materials;
+  const size_t fixed = rep.rows.size() - random_rows;
   for (size_t i = 0; i < rep.rows.size(); ++i) {
     const MaterialVerdict& r = rep.rows[i];
     if (i < fixed || all_rows || !r.passed) print_row(out, r, rep.energy_conserving_model);
   }
 
   // Summary over the random materials (and all of them).
-  if (c.random_materials > 0 && !all_rows) {
+  if (random_rows > 0 && !all_rows) {
     const auto begin = rep.rows.begin() + fixed;
     const auto worst_albedo = std::max_element(begin, rep.rows.end(), [](auto& a, auto& b) { return a.albedo_max < b.albedo_max; });
     const auto worst_p = std::min_element(begin, rep.rows.end(), [](auto& a, auto& b) { return a.chi2_min_p < b.chi2_min_p; });
     const auto worst_recip = std::max_element(begin, rep.rows.end(), [](auto& a, auto& b) { return a.pairs.worst_reciprocity < b.pairs.worst_reciprocity; });
-    fmt::print(out, "random materials: {} rows not shown (--all shows them); worst of each column:\n", c.random_materials);
+    fmt::print(out, "random materials: {} rows not shown (--all shows them); worst of each column:\n", random_rows);
     print_row(out, *worst_recip, rep.energy_conserving_model);
     print_row(out, *worst_albedo, rep.energy_conserving_model);
     print_row(out, *worst_p, rep.energy_conserving_model);

@@ -57,6 +57,10 @@ struct VerifyConfig {
   std::function<BrdfFunctions(const DisneyBrdf&)> functions;
   // The same for transmissive materials (principled only): functions_of by default.
   std::function<BrdfFunctions(const AnyBrdf&)> transmissive_functions;
+  // Tests: only the materials and furnace rows for which these return true (null: all). Each keeps
+  // the seed and the χ² count it has in the whole sweep, so a selected row reads as it would there.
+  std::function<bool(const std::string& name, const DisneyMaterial&)> select;
+  std::function<bool(const std::string& furnace_row)> select_furnace;
   // Advanced as the work is done, to verify_work(config) in all (a ProgressMeter reads it).
   std::atomic<int64_t>* progress = nullptr;
 };

@@ -35,7 +35,9 @@ MerlBrdf FileBrdf::build_table(const GlslBrdf& glsl) {
 }
 
 FileBrdf::FileBrdf(BrdfFile file)
-    : glsl_(std::make_shared<GlslBrdf>(std::move(file))), table_(build_table(*glsl_)) {
+    : glsl_(std::make_shared<GlslBrdf>(std::move(file))),
+      exact_([g = glsl_](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) { g->eval(wo, wi, f); }),
+      table_(build_table(*glsl_)) {
   // Isotropy: 4096 random pairs and the same pairs rotated about the normal by a random angle.
   constexpr int kPairs = 4096;
   Pcg32 rng(0x15071, 0x5eed);

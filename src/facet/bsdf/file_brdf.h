@@ -15,6 +15,7 @@
 //   eval / sample / pdf / eval_pdf the table's (AnyBrdf's interface)
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -41,8 +42,14 @@ class FileBrdf {
   bool isotropic() const { return isotropic_; }
   double anisotropy() const { return anisotropy_; }  // largest relative change under rotation
 
-  void eval_exact(std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) const { glsl_->eval(wo, wi, f); }
-  Rgb eval_exact(Vec3 wo, Vec3 wi) const { return glsl_->eval(wo, wi); }
+  // Through a function set by the constructor (file_brdf.cpp), so that code which only routes to a
+  // FileBrdf (checks.cpp, in the WebAssembly build too) does not link GL.
+  void eval_exact(std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) const { exact_(wo, wi, f); }
+  Rgb eval_exact(Vec3 wo, Vec3 wi) const {
+    Rgb f;
+    exact_(std::span<const Vec3>(&wo, 1), std::span<const Vec3>(&wi, 1), std::span<Rgb>(&f, 1));
+    return f;
+  }
 
   Rgb eval(Vec3 wo, Vec3 wi) const { return table_.eval(wo, wi); }
   BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const { return table_.sample(wo, u, u_lobe); }
@@ -52,6 +59,7 @@ class FileBrdf {
  private:
   static MerlBrdf build_table(const GlslBrdf& glsl);
   std::shared_ptr<GlslBrdf> glsl_;
+  MerlBrdf::BatchEval exact_;
   MerlBrdf table_;
   bool isotropic_ = true;
   double anisotropy_ = 0;
