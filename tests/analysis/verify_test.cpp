@@ -48,7 +48,11 @@ TEST(Verify, SweepHasEveryParameterAtThreeValuesAndRandomMaterials) {
 // ≤ 3e-3, furnace rows at 50 000 samples), and Disney 2012's known gain is reported as such. One
 // test per model, so that CTest runs them side by side.
 void expect_model_passes(Model model) {
-  const VerifyReport r = run_verify(small(model));
+  VerifyConfig c = small(model);
+  // The glass and sheet rows of this sweep are TransmissiveRowsAreCheckedOverTheSphere's (the same
+  // seeds); here the opaque ones and the whole furnace.
+  c.select = [](const std::string&, const DisneyMaterial& m) { return !is_transmissive(m); };
+  const VerifyReport r = run_verify(c);
   EXPECT_TRUE(r.passed) << model_name(model);
   std::ostringstream out;
   print_verify_report(r, out, false);
@@ -96,9 +100,11 @@ TEST(Verify, AnEnergyConservingModelFailsOnAGain) {
 }
 
 TEST(Verify, IsIndependentOfThreadCount) {
-  // Determinism, not statistics: few samples (the same code paths), the furnace included.
+  // Determinism, not statistics: few samples and one χ² angle (the same code paths: the χ²
+  // quadrature, not the samples, is most of the cost), the furnace included.
   VerifyConfig a = small(Model::principled);
   a.random_materials = 3, a.samples = 4000, a.pairs = 500, a.furnace_samples = 4000;
+  a.chi2_theta_deg = {50.0f};
   VerifyConfig b = a;
   a.threads = 1, b.threads = 2;
   const VerifyReport ra = run_verify(a), rb = run_verify(b);
@@ -128,6 +134,8 @@ TEST(Verify, PrincipledDefaultSweepMeetsTheStrictEnergyTarget) {
   c.options.model = Model::principled;
   c.furnace_samples = 0;
   c.random_materials = 20, c.samples = 20000, c.pairs = 2000;
+  // Energy is this test's target; the same sweep's sampling is PrincipledPassesTheReducedSweep's.
+  c.chi2_theta_deg = {};
   const VerifyReport r = run_verify(c);
   EXPECT_EQ(r.rows.size(), 275u - 200u + 20u);
   EXPECT_EQ(r.gains, 0);
@@ -167,6 +175,7 @@ VerifyConfig specular_rows() {
   VerifyConfig c = small(Model::principled);
   c.random_materials = 4;
   c.furnace_samples = 20000;
+  c.chi2_theta_deg = {};  // the broken models keep their sampler: what fails is energy
   c.select = [](const std::string& name, const DisneyMaterial&) {
     return name.rfind("metallic=", 0) == 0 || name.rfind("roughness=", 0) == 0 || name.rfind("aniso=1", 0) == 0 || name.rfind("random#", 0) == 0;
   };
@@ -220,6 +229,7 @@ TEST(Verify, FailsAKhrSheenLayerWithoutAlbedoScaling) {
   c.random_materials = 4;
   c.furnace_samples = 0;
   c.functions = unscaled_khr_sheen;
+  c.chi2_theta_deg = {};  // the sampler is unchanged: what fails is energy
   // The sheen rows and, as the rows that must not fail, the base layers' one-at-a-time rows.
   c.select = [](const std::string& name, const DisneyMaterial&) {
     return name.find("khrSheen") != std::string::npos || name.rfind("sheen", 0) == 0 || name.rfind("metallic=", 0) == 0 || name.rfind("random#", 0) == 0;
@@ -256,6 +266,7 @@ void expect_scaled_transmission_fails(float scale) {
   c.random_materials = 4;
   c.furnace_samples = 20000;
   c.transmissive_functions = [scale](const AnyBrdf& b) { return scaled_transmission(b, scale); };
+  c.chi2_theta_deg = {};  // the sampler is unchanged: what fails is energy
   c.select = [](const std::string& name, const DisneyMaterial& m) {
     return is_transmissive(m) || name.rfind("metallic=", 0) == 0 || name.rfind("specular=", 0) == 0 || name.rfind("random#", 0) == 0;
   };
