@@ -63,21 +63,29 @@ find_package(Ceres REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 
 # ---- generated tables ----------------------------------------------------------------------------
-# Directional albedos for the energy-conserving model, by quadrature at build time (~6 s). The
-# generator uses only header-only BRDF primitives and is always optimised and unsanitised: it is a
-# build tool, and its output is checked by tests/bsdf/energy_test.cpp.
-add_executable(gen_energy_tables tools/gen_energy_tables.cpp)
-target_include_directories(gen_energy_tables PRIVATE src)
-set_property(TARGET gen_energy_tables PROPERTY COMPILE_OPTIONS -O2)
-set_property(TARGET gen_energy_tables PROPERTY LINK_OPTIONS "")
-target_link_libraries(gen_energy_tables PRIVATE Threads::Threads)
-set(FACET_ENERGY_TABLES ${CMAKE_CURRENT_BINARY_DIR}/generated/energy_tables_data.cpp)
-add_custom_command(
-  OUTPUT ${FACET_ENERGY_TABLES}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
-  COMMAND gen_energy_tables ${FACET_ENERGY_TABLES}
-  DEPENDS gen_energy_tables
-  COMMENT "Generating the energy tables (quadrature)")
+# Directional albedos for the energy-conserving model, by quadrature at build time (about 3 min on
+# 2 cores). The generator uses only header-only BRDF primitives and is always optimised and
+# unsanitised: it is a build tool, and its output is checked by tests/bsdf/energy_test.cpp. Its
+# output does not depend on the configuration, so another build of the same sources may reuse a
+# release build's: FACET_ENERGY_TABLES_FROM=FILE (scripts/build.sh and scripts/fuzz.sh pass it when
+# the release build's file is newer than every source it is made from).
+set(FACET_ENERGY_TABLES_FROM "" CACHE FILEPATH "an energy_tables_data.cpp to use instead of generating one")
+if(FACET_ENERGY_TABLES_FROM AND EXISTS "${FACET_ENERGY_TABLES_FROM}")
+  set(FACET_ENERGY_TABLES ${FACET_ENERGY_TABLES_FROM})
+else()
+  add_executable(gen_energy_tables tools/gen_energy_tables.cpp)
+  target_include_directories(gen_energy_tables PRIVATE src)
+  set_property(TARGET gen_energy_tables PROPERTY COMPILE_OPTIONS -O2)
+  set_property(TARGET gen_energy_tables PROPERTY LINK_OPTIONS "")
+  target_link_libraries(gen_energy_tables PRIVATE Threads::Threads)
+  set(FACET_ENERGY_TABLES ${CMAKE_CURRENT_BINARY_DIR}/generated/energy_tables_data.cpp)
+  add_custom_command(
+    OUTPUT ${FACET_ENERGY_TABLES}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+    COMMAND gen_energy_tables ${FACET_ENERGY_TABLES}
+    DEPENDS gen_energy_tables
+    COMMENT "Generating the energy tables (quadrature)")
+endif()
 
 # ---- the library -------------------------------------------------------------------------------
 add_library(facet

@@ -10,6 +10,8 @@ case "$config" in
   sanitize) flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFACET_SANITIZE=ON -DFACET_BUILD_BENCH=OFF) ;;
   *) echo "scripts/build.sh: unknown configuration '$config' (release|sanitize)" >&2; exit 2 ;;
 esac
+# Another configuration reuses the release build's energy tables when they are up to date.
+[ "$config" = release ] || flags+=("$(bash scripts/energy-tables-from.sh)")
 # ccache when it is installed (scripts/setup.sh installs it): a rebuild of unchanged sources is a
 # cache hit; a cold cache builds as without it.
 if command -v ccache >/dev/null; then

@@ -19,8 +19,10 @@ names=(scene_json gltf obj image hdr exr pfm merl csv material render)
 bash scripts/setup.sh fuzz
 build=build/fuzz
 if [ ! -f "$build/build.ninja" ]; then
+  launcher=()
+  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-    -DFACET_FUZZ=ON -DFACET_BUILD_TESTS=OFF -DFACET_BUILD_BENCH=OFF >/dev/null
+    -DFACET_FUZZ=ON -DFACET_BUILD_TESTS=OFF -DFACET_BUILD_BENCH=OFF "$(bash scripts/energy-tables-from.sh)" "${launcher[@]}" >/dev/null
 fi
 # FACET_FUZZ_PREBUILT=1: run the harnesses as built (a long campaign while the sources change).
 [ -n "${FACET_FUZZ_PREBUILT:-}" ] || cmake --build "$build" --parallel "$(nproc)" >/dev/null

@@ -234,8 +234,10 @@ VerifyReport run_verify_files(const std::vector<const FileBrdf*>& files, const V
       throw InputError(fmt::format("--require: unknown criterion '{}' (positivity, reciprocity, energy)", printable(r, 40)));
   report.chi2_tests = static_cast<int>(cfg.chi2_theta_deg.size() * std::max<size_t>(files.size(), 1));
   report.chi2_threshold = chi2_sidak_threshold(cfg.significance, report.chi2_tests);
-  report.passed = true;
-  for (size_t i = 0; i < files.size(); ++i) {
+  report.rows.resize(files.size());
+  // Files in parallel: their GL batches take turns on the one context (gl/compute.h), their
+  // sampling and χ² run side by side. Seeded by index: the table does not depend on threads.
+  parallel_indices(files.size(), cfg.threads, [&](size_t i) {
     const FileBrdf& file = *files[i];
     const AnyBrdf brdf(&file);
     const BrdfFunctions fn = functions_of(brdf);  // eval_batch: the GLSL; sample/pdf: the table
@@ -256,11 +258,11 @@ VerifyReport run_verify_files(const std::vector<const FileBrdf*>& files, const V
     for (const std::string& r : required)
       ok = ok && (r == "positivity" ? holds_positivity(v) : r == "reciprocity" ? holds_reciprocity(v, report.config) : holds_energy(v));
     v.passed = ok;
-    report.passed = report.passed && ok;
-    report.gains += v.energy_gain ? 1 : 0;
-    report.rows.push_back(std::move(v));
+    report.rows[i] = std::move(v);
     if (cfg.progress) cfg.progress->fetch_add(1);
-  }
+  });
+  report.passed = std::all_of(report.rows.begin(), report.rows.end(), [](const MaterialVerdict& r) { return r.passed; });
+  report.gains = static_cast<int>(std::count_if(report.rows.begin(), report.rows.end(), [](const MaterialVerdict& r) { return r.energy_gain; }));
   return report;
 }
 

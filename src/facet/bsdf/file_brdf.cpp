@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "facet/error.h"
+#include "facet/parallel.h"
 #include "facet/sampling/pcg32.h"
 #include "facet/sampling/warp.h"
 
@@ -81,8 +82,10 @@ std::vector<std::shared_ptr<FileBrdf>> load_file_brdfs(const std::vector<std::st
     if (!used) throw InputError(fmt::format("--param {}={}: no parameter '{}' in {}", printable(name, 40), printable(value, 40), printable(name, 40),
                                             paths.size() == 1 ? paths[0] : "any of the files"));
   }
-  std::vector<std::shared_ptr<FileBrdf>> out;
-  for (BrdfFile& f : files) out.push_back(std::make_shared<FileBrdf>(std::move(f)));
+  // In parallel: the GL batches take turns on the one context, the samplers' tables build side by side.
+  std::vector<std::shared_ptr<FileBrdf>> out(files.size());
+  // An error (a GLSL compile error) is the first file's with one, as in a serial loop.
+  parallel_indices(files.size(), 0, [&](size_t i) { out[i] = std::make_shared<FileBrdf>(std::move(files[i])); });
   return out;
 }
 

@@ -2,8 +2,6 @@
 #include "facet/bsdf/glsl_brdf.h"
 
 #include <algorithm>
-#include <cstdlib>
-#include <regex>
 #include <vector>
 
 #include <fmt/format.h>
@@ -37,24 +35,47 @@ void main() {
 }
 )";
 
-// The first error of a GL info log, as "<line>: <message>" of the .brdf file. Mesa writes
-// "0:12(5): error: ..."; others "ERROR: 0:12: ...".
+// Digits at s[*i...], advancing *i past them; -1 when there are none.
+long digits(const std::string& s, size_t* i) {
+  const size_t start = *i;
+  long v = 0;
+  while (*i < s.size() && s[*i] >= '0' && s[*i] <= '9' && *i - start < 9) v = v * 10 + (s[(*i)++] - '0');
+  return *i > start ? v : -1;
+}
+
+// The line and the message of one line of a GL info log: Mesa writes "0:12(5): error: ...", other
+// drivers "ERROR: 0:12: ...". False for a line that is neither (a warning, a note).
+bool parse_log_line(const std::string& line, long* at, std::string* message) {
+  size_t i = 0;
+  if (line.rfind("ERROR: ", 0) == 0) i = 7;
+  if (digits(line, &i) < 0 || i >= line.size() || line[i++] != ':') return false;
+  *at = digits(line, &i);
+  if (*at < 0) return false;
+  if (i < line.size() && line[i] == '(') {  // Mesa's column
+    ++i;
+    digits(line, &i);
+    if (i >= line.size() || line[i++] != ')') return false;
+  }
+  if (i >= line.size() || line[i++] != ':') return false;
+  while (i < line.size() && line[i] == ' ') ++i;
+  std::string rest = line.substr(i);
+  if (rest.rfind("error: ", 0) == 0) rest = rest.substr(7);
+  else if (line.rfind("ERROR: ", 0) != 0) return false;
+  *message = rest;
+  return true;
+}
+
+// The first error of a GL info log, as "<file>:<line>: GLSL: <message>" of the .brdf file.
 std::string first_error(const std::string& log, const BrdfFile& file) {
-  static const std::regex mesa(R"((\d+):(\d+)\((\d+)\): error: (.*))");
-  static const std::regex other(R"(ERROR: (\d+):(\d+): (.*))");
-  std::string line;
   for (size_t start = 0; start < log.size();) {
     size_t end = log.find('\n', start);
     if (end == std::string::npos) end = log.size();
-    line = log.substr(start, end - start);
+    const std::string line = log.substr(start, end - start);
     start = end + 1;
-    std::smatch m;
-    std::string string_no, line_no, message;
-    if (std::regex_search(line, m, mesa)) string_no = m[1], line_no = m[2], message = m[4];
-    else if (std::regex_search(line, m, other)) string_no = m[1], line_no = m[2], message = m[3];
-    else continue;
-    const long at = std::strtol(line_no.c_str(), nullptr, 10);
-    if (at < wrapper_line(file)) return fmt::format("{}:{}: GLSL: {}", file.path, line_no, message);
+    long at = 0;
+    std::string message;
+    if (!parse_log_line(line, &at, &message)) continue;
+    if (at < wrapper_line(file)) return fmt::format("{}:{}: GLSL: {}", file.path, at, message);
     return fmt::format("{}:{}: GLSL: {} (in facet's call of BRDF; the shader must define vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y))",
                        file.path, file.shader_line, message);
   }
