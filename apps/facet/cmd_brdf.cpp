@@ -121,7 +121,8 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
 
   // tabulate: any analytic material in MERL layout.
   struct TabArgs {
-    std::string material, out, model = "principled";
+    std::string material, out, model = "principled", brdf_file;
+    std::vector<std::string> params;
     bool g_remap = false;
   };
   auto t = std::make_shared<TabArgs>();
@@ -130,8 +131,21 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
   add_model_option(tab, t->model, "disney2012 or principled (a material's own model key wins)")->capture_default_str();
   tab->add_flag("--g-remap", t->g_remap, "the 2012 notes' specular G remap");
   tab->add_option("-o,--out", t->out, "output .binary file (written atomically)")->required();
-  tab->footer("Example:\n  facet brdf tabulate roughness=0.3,metallic=1,baseColor=0.95/0.64/0.54 --out copper.binary");
+  tab->add_option("--brdf", t->brdf_file, "a BRDF Explorer .brdf file instead (a positional FILE.brdf too): its GLSL at the bins' centres");
+  tab->add_option("--param", t->params, "NAME=VALUE: a parameter of the .brdf file (repeatable)")->type_name("NAME=VALUE");
+  tab->footer("Examples:\n  facet brdf tabulate roughness=0.3,metallic=1,baseColor=0.95/0.64/0.54 --out copper.binary\n"
+              "  facet brdf tabulate walter.brdf --param alphaG=0.2 --out walter.binary");
   commands.push_back({tab, [t] {
+    if (t->brdf_file.empty() && t->material.size() > 5 && t->material.compare(t->material.size() - 5, 5, ".brdf") == 0)
+      t->brdf_file = t->material, t->material.clear();
+    if (!t->brdf_file.empty()) {
+      if (!t->material.empty()) throw InputError("facet brdf tabulate: give a material or a .brdf file, not both");
+      const auto file = load_file_brdfs({t->brdf_file}, parse_param_assignments(t->params)).front();
+      file->table().save(t->out);  // the GLSL at every bin's centre, in one batch (bsdf/file_brdf.h)
+      fmt::print("facet brdf tabulate: {} ({}) -> {}\n", file->file().name, describe_params(file->file()), t->out);
+      return 0;
+    }
+    if (!t->params.empty()) throw InputError("facet brdf tabulate: --param applies to a .brdf file");
     const Model model = model_option(t->model);
     MaterialSpec spec = parse_material_argument(t->material, {model, false});
     if (t->g_remap) spec.options.g_remap = true;

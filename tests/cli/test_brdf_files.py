@@ -86,6 +86,18 @@ json.dump(scene, open(sp, "w"))
 r = run("render", sp, "--out", os.path.join(tmp, "x.png"), "-q")
 check("a non-number parameter in a scene: one line naming its place", r.returncode == 2 and "/materials/ward/params/rho_d" in r.stderr, r.stderr)
 
+# tabulate: the file's GLSL at MERL's bin centres; the table reads back as a measured BRDF whose
+# value at a bin centre is the GLSL's there (nearest lookup: exactly the stored value).
+binary = os.path.join(tmp, "ward.binary")
+r = run("brdf", "tabulate", os.path.join(OWN, "ward.brdf"), "--param", "alpha_x=0.3", "--param", "alpha_y=0.3", "--out", binary)
+check("brdf tabulate FILE.brdf writes a MERL file", r.returncode == 0 and os.path.getsize(binary) == 34992012, r.stdout + r.stderr)
+pair = "wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n0,0,1,0,0,1\n"
+m = run("brdf", "eval", "--measured", binary, stdin=pair)
+g = run("brdf", "eval", "--brdf", os.path.join(OWN, "ward.brdf"), "--param", "alpha_x=0.3", "--param", "alpha_y=0.3",
+        stdin="wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n0.00872654,0,0.999962,-0.00872654,0,0.999962\n")
+fm, fg = (float(x.stdout.strip().split("\n")[1].split(",")[0]) if x.returncode == 0 else -1 for x in (m, g))
+check("the tabulated file reads the GLSL near the specular peak (within MERL's float64 scale)", abs(fm - fg) < 2e-3 * fg, "%g vs %g" % (fm, fg))
+
 if os.path.isdir(SHARED):
     files = [os.path.join(SHARED, n + ".brdf") for n in ("lambert", "phong", "walter")]
     r = run("verify", *files, "-n", "20000", "--pairs", "2000")
