@@ -113,12 +113,43 @@ PairCheck check_pairs(const BrdfFunctions& brdf, int64_t pairs, uint64_t seed) {
 // layered materials whose sampler neglects a faint lobe.
 namespace {
 
+// The defensive half's density (directional_albedo), and the running sums of an albedo
+// estimate's weights with the estimate they give: shared by the one-by-one and the batched paths.
+float defensive_pdf(bool sphere, Vec3 w) { return sphere ? 0.5f * std::abs(w.z) * kInvPi : pdf_cosine_hemisphere(w); }
+
+struct AlbedoSums {
+  double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
+  bool finite = true;
+  void add(Rgb weight) {
+    if (!is_finite(weight)) finite = false;
+    for (int c = 0; c < 3; ++c) {
+      sum[c] += weight[c];
+      sum2[c] += double(weight[c]) * weight[c];
+    }
+  }
+  AlbedoEstimate estimate(int64_t samples, int64_t failed) const {
+    AlbedoEstimate out;
+    const double n = double(samples);
+    float mean[3], se[3];
+    for (int c = 0; c < 3; ++c) {
+      const double m = sum[c] / n;
+      const double var = std::max(0.0, sum2[c] / n - m * m);
+      mean[c] = static_cast<float>(m);
+      se[c] = static_cast<float>(std::sqrt(var / n));
+    }
+    out.mean = {mean[0], mean[1], mean[2]};
+    out.std_error = {se[0], se[1], se[2]};
+    out.failed_fraction = double(failed) / std::max(1.0, std::ceil(n / 2));
+    out.finite = finite;
+    return out;
+  }
+};
+
 // directional_albedo with f from eval_batch: the same samples (the same random numbers in the same
 // order), the same mixture weights, f evaluated for all of them at once.
 AlbedoEstimate directional_albedo_batched(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed) {
   Pcg32 rng(seed, 0x3c6ef372fe94f82bULL);
   const bool sphere = brdf.sphere();
-  const auto defensive_pdf = [sphere](Vec3 w) { return sphere ? 0.5f * std::abs(w.z) * kInvPi : pdf_cosine_hemisphere(w); };
   std::vector<Vec3> wis;
   std::vector<float> scale;  // |cos θi| / mixture (· flux scale)
   wis.reserve(size_t(samples)), scale.reserve(size_t(samples));
@@ -134,11 +165,11 @@ AlbedoEstimate directional_albedo_batched(const BrdfFunctions& brdf, Vec3 wo, in
         ++failed;
         continue;
       }
-      wi = s.wi, mixture = 0.5f * s.pdf + 0.5f * defensive_pdf(s.wi);
+      wi = s.wi, mixture = 0.5f * s.pdf + 0.5f * defensive_pdf(sphere, s.wi);
     } else {
       wi = square_to_cosine_hemisphere(u);
       if (sphere && u_lobe < 0.5f) wi.z = -wi.z;
-      mixture = 0.5f * brdf.pdf(wo, wi) + 0.5f * defensive_pdf(wi);
+      mixture = 0.5f * brdf.pdf(wo, wi) + 0.5f * defensive_pdf(sphere, wi);
       if (!(mixture > 0)) continue;
     }
     wis.push_back(wi);
@@ -147,28 +178,9 @@ AlbedoEstimate directional_albedo_batched(const BrdfFunctions& brdf, Vec3 wo, in
   const std::vector<Vec3> wos(wis.size(), wo);
   std::vector<Rgb> f(wis.size());
   brdf.eval_batch(wos, wis, f);
-  AlbedoEstimate out;
-  double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
-  for (size_t k = 0; k < f.size(); ++k) {
-    const Rgb weight = f[k] * scale[k];
-    if (!is_finite(weight)) out.finite = false;
-    for (int c = 0; c < 3; ++c) {
-      sum[c] += weight[c];
-      sum2[c] += double(weight[c]) * weight[c];
-    }
-  }
-  const double n = double(samples);
-  float mean[3], se[3];
-  for (int c = 0; c < 3; ++c) {
-    const double m = sum[c] / n;
-    const double var = std::max(0.0, sum2[c] / n - m * m);
-    mean[c] = static_cast<float>(m);
-    se[c] = static_cast<float>(std::sqrt(var / n));
-  }
-  out.mean = {mean[0], mean[1], mean[2]};
-  out.std_error = {se[0], se[1], se[2]};
-  out.failed_fraction = double(failed) / std::max(1.0, std::ceil(n / 2));
-  return out;
+  AlbedoSums sums;
+  for (size_t k = 0; k < f.size(); ++k) sums.add(f[k] * scale[k]);
+  return sums.estimate(samples, failed);
 }
 
 }  // namespace
@@ -179,10 +191,8 @@ AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t sa
   // A BSDF's defensive half is cosine-weighted on a side chosen with probability ½ each, and its
   // albedo is of flux: f |cos θi| (η_i/η_o)².
   const bool sphere = brdf.sphere();
-  const auto defensive_pdf = [sphere](Vec3 w) { return sphere ? 0.5f * std::abs(w.z) * kInvPi : pdf_cosine_hemisphere(w); };
-  double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
+  AlbedoSums sums;
   int64_t failed = 0;
-  AlbedoEstimate out;
   for (int64_t i = 0; i < samples; ++i) {
     const Vec2 u{rng.next_float(), rng.next_float()};
     const float u_lobe = rng.next_float();
@@ -193,35 +203,20 @@ AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t sa
         ++failed;
         continue;
       }
-      const float mixture = 0.5f * s.pdf + 0.5f * defensive_pdf(s.wi);
+      const float mixture = 0.5f * s.pdf + 0.5f * defensive_pdf(sphere, s.wi);
       weight = s.f * (std::abs(s.wi.z) / mixture);
       if (sphere) weight = weight * brdf.flux_scale(wo, s.wi);
     } else {
       Vec3 wi = square_to_cosine_hemisphere(u);
       if (sphere && u_lobe < 0.5f) wi.z = -wi.z;
-      const float mixture = 0.5f * brdf.pdf(wo, wi) + 0.5f * defensive_pdf(wi);
+      const float mixture = 0.5f * brdf.pdf(wo, wi) + 0.5f * defensive_pdf(sphere, wi);
       if (!(mixture > 0)) continue;
       weight = brdf.eval(wo, wi) * (std::abs(wi.z) / mixture);
       if (sphere) weight = weight * brdf.flux_scale(wo, wi);
     }
-    if (!is_finite(weight)) out.finite = false;
-    for (int c = 0; c < 3; ++c) {
-      sum[c] += weight[c];
-      sum2[c] += double(weight[c]) * weight[c];
-    }
+    sums.add(weight);
   }
-  const double n = double(samples);
-  float mean[3], se[3];
-  for (int c = 0; c < 3; ++c) {
-    const double m = sum[c] / n;
-    const double var = std::max(0.0, sum2[c] / n - m * m);
-    mean[c] = static_cast<float>(m);
-    se[c] = static_cast<float>(std::sqrt(var / n));
-  }
-  out.mean = {mean[0], mean[1], mean[2]};
-  out.std_error = {se[0], se[1], se[2]};
-  out.failed_fraction = double(failed) / std::max(1.0, std::ceil(n / 2));
-  return out;
+  return sums.estimate(samples, failed);
 }
 
 Chi2Result chi2_brdf(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed,

@@ -191,7 +191,6 @@ class Parser {
         break;
       }
     }
-    p.default_value = p.value;
     f.params.push_back(p);
   }
 

@@ -38,7 +38,6 @@ struct BrdfParam {
   std::string name;
   float min = 0, max = 1;  // scalar: the slider's range; colour: [0, 1]
   Rgb value;               // scalar: value.r; boolean: 0 or 1; colour: the colour
-  Rgb default_value;
   int line = 0;            // where the file declares it
 };
 

@@ -249,11 +249,7 @@ struct Loader {
     }
     if (!brdf_path.empty()) {
       const Node c = n.at("brdf");
-      m.spec.brdf_file = nested(c, [&] {
-        BrdfFile f = load_brdf_file(brdf_path);
-        for (const auto& [pk, pv] : brdf_params) set_param(f, pk, pv);
-        return std::make_shared<const FileBrdf>(std::move(f));
-      });
+      m.spec.brdf_file = nested(c, [&] { return FileBrdf::load(brdf_path, brdf_params); });
       // The render table is isotropic (MERL's layout): an anisotropic file is refused, not blurred.
       if (!m.spec.brdf_file->isotropic())
         c.fail(fmt::format("{} is anisotropic (f changes by {:.2g} of itself under a rotation about the normal); the renderer's "
