@@ -1,10 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The tests' main: one temporary directory per test process (support/test_main.cpp says why).
+add_library(facet_test_main OBJECT support/test_main.cpp)
+target_link_libraries(facet_test_main PRIVATE GTest::gtest)
+
 # One executable per test file; each test case becomes its own CTest test.
 function(facet_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE facet GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE facet GTest::gtest facet_test_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # Tests that use ../shared/data find it from the source tree, and skip where it is absent.
   target_compile_definitions(${name} PRIVATE FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
