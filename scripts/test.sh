@@ -5,7 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 config=${1:-release}
-bash scripts/setup.sh web  # the packages, and those of the explorer's browser test
+# The packages, those of the explorer's browser test, and for the sanitizers' build clang.
+if [ "$config" = sanitize ]; then bash scripts/setup.sh fuzz; else bash scripts/setup.sh web; fi
 bash scripts/build.sh "$config"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"

@@ -1,8 +1,11 @@
-// apps/facet/cmd_fit.cpp — `facet fit FILE.binary`: the Disney parameters of a measured BRDF
-// (facet/analysis/fit.h), printed as a JSON material usable in a scene, with the residual; and
-// optionally a side-by-side picture of the measured data and the fit.
+// apps/facet/cmd_fit.cpp — `facet fit TARGET [--brdf MODEL.brdf]`: the Disney parameters, or a
+// BRDF Explorer file's, that best reproduce a measured BRDF, another `.brdf` file or a facet
+// material (facet/analysis/fit.h), printed as a JSON material usable in a scene, with the residual;
+// and optionally a side-by-side picture of the measured data and the fit.
+#include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -11,6 +14,8 @@
 #include "commands.h"
 #include "options.h"
 #include "facet/analysis/fit.h"
+#include "facet/bsdf/file_brdf.h"
+#include "facet/bsdf/glsl_brdf.h"
 #include "facet/error.h"
 #include "facet/file.h"
 #include "facet/progress.h"
@@ -18,20 +23,90 @@
 
 namespace facet::cli {
 
+namespace {
+
+struct FitArgs {
+  std::string file, measured, model = "principled", out, compare, name, brdf;
+  std::vector<std::string> fix, params, target_params;
+  int bins = 1500, starts = FitOptions{}.starts, threads = 0;
+  uint64_t seed = 1;
+  bool trilinear = false, quiet = false;
+};
+
+// `--brdf MODEL.brdf`: the file's parameters, printed as a scene material {"brdf", "params"}.
+int fit_file_command(const FitArgs& a, const std::function<std::vector<FitBin>(int, uint64_t)>& bins,
+                     const std::shared_ptr<MerlBrdf>& measured, const std::string& stem) {
+  BrdfFile file = load_brdf_file(a.brdf);
+  FileBrdf::Params assignments = parse_param_assignments(a.params);
+  FileFitOptions opt;
+  opt.bins = a.bins;
+  opt.seed = a.seed;
+  opt.starts = a.starts;
+  for (const std::string& f : a.fix) {
+    const size_t eq = f.find('=');
+    const std::string name = f.substr(0, eq);
+    if (!file.find(name)) throw InputError(fmt::format("--fix {}: {} has no parameter '{}' ({})", f, a.brdf, name, describe_params(file)));
+    if (eq != std::string::npos) assignments.emplace_back(name, f.substr(eq + 1));
+    opt.fixed.push_back(name);
+  }
+  for (const auto& [k, v] : assignments) set_param(file, k, v);
+  GlslBrdf glsl(std::move(file));
+  std::vector<FitBin> data = bins(opt.bins, opt.seed);
+  if (measured) rotate_about_normal(data, opt.seed);  // every azimuth, for an anisotropic file
+  std::atomic<int64_t> done{0};
+  std::unique_ptr<ProgressMeter> meter;
+  if (!a.quiet) {
+    opt.progress = &done;
+    meter = std::make_unique<ProgressMeter>(stderr, done, fit_work(opt), "facet fit");
+  }
+  const FileFitResult r = fit_brdf_file(glsl, data, opt);
+  if (meter) meter->stop();
+  nlohmann::ordered_json params = nlohmann::ordered_json::object();
+  FileBrdf::Params fitted;
+  for (const BrdfParam& q : r.params) {
+    switch (q.type) {
+      case BrdfParam::Type::scalar: params[q.name] = q.value.r; break;
+      case BrdfParam::Type::boolean: params[q.name] = q.value.r != 0; break;
+      case BrdfParam::Type::color: params[q.name] = {q.value.r, q.value.g, q.value.b}; break;
+    }
+    fitted.emplace_back(q.name, q.type == BrdfParam::Type::color ? fmt::format("{},{},{}", q.value.r, q.value.g, q.value.b)
+                                                                 : fmt::format("{}", q.value.r));
+  }
+  nlohmann::ordered_json j;
+  j["name"] = a.name.empty() ? stem + "-" + glsl.file().name : a.name;
+  j["brdf"] = a.brdf;
+  j["params"] = params;
+  const std::string json = j.dump(2);
+  fmt::print(std::cout, "{}\n", json);
+  fmt::print(std::cerr, "facet fit: {} bins, {} starts, {} parameters fitted ({}), RMS log error {:.3e} (at the start {:.3e}), "
+                        "{} GLSL batches, {:.2f} s\n",
+             data.size(), r.starts, r.fitted.size(), fmt::join(r.fitted, ", "), r.rms_log_error, r.start_rms_log_error,
+             r.evaluations, r.seconds);
+  if (r.non_finite > 0)
+    fmt::print(std::cerr, "facet fit: warning: {} is not finite at {} of the {} bins with the fitted parameters (counted as 0)\n",
+               a.brdf, r.non_finite, data.size());
+  if (!a.out.empty()) write_file_atomic(a.out, json + "\n");
+  if (!a.compare.empty()) {
+    MaterialSpec spec;
+    spec.name = j["name"].get<std::string>();
+    spec.brdf_file = FileBrdf::load(a.brdf, fitted);
+    write_png(a.compare, render_measured_vs_fit(measured, spec));
+  }
+  return 0;
+}
+
+}  // namespace
+
 void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
-  struct Args {
-    std::string file, measured, model = "principled", out, compare, name;
-    std::vector<std::string> fix;
-    int bins = 1500, starts = FitOptions{}.starts, threads = 0;
-    uint64_t seed = 1;
-    bool trilinear = false, quiet = false;
-  };
-  auto a = std::make_shared<Args>();
-  CLI::App* sub = root.add_subcommand("fit", "Fit the Disney parameters to a measured MERL BRDF (Ceres Solver)");
-  sub->add_option("file", a->file, "MERL .binary file (or --measured FILE)");
+  auto a = std::make_shared<FitArgs>();
+  CLI::App* sub = root.add_subcommand("fit", "Fit the Disney parameters, or a .brdf file's, to a measured MERL BRDF or another BRDF (Ceres Solver)");
+  sub->add_option("file", a->file, "the target: a MERL .binary file (or --measured FILE), a .brdf file, or a facet material (roughness=0.3,...)");
   sub->add_option("--measured", a->measured, "MERL .binary file, as for brdf, verify and plot");
   add_model_option(sub, a->model, "model to fit: principled or disney2012")->capture_default_str();
-  sub->add_option("--fix", a->fix, "hold a parameter: name=value (repeatable), e.g. --fix metallic=0 --fix subsurface=0");
+  sub->add_option("--fix", a->fix, "hold a parameter: name=value (repeatable), e.g. --fix metallic=0 --fix subsurface=0; with --brdf, NAME or NAME=VALUE");
+  sub->add_option("--brdf", a->brdf, "fit this BRDF Explorer .brdf file's float and colour parameters instead of the Disney ones");
+  sub->add_option("--param", a->params, "NAME=VALUE: a --brdf parameter's starting value")->type_name("NAME=VALUE");
+  sub->add_option("--target-param", a->target_params, "NAME=VALUE: a parameter of a .brdf target")->type_name("NAME=VALUE");
   sub->add_option("--bins", a->bins, "measured bins in the error (more: slower, steadier)")->capture_default_str()->check(CLI::Range(50, 200000));
   sub->add_option("--starts", a->starts, "starting points surveyed (more: slower, surer of the global minimum)")->capture_default_str()->check(CLI::Range(1, 1000));
   add_threads_option(sub, a->threads);
@@ -44,19 +119,54 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
   sub->footer("The error is the cosine-weighted log difference, sum of [log(1 + cos(theta_i) f_fit) - log(1 + cos(theta_i) f_measured)]^2\n"
               "over the bins; the residual printed is its RMS. Many starting points are surveyed on a few bins, the best three\n"
               "refined on all of them (docs/measured.md).\n"
-              "Example:\n  facet brdf tabulate roughness=0.3,metallic=1 --out copper.binary && facet fit copper.binary --compare fit.png");
+              "Examples:\n  facet brdf tabulate roughness=0.3,metallic=1 --out copper.binary && facet fit copper.binary --compare fit.png\n"
+              "  facet fit copper.binary --brdf cooktorrance.brdf      a Cook-Torrance lobe's m and f0 for the measured copper\n"
+              "  facet fit roughness=0.4 --brdf ward.brdf --fix rho_d   a Ward lobe for facet's material, rho_d held");
   commands.push_back({sub, [a] {
     if (a->file.empty() == a->measured.empty())
-      throw InputError("fit: give the MERL file once, as FILE or --measured FILE");
+      throw InputError("fit: give the target once, as FILE or --measured FILE");
     if (a->file.empty()) a->file = a->measured;
-    auto measured = std::make_shared<MerlBrdf>(MerlBrdf::load(a->file));
-    if (a->trilinear) measured->set_lookup(MerlLookup::trilinear), measured->build_sampler();
+    const auto ends_with = [](const std::string& s, std::string_view end) {
+      return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+    };
+    // The target: measured data, another .brdf file's GLSL, or a facet material.
+    std::shared_ptr<MerlBrdf> measured;
+    std::unique_ptr<GlslBrdf> target_glsl;
+    std::optional<AnyBrdf> target_model;
+    MerlBrdf::BatchEval target;
+    if (!a->target_params.empty() && !ends_with(a->file, ".brdf")) throw InputError("fit: --target-param needs a .brdf target");
+    if (!a->measured.empty() || ends_with(a->file, ".binary")) {
+      measured = std::make_shared<MerlBrdf>(MerlBrdf::load(a->file));
+      if (a->trilinear) measured->set_lookup(MerlLookup::trilinear), measured->build_sampler();
+    } else if (ends_with(a->file, ".brdf")) {
+      BrdfFile tf = load_brdf_file(a->file);
+      for (const auto& [k, v] : parse_param_assignments(a->target_params)) set_param(tf, k, v);
+      target_glsl = std::make_unique<GlslBrdf>(std::move(tf));
+      target = [&g = *target_glsl](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) { g.eval(wo, wi, f); };
+    } else {
+      const MaterialSpec spec = parse_material_argument(a->file);
+      target_model.emplace(brdf_of(spec));
+      target = [&b = *target_model](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) {
+        for (size_t i = 0; i < f.size(); ++i) f[i] = b.eval(wo[i], wi[i]);
+      };
+    }
+    if (a->trilinear && !measured) throw InputError("fit: --trilinear reads measured data; the target is not a .binary file");
+    if (!a->compare.empty() && !measured)
+      throw InputError("fit: --compare draws the measured data beside the fit; the target is not a .binary file");
+    const auto bins = [&](int count, uint64_t seed) { return measured ? fit_bins(*measured, count, seed) : fit_bins(target, count, seed); };
+    std::string stem = a->file;
+    if (const size_t slash = stem.find_last_of('/'); slash != std::string::npos) stem = stem.substr(slash + 1);
+    for (std::string_view ext : {".binary", ".brdf"})
+      if (ends_with(stem, ext)) stem.resize(stem.size() - ext.size());
+
+    if (!a->brdf.empty()) return fit_file_command(*a, bins, measured, stem);
+    if (!a->params.empty()) throw InputError("fit: --param sets a --brdf file's parameter; give --brdf");
     FitOptions opt;
     opt.options.model = model_option(a->model);
     opt.bins = a->bins;
     opt.seed = a->seed;
     opt.starts = a->starts;
-    opt.threads = a->threads;
+    opt.threads = target_glsl ? 1 : a->threads;
     for (const std::string& f : a->fix) {
       const size_t eq = f.find('=');
       const auto p = eq == std::string::npos ? std::nullopt : param_from_name(f.substr(0, eq));
@@ -72,23 +182,20 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
       if (!(v >= 0 && v <= 1)) throw InputError(fmt::format("--fix: '{}': the value must be in [0, 1]", f));
       opt.fixed.push_back({*p, v});
     }
+    const std::vector<FitBin> fit_data = bins(opt.bins, opt.seed);
     std::atomic<int64_t> done{0};
     std::unique_ptr<ProgressMeter> meter;
     if (!a->quiet) {
       opt.progress = &done;
       meter = std::make_unique<ProgressMeter>(stderr, done, fit_work(opt), "facet fit");
     }
-    const FitResult r = fit_measured(*measured, opt);
+    const FitResult r = fit_disney(fit_data, opt);
     if (meter) meter->stop();
     MaterialSpec spec;
     spec.material = r.material;
     spec.options = opt.options;
     spec.name = a->name;
-    if (spec.name.empty()) {
-      const size_t slash = a->file.find_last_of('/');
-      spec.name = a->file.substr(slash == std::string::npos ? 0 : slash + 1);
-      if (spec.name.size() > 7 && spec.name.substr(spec.name.size() - 7) == ".binary") spec.name.resize(spec.name.size() - 7);
-    }
+    if (spec.name.empty()) spec.name = stem;
     const std::string json = material_to_json(spec).dump(2);
     fmt::print(std::cout, "{}\n", json);
     fmt::print(std::cerr, "facet fit: {} bins, {} starts, RMS log error {:.3e}, {:.2f} s\n", a->bins, r.starts, r.rms_log_error, r.seconds);

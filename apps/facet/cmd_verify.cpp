@@ -17,7 +17,7 @@ namespace facet::cli {
 void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
   struct Args {
     std::string model = "principled", measured;
-    std::vector<std::string> files, params, require;
+    std::vector<std::string> files, params, require, only;
     bool g_remap = false, all = false, trilinear = false, quiet = false;
     int64_t samples = 100000, pairs = 10000, furnace_samples = VerifyConfig{}.furnace_samples;
     uint64_t seed = 1;
@@ -38,6 +38,8 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       ->check(CLI::Range(0, 1024));
   sub->add_option("--furnace-samples", a->furnace_samples, "samples per white-furnace estimate (0: no furnace table)")
       ->capture_default_str()->check(CLI::Range(int64_t(0), int64_t(1) << 40));
+  sub->add_option("--only", a->only, "only the sweep's rows and furnace rows whose names start with one of these")
+      ->delimiter(',')->type_name("PREFIX,...");
   add_quiet_flag(sub, a->quiet);
   sub->add_flag("--all", a->all, "print a row for every random material, not only the worst");
   sub->add_option("--measured", a->measured, "check this MERL .binary file instead of the model sweep");
@@ -51,6 +53,7 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       "  facet verify                        the principled model, default sweep\n"
       "  facet verify --model disney2012     reports Disney 2012's known energy gain\n"
       "  facet verify --samples 1000000 --seed 7 --all\n"
+      "  facet verify --only metallic=,metal   the metallic rows and the metal furnace rows\n"
       "  facet verify ../shared/data/brdf-explorer/*.brdf   a table for the user's own BRDFs");
   commands.push_back({sub, [a] {
     VerifyConfig cfg;
@@ -72,6 +75,10 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       return report.passed ? 0 : 1;
     }
     if (!a->params.empty() || !a->require.empty()) throw InputError("facet verify: --param and --require apply to .brdf files");
+    if (!a->only.empty()) {
+      if (!a->measured.empty()) throw InputError("facet verify: --only selects rows of the model sweep, not of --measured");
+      select_rows_by_prefix(cfg, a->only);
+    }
     std::optional<MerlBrdf> measured;
     if (!a->measured.empty()) {
       measured.emplace(MerlBrdf::load(a->measured));

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "facet/analysis/verify.h"
+#include "support/sanitized.h"
 
 namespace facet {
 namespace {
@@ -50,8 +51,12 @@ TEST(Verify, SweepHasEveryParameterAtThreeValuesAndRandomMaterials) {
 void expect_model_passes(Model model) {
   VerifyConfig c = small(model);
   // The glass and sheet rows of this sweep are TransmissiveRowsAreCheckedOverTheSphere's (the same
-  // seeds); here the opaque ones and the whole furnace.
-  c.select = [](const std::string&, const DisneyMaterial& m) { return !is_transmissive(m); };
+  // seeds); here the opaque ones and the whole furnace. Under the sanitizers a quarter of them
+  // (support/sanitized.h), and the row the gain is read from.
+  c.select = [](const std::string& name, const DisneyMaterial& m) {
+    return !is_transmissive(m) && (test::sanitizer_keeps(name) || name == "roughness=1");
+  };
+  c.select_furnace = [](const std::string& row) { return test::sanitizer_keeps(row) || row == "metal roughness 1"; };
   const VerifyReport r = run_verify(c);
   EXPECT_TRUE(r.passed) << model_name(model);
   std::ostringstream out;
@@ -60,7 +65,9 @@ void expect_model_passes(Model model) {
   EXPECT_NE(out.str().find("white furnace"), std::string::npos);
   // Isotropic, anisotropic at φo = 0°, 45°, 90°, layered; principled adds clear glass
   // (5 roughnesses × 3 iors × outside, inside).
-  ASSERT_EQ(r.furnace.size(), model == Model::principled ? 60u : 30u);
+  if (!test::kSanitized) {
+    ASSERT_EQ(r.furnace.size(), model == Model::principled ? 60u : 30u);
+  }
   if (model == Model::disney2012) {
     EXPECT_FALSE(r.energy_conserving_model);
     EXPECT_GT(r.gains, 0) << "the Burley diffuse gains energy at grazing angles";
@@ -71,7 +78,9 @@ void expect_model_passes(Model model) {
         EXPECT_GT(v.albedo_max, 1.3);
       }
     }
-    EXPECT_LT(r.furnace[4].albedo[0], 0.32);  // white metal, roughness 1: 1 − ln 2
+    const auto metal1 = std::find_if(r.furnace.begin(), r.furnace.end(), [](const FurnaceRow& f) { return f.name == "metal roughness 1"; });
+    ASSERT_NE(metal1, r.furnace.end());
+    EXPECT_LT(metal1->albedo[0], 0.32);  // white metal, roughness 1: 1 − ln 2
   } else {
     EXPECT_TRUE(r.energy_conserving_model);
     EXPECT_EQ(r.gains, 0) << "no material with white baseColor reflects more than it receives";
@@ -105,6 +114,8 @@ TEST(Verify, IsIndependentOfThreadCount) {
   VerifyConfig a = small(Model::principled);
   a.random_materials = 3, a.samples = 4000, a.pairs = 500, a.furnace_samples = 4000;
   a.chi2_theta_deg = {50.0f};
+  a.select = [](const std::string& name, const DisneyMaterial&) { return test::sanitizer_keeps(name); };
+  a.select_furnace = [](const std::string& row) { return test::sanitizer_keeps(row); };
   VerifyConfig b = a;
   a.threads = 1, b.threads = 2;
   const VerifyReport ra = run_verify(a), rb = run_verify(b);
@@ -293,7 +304,7 @@ TEST(Verify, TransmissiveRowsAreCheckedOverTheSphere) {
   VerifyConfig c = small(Model::principled);
   c.random_materials = 0;
   c.furnace_samples = 0;
-  c.select = [](const std::string&, const DisneyMaterial& m) { return is_transmissive(m); };
+  c.select = [](const std::string& name, const DisneyMaterial& m) { return is_transmissive(m) && test::sanitizer_keeps(name); };
   const VerifyReport r = run_verify(c);
   int glass = 0;
   for (const MaterialVerdict& v : r.rows) {
@@ -303,7 +314,8 @@ TEST(Verify, TransmissiveRowsAreCheckedOverTheSphere) {
     EXPECT_LT(v.pairs.worst_reciprocity, 1e-5) << v.material.name;
     EXPECT_GT(v.albedo_min, 0.97) << v.material.name;  // white: reflected + transmitted flux is 1
   }
-  EXPECT_EQ(glass, 20);
+  EXPECT_EQ(glass, test::kSanitized ? int(r.rows.size()) : 20);
+  EXPECT_GT(glass, 0);
 }
 
 }  // namespace

@@ -2,12 +2,15 @@
 // physical criteria on random inputs, edge cases, and χ² of the lobe mixture.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "facet/analysis/checks.h"
 #include "facet/bsdf/disney.h"
 #include "facet/bsdf/smith.h"
 #include "facet/sampling/pcg32.h"
 #include "facet/sampling/warp.h"
 #include "support/quadrature.h"
+#include "support/sanitized.h"
 
 namespace facet {
 namespace {
@@ -219,6 +222,7 @@ TEST(DisneyBrdf, Chi2OfTheLobeMixture) {
       const DisneyBrdf brdf(mat, {model, false});
       const BrdfFunctions fn = functions_of(brdf);
       for (float theta : thetas) {
+        if (!test::sanitizer_keeps(std::string(model_name(model)) + name + std::to_string(theta))) continue;
         const Chi2Result r = chi2_brdf(fn, dir_deg(theta, 30), 1000000, 99, cfg);
         EXPECT_TRUE(r.passed) << model_name(model) << " " << name << " theta " << theta << ": " << r.message;
         EXPECT_NEAR(r.pdf_integral + r.failed_fraction, 1.0, 3e-3) << name << " theta " << theta;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <string>
 
 #include "facet/analysis/checks.h"
 #include "facet/bsdf/disney.h"
@@ -13,6 +14,7 @@
 #include "facet/bsdf/smith.h"
 #include "facet/bsdf/vndf.h"
 #include "facet/sampling/warp.h"
+#include "support/sanitized.h"
 
 namespace facet {
 namespace {
@@ -114,6 +116,7 @@ TEST(Principled, WhiteFurnace) {
       const float rough = float(ri) / 10.0f;
       const DisneyBrdf brdf(white(metallic, rough), {Model::principled, false});
       for (float c : {1.0f, 0.75f, 0.5f, 0.25f, 0.1f, 0.05f}) {
+        if (!test::sanitizer_keeps(std::to_string(metallic) + std::to_string(ri) + std::to_string(c))) continue;
         const AlbedoEstimate e = directional_albedo(functions_of(brdf), view(c), 200000, 11 + ri);
         EXPECT_GE(e.mean.g, 0.99f) << "metallic " << metallic << " roughness " << rough << " cos " << c;
         const float target = metallic == 0 && c <= 0.05f ? 1.002f : 1.001f;
@@ -220,6 +223,7 @@ TEST(Principled, RandomWhiteMaterialsReadOneFromEveryDirection) {
     if (i % 4 == 0) m.anisotropic = 1;
     m.base_color = Rgb(1.0f);
     const float mu = std::max(0.02f, rng.next_float()), phi = 90 * rng.next_float();
+    if (!test::sanitizer_keeps(std::to_string(i))) continue;  // after the draws: the same materials
     const AlbedoEstimate e = directional_albedo(functions_of(DisneyBrdf(m, {Model::principled, false})), view_phi(mu, phi), 200000, 200 + i);
     EXPECT_GE(e.mean.g, 0.99f - 3 * e.std_error.g) << "material " << i;
     EXPECT_LE(e.mean.g, 1.001f + 3 * e.std_error.g) << "material " << i << " mu " << mu << " phi " << phi;

@@ -2,7 +2,8 @@
 // (bsdf/glsl_brdf.h: desktop GL 4.3 compute on Mesa's llvmpipe, no display) and the FileBrdf kind
 // behind AnyBrdf: every shared file compiles and evaluates; GLSL errors carry the file's line; the
 // closed forms (Lambert's albedo is its reflectance, a normalised Blinn-Phong's albedo at normal
-// incidence); BRDF Explorer's disney.brdf against facet's disney2012; χ² of the tabulated sampler.
+// incidence); BRDF Explorer's disney.brdf against facet's disney2012; χ² of the tabulated sampler;
+// facet fit of a file's parameters, and of the Disney ones to a file.
 // Skips where no GL 4.3 context can be had.
 #include <gtest/gtest.h>
 
@@ -14,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "facet/analysis/checks.h"
+#include "facet/analysis/fit.h"
 #include "facet/analysis/measured_checks.h"
 #include "facet/bsdf/bsdf.h"
 #include "facet/bsdf/disney.h"
@@ -271,6 +273,112 @@ TEST(FileBrdf, TabulatedSamplerPassesChi2ForThreeFiles) {
       EXPECT_TRUE(r.passed) << name << " theta " << theta << ": " << r.message;
     }
   }
+}
+
+}  // namespace
+}  // namespace facet
+
+// ---- facet fit of .brdf files (analysis/fit.h) -------------------------------------------------------
+
+namespace facet {
+namespace {
+
+MerlBrdf::BatchEval batch_of(const GlslBrdf& g) {
+  return [&g](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) { g.eval(wo, wi, f); };
+}
+
+double param_value(const FileFitResult& r, const std::string& name) {
+  for (const BrdfParam& q : r.params)
+    if (q.name == name) return q.value.r;
+  ADD_FAILURE() << "no parameter " << name;
+  return 0;
+}
+
+// A Ward lobe fitted to Ward at other values recovers them, the anisotropic pair included (the
+// bins are turned about the normal: a bin centre alone never sees alpha_y).
+TEST(FileFit, WardRecoversItsOwnParametersFromTheDefaults) {
+  REQUIRE_GL();
+  BrdfFile target_file = load_brdf_file(kOwn + "/ward.brdf");
+  set_param(target_file, "rho_d", 0.3f), set_param(target_file, "rho_s", 0.15f);
+  set_param(target_file, "alpha_x", 0.12f), set_param(target_file, "alpha_y", 0.3f);
+  const GlslBrdf target(target_file);
+  const std::vector<FitBin> bins = fit_bins(batch_of(target), 1500, 1);
+  GlslBrdf model(load_brdf_file(kOwn + "/ward.brdf"));  // 0.1, 0.2, 0.2, 0.2
+  FileFitOptions opt;
+  opt.starts = 4;
+  const FileFitResult r = fit_brdf_file(model, bins, opt);
+  EXPECT_EQ(r.fitted.size(), 4u);
+  EXPECT_NEAR(param_value(r, "rho_d"), 0.3, 1e-3);
+  EXPECT_NEAR(param_value(r, "rho_s"), 0.15, 1e-3);
+  EXPECT_NEAR(param_value(r, "alpha_x"), 0.12, 1e-3);
+  EXPECT_NEAR(param_value(r, "alpha_y"), 0.3, 1e-3);
+  EXPECT_LT(r.rms_log_error, 1e-4);
+  EXPECT_GT(r.start_rms_log_error, 100 * r.rms_log_error);
+  EXPECT_EQ(r.non_finite, 0);
+  // The model is left at the fit: its GLSL now reproduces the target.
+  EXPECT_NEAR(model.eval(bins[7].wo, bins[7].wi).g, target.eval(bins[7].wo, bins[7].wi).g, 1e-3 * target.eval(bins[7].wo, bins[7].wi).g);
+  RecordProperty("ward_fit", fmt::format("rms {:.3g}, {} batches, {:.2f} s", r.rms_log_error, r.evaluations, r.seconds));
+}
+
+// A held parameter stays where it is and the rest fit around it; a name the file lacks, or a
+// file with nothing to fit, is an InputError; a target that is not finite is refused.
+TEST(FileFit, HeldParametersAndBadInput) {
+  REQUIRE_GL();
+  BrdfFile target_file = load_brdf_file(kOwn + "/ward.brdf");
+  set_param(target_file, "rho_s", 0.15f), set_param(target_file, "alpha_x", 0.25f), set_param(target_file, "alpha_y", 0.25f);
+  const GlslBrdf target(target_file);
+  const std::vector<FitBin> bins = fit_bins(batch_of(target), 800, 3);
+  GlslBrdf model(load_brdf_file(kOwn + "/ward.brdf"));
+  FileFitOptions opt;
+  opt.starts = 3;
+  opt.fixed = {"rho_d"};
+  const FileFitResult r = fit_brdf_file(model, bins, opt);
+  EXPECT_EQ(r.fitted, (std::vector<std::string>{"rho_s", "alpha_x", "alpha_y"}));
+  EXPECT_EQ(param_value(r, "rho_d"), 0.1f);  // the target's too: the others recover
+  EXPECT_NEAR(param_value(r, "rho_s"), 0.15, 1e-3);
+  EXPECT_NEAR(param_value(r, "alpha_x"), 0.25, 1e-3);
+
+  opt.fixed = {"nosuch"};
+  EXPECT_THROW(fit_brdf_file(model, bins, opt), InputError);
+  GlslBrdf bools(parse_brdf_file("analytic\n::begin parameters\nbool on 1\n::end parameters\n::begin shader\n"
+                                 "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) { return vec3(on ? 0.3 : 0.1); }\n::end shader\n",
+                                 "bools.brdf"));
+  opt.fixed = {};
+  try {
+    fit_brdf_file(bools, bins, opt);
+    ADD_FAILURE() << "nothing to fit, no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bools.brdf: nothing to fit"), std::string::npos) << e.what();
+  }
+  const GlslBrdf infinite(parse_brdf_file("analytic\n::begin parameters\nfloat k 0 1 0\n::end parameters\n::begin shader\n"
+                                          "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) { return vec3(1.0 / k); }\n::end shader\n",
+                                          "inf.brdf"));
+  EXPECT_THROW(fit_bins(batch_of(infinite), 100, 1), InputError);
+}
+
+// The Disney parameters fitted to BRDF Explorer's disney.brdf (the same notes, in GLSL) recover
+// the file's values: base colour (the file linearises it with pow 2.2), metallic, roughness.
+TEST(FileFit, DisneyParametersOfBrdfExplorersDisney) {
+  REQUIRE_GL();
+  REQUIRE_SHARED();
+  BrdfFile f = load_brdf_file(kShared + "/disney.brdf");
+  set_param(f, "baseColor", "0.9,0.6,0.3");
+  set_param(f, "metallic", 0.7f), set_param(f, "roughness", 0.35f), set_param(f, "sheen", 0.0f);
+  const GlslBrdf target(f);
+  FitOptions opt;
+  opt.options.model = Model::disney2012;
+  opt.bins = 1200, opt.starts = 6, opt.threads = 1;
+  for (MaterialParam q : {MaterialParam::subsurface, MaterialParam::sheen, MaterialParam::sheen_tint, MaterialParam::clearcoat,
+                          MaterialParam::clearcoat_gloss, MaterialParam::specular_tint})
+    opt.fixed.push_back({q, 0.0f});
+  opt.fixed.push_back({MaterialParam::specular, 0.5f});
+  const FitResult r = fit_disney(fit_bins(batch_of(target), opt.bins, 2), opt);
+  EXPECT_NEAR(r.material.metallic, 0.7, 5e-3);
+  EXPECT_NEAR(r.material.roughness, 0.35, 5e-3);
+  EXPECT_NEAR(r.material.base_color.r, std::pow(0.9, 2.2), 5e-3);
+  EXPECT_NEAR(r.material.base_color.g, std::pow(0.6, 2.2), 5e-3);
+  EXPECT_NEAR(r.material.base_color.b, std::pow(0.3, 2.2), 5e-3);
+  EXPECT_LT(r.rms_log_error, 1e-3);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """End-to-end tests of BRDF Explorer .brdf files through every door of the command line:
-verify's table, brdf eval/sample/pdf/albedo, plot, and a scene. Skips (exit 77) where no OpenGL
+verify's table, brdf eval/sample/pdf/albedo, plot, fit, and a scene. Skips (exit 77) where no OpenGL
 4.3 context can be had, and the shared-file checks where ../shared/data is absent.
 
 usage: test_brdf_files.py FACET_BINARY SOURCE_DIR
@@ -8,6 +8,7 @@ usage: test_brdf_files.py FACET_BINARY SOURCE_DIR
 import json
 import math
 import os
+import re
 import sys
 import tempfile
 
@@ -97,6 +98,39 @@ g = run("brdf", "eval", "--brdf", os.path.join(OWN, "ward.brdf"), "--param", "al
         stdin="wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n0.00872654,0,0.999962,-0.00872654,0,0.999962\n")
 fm, fg = (float(x.stdout.strip().split("\n")[1].split(",")[0]) if x.returncode == 0 else -1 for x in (m, g))
 check("the tabulated file reads the GLSL near the specular peak (within MERL's float64 scale)", abs(fm - fg) < 2e-3 * fg, "%g vs %g" % (fm, fg))
+
+# fit: a .brdf file's parameters to another .brdf (Ward at other values: recovered), to a facet
+# material and to measured data; printed as a scene material that renders.
+ward = os.path.join(OWN, "ward.brdf")
+fit_json = os.path.join(tmp, "fit.json")
+r = run("fit", ward, "--target-param", "rho_d=0.3", "--target-param", "alpha_x=0.35", "--target-param", "alpha_y=0.35",
+        "--brdf", ward, "--starts", "3", "--bins", "600", "-q", "--out", fit_json)
+fitted = json.loads(r.stdout) if r.returncode == 0 else {}
+p = fitted.get("params", {})
+check("fit ward.brdf to Ward at other values recovers them", r.returncode == 0 and fitted.get("brdf") == ward
+      and abs(p.get("rho_d", 0) - 0.3) < 2e-3 and abs(p.get("alpha_x", 0) - 0.35) < 2e-3 and abs(p.get("alpha_y", 0) - 0.35) < 2e-3
+      and abs(p.get("rho_s", 0) - 0.2) < 2e-3 and "RMS log error" in r.stderr, r.stdout + r.stderr)
+scene = os.path.join(tmp, "fitted.json")
+with open(scene, "w") as fh:
+    json.dump({"materials": {"fit": {k: v for k, v in fitted.items() if k != "name"}},
+               "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "fit"}]}, fh)
+r = run("render", scene, "--width", "16", "--height", "16", "--spp", "1", "-q", "--out", os.path.join(tmp, "fitted.png"))
+check("the fitted material renders as printed", r.returncode == 0, r.stderr)
+r = run("fit", "roughness=0.3,metallic=1,baseColor=0.9/0.6/0.3", "--brdf", ward, "--fix", "rho_d=0", "--starts", "3", "--bins", "600", "-q")
+fitted = json.loads(r.stdout) if r.returncode == 0 else {}
+m = re.search(r"RMS log error ([0-9.e+-]+) \(at the start ([0-9.e+-]+)\)", r.stderr)
+check("fit ward.brdf to a facet metal: rho_d held at 0, a better error than the start", r.returncode == 0
+      and fitted.get("params", {}).get("rho_d") == 0 and m and float(m.group(1)) < float(m.group(2)), r.stdout + r.stderr)
+for args, word in [(["--fix", "nosuch"], "nosuch"), (["--param", "alpha_x=7"], "alpha_x"), (["--compare", os.path.join(tmp, "c.png")], "--compare")]:
+    r = run("fit", "roughness=0.3", "--brdf", ward, "--starts", "1", "--bins", "100", "-q", *args)
+    check(f"fit --brdf with bad {args[0]}: one line naming it, exit 2", r.returncode == 2 and one_line_error(r) and word in r.stderr, r.stderr)
+r = run("fit", "roughness=0.3", "--param", "rho_d=0.2", "-q")
+check("fit --param without --brdf is refused", r.returncode == 2 and one_line_error(r) and "--brdf" in r.stderr, r.stderr)
+merl = os.path.join(tmp, "copper.binary")
+r = run("brdf", "tabulate", "roughness=0.3,metallic=1,baseColor=0.95/0.64/0.54", "--out", merl)
+r = run("fit", merl, "--brdf", ward, "--starts", "2", "--bins", "400", "-q", "--compare", os.path.join(tmp, "ward-vs-copper.png"))
+check("fit ward.brdf to measured data, with its comparison picture", r.returncode == 0 and json.loads(r.stdout).get("params")
+      and os.path.getsize(os.path.join(tmp, "ward-vs-copper.png")) > 1000, r.stdout[-500:] + r.stderr)
 
 if os.path.isdir(SHARED):
     files = [os.path.join(SHARED, n + ".brdf") for n in ("lambert", "phong", "walter")]

@@ -162,17 +162,26 @@ check("render --builtin cornell is refused", r.returncode == 2 and one_line_erro
 for f in ("r.png", "r.exr"):
     os.remove(os.path.join(tmp, f))
 
-# verify: a reduced sweep passes; bad values are usage errors.
-r = run("verify", "--model", "disney2012", "--samples", "5000", "--random", "3", "--pairs", "500")
+# verify: a reduced sweep passes; bad values are usage errors. `--only` keeps the rows it names
+# (the full sweep is .ci/run's `facet verify`; these check the CLI around it).
+r = run("verify", "--model", "disney2012", "--samples", "5000", "--random", "3", "--pairs", "500",
+        "--only", "roughness=,metallic=,random#", "--furnace-samples", "20000")
 check("verify disney2012 (reduced) passes and reports the gain",
       r.returncode == 0 and "result: PASS" in r.stdout and "known property" in r.stdout, r.stdout[-2000:] + r.stderr)
+check("verify --only runs only the rows it names", "baseColor=" not in r.stdout and "roughness=1" in r.stdout
+      and "metal roughness" not in r.stdout, r.stdout[-3000:])
+r = run("verify", "--only", "nosuchrow")
+check("verify --only that matches nothing is a one-line error", r.returncode != 0 and one_line_error(r)
+      and "nosuchrow" in r.stderr, r.stderr)
 r = run("verify", "--samples", "10")
 check("verify --samples 10 is refused", r.returncode == 2, r.stderr)
 check("verify --seed abc is refused", run("verify", "--seed", "abc").returncode == 2)
 # Progress on long work: not a terminal here, so a plain line at each tenth; nothing with --quiet.
-r = run("verify", "--model", "disney2012", "--samples", "1000", "--random", "0", "--pairs", "100", "--furnace-samples", "20000")
+r = run("verify", "--model", "disney2012", "--samples", "1000", "--random", "0", "--pairs", "100",
+        "--only", "metal", "--furnace-samples", "20000")
 check("verify prints its progress on stderr", r.returncode == 0 and "facet verify: " in r.stderr and "ETA" in r.stderr, r.stderr)
-r = run("verify", "--model", "disney2012", "--samples", "1000", "--random", "0", "--pairs", "100", "--furnace-samples", "0", "-q")
+r = run("verify", "--model", "disney2012", "--samples", "1000", "--random", "0", "--pairs", "100",
+        "--only", "metal", "--furnace-samples", "20000", "-q")
 check("verify -q prints no progress", r.returncode == 0 and "ETA" not in r.stderr, r.stderr)
 
 # One vocabulary: parser errors are one line in facet's format, with a suggestion for a near miss.

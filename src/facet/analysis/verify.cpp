@@ -356,9 +356,27 @@ int64_t work_units(const NamedMaterial& m) { return is_transmissive(m.material) 
 int64_t verify_work(const VerifyConfig& cfg) {
   int64_t work = 0;
   for (const NamedMaterial& m : verify_materials(cfg.random_materials, cfg.seed, cfg.options.model == Model::principled))
-    work += work_units(m);
-  if (cfg.furnace_samples > 0) work += int64_t(furnace_rows(cfg).size());
+    if (!cfg.select || cfg.select(m.name, m.material)) work += work_units(m);
+  if (cfg.furnace_samples > 0)
+    for (const FurnaceRow& f : furnace_rows(cfg)) work += !cfg.select_furnace || cfg.select_furnace(f.name);
   return work;
+}
+
+void select_rows_by_prefix(VerifyConfig& cfg, const std::vector<std::string>& prefixes) {
+  const auto matches = [prefixes](const std::string& name) {
+    return std::any_of(prefixes.begin(), prefixes.end(), [&](const std::string& p) { return name.rfind(p, 0) == 0; });
+  };
+  cfg.select = [matches](const std::string& name, const DisneyMaterial&) { return matches(name); };
+  cfg.select_furnace = matches;
+  const auto materials = verify_materials(cfg.random_materials, cfg.seed, cfg.options.model == Model::principled);
+  const bool any_row = std::any_of(materials.begin(), materials.end(), [&](const NamedMaterial& m) { return matches(m.name); });
+  const auto furnace = cfg.furnace_samples > 0 ? furnace_rows(cfg) : std::vector<FurnaceRow>{};
+  const bool any_furnace = std::any_of(furnace.begin(), furnace.end(), [&](const FurnaceRow& f) { return matches(f.name); });
+  if (!any_row && !any_furnace)
+    throw InputError(fmt::format("facet verify: --only {}: no row of the sweep starts with that (rows are named like "
+                                 "'{}', '{}', '{}'; furnace rows like 'metal roughness 0.5', 'glass r 0 ior 1.5 outside')",
+                                 fmt::join(prefixes, ","), materials.front().name, materials[14].name,
+                                 materials.back().name));
 }
 
 void estimate_furnace_row(FurnaceRow& row, size_t index, const VerifyConfig& cfg, bool energy_conserving) {

@@ -57,13 +57,18 @@ struct VerifyConfig {
   std::function<BrdfFunctions(const DisneyBrdf&)> functions;
   // The same for transmissive materials (principled only): functions_of by default.
   std::function<BrdfFunctions(const AnyBrdf&)> transmissive_functions;
-  // Tests: only the materials and furnace rows for which these return true (null: all). Each keeps
-  // the seed and the χ² count it has in the whole sweep, so a selected row reads as it would there.
+  // Only the materials and furnace rows for which these return true (null: all): tests, and
+  // `facet verify --only`. Each keeps the seed and the χ² count it has in the whole sweep, so a
+  // selected row reads as it would there.
   std::function<bool(const std::string& name, const DisneyMaterial&)> select;
   std::function<bool(const std::string& furnace_row)> select_furnace;
   // Advanced as the work is done, to verify_work(config) in all (a ProgressMeter reads it).
   std::atomic<int64_t>* progress = nullptr;
 };
+
+// Selects (VerifyConfig::select, select_furnace) the sweep's rows and furnace rows whose names
+// start with one of `prefixes`. Throws InputError naming the prefixes when no row matches.
+void select_rows_by_prefix(VerifyConfig& config, const std::vector<std::string>& prefixes);
 
 // The work run_verify does, in the units it advances `progress` by: one per material view (a
 // transmissive material has four: two sides, two χ² halves) and one per furnace row.

@@ -2,6 +2,7 @@
 #include "facet/bsdf/glsl_brdf.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 #include <fmt/format.h>
@@ -132,6 +133,13 @@ void GlslBrdf::set_param(std::string_view name, float value) {
 
 void GlslBrdf::set_param(std::string_view name, std::string_view value) {
   facet::set_param(file_, name, value);
+  upload_params();
+}
+
+void GlslBrdf::set_values(std::span<const Rgb> values) {
+  if (values.size() != file_.params.size())
+    throw std::invalid_argument(fmt::format("GlslBrdf::set_values: {} values for {} parameters", values.size(), file_.params.size()));
+  for (size_t i = 0; i < values.size(); ++i) file_.params[i].value = values[i];
   upload_params();
 }
 

@@ -9,6 +9,7 @@
 //   eval(wo, wi, f)         f for every pair, local frame (N = +z, X = +x, Y = +y, as BRDF Explorer
 //                           draws), wo = V, wi = L; batches of up to kBatch pairs per dispatch
 //   set_param(name, value)  changes a uniform (the file's values are its parameters' at compile)
+//   set_values(values)      every parameter's value at once (facet fit's trial points)
 #pragma once
 
 #include <memory>
@@ -39,6 +40,9 @@ class GlslBrdf {
   Rgb eval(Vec3 wo, Vec3 wi) const;  // one pair: a dispatch of its own (tests, tools)
   void set_param(std::string_view name, float value);
   void set_param(std::string_view name, std::string_view value);
+  // Every parameter's value at once, in the file's order (a fit's trial point): one upload. Values
+  // are used as given (the caller keeps them in range); throws if the count differs.
+  void set_values(std::span<const Rgb> values);
 
   // The compute shader facet compiles for `file` (tests, `facet brdf glsl`).
   static std::string compute_source(const BrdfFile& file);
