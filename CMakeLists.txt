@@ -107,6 +107,7 @@ add_library(facet
   src/facet/analysis/chi2.cpp
   src/facet/analysis/checks.cpp
   src/facet/analysis/measured_checks.cpp
+  src/facet/analysis/file_sampler.cpp
   src/facet/analysis/fit.cpp
   src/facet/analysis/verify.cpp
   src/facet/analysis/brdf_batch.cpp

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "facet/analysis/checks.h"
+#include "facet/analysis/file_sampler.h"
 #include "facet/analysis/fit.h"
 #include "facet/analysis/measured_checks.h"
 #include "facet/bsdf/bsdf.h"
@@ -26,6 +27,7 @@
 #include "facet/math/numeric.h"
 #include "facet/sampling/pcg32.h"
 #include "facet/sampling/warp.h"
+#include "support/files.h"
 
 namespace facet {
 namespace {
@@ -379,6 +381,81 @@ TEST(FileFit, DisneyParametersOfBrdfExplorersDisney) {
   EXPECT_NEAR(r.material.base_color.g, std::pow(0.6, 2.2), 5e-3);
   EXPECT_NEAR(r.material.base_color.b, std::pow(0.3, 2.2), 5e-3);
   EXPECT_LT(r.rms_log_error, 1e-3);
+}
+
+}  // namespace
+}  // namespace facet
+
+// ---- a file's own importance sampler (isFunc, analysis/file_sampler.h) -------------------------------
+
+namespace facet {
+namespace {
+
+// The isFunc section compiles with the file's parameters and BRDF in scope; its values are the
+// GLSL's: Lambert's cosine sampler returns pdf = cos/pi and f = reflectance/pi at its samples.
+TEST(FileSampler, IsFuncRunsWithTheFilesParametersAndBrdf) {
+  REQUIRE_GL();
+  const auto f = FileBrdf::load(kOwn + "/lambert_sampled.brdf", {{"reflectance", "0.6"}});
+  ASSERT_TRUE(f->glsl().has_sampler());
+  std::vector<Vec3> wo(64, normalize(Vec3{0.3f, 0.1f, 0.9f}));
+  std::vector<Vec2> u(64);
+  Pcg32 rng(3);
+  for (Vec2& x : u) x = {rng.next_float(), rng.next_float()};
+  std::vector<FileSample> s(64);
+  f->glsl().sample(wo, u, s);
+  for (const FileSample& x : s) {
+    EXPECT_NEAR(length(x.wi), 1.0f, 1e-5f);
+    EXPECT_NEAR(x.pdf, x.wi.z / kPi, 1e-6f);
+    EXPECT_NEAR(x.f.g, 0.6f / kPi, 1e-6f);
+  }
+  EXPECT_FALSE(FileBrdf::load(kOwn + "/ward.brdf")->glsl().has_sampler());
+}
+
+// An unbiased sampler passes (Lambert's cosine sampler; a Phong lobe and diffuse mixture with the
+// mixture's pdf), and each way of biasing one fails: the mixture's pdf with the wrong lobe weight,
+// a sampler that never reaches the hemisphere below 60°, a pdf 10 % too large on one side.
+TEST(FileSampler, UnbiasedSamplersPassAndEachBiasFails) {
+  REQUIRE_GL();
+  for (const char* name : {"lambert_sampled", "phong_sampled"}) {
+    const auto f = FileBrdf::load(kOwn + "/" + name + ".brdf");
+    const FileSamplerCheck c = check_file_sampler(*f, 400000, 1);
+    EXPECT_TRUE(c.passed) << name << ": worst |z| " << c.worst_z << " at " << c.worst_where;
+    EXPECT_NEAR(c.own_albedo, c.facet_albedo, 4 * std::hypot(c.own_albedo_se, c.facet_albedo_se) + 1e-6) << name;
+    RecordProperty(std::string(name) + "_worst_z", fmt::format("{:.2f} (threshold {:.2f})", c.worst_z, c.threshold));
+  }
+  const std::string phong = test::read_text_file(kOwn + "/phong_sampled.brdf");
+  const auto broken = [&](const std::string& from, const std::string& to) {
+    std::string text = phong;
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    return std::make_shared<FileBrdf>(parse_brdf_file(text, "broken.brdf"));
+  };
+  const std::pair<std::string, std::string> biases[] = {
+      // the pdf's lobe weight is not the sampler's
+      {"    return ps * (n + 1)", "    ps = 0.5;\n    return ps * (n + 1)"},
+      // the diffuse part only reaches cos(theta) > 0.5, its pdf renormalised to that cap
+      {"        u = (u - ps) / (1 - ps);\n", "        u = 0.75 * (u - ps) / (1 - ps);\n"},
+      // 10 % too much pdf where y > 0
+      {"    pdf = phongPdf(wi, normal);", "    pdf = phongPdf(wi, normal) * (wi.y > 0 ? 1.1 : 1.0);"},
+  };
+  int k = 0;
+  for (const auto& [from, to] : biases) {
+    const FileSamplerCheck c = check_file_sampler(*broken(from, to), 400000, 1);
+    EXPECT_FALSE(c.passed) << to << ": worst |z| " << c.worst_z << " at " << c.worst_where;
+    RecordProperty(fmt::format("bias{}_worst_z", k++), fmt::format("{:.1f} at {}", c.worst_z, c.worst_where));
+  }
+}
+
+// An error in the isFunc section carries the file's own line.
+TEST(FileSampler, IsFuncCompileErrorsCarryTheFilesLine) {
+  REQUIRE_GL();
+  const std::string text = "analytic\n::begin parameters\nfloat k 0 1 0.5\n::end parameters\n::begin shader\n"
+                           "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) { return vec3(k); }\n::end shader\n"
+                           "::begin isFunc\nvec3 sampleBRDF(float u, float v, vec3 N, vec3 X, vec3 Y, out vec3 wi, out float pdf) {\n"
+                           "  wi = N; pdf = undefined_thing;\n  return vec3(0);\n}\n::end isFunc\n";
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find("broken.brdf:10: GLSL: "), std::string::npos) << e;
 }
 
 }  // namespace

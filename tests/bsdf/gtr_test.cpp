@@ -37,7 +37,8 @@ TEST(Gtr, GeneralGammaIsNormalised) {
 
 TEST(Gtr, AnisotropicGgxIsNormalised) {
   const std::pair<float, float> cases[] = {{0.001f, 0.001f}, {0.01f, 0.1f}, {0.3f, 0.03f}, {0.5f, 1.0f}, {1.0f, 1.0f}};
-  for (auto [ax, ay] : cases) {
+  for (const auto& [x, y] : cases) {
+    const float ax = x, ay = y;  // clang 14 cannot capture structured bindings
     const double i = test::integrate_hemisphere(
         [&](Vec3 h) { return double(D_gtr2_aniso(h, ax, ay)) * h.z; }, 4000, 512);
     EXPECT_NEAR(i, 1.0, 1e-3) << ax << " " << ay;

@@ -53,7 +53,8 @@ TEST(Smith, ProjectedAreaIdentity) {
   // ∫ G1(wo, m) max(0, wo·m) D(m) dm = cos θo (Heitz 2014, eq. 7).
   const std::pair<float, float> alphas[] = {{0.01f, 0.01f}, {0.1f, 0.1f}, {0.5f, 0.5f}, {1.0f, 1.0f},
                                             {0.05f, 0.4f}, {0.8f, 0.2f}};
-  for (auto [ax, ay] : alphas) {
+  for (const auto& [x, y] : alphas) {
+    const float ax = x, ay = y;  // clang 14 cannot capture structured bindings
     for (double theta_o : {0.0, 0.5, 1.0, 1.4, 1.55}) {
       const Vec3 wo = test::direction(theta_o, 0.9);
       const double g1 = G1_ggx(wo, ax, ay);

@@ -99,6 +99,18 @@ g = run("brdf", "eval", "--brdf", os.path.join(OWN, "ward.brdf"), "--param", "al
 fm, fg = (float(x.stdout.strip().split("\n")[1].split(",")[0]) if x.returncode == 0 else -1 for x in (m, g))
 check("the tabulated file reads the GLSL near the specular peak (within MERL's float64 scale)", abs(fm - fg) < 2e-3 * fg, "%g vs %g" % (fm, fg))
 
+# A file's own sampler (isFunc): verify checks that f cos/pdf at its samples is unbiased; a pdf 10 %
+# too large on one side fails the file.
+own = [os.path.join(OWN, n + ".brdf") for n in ("lambert_sampled", "phong_sampled")]
+r = run("verify", *own, "-n", "20000", "--pairs", "1000", "-q")
+check("verify: the files' own samplers are unbiased", r.returncode == 0 and r.stdout.count(" unbiased: worst |z|") == 2, r.stdout[-1500:])
+biased = os.path.join(tmp, "phong_biased.brdf")
+with open(biased, "w") as fh:
+    fh.write(open(own[1]).read().replace("    pdf = phongPdf(wi, normal);", "    pdf = phongPdf(wi, normal) * (wi.y > 0 ? 1.1 : 1.0);"))
+r = run("verify", biased, "-n", "20000", "--pairs", "1000", "-q")
+check("verify: a biased own sampler fails the file, exit 1", r.returncode == 1 and "BIASED" in r.stdout and "FAIL (own sampler)" in r.stdout,
+      r.stdout[-1500:])
+
 # fit: a .brdf file's parameters to another .brdf (Ward at other values: recovered), to a facet
 # material and to measured data; printed as a scene material that renders.
 ward = os.path.join(OWN, "ward.brdf")

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace facet::test {
@@ -11,6 +12,11 @@ inline std::string write_text(const std::string& path, const std::string& text) 
   std::ofstream f(path, std::ios::binary);
   f << text;
   return path;
+}
+
+inline std::string read_text_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
 inline std::string base64(const std::string& bytes) {

@@ -254,7 +254,9 @@ VerifyReport run_verify_files(const std::vector<const FileBrdf*>& files, const V
     };
     MaterialVerdict v = verify_functions({file.file().name, DisneyMaterial{}}, fn, fn, false, report.config,
                                          mix_seed(cfg.seed, 2000 + i), report.chi2_tests, chi2, false);
-    bool ok = v.sampling_ok;
+    // The file's own sampler, where it has one (isFunc): it must be unbiased, as facet's must.
+    if (file.glsl().has_sampler()) v.own_sampler = check_file_sampler(file, 4 * cfg.samples, mix_seed(cfg.seed, 3000 + i));
+    bool ok = v.sampling_ok && (!v.own_sampler || v.own_sampler->passed);
     for (const std::string& r : required)
       ok = ok && (r == "positivity" ? holds_positivity(v) : r == "reciprocity" ? holds_reciprocity(v, report.config) : holds_energy(v));
     v.passed = ok;
@@ -541,7 +543,22 @@ void print_file_report(const VerifyReport& rep, std::ostream& out) {
                fmt::format("{:.4f}±{:.4f} @{:g},{:g}°{}", r.albedo_max, r.albedo_max_se, r.albedo_max_cos, r.albedo_max_phi,
                            r.albedo_finite ? "" : " NOT FINITE"),
                r.albedo_min, r.albedo_max, r.chi2_min_p, r.norm_error, r.norm_tolerance, criteria,
-               r.passed ? "ok" : (r.sampling_ok ? "FAIL (required)" : "FAIL (sampling)"));
+               r.passed ? "ok" : !r.sampling_ok ? "FAIL (sampling)" : r.own_sampler && !r.own_sampler->passed ? "FAIL (own sampler)" : "FAIL (required)");
+  }
+  // The files' own samplers (isFunc), where they have one.
+  bool own_header = false;
+  for (const MaterialVerdict& r : rep.rows) {
+    if (!r.own_sampler) continue;
+    const FileSamplerCheck& s = *r.own_sampler;
+    if (!own_header)
+      fmt::print(out, "\nthe files' own samplers (isFunc): f cos/pdf at their samples against facet's estimate, per cell of\n"
+                      "8 x 16 equal-solid-angle cells and over the hemisphere, at cos(theta_o) 1, 0.5, 0.2 ({} tests, |z| <= {:.2f}):\n",
+                 s.tests, s.threshold);
+    own_header = true;
+    fmt::print(out, "{:<20} {}: worst |z| {:.2f} at {} (albedo {:.4f} ± {:.4f} by the file's sampler, {:.4f} ± {:.4f} by facet's); "
+                    "{:.2g} of its samples invalid\n",
+               r.material.name, s.passed ? "unbiased" : "BIASED", s.worst_z, s.worst_where, s.own_albedo, s.own_albedo_se,
+               s.facet_albedo, s.facet_albedo_se, s.invalid_fraction);
   }
   const auto count = [&](auto pred) { return std::count_if(rep.rows.begin(), rep.rows.end(), pred); };
   // Where each criterion that does not hold fails, so that a user can look.

@@ -17,10 +17,12 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "facet/analysis/checks.h"
+#include "facet/analysis/file_sampler.h"
 #include "facet/bsdf/disney.h"
 #include "facet/bsdf/file_brdf.h"
 #include "facet/bsdf/merl.h"
@@ -116,6 +118,7 @@ struct MaterialVerdict {
   double norm_error = 0;                     // worst |∫pdf + P(failed) − 1|
   double norm_tolerance = 0;
   bool sampling_ok = true;                   // χ² and normalisation (facet's sampler)
+  std::optional<FileSamplerCheck> own_sampler;  // a .brdf file's isFunc (analysis/file_sampler.h)
   bool passed = false;
 };
 

@@ -18,9 +18,12 @@ namespace {
 // #line directive's source-string number in its messages), so a message about it is told apart
 // from one about the user's code.
 int wrapper_line(const BrdfFile& file) {
-  int lines = 0;
-  for (char c : file.shader) lines += c == '\n';
-  return file.shader_line + lines + 100000;
+  const auto end = [](const std::string& text, int first) {
+    int lines = 0;
+    for (char c : text) lines += c == '\n';
+    return first + lines;
+  };
+  return std::max(end(file.shader, file.shader_line), end(file.is_func, file.is_func_line)) + 100000;
 }
 
 constexpr const char* kMain = R"(
@@ -33,6 +36,31 @@ void main() {
   facet_out[3u * facet_i] = facet_f.x;
   facet_out[3u * facet_i + 1u] = facet_f.y;
   facet_out[3u * facet_i + 2u] = facet_f.z;
+}
+)";
+
+// The file's own importance sampler (its isFunc section, BRDF Explorer's signature) and its BRDF at
+// the sampled direction. The view is BRDF Explorer's IBL shader's globals, viewVec and tsViewVec
+// (its sampleBRDF has no view argument), in the local frame.
+constexpr const char* kSamplerMain = R"(
+void main() {
+  uint facet_i = gl_GlobalInvocationID.x;
+  if (facet_i >= facet_count) return;
+  vec3 facet_V = vec3(facet_in[6u * facet_i], facet_in[6u * facet_i + 1u], facet_in[6u * facet_i + 2u]);
+  float facet_u = facet_in[6u * facet_i + 3u], facet_v = facet_in[6u * facet_i + 4u];
+  viewVec = facet_V;
+  tsViewVec = facet_V;
+  vec3 facet_wi = vec3(0.0);
+  float facet_pdf = 0.0;
+  sampleBRDF(facet_u, facet_v, vec3(0.0, 0.0, 1.0), vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0), facet_wi, facet_pdf);
+  vec3 facet_f = BRDF(facet_wi, facet_V, vec3(0.0, 0.0, 1.0), vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0));
+  facet_out[7u * facet_i] = facet_wi.x;
+  facet_out[7u * facet_i + 1u] = facet_wi.y;
+  facet_out[7u * facet_i + 2u] = facet_wi.z;
+  facet_out[7u * facet_i + 3u] = facet_pdf;
+  facet_out[7u * facet_i + 4u] = facet_f.x;
+  facet_out[7u * facet_i + 5u] = facet_f.y;
+  facet_out[7u * facet_i + 6u] = facet_f.z;
 }
 )";
 
@@ -67,7 +95,7 @@ bool parse_log_line(const std::string& line, long* at, std::string* message) {
 }
 
 // The first error of a GL info log, as "<file>:<line>: GLSL: <message>" of the .brdf file.
-std::string first_error(const std::string& log, const BrdfFile& file) {
+std::string first_error(const std::string& log, const BrdfFile& file, bool sampler = false) {
   for (size_t start = 0; start < log.size();) {
     size_t end = log.find('\n', start);
     if (end == std::string::npos) end = log.size();
@@ -77,6 +105,9 @@ std::string first_error(const std::string& log, const BrdfFile& file) {
     std::string message;
     if (!parse_log_line(line, &at, &message)) continue;
     if (at < wrapper_line(file)) return fmt::format("{}:{}: GLSL: {}", file.path, at, message);
+    if (sampler)
+      return fmt::format("{}:{}: GLSL: {} (in facet's call of sampleBRDF; the isFunc section must define vec3 sampleBRDF(float u, "
+                         "float v, vec3 N, vec3 X, vec3 Y, out vec3 wi, out float pdf))", file.path, file.is_func_line, message);
     return fmt::format("{}:{}: GLSL: {} (in facet's call of BRDF; the shader must define vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y))",
                        file.path, file.shader_line, message);
   }
@@ -86,7 +117,7 @@ std::string first_error(const std::string& log, const BrdfFile& file) {
 
 }  // namespace
 
-std::string GlslBrdf::compute_source(const BrdfFile& file) {
+std::string GlslBrdf::compute_source(const BrdfFile& file, bool sampler) {
   std::string s = "#version 430 core\n";
   s += fmt::format("layout(local_size_x = {}) in;\n", kGroup);
   s += "layout(std430, binding = 0) readonly buffer FacetIn { float facet_in[]; };\n";
@@ -98,8 +129,14 @@ std::string GlslBrdf::compute_source(const BrdfFile& file) {
   }
   s += fmt::format("#line {} 0\n", file.shader_line);
   s += file.shader;
+  if (sampler) {
+    s += fmt::format("#line {}\n", wrapper_line(file));
+    s += "vec3 viewVec;\nvec3 tsViewVec;\n";
+    s += fmt::format("#line {} 0\n", file.is_func_line);
+    s += file.is_func;
+  }
   s += fmt::format("#line {}\n", wrapper_line(file));
-  s += kMain;
+  s += sampler ? kSamplerMain : kMain;
   return s;
 }
 
@@ -111,17 +148,27 @@ GlslBrdf::GlslBrdf(BrdfFile file) : file_(std::move(file)) {
   } catch (const gl::GlslCompileError& e) {
     throw InputError(first_error(e.what(), file_));
   }
+  if (!file_.is_func.empty()) {
+    try {
+      sampler_ = std::make_unique<gl::ComputeProgram>(compute_source(file_, true));
+    } catch (const gl::GlslCompileError& e) {
+      throw InputError(first_error(e.what(), file_, true));
+    }
+  }
   upload_params();
 }
 
 GlslBrdf::~GlslBrdf() = default;
 
 void GlslBrdf::upload_params() {
-  for (const BrdfParam& p : file_.params) {
-    switch (p.type) {
-      case BrdfParam::Type::scalar: program_->set_uniform(p.name, p.value.r); break;
-      case BrdfParam::Type::boolean: program_->set_uniform(p.name, p.value.r != 0); break;
-      case BrdfParam::Type::color: program_->set_uniform(p.name, p.value); break;
+  for (gl::ComputeProgram* program : {program_.get(), sampler_.get()}) {
+    if (!program) continue;
+    for (const BrdfParam& p : file_.params) {
+      switch (p.type) {
+        case BrdfParam::Type::scalar: program->set_uniform(p.name, p.value.r); break;
+        case BrdfParam::Type::boolean: program->set_uniform(p.name, p.value.r != 0); break;
+        case BrdfParam::Type::color: program->set_uniform(p.name, p.value); break;
+      }
     }
   }
 }
@@ -157,6 +204,27 @@ void GlslBrdf::eval(std::span<const Vec3> wo, std::span<const Vec3> wi, std::spa
     program_->set_uniform("facet_count", unsigned(m));
     program_->run(in, out, unsigned((m + kGroup - 1) / kGroup));
     for (size_t i = 0; i < m; ++i) f[start + i] = Rgb(out[3 * i], out[3 * i + 1], out[3 * i + 2]);
+  }
+}
+
+void GlslBrdf::sample(std::span<const Vec3> wo, std::span<const Vec2> u, std::span<FileSample> out) const {
+  if (!sampler_) throw std::logic_error("GlslBrdf::sample: " + file_.path + " has no isFunc section");
+  const size_t n = std::min({wo.size(), u.size(), out.size()});
+  std::vector<float> in, res;
+  for (size_t start = 0; start < n; start += kBatch) {
+    const size_t m = std::min(kBatch, n - start);
+    in.resize(6 * m), res.resize(7 * m);
+    for (size_t i = 0; i < m; ++i) {
+      float* p = &in[6 * i];
+      const Vec3 o = wo[start + i];
+      p[0] = o.x, p[1] = o.y, p[2] = o.z, p[3] = u[start + i].x, p[4] = u[start + i].y, p[5] = 0;
+    }
+    sampler_->set_uniform("facet_count", unsigned(m));
+    sampler_->run(in, res, unsigned((m + kGroup - 1) / kGroup));
+    for (size_t i = 0; i < m; ++i) {
+      const float* r = &res[7 * i];
+      out[start + i] = {Vec3{r[0], r[1], r[2]}, r[3], Rgb(r[4], r[5], r[6])};
+    }
   }
 }
 

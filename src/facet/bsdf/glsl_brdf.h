@@ -10,6 +10,10 @@
 //                           draws), wo = V, wi = L; batches of up to kBatch pairs per dispatch
 //   set_param(name, value)  changes a uniform (the file's values are its parameters' at compile)
 //   set_values(values)      every parameter's value at once (facet fit's trial points)
+//   sample(wo, u, out)      the file's own importance sampler (its isFunc section), where it has
+//                           one: BRDF Explorer's vec3 sampleBRDF(float u, float v, vec3 N, vec3 X,
+//                           vec3 Y, out vec3 wi, out float pdf), the view in the globals viewVec
+//                           and tsViewVec; per sample wi, pdf and the file's BRDF(wi, wo)
 #pragma once
 
 #include <memory>
@@ -25,6 +29,13 @@ namespace gl {
 class ComputeProgram;
 }
 
+// One sample of a file's own sampler: the direction, the pdf it claims (solid angle) and f there.
+struct FileSample {
+  Vec3 wi;
+  float pdf = 0;
+  Rgb f;
+};
+
 class GlslBrdf {
  public:
   static constexpr size_t kBatch = size_t(1) << 20;
@@ -38,6 +49,8 @@ class GlslBrdf {
   const BrdfFile& file() const { return file_; }
   void eval(std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) const;
   Rgb eval(Vec3 wo, Vec3 wi) const;  // one pair: a dispatch of its own (tests, tools)
+  bool has_sampler() const { return bool(sampler_); }
+  void sample(std::span<const Vec3> wo, std::span<const Vec2> u, std::span<FileSample> out) const;
   void set_param(std::string_view name, float value);
   void set_param(std::string_view name, std::string_view value);
   // Every parameter's value at once, in the file's order (a fit's trial point): one upload. Values
@@ -45,12 +58,12 @@ class GlslBrdf {
   void set_values(std::span<const Rgb> values);
 
   // The compute shader facet compiles for `file` (tests, `facet brdf glsl`).
-  static std::string compute_source(const BrdfFile& file);
+  static std::string compute_source(const BrdfFile& file, bool sampler = false);
 
  private:
   void upload_params();
   BrdfFile file_;
-  std::unique_ptr<gl::ComputeProgram> program_;
+  std::unique_ptr<gl::ComputeProgram> program_, sampler_;
 };
 
 }  // namespace facet
