@@ -166,7 +166,7 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
     opt.bins = a->bins;
     opt.seed = a->seed;
     opt.starts = a->starts;
-    opt.threads = target_glsl ? 1 : a->threads;
+    opt.threads = a->threads;  // the target was evaluated once, in fit_bins: the Disney fit runs on the CPU
     for (const std::string& f : a->fix) {
       const size_t eq = f.find('=');
       const auto p = eq == std::string::npos ? std::nullopt : param_from_name(f.substr(0, eq));

@@ -43,6 +43,7 @@ from ._facet import (  # noqa: F401  (the public names)
     f0_from_ior,
     f0_from_specular,
     fit,
+    fit_brdf,
     gtr_normalization,
     ior_from_f0,
     lambda_ggx,
@@ -129,7 +130,7 @@ def render(scene=None, *, builtin="default", spp=None, width=None, height=None, 
 
 __all__ = [
     "Material", "Measured", "InputError", "PARAMETERS", "material_array",
-    "eval", "pdf", "sample", "albedo", "albedo_row_seed", "verify", "fit", "render",
+    "eval", "pdf", "sample", "albedo", "albedo_row_seed", "verify", "fit", "fit_brdf", "render",
     "D_gtr", "gtr_normalization", "lambda_ggx", "G1", "G2", "F_schlick", "F_dielectric", "Fd_burley", "burley_retro_factor",
     "alpha_from_roughness", "alpha_g_remap", "clearcoat_alpha", "f0_from_ior", "ior_from_f0",
     "f0_from_specular", "specular_from_ior", "__version__",

@@ -31,6 +31,7 @@
 #include "arrays.h"
 #include "facet/analysis/brdf_batch.h"
 #include "facet/analysis/fit.h"
+#include "facet/bsdf/glsl_brdf.h"
 #include "facet/analysis/verify.h"
 #include "facet/bsdf/conversions.h"
 #include "facet/bsdf/diffuse.h"
@@ -514,7 +515,35 @@ py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t
   return out;
 }
 
-py::tuple fit(const PyMeasured& measured, const std::string& model, const py::object& fix, int bins, int starts,
+// The bins of a fit's target: a Measured's valid bins, or a Material's or a Brdf's values at every
+// bin centre (analysis/fit.h, fit_bins). `turn`: a Measured's bins turned about the normal too.
+std::vector<FitBin> target_bins(const py::object& target, int bins, uint64_t seed, bool turn) {
+  if (py::isinstance<PyMeasured>(target)) {
+    std::vector<FitBin> v = fit_bins(*target.cast<const PyMeasured&>().merl, bins, seed);
+    if (turn) rotate_about_normal(v, seed);
+    return v;
+  }
+  if (py::isinstance<PyBrdfFile>(target)) {
+    const std::shared_ptr<const FileBrdf> f = target.cast<const PyBrdfFile&>().file;
+    return fit_bins([f](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> out) { f->eval_exact(wo, wi, out); }, bins, seed);
+  }
+  if (py::isinstance<PyMaterial>(target)) {
+    const std::shared_ptr<const AnyBrdf> b = target.cast<const PyMaterial&>().brdf;
+    return fit_bins([b](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> out) {
+      for (size_t i = 0; i < out.size(); ++i) out[i] = b->eval(wo[i], wi[i]);
+    }, bins, seed);
+  }
+  throw py::type_error("fit: the target must be a Measured, a Material or a Brdf");
+}
+
+std::string target_name(const py::object& target) {
+  if (py::isinstance<PyMeasured>(target)) return target.cast<const PyMeasured&>().name;
+  if (py::isinstance<PyBrdfFile>(target)) return target.cast<const PyBrdfFile&>().file->file().name;
+  if (py::isinstance<PyMaterial>(target)) return target.cast<const PyMaterial&>().spec.name;
+  return "?";
+}
+
+py::tuple fit(const py::object& target, const std::string& model, const py::object& fix, int bins, int starts,
               int max_iterations, uint64_t seed, int threads) {
   FitOptions o;
   o.options = options_of(model, false);
@@ -534,12 +563,40 @@ py::tuple fit(const PyMeasured& measured, const std::string& model, const py::ob
     }
   }
   FitResult r;
-  {
+  if (py::isinstance<PyMeasured>(target)) {
+    const PyMeasured& measured = target.cast<const PyMeasured&>();
     py::gil_scoped_release release;
     r = fit_measured(*measured.merl, o);
+  } else {
+    const std::vector<FitBin> data = target_bins(target, bins, seed, false);
+    py::gil_scoped_release release;
+    r = fit_disney(data, o);
   }
-  MaterialSpec spec{"fit of " + measured.name, r.material, o.options, nullptr, nullptr};
+  MaterialSpec spec{"fit of " + target_name(target), r.material, o.options, nullptr, nullptr};
   return py::make_tuple(PyMaterial(spec), r.rms_log_error);
+}
+
+// `facet fit TARGET --brdf FILE`: the Brdf's float and colour parameters, from its current values.
+py::tuple fit_brdf(const py::object& target, const PyBrdfFile& model, const std::vector<std::string>& fix, int bins, int starts,
+                   uint64_t seed) {
+  if (bins < 10) throw py::value_error(fmt::format("bins = {} must be at least 10", bins));
+  if (starts < 1) throw py::value_error(fmt::format("starts = {} must be positive", starts));
+  FileFitOptions o;
+  o.bins = bins, o.starts = starts, o.seed = seed, o.fixed = fix;
+  const std::vector<FitBin> data = target_bins(target, bins, seed, true);
+  FileFitResult r;
+  std::shared_ptr<const FileBrdf> fitted;
+  {
+    py::gil_scoped_release release;
+    GlslBrdf glsl(model.file->file());
+    r = fit_brdf_file(glsl, data, o);
+    FileBrdf::Params ps;
+    for (const BrdfParam& q : r.params)
+      ps.emplace_back(q.name, q.type == BrdfParam::Type::color ? fmt::format("{},{},{}", q.value.r, q.value.g, q.value.b)
+                                                               : fmt::format("{}", q.value.r));
+    fitted = FileBrdf::load(model.file->file().path, ps);
+  }
+  return py::make_tuple(PyBrdfFile(std::move(fitted)), r.rms_log_error);
 }
 
 py::array_t<float> render_scene(const py::object& scene, const std::string& scene_text, const std::string& builtin,
@@ -789,10 +846,18 @@ dict per material (name, material, passed, negative, reciprocity, albedo_max, al
 chi2_min_p, norm_error); furnace, one dict per row (name, phi_deg, cos_theta_o, albedo, std_error,
 passed).
 )doc");
+  m.def("fit_brdf", &fit_brdf, py::arg("target"), py::arg("brdf"), kw(), py::arg("fix") = std::vector<std::string>{},
+        py::arg("bins") = 1500, py::arg("starts") = 12, py::arg("seed") = 1, R"doc(
+`facet fit TARGET --brdf FILE`: a Brdf's float and colour parameters (bools held, and the names in
+fix) that best reproduce the target — a Measured, a Material or another Brdf — from the Brdf's
+current values (Ceres, one GLSL batch per residual evaluation, docs/brdf-files.md). Returns
+(Brdf with the fitted parameters, rms_log_error).
+)doc");
   m.def("fit", &fit, py::arg("measured"), kw(), py::arg("model") = "principled", py::arg("fix") = py::none(),
         py::arg("bins") = 1500, py::arg("starts") = 24, py::arg("max_iterations") = 100, py::arg("seed") = 1,
         py::arg("threads") = 0, R"doc(
-`facet fit`: the Disney parameters that best reproduce a Measured (Ceres, docs/measured.md).
+`facet fit`: the Disney parameters that best reproduce a Measured, or a Material's or a Brdf's
+values at the MERL bins' centres (Ceres, docs/measured.md).
 fix: {"parameter": value} held fixed. Returns (Material, rms_log_error).
 )doc");
   m.def("_render", &render_scene, py::arg("scene"), py::arg("scene_text"), py::arg("builtin"), py::arg("spp"), py::arg("width"),

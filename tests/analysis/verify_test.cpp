@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -114,12 +115,23 @@ TEST(Verify, IsIndependentOfThreadCount) {
   VerifyConfig a = small(Model::principled);
   a.random_materials = 3, a.samples = 4000, a.pairs = 500, a.furnace_samples = 4000;
   a.chi2_theta_deg = {50.0f};
-  a.select = [](const std::string& name, const DisneyMaterial&) { return test::sanitizer_keeps(name); };
-  a.select_furnace = [](const std::string& row) { return test::sanitizer_keeps(row); };
+  // Every third row (an FNV hash of its name: opaque, glass and random ones among them), and under
+  // the sanitizers a quarter of those: each row is seeded by its index, so a row's result depends
+  // on the thread count or does not, whichever rows run with it.
+  const auto third = [](const std::string& name) {
+    std::uint32_t h = 2166136261u;
+    for (char ch : name) h = (h ^ std::uint8_t(ch)) * 16777619u;
+    return (h >> 8) % 3 == 0 && test::sanitizer_keeps(name);
+  };
+  a.select = [third](const std::string& name, const DisneyMaterial&) { return third(name); };
+  a.select_furnace = third;
   VerifyConfig b = a;
   a.threads = 1, b.threads = 2;
   const VerifyReport ra = run_verify(a), rb = run_verify(b);
   ASSERT_EQ(ra.rows.size(), rb.rows.size());
+  if (!test::kSanitized) {
+    EXPECT_GT(std::count_if(ra.rows.begin(), ra.rows.end(), [](const MaterialVerdict& v) { return is_transmissive(v.material.material); }), 0);
+  }
   for (size_t i = 0; i < ra.rows.size(); ++i) {
     EXPECT_EQ(ra.rows[i].albedo_max, rb.rows[i].albedo_max);
     EXPECT_EQ(ra.rows[i].chi2_min_p, rb.rows[i].chi2_min_p);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -456,6 +457,28 @@ TEST(FileSampler, IsFuncCompileErrorsCarryTheFilesLine) {
                            "  wi = N; pdf = undefined_thing;\n  return vec3(0);\n}\n::end isFunc\n";
   const std::string e = error_of(text);
   EXPECT_NE(e.find("broken.brdf:10: GLSL: "), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace facet
+
+namespace facet {
+namespace {
+
+// The EGL device platform (EGL_EXT_platform_device), which a GPU driver without Mesa offers, runs
+// the same GLSL: Mesa offers it too (its software device), so it is checked here by asking for it
+// first. The context is one per process, made on first use: CTest runs this test in a process of
+// its own; run among other tests in one process, it skips.
+TEST(GlContext, DevicePlatformEvaluatesTheSameGlsl) {
+  ::setenv("FACET_EGL_PLATFORM", "device", 1);
+  REQUIRE_GL();
+  if (gl::egl_platform() != "device") GTEST_SKIP() << "the process's context was made before (platform " << gl::egl_platform() << ")";
+  EXPECT_NE(gl::ComputeProgram::renderer().find("EGL device platform"), std::string::npos) << gl::ComputeProgram::renderer();
+  BrdfFile f = load_brdf_file(kOwn + "/ward.brdf");
+  set_param(f, "rho_d", 0.3f), set_param(f, "alpha_x", 0.5f);
+  const GlslBrdf g(f);
+  const float f0 = g.eval(Vec3{0, 0, 1}, Vec3{0, 0, 1}).g;
+  EXPECT_NEAR(f0, 0.3 / kPi + 0.2 / (4 * kPi * 0.5 * 0.2), 1e-6);
 }
 
 }  // namespace

@@ -459,6 +459,25 @@ def test_brdf_file_eval_is_the_clis_glsl_bit_for_bit():
     assert f0 == pytest.approx(0.3 / np.pi + 0.2 / (4 * np.pi * 0.5 * 0.2), rel=1e-6)
 
 
+def test_fit_brdf_recovers_a_ward_lobe_and_fit_takes_any_target():
+    _gl_or_skip()
+    target = facet.Brdf.load(WARD, rho_d=0.3, alpha_x=0.35, alpha_y=0.35)
+    fitted, rms = facet.fit_brdf(target, facet.Brdf.load(WARD), bins=600, starts=3)
+    p = fitted.params
+    assert rms < 1e-4
+    for k, v in (("rho_d", 0.3), ("rho_s", 0.2), ("alpha_x", 0.35), ("alpha_y", 0.35)):
+        assert p[k] == pytest.approx(v, abs=2e-3), k
+    held, _ = facet.fit_brdf(facet.Material(roughness=0.3), facet.Brdf.load(WARD, rho_d=0.05), fix=["rho_d"], bins=300, starts=2)
+    assert held.params["rho_d"] == pytest.approx(0.05)
+    with pytest.raises(facet.InputError, match="nosuch"):
+        facet.fit_brdf(target, facet.Brdf.load(WARD), fix=["nosuch"], bins=100, starts=1)
+    # The Disney parameters fitted to a Material recover it (the target need not be measured).
+    m, rms = facet.fit(facet.Material(roughness=0.4, metallic=1, baseColor=(0.9, 0.6, 0.3)), bins=600, starts=6,
+                       fix={"subsurface": 0, "sheen": 0, "clearcoat": 0, "specularTint": 0, "anisotropic": 0, "specular": 0.5,
+                            "sheenTint": 0.5, "clearcoatGloss": 1})
+    assert rms < 1e-3 and m.to_json()["roughness"] == pytest.approx(0.4, abs=5e-3)
+
+
 def test_brdf_file_sample_pdf_albedo_and_bad_input():
     _gl_or_skip()
     ward = facet.Brdf.load(WARD, alpha_x=0.3, alpha_y=0.3)

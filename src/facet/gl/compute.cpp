@@ -7,7 +7,9 @@
 #include <GL/glcorearb.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <mutex>
+#include <string>
 
 namespace facet::gl {
 
@@ -15,12 +17,31 @@ namespace {
 
 const char* kPackages = "(Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri libopengl0)";
 
+// `display` initialised, or EGL_NO_DISPLAY.
+EGLDisplay initialised(EGLDisplay display) {
+  EGLint major = 0, minor = 0;
+  return display != EGL_NO_DISPLAY && eglInitialize(display, &major, &minor) ? display : EGL_NO_DISPLAY;
+}
+
+// The first EGL device (EGL_EXT_device_enumeration) whose platform display initialises.
+EGLDisplay first_device_display(PFNEGLGETPLATFORMDISPLAYEXTPROC get_display) {
+  auto query = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  if (!query) return EGL_NO_DISPLAY;
+  EGLDeviceEXT devices[16];
+  EGLint count = 0;
+  if (!query(16, devices, &count)) return EGL_NO_DISPLAY;
+  for (EGLint i = 0; i < count; ++i)
+    if (EGLDisplay d = initialised(get_display(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr)); d != EGL_NO_DISPLAY) return d;
+  return EGL_NO_DISPLAY;
+}
+
 // The process's one context: created on first use, never destroyed (drivers are unloaded at exit
 // in an order facet does not control; the context stays reachable, so it is no leak).
 struct Context {
   EGLDisplay display = EGL_NO_DISPLAY;
   EGLContext context = EGL_NO_CONTEXT;
   std::string why;  // non-empty: unavailable
+  std::string platform;  // "surfaceless" or "device"
   std::mutex mutex;
 
   Context() {
@@ -29,11 +50,22 @@ struct Context {
       why = std::string("EGL has no eglGetPlatformDisplayEXT ") + kPackages;
       return;
     }
-    display = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    EGLint major = 0, minor = 0;
-    if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) {
-      why = std::string("no surfaceless EGL display (Mesa's EGL_MESA_platform_surfaceless) ") + kPackages;
-      display = EGL_NO_DISPLAY;
+    // Mesa's surfaceless platform (llvmpipe, or a Mesa GPU driver), else the first EGL device
+    // that initialises (EGL_EXT_platform_device: a vendor's GPU driver without Mesa, such as
+    // NVIDIA's). FACET_EGL_PLATFORM=device tries the devices first.
+    const char* env = std::getenv("FACET_EGL_PLATFORM");
+    const bool devices_first = env && std::string(env) == "device";
+    for (int attempt = 0; attempt < 2 && display == EGL_NO_DISPLAY; ++attempt) {
+      if ((attempt == 0) != devices_first) {
+        display = initialised(get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr));
+        if (display != EGL_NO_DISPLAY) platform = "surfaceless";
+      } else {
+        display = first_device_display(get_display);
+        if (display != EGL_NO_DISPLAY) platform = "device";
+      }
+    }
+    if (display == EGL_NO_DISPLAY) {
+      why = std::string("no surfaceless EGL display (Mesa's EGL_MESA_platform_surfaceless) and no EGL device (EGL_EXT_platform_device) ") + kPackages;
       return;
     }
     if (!eglBindAPI(EGL_OPENGL_API)) {
@@ -169,7 +201,9 @@ void ComputeProgram::run(std::span<const float> in, std::span<float> out, unsign
 std::string ComputeProgram::renderer() {
   Current current;
   const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  return s ? s : "?";
+  return std::string(s ? s : "?") + (context().platform == "device" ? ", EGL device platform" : "");
 }
+
+std::string egl_platform() { return context().platform; }
 
 }  // namespace facet::gl

@@ -12,7 +12,8 @@
 //   run(in, out, groups)    binds `in` to SSBO 0 and `out` to SSBO 1, dispatches `groups` work
 //                           groups and reads `out` back
 //
-// The context is made current on the calling thread for each call, under one mutex, so any
+// The display is Mesa's surfaceless platform, else the first EGL device that initialises
+// (egl_platform()). The context is made current on the calling thread for each call, under one mutex, so any
 // thread may use any program (calls are serialised; a batch is the unit of work).
 #pragma once
 
@@ -27,6 +28,10 @@ namespace facet::gl {
 
 // Why this process cannot have a GL 4.3 compute context, or "" when it can.
 std::string gl_unavailable();
+// The EGL platform of the process's context: "surfaceless" (Mesa's, tried first) or "device"
+// (EGL_EXT_platform_device: a GPU driver without Mesa; first with FACET_EGL_PLATFORM=device);
+// "" when there is none.
+std::string egl_platform();
 
 class GlslCompileError : public std::runtime_error {
  public:
