@@ -32,5 +32,4 @@ if(FACET_BUILD_TESTS)
   add_test(NAME python.pip_wheel COMMAND ${FACET_PYTEST} ${PROJECT_SOURCE_DIR}/tests/python/test_pip.py)
   set_tests_properties(python.module python.notebook python.pip_wheel PROPERTIES
                        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FACET_CLI=$<TARGET_FILE:facet_cli>;FACET_BUILD_DIR=${CMAKE_BINARY_DIR}")
-  set_tests_properties(python.module PROPERTIES COST 22)  # a long one: started first (tests/CMakeLists.txt)
 endif()

@@ -94,15 +94,3 @@ add_test(NAME cli.render
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_render.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.disney2012_matches_independent_reference
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reference/compare_eval.py $<TARGET_FILE:facet_cli>)
-
-# The long command-line and browser tests first: a fresh clone has no CTest cost data, and CTest
-# would run them in the order they are declared, last, with one core idle at the end. COST is
-# about their seconds.
-foreach(t IN ITEMS cli.docs_images:60 web.explorer_in_chromium:40 cli.render:25 cli.brdf_files:20 cli.end_to_end:8)
-  string(REPLACE ":" ";" pair ${t})
-  list(GET pair 0 test_name)
-  list(GET pair 1 test_cost)
-  if(TEST ${test_name})
-    set_tests_properties(${test_name} PROPERTIES COST ${test_cost})
-  endif()
-endforeach()
