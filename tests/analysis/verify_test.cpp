@@ -118,11 +118,7 @@ TEST(Verify, IsIndependentOfThreadCount) {
   // Every third row (an FNV hash of its name: opaque, glass and random ones among them), and under
   // the sanitizers a quarter of those: each row is seeded by its index, so a row's result depends
   // on the thread count or does not, whichever rows run with it.
-  const auto third = [](const std::string& name) {
-    std::uint32_t h = 2166136261u;
-    for (char ch : name) h = (h ^ std::uint8_t(ch)) * 16777619u;
-    return (h >> 8) % 3 == 0 && test::sanitizer_keeps(name);
-  };
+  const auto third = [](const std::string& name) { return (test::name_hash(name) >> 8) % 3 == 0 && test::sanitizer_keeps(name); };
   a.select = [third](const std::string& name, const DisneyMaterial&) { return third(name); };
   a.select_furnace = third;
   VerifyConfig b = a;

@@ -18,12 +18,14 @@ inline constexpr bool kSanitized = true;
 inline constexpr bool kSanitized = false;
 #endif
 
-// True for every case in the release build, for a fixed quarter of them under the sanitizers.
-inline bool sanitizer_keeps(std::string_view name) {
-  if (!kSanitized) return true;
-  std::uint32_t h = 2166136261u;  // FNV-1a
+// FNV-1a of a case's name: a fixed choice of cases, independent of their order.
+inline std::uint32_t name_hash(std::string_view name) {
+  std::uint32_t h = 2166136261u;
   for (char c : name) h = (h ^ std::uint8_t(c)) * 16777619u;
-  return h % 4 == 0;
+  return h;
 }
+
+// True for every case in the release build, for a fixed quarter of them under the sanitizers.
+inline bool sanitizer_keeps(std::string_view name) { return !kSanitized || name_hash(name) % 4 == 0; }
 
 }  // namespace facet::test

@@ -92,6 +92,24 @@ struct LogCosineResiduals {
   }
 };
 
+// Levenberg–Marquardt on `problem`, one thread, to tight tolerances; returns Ceres' cost, ½ Σ r²,
+// and adds the iterations taken to *iterations. Both fits solve through it.
+double run_solver(ceres::Problem& problem, int max_iterations, int* iterations) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = max_iterations;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.num_threads = 1;
+  so.function_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-10;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (iterations) *iterations += int(summary.iterations.size());
+  return summary.final_cost;
+}
+
 // One Levenberg–Marquardt solve from `p` (updated in place); returns Ceres' cost, ½ Σ r².
 // The derivatives are central differences with a relative step of 10⁻³: the BRDF is evaluated in
 // float, so Ceres' default step (10⁻⁶) leaves ~10 % rounding noise in the Jacobian and the solver
@@ -115,20 +133,9 @@ double solve(Params& p, const std::vector<FitBin>& bins, const BrdfOptions& opti
     }
   }
   if (!constant.empty()) problem.SetManifold(u.data(), new ceres::SubsetManifold(kMaterialParamCount, constant));
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = max_iterations;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  so.num_threads = 1;
-  so.function_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-10;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  if (iterations) *iterations += int(summary.iterations.size());
+  const double final_cost = run_solver(problem, max_iterations, iterations);
   p = mapping.to_params(u.data());
-  return summary.final_cost;
+  return final_cost;
 }
 
 }  // namespace
@@ -355,19 +362,9 @@ double solve_file(std::vector<double>& p, FileProblem& problem, const FileMappin
       prob.SetParameterLowerBound(u.data(), int(k), mapping.vars[k].lo);
       prob.SetParameterUpperBound(u.data(), int(k), mapping.vars[k].hi);
     }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = max_iterations;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
-  so.function_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-10;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &prob, &summary);
-  if (iterations) *iterations += int(summary.iterations.size());
+  const double final_cost = run_solver(prob, max_iterations, iterations);
   for (size_t k = 0; k < n; ++k) p[k] = mapping.value(k, u[k]);
-  return summary.final_cost;
+  return final_cost;
 }
 
 // ½ Σ r² and the non-finite count at the free values p.
