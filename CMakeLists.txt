@@ -101,6 +101,8 @@ add_library(facet
   src/facet/bsdf/merl.cpp
   src/facet/bsdf/brdf_file.cpp
   src/facet/bsdf/glsl_brdf.cpp
+  src/facet/bsdf/glsl_source.cpp
+  src/facet/bsdf/glsl_es.cpp
   src/facet/bsdf/file_brdf.cpp
   src/facet/gl/compute.cpp
   src/facet/bsdf/bsdf.cpp

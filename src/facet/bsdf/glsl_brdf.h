@@ -36,12 +36,19 @@ struct FileSample {
   Rgb f;
 };
 
+// The first error of a GL info log (Mesa's "0:12(5): error: …", others' "ERROR: 0:12: …") as
+// "<file>:<line>: GLSL: <message>" of the .brdf file; a message about facet's own wrapper says
+// which function the file must define.
+std::string glsl_error_message(const std::string& log, const BrdfFile& file, bool sampler = false);
+
 class GlslBrdf {
  public:
   static constexpr size_t kBatch = size_t(1) << 20;
   static constexpr unsigned kGroup = 64;
 
-  explicit GlslBrdf(BrdfFile file);
+  // es: the file's text translated to GLSL ES and compiled as GLSL ES 3.10 (the check that the
+  // translation the explorer's WebGL2 uses changes no value); desktop GLSL otherwise.
+  explicit GlslBrdf(BrdfFile file, bool es = false);
   ~GlslBrdf();
   GlslBrdf(const GlslBrdf&) = delete;
   GlslBrdf& operator=(const GlslBrdf&) = delete;
@@ -57,8 +64,12 @@ class GlslBrdf {
   // are used as given (the caller keeps them in range); throws if the count differs.
   void set_values(std::span<const Rgb> values);
 
-  // The compute shader facet compiles for `file` (tests, `facet brdf glsl`).
-  static std::string compute_source(const BrdfFile& file, bool sampler = false);
+  // The compute shader facet compiles for `file` (tests, `facet brdf glsl`); with `es`, GLSL ES 3.10
+  // with the file's text translated (glsl_es.h): what the native tests compare with the desktop one.
+  static std::string compute_source(const BrdfFile& file, bool sampler = false, bool es = false);
+  // The WebGL2 fragment shader (GLSL ES 3.00) that evaluates the file for the explorer: V and L
+  // from the RGBA32F textures facet_wo and facet_wi at the fragment's texel, f to facet_out.
+  static std::string webgl_source(const BrdfFile& file);
 
  private:
   void upload_params();
