@@ -104,6 +104,7 @@ add_library(facet
   src/facet/bsdf/glsl_source.cpp
   src/facet/bsdf/glsl_es.cpp
   src/facet/bsdf/file_brdf.cpp
+  src/facet/bsdf/file_brdf_gl.cpp
   src/facet/gl/compute.cpp
   src/facet/bsdf/bsdf.cpp
   src/facet/analysis/chi2.cpp

@@ -10,6 +10,7 @@
 // (fx_data / fx_rows / fx_cols).
 #include <emscripten/emscripten.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -21,8 +22,11 @@
 #include <nlohmann/json.hpp>
 
 #include "facet/analysis/brdf_batch.h"
+#include "facet/bsdf/brdf_file.h"
 #include "facet/bsdf/bsdf.h"
 #include "facet/bsdf/conversions.h"
+#include "facet/bsdf/file_brdf.h"
+#include "facet/bsdf/glsl_brdf.h"
 #include "facet/bsdf/merl.h"
 #include "facet/error.h"
 #include "facet/image/image.h"
@@ -80,6 +84,50 @@ const char* guarded(F&& f) {
   return g_error.c_str();
 }
 
+// A `.brdf` file's GLSL runs in the page's WebGL2 (explorer.js, Module.facetGlsl), called
+// synchronously from here: js_glsl_program compiles GlslBrdf::webgl_source (the file's text
+// translated to GLSL ES 3.00, bsdf/glsl_es.h) for a slot with its parameters' values, writing the
+// compiler's log into `err` on failure; js_glsl_eval evaluates a batch of pairs (xyz floats).
+// In a sphere worker there is no evaluator: the worker gets the file's table as a MERL file.
+EM_JS(int, js_glsl_program, (int slot, const char* source, const char* uniforms, char* err, int err_size), {
+  const g = Module.facetGlsl;
+  const e = g ? g.program(slot, UTF8ToString(source), JSON.parse(UTF8ToString(uniforms)))
+              : 'no WebGL2 evaluator of .brdf files in this context';
+  if (!e) return 0;
+  const bytes = new TextEncoder().encode(e).subarray(0, err_size - 1);
+  HEAPU8.set(bytes, err);
+  HEAPU8[err + bytes.length] = 0;
+  return 1;
+});
+EM_JS(int, js_glsl_eval, (int slot, const float* wo, const float* wi, int n, float* out), {
+  const g = Module.facetGlsl;
+  if (!g) return 0;
+  const at = p => HEAPF32.subarray(p >> 2, (p >> 2) + 3 * n);
+  return g.eval(slot, at(wo), at(wi), n, at(out)) ? 1 : 0;
+});
+
+// The FileBrdf's exact evaluator: batches of up to 2^20 pairs through the slot's WebGL2 program.
+MerlBrdf::BatchEval webgl_eval(int slot, const std::string& path) {
+  return [slot, path](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) {
+    const size_t n = std::min({wo.size(), wi.size(), f.size()});
+    constexpr size_t kBatch = size_t(1) << 20;
+    std::vector<float> a, b, out;
+    for (size_t start = 0; start < n; start += kBatch) {
+      const size_t m = std::min(kBatch, n - start);
+      a.resize(3 * m), b.resize(3 * m), out.assign(3 * m, 0.0f);
+      for (size_t i = 0; i < m; ++i)
+        for (int c = 0; c < 3; ++c) a[3 * i + size_t(c)] = wo[start + i][c], b[3 * i + size_t(c)] = wi[start + i][c];
+      if (!js_glsl_eval(slot, a.data(), b.data(), int(m), out.data()))
+        throw InputError(path + ": the WebGL2 evaluation of its GLSL failed");
+      for (size_t i = 0; i < m; ++i) f[start + i] = Rgb(out[3 * i], out[3 * i + 1], out[3 * i + 2]);
+    }
+  };
+}
+
+const char* param_type(const BrdfParam& p) {
+  return p.type == BrdfParam::Type::scalar ? "float" : p.type == BrdfParam::Type::boolean ? "bool" : "color";
+}
+
 // The lit sphere (plot::SphereTracer, the estimator of `facet plot sphere`): its environment, the
 // tracer for the material of one slot, and the pass just computed. The page runs it in Web Workers,
 // one module each, and sums the passes in pass order.
@@ -124,9 +172,60 @@ EMSCRIPTEN_KEEPALIVE const char* fx_set_merl(int slot, const char* path, const c
   });
 }
 
+// A BRDF Explorer `.brdf` file the page wrote into the module's file system, with its parameters
+// set from `params` (NAME=VALUE lines, the CLI's --param), compiled for WebGL2 and made a FileBrdf:
+// the views evaluate its GLSL exactly (AnyBrdf::eval_exact), the albedo and the sphere sample its
+// table, built from the GLSL when first needed. A compile error is "<file>:<line>: GLSL: …".
+EMSCRIPTEN_KEEPALIVE const char* fx_set_brdf(int slot, const char* path, const char* name, const char* params) {
+  return guarded([&] {
+    if (slot < 0 || slot >= kSlots) throw InputError("material slot out of range");
+    BrdfFile file = load_brdf_file(path);
+    std::vector<std::string> lines;
+    std::istringstream in(params);
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty()) lines.push_back(line);
+    for (const auto& [param, value] : parse_param_assignments(lines)) set_param(file, param, value);
+    nlohmann::json uniforms = nlohmann::json::array();
+    for (const BrdfParam& p : file.params)
+      uniforms.push_back({{"name", p.name}, {"type", param_type(p)}, {"value", {p.value.r, p.value.g, p.value.b}}});
+    char err[2048];
+    if (js_glsl_program(slot, GlslBrdf::webgl_source(file).c_str(), uniforms.dump().c_str(), err, int(sizeof err)))
+      throw InputError(glsl_error_message(err, file));
+    MaterialSpec m;
+    m.name = name;
+    const std::string file_path = file.path;
+    m.brdf_file = std::make_shared<const FileBrdf>(std::move(file), webgl_eval(slot, file_path));
+    put(slot, std::move(m));
+  });
+}
+
+// The slot's `.brdf` file: its parameters (name, type, min, max, value) as JSON in fx_text, for
+// the page's sliders; "" when the slot holds another kind.
+EMSCRIPTEN_KEEPALIVE const char* fx_brdf_params(int slot) {
+  g_text.clear();
+  if (!slot_ok(slot) || !g_spec[slot].brdf_file) return g_text.c_str();
+  const FileBrdf& f = *g_spec[slot].brdf_file;
+  nlohmann::json j = {{"name", f.file().name}, {"isotropic", f.isotropic()}, {"params", nlohmann::json::array()}};
+  for (const BrdfParam& p : f.file().params)
+    j["params"].push_back({{"name", p.name}, {"type", param_type(p)}, {"min", p.min}, {"max", p.max}, {"value", {p.value.r, p.value.g, p.value.b}}});
+  g_text = j.dump();
+  return g_text.c_str();
+}
+
+// The slot's `.brdf` table (its GLSL at the MERL bins' centres) saved as a MERL file at `path`, for
+// the sphere's workers; the milliseconds it took in fx_rows.
+EMSCRIPTEN_KEEPALIVE const char* fx_brdf_table(int slot, const char* path) {
+  return guarded([&] {
+    if (!slot_ok(slot) || !g_spec[slot].brdf_file) throw InputError("no .brdf file in that slot");
+    const double t0 = emscripten_get_now();
+    g_spec[slot].brdf_file->table().save(path);
+    g_rows = int(emscripten_get_now() - t0), g_cols = 0;
+  });
+}
+
 // The slot's material as JSON (material_to_json), for the page's state and for export.
 EMSCRIPTEN_KEEPALIVE const char* fx_material_json(int slot) {
-  g_text = slot_ok(slot) && !g_spec[slot].measured ? material_to_json(g_spec[slot]).dump() : "";
+  g_text = slot_ok(slot) && !g_spec[slot].measured && !g_spec[slot].brdf_file ? material_to_json(g_spec[slot]).dump() : "";
   return g_text.c_str();
 }
 
@@ -135,8 +234,8 @@ EMSCRIPTEN_KEEPALIVE int fx_transmissive(int slot) {
 }
 
 // `facet brdf <query>` on a CSV text, the same contract and code as the CLI; the output CSV is
-// returned by fx_text().
-EMSCRIPTEN_KEEPALIVE const char* fx_batch(const char* query, const char* model, const char* csv) {
+// returned by fx_text(). With `slot` ≥ 0 holding a `.brdf` file, `facet brdf <query> --brdf FILE`.
+EMSCRIPTEN_KEEPALIVE const char* fx_batch_slot(const char* query, const char* model, const char* csv, int slot) {
   return guarded([&] {
     const std::string q = query;
     const BrdfQuery bq = q == "eval" ? BrdfQuery::eval : q == "pdf" ? BrdfQuery::pdf : q == "sample" ? BrdfQuery::sample : BrdfQuery::albedo;
@@ -145,14 +244,22 @@ EMSCRIPTEN_KEEPALIVE const char* fx_batch(const char* query, const char* model, 
     const auto m = parse_model(model);
     if (!m) throw InputError("unknown model '" + std::string(model) + "'");
     o.model = *m;
+    const FileBrdf* file = nullptr;
+    if (slot >= 0) {
+      file = spec_at(slot).brdf_file.get();
+      if (!file) throw InputError("no .brdf file in that slot");
+    }
     std::istringstream in(csv);
     std::ostringstream out;
-    run_brdf_batch(bq, o, in, "<page>", out);
+    run_brdf_batch(bq, o, in, "<page>", out, nullptr, {}, file);
     g_text = out.str();
   });
 }
-EMSCRIPTEN_KEEPALIVE const char* fx_text() { return g_text.c_str(); }
 
+EMSCRIPTEN_KEEPALIVE const char* fx_batch(const char* query, const char* model, const char* csv) {
+  return fx_batch_slot(query, model, csv, -1);
+}
+EMSCRIPTEN_KEEPALIVE const char* fx_text() { return g_text.c_str(); }
 // The views' numbers (plot/views.h), one material each: the page overlays them.
 EMSCRIPTEN_KEEPALIVE const char* fx_polar(int slot, double theta_i, double step, int times_cos) {
   return guarded([&] {

@@ -26,7 +26,9 @@
 #include "facet/error.h"
 #include "facet/gl/compute.h"
 #include "facet/math/numeric.h"
+#include "facet/plot/views.h"
 #include "facet/sampling/pcg32.h"
+#include "facet/scene/material_spec.h"
 #include "facet/sampling/warp.h"
 #include "support/files.h"
 
@@ -212,6 +214,29 @@ TEST(FileBrdf, BlinnPhongAlbedoAtNormalIncidenceMatchesItsClosedForm) {
   const AlbedoEstimate e = directional_albedo(functions_of(brdf), {0, 0, 1}, 400000, 12);
   const double closed = 8 * 3.14159265358979323846 * (1 - std::pow(c, n + 2)) / (n + 2);
   EXPECT_NEAR(e.mean.r, closed, 4 * e.std_error.r + 1e-4) << "se " << e.std_error.r;
+}
+
+// The albedo view of a file (plot::albedo_data) estimates from the GLSL itself: cosine-weighted,
+// stratified, one batch for every angle. At θo = 0 it meets the same closed form within 4 of the
+// standard errors it reports; a wrong estimator (the cosine left out of the weight, 1/π off) is
+// far outside them.
+TEST(FileBrdf, AlbedoViewEstimatesTheGlslsAlbedo) {
+  REQUIRE_GL();
+  const double c = std::sqrt(0.5), n = 20;
+  MaterialSpec spec;
+  spec.name = "blinn-phong";
+  spec.brdf_file = FileBrdf::load(kOwn + "/blinnphong_normalised.brdf", {{"n", "20"}});
+  plot::AlbedoOptions o;
+  o.samples = 40000, o.step = 30;
+  const plot::Table t = plot::albedo_data({spec}, o);
+  ASSERT_GE(t.rows.size(), 4u);
+  const double closed = (n + 8) * (2 * (1 - std::pow(c, n + 4)) / (n + 4) - (1 - std::pow(c, n + 2)) / (n + 2));
+  const double mean = t.rows[0][1], se = t.rows[0][5];
+  EXPECT_EQ(t.rows[0][0], 0.0);
+  EXPECT_GT(se, 0.0);
+  EXPECT_LT(se, 0.01);  // s.e. ≈ 3e-3 at 40 000 stratified samples
+  EXPECT_NEAR(mean, closed, 4 * se + 1e-4) << "se " << se;
+  EXPECT_GT(std::abs(mean - closed / kPi), 10 * se);  // what a 1/π slip would give
 }
 
 // BRDF Explorer's disney.brdf and facet's disney2012 implement the same notes. disney.brdf takes

@@ -7,7 +7,9 @@ driven over the DevTools protocol (python3-websocket).
 FACET is the native CLI, SITE the folder scripts/web.sh builds (build/web/site). The page's own
 self test (explorer.js, `?selftest`) runs in the browser: every view drawn and not blank, a
 roughness slider moved (every view changes), the URL state round-tripped, a MERL file made here by
-`facet brdf tabulate` added as a drop would add it. This script then checks that no console error
+`facet brdf tabulate` added as a drop would add it, and a `.brdf` file (its GLSL in the browser's
+WebGL2, the values compared with the native `facet brdf eval --brdf` to 1e-4 relative, before and
+after a slider of its own moves; a GLSL error names the file's line). This script then checks that no console error
 or exception was reported and that the WebAssembly module's `brdf eval` values equal the native
 CLI's for the same CSV (to 1e-6 relative: they are the same code), prints the redraw time, and
 with --screenshots saves the page at 1280×800 and at a phone's 390×844.
@@ -126,6 +128,28 @@ def compare_csv(native, wasm, label):
     return worst
 
 
+def compare_brdf_file(facet, brdf_path, result):
+    """The page's WebGL2 values of a .brdf file (its GLSL translated to GLSL ES 3.00 by the library)
+    against the native `facet brdf eval --brdf` (desktop GLSL on Mesa): two GLSL implementations,
+    so equal to float rounding of their transcendentals, not bit for bit."""
+    b = result["brdf"]
+    worst = 0.0
+    for label, extra, wasm in (("defaults", [], b["eval"]), (b["param"], ["--param", b["param"]], b["eval_moved"])):
+        native = subprocess.run([facet, "brdf", "eval", "--brdf", brdf_path] + extra, input=b["input"],
+                                capture_output=True, text=True, check=True).stdout
+        x = [r.split(",") for r in native.strip().splitlines()]
+        y = [r.split(",") for r in wasm.strip().splitlines()]
+        assert x[0] == y[0] and len(x) == len(y), f".brdf {label}: {x[0]} {len(x)} rows vs {y[0]} {len(y)} rows"
+        for rx, ry in zip(x[1:], y[1:]):
+            for u, v in zip(rx, ry):
+                u, v = float(u), float(v)
+                rel = abs(u - v) / max(abs(u), 1e-6)
+                worst = max(worst, rel)
+                assert rel <= 1e-4, f".brdf {label}: native {u} vs WebGL2 {v}"
+    assert b["eval"] != b["eval_moved"], "the slider did not change the values"
+    return worst
+
+
 def compare_sphere(facet, site, result):
     """The page's 4-pass sphere against the native estimator with the same passes: the same code
     on the same seeds, so the same numbers up to the last bits of libm's transcendentals."""
@@ -172,6 +196,8 @@ def main():
         shutil.copytree(args.site, site)
         subprocess.run([args.facet, "brdf", "tabulate", "metallic=1,roughness=0.35,baseColor=0.95/0.64/0.54",
                         "-o", os.path.join(site, "selftest.binary")], check=True)
+        brdf_file = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "brdf", "ward.brdf")
+        shutil.copy(brdf_file, os.path.join(site, "selftest.brdf"))
         httpd = serve(site)
         proc, port = start_chromium(os.path.join(tmp, "profile"))
         try:
@@ -210,6 +236,13 @@ def main():
             assert result.get("lobe_webgl2"), "the lobe was not drawn with WebGL2"
             assert result.get("merl_added"), "the MERL file was not added"
             assert result.get("merl_sphere"), "the MERL file was not drawn on the sphere"
+            b = result.get("brdf")
+            assert b and b.get("added") and b.get("slider_changed") and b.get("sphere"), f"the .brdf file: {b}"
+            assert "broken.brdf:9: GLSL:" in b.get("error", ""), f"a GLSL error did not name the file's line: {b.get('error')}"
+            worst = compare_brdf_file(args.facet, brdf_file, result)
+            print(f".brdf file (tests/data/brdf/ward.brdf) in WebGL2 = native desktop GLSL (worst relative difference {worst:.1e}); "
+                  f"added in {b['add_ms']:.0f} ms, a slider move {b['slider_ms']:.0f} ms, its table for the sphere {b['table_ms']} ms")
+            print(f"  a GLSL error: {b['error']}")
             for model in ("principled", "disney2012"):
                 native = subprocess.run([args.facet, "brdf", "eval", "--model", model], input=result["eval_input"],
                                         capture_output=True, text=True, check=True).stdout

@@ -1,7 +1,8 @@
 // facet BRDF explorer (docs/explorer.md). Every number drawn here comes from facet's own C++
 // compiled to WebAssembly (web/explorer_api.cpp): materials are parsed by the library's material
 // parser, the views' numbers are its plot *_data functions, the slice's colours its slice_display
-// and colour map. This file only lays out controls and draws lines.
+// and colour map. This file only lays out controls and draws lines — and runs a `.brdf` file's
+// GLSL, as the module hands it over, in WebGL2 (brdfGlsl).
 'use strict';
 
 const PARAMS = [
@@ -22,7 +23,7 @@ let M = null;           // the WebAssembly module
 let api = null;         // its wrapped functions
 let defaults = null;    // the library's default material (material_to_json of an empty spec)
 const state = {
-  materials: [],        // {name, model, params} or {name, kind: 'merl' | 'json', ...}
+  materials: [],        // {name, model, params} or {name, kind: 'merl' | 'json' | 'brdf', ...}
   selected: 0,
   view: { thetaI: 45, polarLog: false, exposure: 0, gamma: 2.2, sliceLog: false, white: false, elevation: 25, azimuth: -60,
           sphereEnv: 'light', light: 3, lightTheta: 45, sphereExposure: 0, spp: 256 },
@@ -35,6 +36,103 @@ function showError(text) { $('error').textContent = text || ''; }
 
 // ---- the module ------------------------------------------------------------------------------
 
+// A `.brdf` file's GLSL on the GPU (or the browser's software WebGL2), for the module: fx_set_brdf
+// passes each slot's fragment shader — the file's desktop GLSL translated to GLSL ES 3.00 by the
+// library (bsdf/glsl_es.h, GlslBrdf::webgl_source) — with its parameters' values, and every batch
+// of direction pairs its FileBrdf evaluates comes here, synchronously: one fragment per pair, V and
+// L read from two RGB32F textures, f rendered into an RGBA32F target (EXT_color_buffer_float) and
+// read back with readPixels into the module's heap. Programs are kept by source, so a slider move
+// only changes uniforms.
+const brdfGlsl = (() => {
+  const W = 1024, MAX_ROWS = 1024;  // a draw is at most W × MAX_ROWS pairs
+  let gl = null, vs = null, fbo = null, textures = null, why = '';
+  const programs = new Map(), slots = [];
+  function init() {
+    if (gl || why) return why;
+    const c = document.createElement('canvas');
+    c.width = c.height = 1;
+    const g = c.getContext('webgl2', { antialias: false, depth: false, stencil: false });
+    if (!g) return (why = 'this browser has no WebGL2: .brdf files cannot be evaluated');
+    if (!g.getExtension('EXT_color_buffer_float')) return (why = 'this browser cannot render to float textures (EXT_color_buffer_float)');
+    gl = g;
+    vs = gl.createShader(gl.VERTEX_SHADER);  // one triangle over the target
+    gl.shaderSource(vs, '#version 300 es\nvoid main() {\n  vec2 p = vec2(float((gl_VertexID & 1) << 2), float((gl_VertexID & 2) << 1));\n' +
+                        '  gl_Position = vec4(p - 1.0, 0.0, 1.0);\n}\n');
+    gl.compileShader(vs);
+    fbo = gl.createFramebuffer();
+    textures = [0, 1, 2].map(() => {
+      const t = gl.createTexture();
+      gl.bindTexture(gl.TEXTURE_2D, t);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+      return t;
+    });
+    return '';
+  }
+  function program(slot, source, uniforms) {
+    const err = init();
+    if (err) return err;
+    let p = programs.get(source);
+    if (!p) {
+      const fs = gl.createShader(gl.FRAGMENT_SHADER);
+      gl.shaderSource(fs, source);
+      gl.compileShader(fs);
+      if (!gl.getShaderParameter(fs, gl.COMPILE_STATUS)) {
+        const log = gl.getShaderInfoLog(fs) || 'the shader does not compile';
+        gl.deleteShader(fs);
+        return log;
+      }
+      p = gl.createProgram();
+      gl.attachShader(p, vs); gl.attachShader(p, fs); gl.linkProgram(p);
+      if (!gl.getProgramParameter(p, gl.LINK_STATUS)) return gl.getProgramInfoLog(p) || 'the shader does not link';
+      programs.set(source, p);
+    }
+    slots[slot] = { program: p, uniforms };
+    return '';
+  }
+  function input(unit, data, w, rows) {
+    gl.activeTexture(gl.TEXTURE0 + unit);
+    gl.bindTexture(gl.TEXTURE_2D, textures[unit]);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGB32F, w, rows, 0, gl.RGB, gl.FLOAT, data);
+  }
+  function evaluate(slot, wo, wi, n, out) {
+    const s = slots[slot];
+    if (!s || !gl) return false;
+    gl.useProgram(s.program);
+    for (const u of s.uniforms) {
+      const loc = gl.getUniformLocation(s.program, u.name);
+      if (!loc) continue;  // unused by the shader
+      if (u.type === 'float') gl.uniform1f(loc, u.value[0]);
+      else if (u.type === 'bool') gl.uniform1i(loc, u.value[0] ? 1 : 0);
+      else gl.uniform3f(loc, u.value[0], u.value[1], u.value[2]);
+    }
+    gl.uniform1i(gl.getUniformLocation(s.program, 'facet_wo'), 0);
+    gl.uniform1i(gl.getUniformLocation(s.program, 'facet_wi'), 1);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
+    for (let start = 0; start < n; start += W * MAX_ROWS) {
+      const m = Math.min(n - start, W * MAX_ROWS), w = Math.min(m, W), rows = Math.ceil(m / w);
+      const a = new Float32Array(3 * w * rows), b = new Float32Array(3 * w * rows);
+      a.set(wo.subarray(3 * start, 3 * (start + m))); b.set(wi.subarray(3 * start, 3 * (start + m)));
+      input(0, a, w, rows); input(1, b, w, rows);
+      gl.activeTexture(gl.TEXTURE2);
+      gl.bindTexture(gl.TEXTURE_2D, textures[2]);
+      gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, w, rows, 0, gl.RGBA, gl.FLOAT, null);
+      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, textures[2], 0);
+      if (gl.checkFramebufferStatus(gl.FRAMEBUFFER) !== gl.FRAMEBUFFER_COMPLETE) return false;
+      gl.viewport(0, 0, w, rows);
+      gl.drawArrays(gl.TRIANGLES, 0, 3);
+      const px = new Float32Array(4 * w * rows);
+      gl.readPixels(0, 0, w, rows, gl.RGBA, gl.FLOAT, px);
+      for (let k = 0; k < m; ++k) {
+        out[3 * (start + k)] = px[4 * k]; out[3 * (start + k) + 1] = px[4 * k + 1]; out[3 * (start + k) + 2] = px[4 * k + 2];
+      }
+    }
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    return gl.getError() === gl.NO_ERROR;
+  }
+  return { program, eval: evaluate };
+})();
+
 function wrap() {
   const s = (name, args) => M.cwrap(name, 'string', args);
   return {
@@ -42,6 +140,10 @@ function wrap() {
     setInline: s('fx_set_inline', ['number', 'string']),
     setJson: s('fx_set_json', ['number', 'string', 'string']),
     setMerl: s('fx_set_merl', ['number', 'string', 'string']),
+    setBrdf: s('fx_set_brdf', ['number', 'string', 'string', 'string']),
+    brdfParams: s('fx_brdf_params', ['number']),
+    brdfTable: s('fx_brdf_table', ['number', 'string']),
+    batchSlot: s('fx_batch_slot', ['string', 'string', 'string', 'number']),
     materialJson: s('fx_material_json', ['number']),
     transmissive: M.cwrap('fx_transmissive', 'number', ['number']),
     batch: s('fx_batch', ['string', 'string', 'string']),
@@ -79,6 +181,7 @@ function upload(i) {
   const m = state.materials[i];
   if (m.kind === 'merl') return api.setMerl(i, m.path, m.name);
   if (m.kind === 'json') return api.setJson(i, m.text, m.name);
+  if (m.kind === 'brdf') return api.setBrdf(i, m.path, m.name, Object.entries(m.values).map(([k, v]) => `${k}=${v}`).join('\n'));
   return api.setInline(i, inlineOf(m));
 }
 
@@ -397,7 +500,7 @@ const SPHERE_ENVS = {
 };
 const SPHERE_SAMPLES = 16;     // per pass: 4 × 4 strata
 const sphere = { workers: [], sent: [], job: 0, res: 256, key: '', sum: null, pending: new Map(), passes: 0, target: 16,
-                 t0: 0, ms: 0, ptr: 0, ptrSize: 0, drawPending: false, waiters: [] };
+                 t0: 0, ms: 0, ptr: 0, ptrSize: 0, drawPending: false, waiters: [], tables: 0 };
 
 function startSphereWorkers() {
   const n = Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
@@ -419,6 +522,19 @@ function sphereMaterial(i, w) {
     return { kind: 'merl', path: m.path, name: m.name, bytes: first ? M.FS.readFile(m.path) : null };
   }
   if (m.kind === 'json') return { kind: 'json', text: m.text, name: m.name };
+  if (m.kind === 'brdf') {  // its table (the GLSL at the MERL bins' centres), made here, sent as a MERL file
+    const key = JSON.stringify(m.values);
+    if (m.tableKey !== key) {
+      if (m.tablePath) try { M.FS.unlink(m.tablePath); } catch (e) { /* already gone */ }
+      M.FS.mkdirTree('/tables');
+      m.tablePath = `/tables/${i}-${++sphere.tables}.binary`;
+      check(api.brdfTable(i, m.tablePath));
+      m.tableMs = M._fx_rows(); m.tableKey = key;
+    }
+    const first = !sphere.sent[w].has(m.tablePath);
+    sphere.sent[w].add(m.tablePath);
+    return { kind: 'merl', path: m.tablePath, name: m.name, bytes: first ? M.FS.readFile(m.tablePath) : null };
+  }
   return { kind: 'inline', text: inlineOf(m) };
 }
 
@@ -430,8 +546,15 @@ function restartSphere(force) {
   const options = { resolution: sphere.res, lightTheta: v.lightTheta, lightPhi: 135, light: v.light,
                     ambient: env.kind === 'uniform' ? 0.15 : 0, samples: SPHERE_SAMPLES };
   const passes = Math.max(1, Math.round(v.spp / SPHERE_SAMPLES));
-  const key = JSON.stringify([m.kind ? m.path || m.text : inlineOf(m), env, options, passes]);
+  const key = JSON.stringify([m.kind ? (m.path || m.text) + JSON.stringify(m.values || '') : inlineOf(m), env, options, passes]);
   if (!force && key === sphere.key) return;
+  // A .brdf file's table is rebuilt from its GLSL for new parameter values: once the slider rests.
+  clearTimeout(sphere.tableTimer);
+  if (!force && m.kind === 'brdf' && m.tableKey !== undefined && m.tableKey !== JSON.stringify(m.values)) {
+    sphere.tableTimer = setTimeout(() => restartSphere(false), 400);
+    $('sphere-status').textContent = 'waiting for the slider to rest';
+    return;
+  }
   sphere.key = key;
   const job = ++sphere.job;
   const n = sphere.workers.length;
@@ -524,7 +647,7 @@ function renderList() {
     d.className = 'material'; d.tabIndex = 0; d.setAttribute('role', 'option');
     d.setAttribute('aria-selected', String(i === state.selected));
     d.innerHTML = `<span class="swatch" style="background:${COLOURS[i]}"></span>`;
-    d.appendChild(document.createTextNode(m.name + (m.kind ? ` (${m.kind})` : '')));
+    d.appendChild(document.createTextNode(m.name + (m.kind ? ` (${m.kind === 'brdf' ? '.brdf' : m.kind})` : '')));
     const pick = () => { state.selected = i; renderList(); renderParams(); redraw(); saveState(); };
     d.addEventListener('click', pick);
     d.addEventListener('keydown', e => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); pick(); } });
@@ -537,6 +660,7 @@ function renderParams() {
   box.innerHTML = '';
   const m = state.materials[state.selected];
   $('model').disabled = !!m.kind;
+  if (m.kind === 'brdf') { renderFileParams(box, m); return; }
   if (m.kind) { box.textContent = `${m.name}: ${m.kind === 'merl' ? 'measured (MERL)' : 'from JSON'}, no sliders`; return; }
   $('model').value = m.model;
   for (const [key, label, min, max, step] of PARAMS) {
@@ -560,6 +684,54 @@ function renderParams() {
     num.addEventListener('change', () => set(num.value));
     box.appendChild(row);
   }
+}
+
+// A `.brdf` file's own parameters (its parameter table): sliders for floats and colours' channels,
+// checkboxes for bools; each change re-uploads the file with NAME=VALUE (fx_set_brdf).
+function renderFileParams(box, m) {
+  const info = JSON.parse(api.brdfParams(state.selected) || '{"params":[]}');
+  const note = document.createElement('div');
+  note.className = 'param';
+  note.textContent = `${m.name}: a BRDF Explorer file, its GLSL run by WebGL2` +
+                     (info.isotropic ? '' : ' (anisotropic: the sphere and the albedo sample its isotropic table)');
+  box.appendChild(note);
+  for (const p of info.params) {
+    const channels = p.type === 'color' ? ['r', 'g', 'b'] : [''];
+    channels.forEach((ch, c) => {
+      const row = document.createElement('div');
+      row.className = 'param';
+      const label = ch ? `${p.name} ${ch}` : p.name, id = `f-${p.name}${ch ? '-' + ch : ''}`;
+      if (p.type === 'bool') {
+        row.innerHTML = `<label for="${id}">${label}</label><input id="${id}" type="checkbox">`;
+        const input = row.querySelector('input');
+        input.checked = p.value[0] !== 0;
+        input.addEventListener('change', () => setFileParam(m, p.name, input.checked ? '1' : '0'));
+      } else {
+        const lo = p.type === 'float' ? p.min : 0, hi = p.type === 'float' ? p.max : 1, step = (hi - lo) / 200;
+        row.innerHTML = `<label for="${id}">${label}</label><input id="${id}" type="range" min="${lo}" max="${hi}" step="${step}">` +
+                        `<input type="number" aria-label="${label}" min="${lo}" max="${hi}" step="${step}">`;
+        const [range, num] = row.querySelectorAll('input');
+        range.value = p.value[c];
+        num.value = Number(p.value[c].toFixed(4));
+        const set = val => {
+          const x = Math.min(hi, Math.max(lo, Number(val)));
+          if (!isFinite(x)) return;
+          range.value = x; num.value = Number(x.toFixed(4)); p.value[c] = x;
+          setFileParam(m, p.name, p.type === 'color' ? p.value.join(',') : String(x));
+        };
+        range.addEventListener('input', () => set(range.value));
+        num.addEventListener('change', () => set(num.value));
+      }
+      box.appendChild(row);
+    });
+  }
+}
+
+function setFileParam(m, name, text) {
+  m.values[name] = text;
+  const err = upload(state.selected);
+  if (err) { showError(err); return; }
+  redraw();
 }
 
 function uploadAll() {
@@ -620,11 +792,17 @@ function syncViewControls() {
 
 // ---- files: MERL tables and facet fit JSON ---------------------------------------------------
 
+let droppedFiles = 0;
 function addFile(name, bytes) {
   if (state.materials.length >= MAX_MATERIALS) throw new Error(`at most ${MAX_MATERIALS} materials`);
   let m;
   if (name.toLowerCase().endsWith('.json')) {
     m = { name, kind: 'json', text: new TextDecoder().decode(bytes) };
+  } else if (name.toLowerCase().endsWith('.brdf')) {  // errors then name the file as dropped
+    const dir = `/dropped/${++droppedFiles}`;
+    M.FS.mkdirTree(dir);
+    M.FS.writeFile(`${dir}/${name.replace(/[^A-Za-z0-9._-]/g, '_')}`, bytes);
+    m = { name: name.replace(/\.brdf$/i, ''), kind: 'brdf', path: `${dir}/${name.replace(/[^A-Za-z0-9._-]/g, '_')}`, values: {} };
   } else {
     M.FS.mkdirTree('/dropped');
     const path = `/dropped/${state.materials.length}-${name.replace(/[^A-Za-z0-9._-]/g, '_')}`;
@@ -681,6 +859,16 @@ const SELFTEST_CSV = [
   '0.5,0.5,0.5,0,0.8,0,1,0.5,0.3,0.8,0,0.6,0.1,0.1,0.989949',
   '0.2,0.7,0.3,0.3,0.05,0,0.5,0,0,0.05,0.1,0.993730,-0.05,-0.1,0.993730',
 ].join('\n') + '\n';
+
+const BRDF_CSV = [
+  'wo_x,wo_y,wo_z,wi_x,wi_y,wi_z',
+  '0,0.6,0.8,0,-0.6,0.8', '0.3,0.2,0.932738,-0.5,0.1,0.860233', '0.8,0,0.6,0.1,0.1,0.989949',
+  '0.05,0.1,0.993730,-0.05,-0.1,0.993730', '0.6,0.6,0.529150,-0.7,-0.1,0.706399', '0,0,1,0,0,1',
+].join('\n') + '\n';
+
+// Line 9 uses an undeclared name: the message must say broken.brdf:9.
+const BROKEN_BRDF = 'analytic\n::begin parameters\nfloat k 0 1 0.5\n::end parameters\n::begin shader\n' +
+                    'vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)\n{\n    float a = k;\n    return vec3(a * missing);\n}\n::end shader\n';
 
 const SPHERE_TEST = 'metallic=1,roughness=0.3,anisotropic=0.5,baseColor=0.9/0.6/0.2,clearcoat=0.5,model=principled';
 
@@ -789,6 +977,49 @@ async function selftest() {
       if (!out.merl_sphere) fail('the MERL file did not appear on the sphere');
     }
   } catch (e) { fail(`MERL: ${e.message}`); }
+  // A .brdf file, as a drop would add it (the test serves the repository's ward.brdf): its GLSL,
+  // translated to GLSL ES, evaluated by this browser's WebGL2; the test compares the values with the
+  // native `facet brdf eval --brdf`, before and after its first slider moves.
+  try {
+    const resp = await fetch('selftest.brdf');
+    if (resp.ok) {
+      const polarBefore = canvasHash('polar');
+      let t0 = performance.now();
+      addFile('selftest.brdf', new Uint8Array(await resp.arrayBuffer()));
+      flushLobe();
+      out.brdf = { add_ms: performance.now() - t0 };
+      const i = state.materials.length - 1, m = state.materials[i];
+      out.brdf.added = m.kind === 'brdf' && canvasHash('polar') !== polarBefore;
+      if (!out.brdf.added) fail('the .brdf file did not appear in the polar view');
+      check(api.batchSlot('eval', 'principled', BRDF_CSV, i));
+      out.brdf.input = BRDF_CSV;
+      out.brdf.eval = api.text();
+      const range = document.querySelector('#params input[type=range]');
+      const before = { polar: canvasHash('polar'), slice: canvasHash('slice') };
+      t0 = performance.now();
+      range.value = String(Number(range.min) + 0.7 * (Number(range.max) - Number(range.min)));
+      range.dispatchEvent(new Event('input'));
+      out.brdf.slider_ms = performance.now() - t0;
+      out.brdf.slider_changed = canvasHash('polar') !== before.polar && canvasHash('slice') !== before.slice;
+      if (!out.brdf.slider_changed) fail(`the .brdf file's ${range.id} slider did not change the polar and slice views`);
+      const param = range.id.slice(2);
+      out.brdf.param = `${param}=${m.values[param]}`;
+      check(api.batchSlot('eval', 'principled', BRDF_CSV, i));
+      out.brdf.eval_moved = api.text();
+      const sphereBefore = canvasHash('sphere');
+      restartSphere(true);
+      out.brdf.table_ms = m.tableMs;
+      await sphereReached(2);
+      drawSphere();
+      out.brdf.sphere = canvasHash('sphere') !== sphereBefore;
+      if (!out.brdf.sphere) fail('the .brdf file did not appear on the sphere');
+      // A GLSL error is the file's line, as the CLI reports it.
+      try {
+        addFile('broken.brdf', new TextEncoder().encode(BROKEN_BRDF));
+        fail('a .brdf file with a GLSL error was accepted');
+      } catch (e) { out.brdf.error = e.message; }
+    }
+  } catch (e) { fail(`.brdf: ${e.message}`); }
   $('error').textContent && fail(`page error: ${$('error').textContent}`);
   const pre = document.createElement('pre');
   pre.id = 'selftest';
@@ -799,7 +1030,7 @@ async function selftest() {
 // ---- start -----------------------------------------------------------------------------------
 
 async function main() {
-  M = await createFacet();
+  M = await createFacet({ facetGlsl: brdfGlsl });
   api = wrap();
   check(api.setInline(0, 'name=default'));
   const j = JSON.parse(api.materialJson(0));

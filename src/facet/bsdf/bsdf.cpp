@@ -1,6 +1,8 @@
 // facet/bsdf/bsdf.cpp — see bsdf.h.
 #include "facet/bsdf/bsdf.h"
 
+#include <algorithm>
+
 #include "facet/sampling/warp.h"
 
 namespace facet {
@@ -44,6 +46,17 @@ const DisneyBrdf* AnyBrdf::disney() const {
   if (const auto* p = std::get_if<const DisneyBrdf*>(&kind_)) return *p;
   if (const auto* d = std::get_if<DisneyBrdf>(&kind_)) return d;
   return nullptr;
+}
+
+void AnyBrdf::eval_exact(std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) const {
+  if (const FileBrdf* file = this->file()) {
+    file->eval_exact(wo, wi, f);
+    return;
+  }
+  const size_t n = std::min({wo.size(), wi.size(), f.size()});
+  visit([&](const auto& b) {
+    for (size_t i = 0; i < n; ++i) f[i] = b.eval(wo[i], wi[i]);
+  });
 }
 
 const FileBrdf* AnyBrdf::file() const {

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <variant>
 
 #include "facet/bsdf/brdf.h"
@@ -79,6 +80,10 @@ class AnyBrdf {
   EvalPdf eval_pdf(Vec3 wo, Vec3 wi) const {
     return visit([&](const auto& b) { return b.eval_pdf(wo, wi); });
   }
+
+  // f for a batch of pairs as exactly as the kind has it: a `.brdf` file's GLSL (its table is what
+  // eval reads), every other kind's eval — what the plots draw (one GL batch per view, not per point).
+  void eval_exact(std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) const;
 
   // (η_i/η_o)²: what turns f into the flux a direction pair carries; 1 but through a dielectric.
   float flux_scale(Vec3 wo, Vec3 wi) const;

@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "facet/error.h"
-#include "facet/parallel.h"
 #include "facet/sampling/pcg32.h"
 #include "facet/sampling/warp.h"
 
@@ -22,23 +22,24 @@ Vec3 rotate_z(Vec3 w, float phi) {
 
 }  // namespace
 
-std::shared_ptr<FileBrdf> FileBrdf::load(const std::string& path, const Params& params) {
-  BrdfFile file = load_brdf_file(path);
-  for (const auto& [name, value] : params) set_param(file, name, value);
-  return std::make_shared<FileBrdf>(std::move(file));
+FileBrdf::FileBrdf(BrdfFile file, MerlBrdf::BatchEval exact) : file_(std::move(file)), exact_(std::move(exact)) { check_isotropy(); }
+
+const GlslBrdf& FileBrdf::glsl() const {
+  if (!glsl_) throw std::logic_error("FileBrdf::glsl: " + file_.path + " is evaluated by another GLSL implementation");
+  return *glsl_;
 }
 
-MerlBrdf FileBrdf::build_table(const GlslBrdf& glsl) {
-  MerlBrdf m = MerlBrdf::tabulate_batch([&](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> out) { glsl.eval(wo, wi, out); });
-  m.set_lookup(MerlLookup::trilinear);
-  m.build_sampler();
-  return m;
+const MerlBrdf& FileBrdf::table() const {
+  std::call_once(tabulated_, [&] {
+    auto m = std::make_unique<MerlBrdf>(MerlBrdf::tabulate_batch(exact_));
+    m->set_lookup(MerlLookup::trilinear);
+    m->build_sampler();
+    table_ = std::move(m);
+  });
+  return *table_;
 }
 
-FileBrdf::FileBrdf(BrdfFile file)
-    : glsl_(std::make_shared<GlslBrdf>(std::move(file))),
-      exact_([g = glsl_](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) { g->eval(wo, wi, f); }),
-      table_(build_table(*glsl_)) {
+void FileBrdf::check_isotropy() {
   // Isotropy: 4096 random pairs and the same pairs rotated about the normal by a random angle.
   constexpr int kPairs = 4096;
   Pcg32 rng(0x15071, 0x5eed);
@@ -50,7 +51,7 @@ FileBrdf::FileBrdf(BrdfFile file)
     wo[size_t(kPairs + i)] = rotate_z(wo[size_t(i)], phi), wi[size_t(kPairs + i)] = rotate_z(wi[size_t(i)], phi);
   }
   std::vector<Rgb> f(wo.size());
-  glsl_->eval(wo, wi, f);
+  exact_(wo, wi, f);
   for (size_t i = 0; i < size_t(kPairs); ++i)
     for (int c = 0; c < 3; ++c) {
       const double a = f[i][c], b = f[kPairs + i][c];
@@ -69,23 +70,6 @@ FileBrdf::Params parse_param_assignments(const std::vector<std::string>& assignm
       throw InputError(fmt::format("--param '{}': expected NAME=VALUE", printable(a, 60)));
     out.emplace_back(a.substr(0, eq), a.substr(eq + 1));
   }
-  return out;
-}
-
-std::vector<std::shared_ptr<FileBrdf>> load_file_brdfs(const std::vector<std::string>& paths, const FileBrdf::Params& params) {
-  std::vector<BrdfFile> files;
-  for (const std::string& p : paths) files.push_back(load_brdf_file(p));
-  for (const auto& [name, value] : params) {
-    bool used = false;
-    for (BrdfFile& f : files)
-      if (f.find(name)) set_param(f, name, value), used = true;
-    if (!used) throw InputError(fmt::format("--param {}={}: no parameter '{}' in {}", printable(name, 40), printable(value, 40), printable(name, 40),
-                                            paths.size() == 1 ? paths[0] : "any of the files"));
-  }
-  // In parallel: the GL batches take turns on the one context, the samplers' tables build side by side.
-  std::vector<std::shared_ptr<FileBrdf>> out(files.size());
-  // An error (a GLSL compile error) is the first file's with one, as in a serial loop.
-  parallel_indices(files.size(), 0, [&](size_t i) { out[i] = std::make_shared<FileBrdf>(std::move(files[i])); });
   return out;
 }
 

@@ -10,6 +10,8 @@
 // pairs rotated about the normal), and a render of an anisotropic file is refused with that reason.
 //
 //   FileBrdf::load(path, params)   parses, sets NAME=VALUE parameters, compiles and tabulates
+//   FileBrdf(file, exact)          the same over any evaluator of the file's GLSL (the explorer's
+//                                  WebGL2, web/): the table is built when first used
 //   load_file_brdfs(paths, params) several, each with the parameters it has
 //   eval_exact(wo, wi, f)          the GLSL's values for a batch
 //   eval / sample / pdf / eval_pdf the table's (AnyBrdf's interface)
@@ -17,6 +19,7 @@
 
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <utility>
@@ -34,11 +37,13 @@ class FileBrdf {
   // The parameters as (name, value text) pairs, applied in order over the file's defaults.
   using Params = std::vector<std::pair<std::string, std::string>>;
   static std::shared_ptr<FileBrdf> load(const std::string& path, const Params& params = {});
-  explicit FileBrdf(BrdfFile file);
+  explicit FileBrdf(BrdfFile file);  // GL (file_brdf_gl.cpp): compiled with GlslBrdf, tabulated now
+  FileBrdf(BrdfFile file, MerlBrdf::BatchEval exact);
 
-  const BrdfFile& file() const { return glsl_->file(); }
-  const GlslBrdf& glsl() const { return *glsl_; }
-  const MerlBrdf& table() const { return table_; }
+  const BrdfFile& file() const { return file_; }
+  bool has_glsl() const { return bool(glsl_); }
+  const GlslBrdf& glsl() const;  // the GL evaluator; std::logic_error for one made over another
+  const MerlBrdf& table() const;  // built on first use (the GL constructor builds it at once)
   bool isotropic() const { return isotropic_; }
   double anisotropy() const { return anisotropy_; }  // largest relative change under rotation
 
@@ -51,16 +56,19 @@ class FileBrdf {
     return f;
   }
 
-  Rgb eval(Vec3 wo, Vec3 wi) const { return table_.eval(wo, wi); }
-  BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const { return table_.sample(wo, u, u_lobe); }
-  float pdf(Vec3 wo, Vec3 wi) const { return table_.pdf(wo, wi); }
-  EvalPdf eval_pdf(Vec3 wo, Vec3 wi) const { return table_.eval_pdf(wo, wi); }
+  Rgb eval(Vec3 wo, Vec3 wi) const { return table().eval(wo, wi); }
+  BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const { return table().sample(wo, u, u_lobe); }
+  float pdf(Vec3 wo, Vec3 wi) const { return table().pdf(wo, wi); }
+  EvalPdf eval_pdf(Vec3 wo, Vec3 wi) const { return table().eval_pdf(wo, wi); }
 
  private:
-  static MerlBrdf build_table(const GlslBrdf& glsl);
+  explicit FileBrdf(std::shared_ptr<GlslBrdf> glsl);
+  void check_isotropy();
+  BrdfFile file_;
   std::shared_ptr<GlslBrdf> glsl_;
   MerlBrdf::BatchEval exact_;
-  MerlBrdf table_;
+  mutable std::once_flag tabulated_;
+  mutable std::unique_ptr<MerlBrdf> table_;
   bool isotropic_ = true;
   double anisotropy_ = 0;
 };

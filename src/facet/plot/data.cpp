@@ -3,6 +3,7 @@
 // same file (docs/explorer.md).
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "facet/analysis/checks.h"
 #include "facet/bsdf/conversions.h"
@@ -12,6 +13,8 @@
 #include "facet/bsdf/rusinkiewicz.h"
 #include "facet/bsdf/smith.h"
 #include "facet/plot/common.h"
+#include "facet/sampling/pcg32.h"
+#include "facet/sampling/warp.h"
 
 namespace facet::plot {
 
@@ -30,10 +33,14 @@ Table polar_data(const std::vector<MaterialSpec>& materials, const PolarOptions&
   const int n = static_cast<int>(std::lround(2 * span / o.step));
   for (const MaterialSpec& m : materials) {
     const AnyBrdf brdf = brdf_of(m);
+    std::vector<Vec3> wos(size_t(n) + 1), wis(size_t(n) + 1, wi);
+    std::vector<Rgb> fs(wos.size());
+    for (int k = 0; k <= n; ++k) wos[size_t(k)] = dir_deg(-span + 2 * span * k / n, o.phi_i);
+    brdf.eval_exact(wos, wis, fs);
     for (int k = 0; k <= n; ++k) {
       const double theta = -span + 2 * span * k / n;
-      const Vec3 wo = dir_deg(theta, o.phi_i);
-      const Rgb f = brdf.eval(wo, wi);
+      const Vec3 wo = wos[size_t(k)];
+      const Rgb f = fs[size_t(k)];
       const Rgb v = o.times_cos ? f * std::abs(wo.z) : f;
       t.labels.push_back(m.name);
       t.rows.push_back({theta, wo.x, wo.y, wo.z, wi.x, wi.y, wi.z, f.r, f.g, f.b, v.r, v.g, v.b,
@@ -49,17 +56,27 @@ Table slice_data(const MaterialSpec& m, const SliceOptions& o) {
                "f_r", "f_g", "f_b", "value"};
   const AnyBrdf brdf = brdf_of(m);
   const int n = o.resolution;
+  const auto pair = [&](int i, int j) {
+    HalfDiff hd;
+    hd.theta_h = static_cast<float>(deg(90.0 * (i + 0.5) / n));
+    hd.theta_d = static_cast<float>(deg(90.0 * (j + 0.5) / n));
+    hd.phi_h = static_cast<float>(deg(o.phi_h));
+    hd.phi_d = static_cast<float>(deg(o.phi_d));
+    return directions_from_half_diff(hd);
+  };
+  std::vector<Vec3> wos, wis;  // the valid pairs, in row order, evaluated in one batch
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      if (const DirectionPair p = pair(i, j); p.wi.z > 0 && p.wo.z > 0) wos.push_back(p.wo), wis.push_back(p.wi);
+  std::vector<Rgb> fs(wos.size());
+  brdf.eval_exact(wos, wis, fs);
+  size_t next = 0;
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
       const double th = 90.0 * (i + 0.5) / n, td = 90.0 * (j + 0.5) / n;
-      HalfDiff hd;
-      hd.theta_h = static_cast<float>(deg(th));
-      hd.theta_d = static_cast<float>(deg(td));
-      hd.phi_h = static_cast<float>(deg(o.phi_h));
-      hd.phi_d = static_cast<float>(deg(o.phi_d));
-      const DirectionPair p = directions_from_half_diff(hd);
+      const DirectionPair p = pair(i, j);
       const bool valid = p.wi.z > 0 && p.wo.z > 0;
-      const Rgb f = valid ? brdf.eval(p.wo, p.wi) : Rgb();
+      const Rgb f = valid ? fs[next++] : Rgb();
       t.rows.push_back({th, td, o.phi_d, p.wo.x, p.wo.y, p.wo.z, p.wi.x, p.wi.y, p.wi.z, f.r, f.g, f.b,
                         valid ? channel_value(f, o.channel) : NAN});
     }
@@ -84,6 +101,49 @@ double slice_log_top(std::vector<double> values) {
   return values[at];
 }
 
+namespace {
+
+// A `.brdf` file's directional albedo from its GLSL (AnyBrdf::eval_exact), every angle's samples in
+// one batch: the cosine-weighted estimate mean(π f(wo, wi)) over wi ~ cos/π, stratified in a
+// √n × √n grid, its standard error from the samples' spread. Its own table's sampler would need the
+// table rebuilt for every new parameter value (1.46 M GLSL evaluations); this needs n per angle.
+std::vector<AlbedoEstimate> file_albedo(const AnyBrdf& brdf, const std::vector<double>& thetas, int samples, uint64_t seed) {
+  const int side = std::max(1, int(std::lround(std::sqrt(double(samples)))));
+  const size_t n = size_t(side) * size_t(side);
+  std::vector<Vec3> wo, wi;
+  wo.reserve(n * thetas.size()), wi.reserve(n * thetas.size());
+  for (size_t k = 0; k < thetas.size(); ++k) {
+    Pcg32 rng(seed + 7919 * k, 0xa1bed0);
+    const Vec3 o = dir_deg(thetas[k], 0);
+    for (int a = 0; a < side; ++a)
+      for (int b = 0; b < side; ++b) {
+        wo.push_back(o);
+        wi.push_back(square_to_cosine_hemisphere({(float(a) + rng.next_float()) / float(side), (float(b) + rng.next_float()) / float(side)}));
+      }
+  }
+  std::vector<Rgb> f(wo.size());
+  brdf.eval_exact(wo, wi, f);
+  std::vector<AlbedoEstimate> out(thetas.size());
+  for (size_t k = 0; k < thetas.size(); ++k) {
+    double sum[3] = {0, 0, 0}, sq[3] = {0, 0, 0};
+    bool finite = true;
+    for (size_t i = 0; i < n; ++i) {
+      const Rgb w = f[k * n + i] * kPi;
+      finite &= is_finite(w);
+      for (int c = 0; c < 3; ++c) sum[c] += w[c], sq[c] += double(w[c]) * w[c];
+    }
+    AlbedoEstimate& e = out[k];
+    for (int c = 0; c < 3; ++c) {
+      const double mean = sum[c] / double(n), var = std::max(0.0, sq[c] / double(n) - mean * mean);
+      e.mean[c] = float(mean), e.std_error[c] = float(std::sqrt(var / double(n)));
+    }
+    e.failed_fraction = 0, e.finite = finite;
+  }
+  return out;
+}
+
+}  // namespace
+
 Table albedo_data(const std::vector<MaterialSpec>& materials, const AlbedoOptions& o) {
   Table t;
   t.columns = {"material", "theta_o_deg", "albedo_r", "albedo_g", "albedo_b", "se_r", "se_g", "se_b", "value",
@@ -94,9 +154,13 @@ Table albedo_data(const std::vector<MaterialSpec>& materials, const AlbedoOption
     if (o.white) spec.material.base_color = Rgb(1.0f);  // a measured BRDF is plotted as measured
     const AnyBrdf brdf = brdf_of(spec);
     const BrdfFunctions fn = functions_of(brdf);
+    std::vector<double> thetas;
+    for (int k = 0; k <= n + 1; ++k) thetas.push_back(k <= n ? k * o.step : 89.0);  // the last point close to grazing
+    std::vector<AlbedoEstimate> from_file;
+    if (brdf.file()) from_file = file_albedo(brdf, thetas, o.samples, o.seed);
     for (int k = 0; k <= n + 1; ++k) {
-      const double theta = k <= n ? k * o.step : 89.0;  // the last point close to grazing
-      const AlbedoEstimate e = directional_albedo(fn, dir_deg(theta, 0), o.samples, o.seed + 7919 * k);
+      const double theta = thetas[size_t(k)];
+      const AlbedoEstimate e = brdf.file() ? from_file[size_t(k)] : directional_albedo(fn, dir_deg(theta, 0), o.samples, o.seed + 7919 * k);
       const auto value = [&](Rgb a) { return o.channels == Channels::rgb ? double(max_component(a)) : double(disney_luminance(a)); };
       const double v = value(e.mean);
       // A BSDF's two halves, each by the same estimator restricted to its side (flux).
@@ -128,11 +192,17 @@ Table lobe_data(const MaterialSpec& m, const LobeOptions& o) {
   const Vec3 wi = dir_deg(o.theta_i, o.phi_i);
   const int nt = o.resolution, np = 2 * o.resolution;
   const int rows = brdf.transmissive() ? 2 * nt : nt;  // θo to 180° for a BSDF
+  std::vector<Vec3> wos, wis(size_t(rows + 1) * size_t(np + 1), wi);
+  for (int i = 0; i <= rows; ++i)
+    for (int j = 0; j <= np; ++j) wos.push_back(dir_deg(90.0 * i / nt, 360.0 * j / np));
+  std::vector<Rgb> fs(wos.size());
+  brdf.eval_exact(wos, wis, fs);
   for (int i = 0; i <= rows; ++i) {
     for (int j = 0; j <= np; ++j) {
       const double theta = 90.0 * i / nt, phi = 360.0 * j / np;
-      const Vec3 wo = dir_deg(theta, phi);
-      const Rgb f = brdf.eval(wo, wi);
+      const size_t at = size_t(i) * size_t(np + 1) + size_t(j);
+      const Vec3 wo = wos[at];
+      const Rgb f = fs[at];
       const double v = disney_luminance(f) * (o.times_cos ? std::abs(wo.z) : 1.0f);
       t.rows.push_back({theta, phi, wo.x, wo.y, wo.z, wi.x, wi.y, wi.z, f.r, f.g, f.b, v});
     }
