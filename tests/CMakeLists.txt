@@ -55,12 +55,11 @@ facet_test(lights_test render/lights_test.cpp)
 facet_test(integrator_test render/integrator_test.cpp)
 facet_test(load_test scene/load_test.cpp)
 facet_test(bake_test bake/bake_test.cpp)
-# shaders/facet_ibl.glsl under a real OpenGL ES 3 (Mesa's llvmpipe, surfaceless EGL). Not under the
-# sanitizers: the driver's own allocations are not facet's to answer for.
-pkg_check_modules(FACET_GL IMPORTED_TARGET egl glesv2)
-if(FACET_GL_FOUND AND NOT FACET_SANITIZE)
+# shaders/facet_ibl.glsl in the process's GL context (gl/compute.h: Mesa's llvmpipe, surfaceless
+# EGL). Not under the sanitizers: the driver's own allocations are not facet's to answer for.
+if(NOT FACET_SANITIZE)
   facet_test(shader_gl_test bake/shader_gl_test.cpp)
-  target_link_libraries(shader_gl_test PRIVATE PkgConfig::FACET_GL)
+  target_link_libraries(shader_gl_test PRIVATE OpenGL::OpenGL)
 endif()
 facet_test(gltf_test scene/gltf_test.cpp)
 facet_test(hostile_input_test scene/hostile_input_test.cpp)

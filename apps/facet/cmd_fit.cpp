@@ -69,8 +69,7 @@ int fit_file_command(const FitArgs& a, const std::function<std::vector<FitBin>(i
       case BrdfParam::Type::boolean: params[q.name] = q.value.r != 0; break;
       case BrdfParam::Type::color: params[q.name] = {q.value.r, q.value.g, q.value.b}; break;
     }
-    fitted.emplace_back(q.name, q.type == BrdfParam::Type::color ? fmt::format("{},{},{}", q.value.r, q.value.g, q.value.b)
-                                                                 : fmt::format("{}", q.value.r));
+    fitted.emplace_back(q.name, param_value_text(q));
   }
   nlohmann::ordered_json j;
   j["name"] = a.name.empty() ? stem + "-" + glsl.file().name : a.name;

@@ -592,8 +592,7 @@ py::tuple fit_brdf(const py::object& target, const PyBrdfFile& model, const std:
     r = fit_brdf_file(glsl, data, o);
     FileBrdf::Params ps;
     for (const BrdfParam& q : r.params)
-      ps.emplace_back(q.name, q.type == BrdfParam::Type::color ? fmt::format("{},{},{}", q.value.r, q.value.g, q.value.b)
-                                                               : fmt::format("{}", q.value.r));
+      ps.emplace_back(q.name, param_value_text(q));
     fitted = FileBrdf::load(model.file->file().path, ps);
   }
   return py::make_tuple(PyBrdfFile(std::move(fitted)), r.rms_log_error);

@@ -1,14 +1,15 @@
-// tests/bake/shader_gl_test.cpp — shaders/facet_ibl.glsl run by a real OpenGL ES 3 implementation
-// (Mesa's llvmpipe through a surfaceless EGL context: no display, no GPU needed), reading the files
+// tests/bake/shader_gl_test.cpp — shaders/facet_ibl.glsl (GLSL ES 3.00) run by a real GLSL
+// implementation — the process's GL context of gl/compute.h, the one the .brdf files' GLSL runs in
+// (desktop GL 4.3 core, which compiles `#version 300 es`; Mesa's llvmpipe through a surfaceless
+// EGL context: no display, no GPU needed), reading the files
 // `facet bake` wrote (the EXR cube levels and the 16-bit DFG PNG, as a viewer would load them), and
 // compared with the CPU's shade_split_sum — the formula `facet bake --check` holds against the path
 // tracer. Each sample is one GL point at its own pixel carrying an exact normal and position, so
 // the two see the same (n, v). Skips where no EGL display can be opened.
 #include <gtest/gtest.h>
 
-#include <EGL/egl.h>
-#include <EGL/eglext.h>
-#include <GLES3/gl3.h>
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/glcorearb.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,37 +22,13 @@
 
 #include "facet/bake/bake.h"
 #include "facet/file.h"
+#include "facet/gl/compute.h"
 #include "facet/image/decode.h"
 #include "facet/image/texture.h"
 #include "facet/sampling/pcg32.h"
 
 namespace facet {
 namespace {
-
-struct GlContext {
-  EGLDisplay display = EGL_NO_DISPLAY;
-  EGLContext context = EGL_NO_CONTEXT;
-  std::string why;
-  GlContext() {
-    auto get_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-    if (!get_display) { why = "no eglGetPlatformDisplayEXT"; return; }
-    display = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    EGLint major = 0, minor = 0;
-    if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) { why = "no surfaceless EGL display"; return; }
-    eglBindAPI(EGL_OPENGL_ES_API);
-    const EGLint attrs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_NONE};
-    context = eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attrs);
-    if (context == EGL_NO_CONTEXT || !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
-      why = "no OpenGL ES 3 context";
-      context = EGL_NO_CONTEXT;
-    }
-  }
-  ~GlContext() {
-    if (context != EGL_NO_CONTEXT) eglDestroyContext(display, context);
-    if (display != EGL_NO_DISPLAY) eglTerminate(display);
-  }
-  bool ok() const { return context != EGL_NO_CONTEXT; }
-};
 
 GLuint compile(GLenum type, const std::string& src, std::string* log) {
   const GLuint s = glCreateShader(type);
@@ -92,8 +69,8 @@ std::string read_text(const std::string& path) {
 }
 
 TEST(ShaderGl, FacetIblGlslMatchesTheCpuShadingFromTheBakedFiles) {
-  GlContext gl;
-  if (!gl.ok()) GTEST_SKIP() << "OpenGL ES 3 through EGL is not available here: " << gl.why;
+  if (const std::string why = gl::gl_unavailable(); !why.empty()) GTEST_SKIP() << "OpenGL through EGL is not available here: " << why;
+  const gl::CurrentContext current;
 
   // Bake the shared museum map when it is there, else a synthetic sky with a small bright sun.
   const std::string museum = std::string(FACET_SOURCE_DIR) + "/../shared/data/env/museum.exr";
@@ -143,10 +120,11 @@ TEST(ShaderGl, FacetIblGlslMatchesTheCpuShadingFromTheBakedFiles) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
   std::filesystem::remove_all(dir);
-  // Linear filtering of 32-bit float textures is an extension in ES 3; without it they would read black.
-  const std::string extensions = reinterpret_cast<const char*>(glGetString(GL_EXTENSIONS));
-  if (extensions.find("GL_OES_texture_float_linear") == std::string::npos) GTEST_SKIP() << "no OES_texture_float_linear";
-  if (extensions.find("GL_EXT_color_buffer_float") == std::string::npos) GTEST_SKIP() << "no EXT_color_buffer_float";
+  // Linear filtering of 32-bit float textures and float colour buffers, extensions in ES 3 (a
+  // viewer checks OES_texture_float_linear and EXT_color_buffer_float), are core in desktop GL 4.3;
+  // seamless cube filtering, always on in ES 3, is a switch there (off, the seams' texels differ:
+  // 99th percentile 0.12).
+  glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
 
   std::string log;
   const GLuint vs = compile(GL_VERTEX_SHADER, kVertex, &log);

@@ -272,6 +272,12 @@ void set_param(BrdfFile& file, std::string_view name, std::string_view text) {
   const_cast<BrdfParam*>(p)->value = Rgb(c[0], c[1], c[2]);
 }
 
+std::string param_value_text(const BrdfParam& p) {
+  // fmt's "{}" of a float: the shortest text that reads back as the same float.
+  if (p.type == BrdfParam::Type::color) return fmt::format("{},{},{}", p.value.r, p.value.g, p.value.b);
+  return fmt::format("{}", p.value.r);
+}
+
 std::string describe_params(const BrdfFile& file) {
   std::string out;
   for (const BrdfParam& p : file.params) {

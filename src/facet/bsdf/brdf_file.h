@@ -58,6 +58,8 @@ BrdfFile load_brdf_file(const std::string& path);
 // `value` as text (the CLI's --param NAME=VALUE, a scene's "params"); throws InputError.
 void set_param(BrdfFile& file, std::string_view name, std::string_view value);
 void set_param(BrdfFile& file, std::string_view name, float value);
+// A parameter's value as set_param reads it back exactly ("0.25", "1", "0.5,0.5,0.5").
+std::string param_value_text(const BrdfParam& p);
 // "alphaX=0.2, useFresnel=1, color=0.5,0.5,0.5": the current values, in the file's order.
 std::string describe_params(const BrdfFile& file);
 

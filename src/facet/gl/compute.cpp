@@ -87,23 +87,6 @@ Context& context() {
   return *c;
 }
 
-// Holds the mutex and the context current on this thread for one call.
-class Current {
- public:
-  Current() : c_(context()), lock_(c_.mutex) {
-    if (!c_.why.empty()) throw std::runtime_error("OpenGL is not available: " + c_.why);
-    if (!eglMakeCurrent(c_.display, EGL_NO_SURFACE, EGL_NO_SURFACE, c_.context))
-      throw std::runtime_error("OpenGL: eglMakeCurrent failed");
-  }
-  ~Current() { eglMakeCurrent(c_.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
-  Current(const Current&) = delete;
-  Current& operator=(const Current&) = delete;
-
- private:
-  Context& c_;
-  std::lock_guard<std::mutex> lock_;
-};
-
 std::string info_log(GLuint object, bool program) {
   GLint length = 0;
   if (program) glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length);
@@ -119,8 +102,16 @@ std::string info_log(GLuint object, bool program) {
 
 std::string gl_unavailable() { return context().why; }
 
+CurrentContext::CurrentContext() : lock_(context().mutex) {
+  const Context& c = context();
+  if (!c.why.empty()) throw std::runtime_error("OpenGL is not available: " + c.why);
+  if (!eglMakeCurrent(c.display, EGL_NO_SURFACE, EGL_NO_SURFACE, c.context)) throw std::runtime_error("OpenGL: eglMakeCurrent failed");
+}
+
+CurrentContext::~CurrentContext() { eglMakeCurrent(context().display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
+
 ComputeProgram::ComputeProgram(const std::string& source) {
-  Current current;
+  CurrentContext current;
   const GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
   const char* text = source.c_str();
   glShaderSource(shader, 1, &text, nullptr);
@@ -148,7 +139,7 @@ ComputeProgram::ComputeProgram(const std::string& source) {
 
 ComputeProgram::~ComputeProgram() {
   try {
-    Current current;
+    CurrentContext current;
     glDeleteBuffers(2, buffers_);
     glDeleteProgram(program_);
   } catch (...) {
@@ -156,24 +147,24 @@ ComputeProgram::~ComputeProgram() {
 }
 
 void ComputeProgram::set_uniform(const std::string& name, float v) {
-  Current current;
+  CurrentContext current;
   glProgramUniform1f(program_, glGetUniformLocation(program_, name.c_str()), v);
 }
 void ComputeProgram::set_uniform(const std::string& name, bool v) {
-  Current current;
+  CurrentContext current;
   glProgramUniform1i(program_, glGetUniformLocation(program_, name.c_str()), v ? 1 : 0);
 }
 void ComputeProgram::set_uniform(const std::string& name, Rgb v) {
-  Current current;
+  CurrentContext current;
   glProgramUniform3f(program_, glGetUniformLocation(program_, name.c_str()), v.r, v.g, v.b);
 }
 void ComputeProgram::set_uniform(const std::string& name, unsigned v) {
-  Current current;
+  CurrentContext current;
   glProgramUniform1ui(program_, glGetUniformLocation(program_, name.c_str()), v);
 }
 
 void ComputeProgram::run(std::span<const float> in, std::span<float> out, unsigned groups) {
-  Current current;
+  CurrentContext current;
   const size_t in_bytes = std::max<size_t>(in.size_bytes(), 16), out_bytes = std::max<size_t>(out.size_bytes(), 16);
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffers_[0]);
   if (capacity_[0] < in_bytes) {
@@ -199,7 +190,7 @@ void ComputeProgram::run(std::span<const float> in, std::span<float> out, unsign
 }
 
 std::string ComputeProgram::renderer() {
-  Current current;
+  CurrentContext current;
   const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   return std::string(s ? s : "?") + (context().platform == "device" ? ", EGL device platform" : "");
 }

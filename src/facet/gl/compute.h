@@ -11,6 +11,7 @@
 //                           GL does for uniforms the compiler removed)
 //   run(in, out, groups)    binds `in` to SSBO 0 and `out` to SSBO 1, dispatches `groups` work
 //                           groups and reads `out` back
+//   CurrentContext          the context current for a scope, for callers' own GL calls
 //
 // The display is Mesa's surfaceless platform, else the first EGL device that initialises
 // (egl_platform()). The context is made current on the calling thread for each call, under one mutex, so any
@@ -18,6 +19,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -32,6 +34,20 @@ std::string gl_unavailable();
 // (EGL_EXT_platform_device: a GPU driver without Mesa; first with FACET_EGL_PLATFORM=device);
 // "" when there is none.
 std::string egl_platform();
+
+// The process's context made current on this thread, under its mutex, for a scope: for code that
+// issues its own GL calls (the bake's shader test draws shaders/facet_ibl.glsl through it). Throws
+// std::runtime_error where gl_unavailable() is not empty.
+class CurrentContext {
+ public:
+  CurrentContext();
+  ~CurrentContext();
+  CurrentContext(const CurrentContext&) = delete;
+  CurrentContext& operator=(const CurrentContext&) = delete;
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+};
 
 class GlslCompileError : public std::runtime_error {
  public:
