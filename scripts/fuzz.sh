@@ -12,7 +12,7 @@
 #   scripts/fuzz.sh list           the harness names
 set -euo pipefail
 cd "$(dirname "$0")/.."
-names=(scene_json gltf obj image hdr exr pfm merl csv material render)
+names=(scene_json gltf obj image hdr exr pfm merl csv material render brdf)
 [ "${1:-}" = list ] && { printf '%s\n' "${names[@]}"; exit 0; }
 [ $# -ge 1 ] || { sed -n '2,8p' "$0" >&2; exit 2; }
 
@@ -34,9 +34,12 @@ trap 'rm -rf "$seeds"' EXIT
 /usr/bin/python3 tests/fuzz/make_seeds.py "$seeds"
 cp scenes/*.json "$seeds/scene_json/"
 cp scenes/*.json "$seeds/render/"
+mkdir -p "$seeds/brdf"
+cp tests/data/brdf/*.brdf "$seeds/brdf/"
 if [ -d ../shared/data ]; then
   find ../shared/data -name '*.glb' -size -1024k -exec cp {} "$seeds/gltf/" \;
   find ../shared/data -name '*.gltf' -size -256k -exec cp {} "$seeds/gltf/" \;
+  find ../shared/data -name '*.brdf' -exec cp {} "$seeds/brdf/" \;
   find ../shared/data \( -name '*.png' -o -name '*.jpg' -o -name '*.jpeg' \) -size -128k -exec cp {} "$seeds/image/" \;
 fi
 mkdir -p "$seeds/exr"

@@ -76,6 +76,13 @@ TEST(GlslEs, KeepsCommentsLinesMacrosAndStructs) {
   // ES may not redefine a built-in (desktop GLSL may; the file's function hides it): renamed.
   EXPECT_EQ(es("vec3 reflect(vec3 i, vec3 n) { return i; }\nvec3 f(vec3 a) { return reflect(a, a); }"),
             "vec3 facet_reflect(vec3 i, vec3 n) { return i; }\nvec3 f(vec3 a) { return facet_reflect(a, a); }");
+  // Nesting beyond its limit stops it (a bounded stack on hostile input), text kept.
+  const std::string deep = "float f() { return " + std::string(100000, '(') + "1" + std::string(100000, ')') + "; }";
+  const GlslEsTranslation d = glsl_es_from_desktop(deep);
+  EXPECT_FALSE(d.parsed);
+  EXPECT_EQ(d.text, deep);
+  EXPECT_FALSE(glsl_es_from_desktop("void f() " + std::string(50000, '{') + std::string(50000, '}')).parsed);
+  EXPECT_FALSE(glsl_es_from_desktop("float f() { return " + std::string(50000, '-') + "1; }").parsed);
   // What it cannot parse it leaves as it is, and says so.
   const GlslEsTranslation t = glsl_es_from_desktop("float f() { return 1 +; }");
   EXPECT_FALSE(t.parsed);

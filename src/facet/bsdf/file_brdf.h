@@ -5,7 +5,8 @@
 // the plots and `facet fit` see. Per sample: eval / sample / pdf read a table built once per
 // material from that GLSL (MerlBrdf::tabulate_batch: 1.46 M pairs at the MERL bins' centres,
 // trilinear lookup, its tabulated exact-pdf sampler) — what the renderer sees, so that no GL call
-// happens per sample. The table is isotropic and reciprocal by construction (MERL's
+// happens per sample. The table is built when first used (a scene builds it at load, so that a
+// render's threads only read it); what only evaluates (brdf eval, the plots) never pays for it. The table is isotropic and reciprocal by construction (MERL's
 // parametrisation); `isotropic()` says whether the file's function is (checked at load on random
 // pairs rotated about the normal), and a render of an anisotropic file is refused with that reason.
 //
@@ -37,13 +38,13 @@ class FileBrdf {
   // The parameters as (name, value text) pairs, applied in order over the file's defaults.
   using Params = std::vector<std::pair<std::string, std::string>>;
   static std::shared_ptr<FileBrdf> load(const std::string& path, const Params& params = {});
-  explicit FileBrdf(BrdfFile file);  // GL (file_brdf_gl.cpp): compiled with GlslBrdf, tabulated now
+  explicit FileBrdf(BrdfFile file);  // GL (file_brdf_gl.cpp): compiled with GlslBrdf
   FileBrdf(BrdfFile file, MerlBrdf::BatchEval exact);
 
   const BrdfFile& file() const { return file_; }
   bool has_glsl() const { return bool(glsl_); }
   const GlslBrdf& glsl() const;  // the GL evaluator; std::logic_error for one made over another
-  const MerlBrdf& table() const;  // built on first use (the GL constructor builds it at once)
+  const MerlBrdf& table() const;  // built on first use, once (thread-safe)
   bool isotropic() const { return isotropic_; }
   double anisotropy() const { return anisotropy_; }  // largest relative change under rotation
 

@@ -24,10 +24,7 @@ MerlBrdf::BatchEval gl_eval(const std::shared_ptr<GlslBrdf>& g) {
 
 FileBrdf::FileBrdf(BrdfFile file) : FileBrdf(std::make_shared<GlslBrdf>(std::move(file))) {}
 
-FileBrdf::FileBrdf(std::shared_ptr<GlslBrdf> glsl) : FileBrdf(glsl->file(), gl_eval(glsl)) {
-  glsl_ = std::move(glsl);
-  table();  // now, so that a render's threads only read it
-}
+FileBrdf::FileBrdf(std::shared_ptr<GlslBrdf> glsl) : FileBrdf(glsl->file(), gl_eval(glsl)) { glsl_ = std::move(glsl); }
 
 std::vector<std::shared_ptr<FileBrdf>> load_file_brdfs(const std::vector<std::string>& paths, const FileBrdf::Params& params) {
   std::vector<BrdfFile> files;
@@ -39,7 +36,7 @@ std::vector<std::shared_ptr<FileBrdf>> load_file_brdfs(const std::vector<std::st
     if (!used) throw InputError(fmt::format("--param {}={}: no parameter '{}' in {}", printable(name, 40), printable(value, 40), printable(name, 40),
                                             paths.size() == 1 ? paths[0] : "any of the files"));
   }
-  // In parallel: the GL batches take turns on the one context, the samplers' tables build side by side.
+  // In parallel: the GL batches take turns on the one context.
   std::vector<std::shared_ptr<FileBrdf>> out(files.size());
   // An error (a GLSL compile error) is the first file's with one, as in a serial loop.
   parallel_indices(files.size(), 0, [&](size_t i) { out[i] = std::make_shared<FileBrdf>(std::move(files[i])); });

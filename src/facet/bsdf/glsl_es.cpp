@@ -284,6 +284,20 @@ class Translator {
   }
 
  private:
+  // Nesting deeper than kMaxDepth (parentheses, unary operators, blocks) stops the parse: the
+  // recursion's stack stays bounded on any input; real shaders nest a few levels.
+  static constexpr int kMaxDepth = 200;
+  struct Deeper {
+    explicit Deeper(int* d) : d_(d) {
+      if (++*d_ > kMaxDepth) {
+        --*d_;
+        throw ParseStop{};
+      }
+    }
+    ~Deeper() { --*d_; }
+    int* d_;
+  };
+
   // --- token access ---
   const Tok& peek(size_t k = 0) const { return toks_[std::min(pos_ + k, toks_.size() - 1)]; }
   bool is(const char* text, size_t k = 0) const { return peek(k).kind == Tok::punct && peek(k).text == text; }
@@ -524,6 +538,7 @@ class Translator {
   }
 
   void statement() {
+    const Deeper deeper(&depth_);
     if (is("{")) {
       compound();
     } else if (is(";")) {
@@ -623,6 +638,7 @@ class Translator {
   }
 
   Ex assignment() {
+    const Deeper deeper(&depth_);
     Ex lhs = conditional();
     static const std::set<std::string> ops = {"=", "+=", "-=", "*=", "/=", "%=", "<<=", ">>=", "&=", "|=", "^="};
     if (peek().kind == Tok::punct && ops.count(peek().text)) {
@@ -693,6 +709,7 @@ class Translator {
   }
 
   Ex unary() {
+    const Deeper deeper(&depth_);
     if (is("-") || is("+") || is("~") || is("!") || is("++") || is("--")) {
       const size_t at = pos_++;
       const std::string op = toks_[at].text;
@@ -868,6 +885,7 @@ class Translator {
   std::string last_struct_;
   Ty ret_;
   std::set<std::string> renamed_;  // the file's functions named as ES built-ins
+  int depth_ = 0;
   int conversions_ = 0;
   bool parsed_ = true;
 };

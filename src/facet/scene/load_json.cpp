@@ -254,6 +254,7 @@ struct Loader {
       if (!m.spec.brdf_file->isotropic())
         c.fail(fmt::format("{} is anisotropic (f changes by {:.2g} of itself under a rotation about the normal); the renderer's "
                            "table of a .brdf file is isotropic", brdf_path, m.spec.brdf_file->anisotropy()));
+      m.spec.brdf_file->table();  // now: the render's threads then only read it
     }
     m.spec.name = name;
     scene.materials.push_back(std::move(m));
