@@ -99,6 +99,7 @@ add_library(facet
   src/facet/bsdf/disney.cpp
   src/facet/bsdf/transmissive.cpp
   src/facet/bsdf/merl.cpp
+  src/facet/bsdf/rgl.cpp
   src/facet/bsdf/brdf_file.cpp
   src/facet/bsdf/glsl_brdf.cpp
   src/facet/bsdf/glsl_source.cpp

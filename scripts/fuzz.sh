@@ -12,7 +12,7 @@
 #   scripts/fuzz.sh list           the harness names
 set -euo pipefail
 cd "$(dirname "$0")/.."
-names=(scene_json gltf obj image hdr exr pfm merl csv material render brdf)
+names=(scene_json gltf obj image hdr exr pfm merl csv material render brdf rgl)
 [ "${1:-}" = list ] && { printf '%s\n' "${names[@]}"; exit 0; }
 [ $# -ge 1 ] || { sed -n '2,8p' "$0" >&2; exit 2; }
 

@@ -40,6 +40,7 @@ facet_test(brdf_batch_test analysis/brdf_batch_test.cpp)
 facet_test(fit_test analysis/fit_test.cpp)
 facet_test(rusinkiewicz_test bsdf/rusinkiewicz_test.cpp)
 facet_test(merl_test bsdf/merl_test.cpp)
+facet_test(rgl_test bsdf/rgl_test.cpp)
 facet_test(brdf_file_test bsdf/brdf_file_test.cpp)
 facet_test(glsl_brdf_test bsdf/glsl_brdf_test.cpp)
 facet_test(glsl_es_test bsdf/glsl_es_test.cpp)
@@ -94,3 +95,11 @@ add_test(NAME cli.render
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_render.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.disney2012_matches_independent_reference
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reference/compare_eval.py $<TARGET_FILE:facet_cli>)
+# RGL measured BRDFs against the independent numpy evaluation of the paper (skips, 77, without ../shared/data/rgl).
+add_test(NAME cli.rgl_matches_independent_reference
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/compare_rgl.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.rgl_matches_independent_reference PROPERTIES SKIP_RETURN_CODE 77)
+# RGL measured BRDFs through the CLI's doors (skips, 77, without ../shared/data/rgl).
+add_test(NAME cli.rgl
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rgl.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.rgl PROPERTIES SKIP_RETURN_CODE 77)

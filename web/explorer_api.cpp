@@ -162,12 +162,14 @@ EMSCRIPTEN_KEEPALIVE const char* fx_set_json(int slot, const char* text, const c
   });
 }
 
-// A measured MERL BRDF from a file the page wrote into the module's file system.
+// A measured BRDF from a file the page wrote into the module's file system: a MERL .binary table,
+// or an RGL .bsdf tensor file (bsdf/rgl.h), by the extension.
 EMSCRIPTEN_KEEPALIVE const char* fx_set_merl(int slot, const char* path, const char* name) {
   return guarded([&] {
     MaterialSpec m;
     m.name = name;
-    m.measured = std::make_shared<const MerlBrdf>(MerlBrdf::load(path));
+    if (is_rgl_path(path)) m.rgl = std::make_shared<const RglBrdf>(RglBrdf::load(path));
+    else m.measured = std::make_shared<const MerlBrdf>(MerlBrdf::load(path));
     put(slot, std::move(m));
   });
 }
@@ -225,12 +227,12 @@ EMSCRIPTEN_KEEPALIVE const char* fx_brdf_table(int slot, const char* path) {
 
 // The slot's material as JSON (material_to_json), for the page's state and for export.
 EMSCRIPTEN_KEEPALIVE const char* fx_material_json(int slot) {
-  g_text = slot_ok(slot) && !g_spec[slot].measured && !g_spec[slot].brdf_file ? material_to_json(g_spec[slot]).dump() : "";
+  g_text = slot_ok(slot) && !is_measured(g_spec[slot]) && !g_spec[slot].brdf_file ? material_to_json(g_spec[slot]).dump() : "";
   return g_text.c_str();
 }
 
 EMSCRIPTEN_KEEPALIVE int fx_transmissive(int slot) {
-  return slot_ok(slot) && !g_spec[slot].measured && is_transmissive(g_spec[slot].material) ? 1 : 0;
+  return slot_ok(slot) && !is_measured(g_spec[slot]) && !g_spec[slot].brdf_file && is_transmissive(g_spec[slot].material) ? 1 : 0;
 }
 
 // `facet brdf <query>` on a CSV text, the same contract and code as the CLI; the output CSV is
@@ -330,7 +332,7 @@ EMSCRIPTEN_KEEPALIVE const unsigned char* fx_bytes() { return g_bytes.data(); }
 // directions bench/bench_brdf.cpp uses (4096 cosine-distributed pairs from Pcg32(1)), so that the
 // figure sits beside the native BM_eval's.
 EMSCRIPTEN_KEEPALIVE double fx_bench_eval(int slot, int n) {
-  if (!slot_ok(slot) || g_spec[slot].measured || n <= 0) return -1;
+  if (!slot_ok(slot) || is_measured(g_spec[slot]) || n <= 0) return -1;
   const DisneyBrdf brdf(g_spec[slot].material, g_spec[slot].options);
   constexpr int kInputs = 4096;
   std::vector<Vec3> wo, wi;

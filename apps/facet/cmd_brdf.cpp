@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "options.h"
 #include "facet/analysis/brdf_batch.h"
+#include "facet/bsdf/rgl.h"
 #include "facet/error.h"
 #include "facet/file.h"
 #include "facet/scene/material_spec.h"
@@ -40,9 +41,21 @@ int run_brdf(BrdfQuery query, const BrdfArgs& a) {
   options.model = model_option(a.model);
   options.g_remap = a.g_remap;
 
-  std::optional<MerlBrdf> measured;
-  if (!a.measured.empty()) measured.emplace(load_measured(a.measured, a.trilinear));
-  const MerlBrdf* m = measured ? &*measured : nullptr;
+  // --measured: a MERL .binary table, or an RGL .bsdf tensor file (bsdf/rgl.h).
+  std::optional<MerlBrdf> merl;
+  std::optional<RglBrdf> rgl;
+  std::optional<AnyBrdf> measured;
+  if (!a.measured.empty()) {
+    if (is_rgl_path(a.measured)) {
+      if (a.trilinear) throw InputError("facet brdf: --trilinear applies to a MERL .binary file, not an RGL .bsdf file");
+      rgl.emplace(RglBrdf::load(a.measured));
+      measured.emplace(&*rgl);
+    } else {
+      merl.emplace(load_measured(a.measured, a.trilinear));
+      measured.emplace(&*merl);
+    }
+  }
+  const AnyBrdf* m = measured ? &*measured : nullptr;
   if (!a.brdf_file.empty() && m) throw InputError("facet brdf: give --measured or --brdf, not both");
   if (a.brdf_file.empty() && !a.params.empty()) throw InputError("facet brdf: --param applies to a .brdf file (--brdf FILE)");
   std::shared_ptr<FileBrdf> brdf_file;
@@ -95,7 +108,7 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
     add_hidden_alias(sub, "--output", args->output);
     add_model_option(sub, args->model, "BRDF model: disney2012 or principled")->capture_default_str();
     sub->add_flag("--g-remap", args->g_remap, "use the 2012 notes' specular G remap alpha_g = (0.5 + roughness/2)^2");
-    sub->add_option("--measured", args->measured, "query this MERL .binary file instead of the Disney model (no material columns)");
+    sub->add_option("--measured", args->measured, "query this measured BRDF instead of the Disney model (no material columns): a MERL .binary file or an RGL .bsdf file");
     sub->add_flag("--trilinear", args->trilinear, "with --measured: trilinear interpolation instead of the nearest bin");
     sub->add_option("--brdf", args->brdf_file, "query this BRDF Explorer .brdf file, evaluated by its own GLSL (no material columns)");
     sub->add_option("--param", args->params, "NAME=VALUE: a parameter of the --brdf file (repeatable)")->type_name("NAME=VALUE");

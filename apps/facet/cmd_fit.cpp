@@ -14,6 +14,7 @@
 #include "commands.h"
 #include "options.h"
 #include "facet/analysis/fit.h"
+#include "facet/bsdf/rgl.h"
 #include "facet/bsdf/file_brdf.h"
 #include "facet/bsdf/glsl_brdf.h"
 #include "facet/error.h"
@@ -99,7 +100,7 @@ int fit_file_command(const FitArgs& a, const std::function<std::vector<FitBin>(i
 void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
   auto a = std::make_shared<FitArgs>();
   CLI::App* sub = root.add_subcommand("fit", "Fit the Disney parameters, or a .brdf file's, to a measured MERL BRDF or another BRDF (Ceres Solver)");
-  sub->add_option("file", a->file, "the target: a MERL .binary file (or --measured FILE), a .brdf file, or a facet material (roughness=0.3,...)");
+  sub->add_option("file", a->file, "the target: a MERL .binary file (or --measured FILE), an RGL .bsdf file, a .brdf file, or a facet material (roughness=0.3,...)");
   sub->add_option("--measured", a->measured, "MERL .binary file, as for brdf, verify and plot");
   add_model_option(sub, a->model, "model to fit: principled or disney2012")->capture_default_str();
   sub->add_option("--fix", a->fix, "hold a parameter: name=value (repeatable), e.g. --fix metallic=0 --fix subsurface=0; with --brdf, NAME or NAME=VALUE");
@@ -132,9 +133,16 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
     std::shared_ptr<MerlBrdf> measured;
     std::unique_ptr<GlslBrdf> target_glsl;
     std::optional<AnyBrdf> target_model;
+    std::optional<RglBrdf> rgl;
     MerlBrdf::BatchEval target;
     if (!a->target_params.empty() && !ends_with(a->file, ".brdf")) throw InputError("fit: --target-param needs a .brdf target");
-    if (!a->measured.empty() || ends_with(a->file, ".binary")) {
+    if (is_rgl_path(a->file)) {  // an RGL measured BRDF: its values at the bins' centres
+      rgl.emplace(RglBrdf::load(a->file));
+      target_model.emplace(&*rgl);
+      target = [&b = *target_model](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> f) {
+        for (size_t i = 0; i < f.size(); ++i) f[i] = b.eval(wo[i], wi[i]);
+      };
+    } else if (!a->measured.empty() || ends_with(a->file, ".binary")) {
       measured = std::make_shared<MerlBrdf>(MerlBrdf::load(a->file));
       if (a->trilinear) measured->set_lookup(MerlLookup::trilinear), measured->build_sampler();
     } else if (ends_with(a->file, ".brdf")) {
@@ -155,7 +163,7 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
     const auto bins = [&](int count, uint64_t seed) { return measured ? fit_bins(*measured, count, seed) : fit_bins(target, count, seed); };
     std::string stem = a->file;
     if (const size_t slash = stem.find_last_of('/'); slash != std::string::npos) stem = stem.substr(slash + 1);
-    for (std::string_view ext : {".binary", ".brdf"})
+    for (std::string_view ext : {".binary", ".brdf", ".bsdf"})
       if (ends_with(stem, ext)) stem.resize(stem.size() - ext.size());
 
     if (!a->brdf.empty()) return fit_file_command(*a, bins, measured, stem);

@@ -42,7 +42,7 @@ void add_common(CLI::App* sub, PlotArgs& a, const std::string& view, int w, int 
   if (h > 0) oh->capture_default_str();
   sub->add_option("--csv", a.csv, "also write the numbers behind the plot as CSV");
   if (!materials) return;
-  sub->add_option("--measured", a.measured, "a measured BRDF file (MERL .binary), drawn beside the materials");
+  sub->add_option("--measured", a.measured, "a measured BRDF file (MERL .binary or RGL .bsdf), drawn beside the materials");
   sub->add_option("--brdf", a.brdf_files, "BRDF Explorer .brdf files, drawn beside the materials (a positional FILE.brdf too)");
   sub->add_option("--param", a.params, "NAME=VALUE: a parameter of the .brdf files (every file that has it)")->type_name("NAME=VALUE");
   add_model_option(sub, a.model, "the model of every material that names none: principled or disney2012")->capture_default_str();
@@ -67,10 +67,11 @@ std::vector<MaterialSpec> materials_of(const PlotArgs& a) {
   if (!a.measured.empty()) {
     MaterialSpec measured;
     measured.name = std::filesystem::path(a.measured).filename().string();
-    measured.measured = std::make_shared<const MerlBrdf>(MerlBrdf::load(a.measured));
+    if (is_rgl_path(a.measured)) measured.rgl = std::make_shared<const RglBrdf>(RglBrdf::load(a.measured));
+    else measured.measured = std::make_shared<const MerlBrdf>(MerlBrdf::load(a.measured));
     out.push_back(std::move(measured));
   }
-  if (out.empty()) out.push_back({"defaults", DisneyMaterial{}, BrdfOptions{model, false}, nullptr, nullptr});
+  if (out.empty()) out.push_back({"defaults", DisneyMaterial{}, BrdfOptions{model, false}, nullptr, nullptr, nullptr});
   return out;
 }
 

@@ -1,5 +1,6 @@
 // apps/facet/cmd_verify.cpp — `facet verify`: positivity, reciprocity, energy and sampling
 // checks over a sweep of materials (facet/analysis/verify.h). Exit 1 when a check fails.
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -9,6 +10,7 @@
 #include "commands.h"
 #include "options.h"
 #include "facet/analysis/verify.h"
+#include "facet/bsdf/rgl.h"
 #include "facet/error.h"
 #include "facet/progress.h"
 
@@ -42,7 +44,7 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       ->delimiter(',')->type_name("PREFIX,...");
   add_quiet_flag(sub, a->quiet);
   sub->add_flag("--all", a->all, "print a row for every random material, not only the worst");
-  sub->add_option("--measured", a->measured, "check this MERL .binary file instead of the model sweep");
+  sub->add_option("--measured", a->measured, "check this measured BRDF instead of the model sweep: a MERL .binary file, or an RGL .bsdf file (reported as the .brdf files are)");
   sub->add_flag("--trilinear", a->trilinear, "with --measured: trilinear interpolation");
   sub->add_option("files,--brdf", a->files, "BRDF Explorer .brdf files: one table of the seed's criteria for all of them");
   sub->add_option("--param", a->params, "NAME=VALUE: a .brdf parameter (every file that has it)")->type_name("NAME=VALUE");
@@ -78,6 +80,13 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
     if (!a->only.empty()) {
       if (!a->measured.empty()) throw InputError("facet verify: --only selects rows of the model sweep, not of --measured");
       select_rows_by_prefix(cfg, a->only);
+    }
+    if (!a->measured.empty() && is_rgl_path(a->measured)) {  // an RGL tensor file: one row of the files' table
+      if (a->trilinear) throw InputError("facet verify: --trilinear applies to a MERL .binary file, not an RGL .bsdf file");
+      const RglBrdf rgl = RglBrdf::load(a->measured);
+      const VerifyReport report = run_verify_rgl(rgl, std::filesystem::path(a->measured).stem().string(), cfg);
+      print_verify_report(report, std::cout, a->all);
+      return report.passed ? 0 : 1;
     }
     std::optional<MerlBrdf> measured;
     if (!a->measured.empty()) {

@@ -105,14 +105,18 @@ struct PyMaterial {
   explicit PyMaterial(MaterialSpec s) : spec(std::move(s)), brdf(std::make_shared<const AnyBrdf>(brdf_of(spec))) {}
 };
 
-// facet.Measured: a MERL table (35 MB), shared by the Materials and batches that use it.
+// facet.Measured: a MERL table (35 MB) or an RGL tensor file (bsdf/rgl.h), shared by the
+// Materials and batches that use it.
 struct PyMeasured {
   std::shared_ptr<const MerlBrdf> merl;
+  std::shared_ptr<const RglBrdf> rgl;
   std::string name;
   std::shared_ptr<const AnyBrdf> brdf;
 
   PyMeasured(std::shared_ptr<const MerlBrdf> m, std::string n)
       : merl(std::move(m)), name(std::move(n)), brdf(std::make_shared<const AnyBrdf>(merl.get())) {}
+  PyMeasured(std::shared_ptr<const RglBrdf> r, std::string n)
+      : rgl(std::move(r)), name(std::move(n)), brdf(std::make_shared<const AnyBrdf>(rgl.get())) {}
 };
 
 // facet.Brdf: a BRDF Explorer .brdf file (bsdf/file_brdf.h): its GLSL for eval and albedo, its
@@ -485,7 +489,7 @@ py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t
     if (!py::isinstance<PyMeasured>(measured)) throw py::type_error("measured: expected a facet.Measured");
     const PyMeasured& m = measured.cast<const PyMeasured&>();
     py::gil_scoped_release release;
-    report = run_verify_measured(*m.merl, m.name, cfg);
+    report = m.rgl ? run_verify_rgl(*m.rgl, m.name, cfg) : run_verify_measured(*m.merl, m.name, cfg);
   } else {
     py::gil_scoped_release release;
     report = run_verify(cfg);
@@ -499,7 +503,7 @@ py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t
   py::list rows;
   for (const MaterialVerdict& v : report.rows) {
     py::dict d = material_row(v);
-    MaterialSpec spec{v.material.name, v.material.material, cfg.options, nullptr, nullptr};
+    MaterialSpec spec{v.material.name, v.material.material, cfg.options, nullptr, nullptr, nullptr};
     d["material"] = report.measured.empty() ? py::cast(PyMaterial(spec)) : py::none();
     rows.append(d);
   }
@@ -518,6 +522,12 @@ py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t
 // The bins of a fit's target: a Measured's valid bins, or a Material's or a Brdf's values at every
 // bin centre (analysis/fit.h, fit_bins). `turn`: a Measured's bins turned about the normal too.
 std::vector<FitBin> target_bins(const py::object& target, int bins, uint64_t seed, bool turn) {
+  if (py::isinstance<PyMeasured>(target) && target.cast<const PyMeasured&>().rgl) {
+    const std::shared_ptr<const AnyBrdf> b = target.cast<const PyMeasured&>().brdf;
+    return fit_bins([b](std::span<const Vec3> wo, std::span<const Vec3> wi, std::span<Rgb> out) {
+      for (size_t i = 0; i < out.size(); ++i) out[i] = b->eval(wo[i], wi[i]);
+    }, bins, seed);
+  }
   if (py::isinstance<PyMeasured>(target)) {
     std::vector<FitBin> v = fit_bins(*target.cast<const PyMeasured&>().merl, bins, seed);
     if (turn) rotate_about_normal(v, seed);
@@ -563,7 +573,7 @@ py::tuple fit(const py::object& target, const std::string& model, const py::obje
     }
   }
   FitResult r;
-  if (py::isinstance<PyMeasured>(target)) {
+  if (py::isinstance<PyMeasured>(target) && target.cast<const PyMeasured&>().merl) {
     const PyMeasured& measured = target.cast<const PyMeasured&>();
     py::gil_scoped_release release;
     r = fit_measured(*measured.merl, o);
@@ -572,7 +582,7 @@ py::tuple fit(const py::object& target, const std::string& model, const py::obje
     py::gil_scoped_release release;
     r = fit_disney(data, o);
   }
-  MaterialSpec spec{"fit of " + target_name(target), r.material, o.options, nullptr, nullptr};
+  MaterialSpec spec{"fit of " + target_name(target), r.material, o.options, nullptr, nullptr, nullptr};
   return py::make_tuple(PyMaterial(spec), r.rms_log_error);
 }
 
@@ -731,13 +741,18 @@ ValueError naming the key. The BRDF is built once, here, and shared by every cal
   }
 
   py::class_<PyMeasured>(m, "Measured", R"doc(
-A measured isotropic BRDF in the MERL format (90 x 90 x 180 bins, three float64 channels).
+A measured BRDF: MERL's format (90 x 90 x 180 bins, three float64 channels), or an RGL tensor
+file (`.bsdf`, Dupuy & Jakob 2018: the paper's parameterisation, its own importance sampler).
 
-Measured.load(path, trilinear=False) reads and validates a file; Measured.tabulate(material)
+Measured.load(path, trilinear=False) reads and validates a file (by its extension); Measured.tabulate(material)
 samples an analytic material at the bins' centres; save(path) writes the file atomically. A
 Measured is accepted wherever a Material is (eval, sample, pdf, albedo, verify, fit).
 )doc")
       .def_static("load", [](const std::string& path, bool trilinear) {
+        if (is_rgl_path(path)) {
+          if (trilinear) throw py::value_error("trilinear applies to a MERL .binary file, not an RGL .bsdf file");
+          return PyMeasured(std::make_shared<const RglBrdf>(RglBrdf::load(path)), path);
+        }
         auto merl = std::make_shared<MerlBrdf>(MerlBrdf::load(path));
         if (trilinear) {
           py::gil_scoped_release release;
@@ -756,9 +771,12 @@ Measured is accepted wherever a Material is (eval, sample, pdf, albedo, verify, 
         }
         return PyMeasured(std::move(merl), material.spec.name.empty() ? "tabulated" : material.spec.name);
       }, py::arg("material"), "The MERL table of an analytic material (as `facet brdf tabulate`).")
-      .def("save", [](const PyMeasured& pm, const std::string& path) { pm.merl->save(path); }, py::arg("path"))
+      .def("save", [](const PyMeasured& pm, const std::string& path) {
+        if (!pm.merl) throw py::value_error("save writes MERL tables; this Measured is an RGL .bsdf file");
+        pm.merl->save(path);
+      }, py::arg("path"))
       .def_property_readonly("name", [](const PyMeasured& pm) { return pm.name; })
-      .def_property_readonly("invalid_samples", [](const PyMeasured& pm) { return pm.merl->invalid_samples(); },
+      .def_property_readonly("invalid_samples", [](const PyMeasured& pm) { return pm.merl ? pm.merl->invalid_samples() : size_t(0); },
                              "Bins marked as not measured (negative values).")
       .def("__repr__", [](const PyMeasured& pm) { return "facet.Measured('" + pm.name + "')"; });
 
@@ -775,11 +793,18 @@ sample's weight from the GLSL's f).
         FileBrdf::Params ps;
         for (const auto& [k, v] : params) {
           const std::string name = py::str(k);
+          // Each value as --param NAME=VALUE text, built by fmt (GCC 12 warns, falsely, on string
+          // operator= and operator+ here: -Wrestrict).
           std::string value;
-          if (py::isinstance<py::bool_>(v)) value = v.cast<bool>() ? "1" : "0";
-          else if (py::isinstance<py::sequence>(v) && !py::isinstance<py::str>(v)) {
-            for (const auto& x : v.cast<py::sequence>()) value += (value.empty() ? "" : ",") + fmt::format("{}", x.cast<double>());
-          } else value = fmt::format("{}", v.cast<double>());
+          if (py::isinstance<py::bool_>(v)) {
+            value = fmt::format("{}", v.cast<bool>() ? 1 : 0);
+          } else if (py::isinstance<py::sequence>(v) && !py::isinstance<py::str>(v)) {
+            std::vector<double> xs;
+            for (const auto& x : v.cast<py::sequence>()) xs.push_back(x.cast<double>());
+            value = fmt::format("{}", fmt::join(xs, ","));
+          } else {
+            value = fmt::format("{}", v.cast<double>());
+          }
           ps.emplace_back(name, value);
         }
         std::shared_ptr<const FileBrdf> f;

@@ -171,6 +171,31 @@ def main():
     out(os.path.join(root, "material"), "material.json", json.dumps({"model": "principled", "baseColor": [0.9, 0.6, 0.2], "sheen": 1, "clearcoatGloss": 0.3}))
     out(os.path.join(root, "merl"), "header.bin", struct.pack("<3iI", 90, 90, 180, 1000) + struct.pack("<4d", 0.5, -1, 1e300, 2))
     out(os.path.join(root, "merl"), "overlay.bin", struct.pack("<3i", 90, 90, 180) + b"M\x10\0\0" + struct.pack("<3d", 0.5, -1, 3))
+    out(os.path.join(root, "rgl"), "small_rgb.bsdf", rgl_tensor())
+
+
+def rgl_tensor():
+    """A small valid RGL tensor file: isotropic, 2 view nodes, 3 x 3 grids (bsdf/rgl.h)."""
+    fields = []
+    def f32(name, shape, values):
+        fields.append((name, 10, shape, struct.pack("<%df" % len(values), *values)))
+    fields.append(("description", 1, (5,), b"small"))
+    f32("theta_i", (2,), [0.0, 1.5707964])
+    f32("phi_i", (1,), [0.0])
+    f32("sigma", (2, 3), [1.0] * 6)
+    f32("ndf", (2, 3), [0.3, 0.2, 0.1] * 2)
+    f32("vndf", (1, 2, 3, 3), [0.0, 0.5, 1.0] * 6)
+    f32("luminance", (1, 2, 3, 3), [1.0, 2.0, 1.0] * 6)
+    f32("rgb", (1, 2, 3, 3, 3), [0.2, 0.3, 0.4] * 18)
+    fields.append(("jacobian", 1, (1,), b"\x01"))
+    header = b"tensor_file\0" + bytes([1, 0]) + struct.pack("<I", len(fields))
+    table_size = sum(2 + len(n) + 2 + 1 + 8 + 8 * len(shape) for n, _, shape, _ in fields)
+    offset, table, data = len(header) + table_size, b"", b""
+    for name, dtype, shape, payload in fields:
+        table += struct.pack("<H", len(name)) + name.encode() + struct.pack("<HBQ", len(shape), dtype, offset + len(data))
+        table += struct.pack("<%dQ" % len(shape), *shape)
+        data += payload
+    return header + table + data
 
 
 if __name__ == "__main__":

@@ -198,6 +198,9 @@ def main():
                         "-o", os.path.join(site, "selftest.binary")], check=True)
         brdf_file = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "brdf", "ward.brdf")
         shutil.copy(brdf_file, os.path.join(site, "selftest.brdf"))
+        rgl_file = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "data", "rgl", "vch_golden_yellow_rgb.bsdf")
+        if os.path.exists(rgl_file):  # not part of facet: served from ../shared/data where present
+            shutil.copy(rgl_file, os.path.join(site, "selftest.bsdf"))
         httpd = serve(site)
         proc, port = start_chromium(os.path.join(tmp, "profile"))
         try:
@@ -236,6 +239,9 @@ def main():
             assert result.get("lobe_webgl2"), "the lobe was not drawn with WebGL2"
             assert result.get("merl_added"), "the MERL file was not added"
             assert result.get("merl_sphere"), "the MERL file was not drawn on the sphere"
+            if os.path.exists(rgl_file):
+                assert result.get("rgl_added") and result.get("rgl_sphere"), "the RGL file was not drawn in the polar view and on the sphere"
+                print("RGL file (vch_golden_yellow_rgb.bsdf) dropped: drawn in the polar view and on the sphere")
             b = result.get("brdf")
             assert b and b.get("added") and b.get("slider_changed") and b.get("sphere"), f"the .brdf file: {b}"
             assert "broken.brdf:9: GLSL:" in b.get("error", ""), f"a GLSL error did not name the file's line: {b.get('error')}"

@@ -661,7 +661,11 @@ function renderParams() {
   const m = state.materials[state.selected];
   $('model').disabled = !!m.kind;
   if (m.kind === 'brdf') { renderFileParams(box, m); return; }
-  if (m.kind) { box.textContent = `${m.name}: ${m.kind === 'merl' ? 'measured (MERL)' : 'from JSON'}, no sliders`; return; }
+  if (m.kind) {
+    const what = m.kind === 'merl' ? (m.path.toLowerCase().endsWith('.bsdf') ? 'measured (RGL)' : 'measured (MERL)') : 'from JSON';
+    box.textContent = `${m.name}: ${what}, no sliders`;
+    return;
+  }
   $('model').value = m.model;
   for (const [key, label, min, max, step] of PARAMS) {
     const row = document.createElement('div');
@@ -1020,6 +1024,22 @@ async function selftest() {
       } catch (e) { out.brdf.error = e.message; }
     }
   } catch (e) { fail(`.brdf: ${e.message}`); }
+  // An RGL measured BRDF (.bsdf), as a drop would add it (the test serves a shared file when present).
+  try {
+    const resp = await fetch('selftest.bsdf');
+    if (resp.ok) {
+      const polarBefore = canvasHash('polar');
+      addFile('selftest.bsdf', new Uint8Array(await resp.arrayBuffer()));
+      flushLobe();
+      out.rgl_added = state.materials[state.materials.length - 1].kind === 'merl' && canvasHash('polar') !== polarBefore;
+      if (!out.rgl_added) fail('the RGL file did not appear in the polar view');
+      const sphereBefore = canvasHash('sphere');
+      await sphereReached(2);
+      drawSphere();
+      out.rgl_sphere = canvasHash('sphere') !== sphereBefore;
+      if (!out.rgl_sphere) fail('the RGL file did not appear on the sphere');
+    }
+  } catch (e) { fail(`RGL: ${e.message}`); }
   $('error').textContent && fail(`page error: ${$('error').textContent}`);
   const pre = document.createElement('pre');
   pre.id = 'selftest';

@@ -215,7 +215,7 @@ AlbedoEstimate contract_albedo(const AnyBrdf& brdf, Vec3 wo, const AlbedoBatch& 
 }
 
 int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream& in,
-                       const std::string& source_name, std::ostream& out, const MerlBrdf* measured,
+                       const std::string& source_name, std::ostream& out, const AnyBrdf* measured,
                        const AlbedoBatch& albedo, const FileBrdf* file) {
   Reader reader(query, source_name);
   // A .brdf file's eval and sample rows are evaluated by its GLSL in one batch at the end.
@@ -248,7 +248,7 @@ int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream
       continue;
     }
     const Reader::Row row = reader.read_row(line, line_no);
-    const AnyBrdf brdf = file ? AnyBrdf(file) : measured ? AnyBrdf(measured) : AnyBrdf(DisneyBrdf(row.material, options));
+    const AnyBrdf brdf = file ? AnyBrdf(file) : measured ? *measured : AnyBrdf(DisneyBrdf(row.material, options));
     if (file && (query == BrdfQuery::eval || query == BrdfQuery::sample)) {
       batch_wo.push_back(row.wo);
       if (query == BrdfQuery::eval) {

@@ -59,12 +59,13 @@ AlbedoEstimate contract_albedo(const AnyBrdf& brdf, Vec3 wo, const AlbedoBatch& 
 // Processes every row of `in` and writes the results to `out`; returns the number of rows.
 // Output is written row by row: callers that must not leave partial output (a file) write to a
 // buffer and publish it only on success.
-// With `measured`, every row queries that MERL BRDF and material columns are refused. With `file`
+// With `measured`, every row queries that measured BRDF (a MERL table or an RGL file, as an
+// AnyBrdf) and material columns are refused. With `file`
 // (a `.brdf` file), the same: eval is its GLSL's value (all rows in one batch), sample and pdf are
 // its table's sampler, with the weight f·cos/pdf from the GLSL's f at the sampled direction, and
 // albedo estimates the GLSL's albedo with that sampler.
 int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream& in,
-                       const std::string& source_name, std::ostream& out, const MerlBrdf* measured = nullptr,
+                       const std::string& source_name, std::ostream& out, const AnyBrdf* measured = nullptr,
                        const AlbedoBatch& albedo = {}, const FileBrdf* file = nullptr);
 
 }  // namespace facet

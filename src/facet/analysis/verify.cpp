@@ -1,6 +1,8 @@
 // facet/analysis/verify.cpp — see verify.h.
 #include "facet/analysis/verify.h"
 
+#include "facet/bsdf/rgl.h"
+
 #include <functional>
 #include <memory>
 #include <optional>
@@ -211,6 +213,39 @@ VerifyReport run_verify_measured(const MerlBrdf& measured, const std::string& na
   report.rows.push_back(verify_functions({name, DisneyMaterial{}}, fn, fn, true, c, mix_seed(cfg.seed, 1000), report.chi2_tests, chi2, false));
   report.passed = report.rows[0].passed;
   report.gains = report.rows[0].energy_gain ? 1 : 0;
+  return report;
+}
+
+VerifyReport run_verify_rgl(const RglBrdf& measured, const std::string& name, const VerifyConfig& cfg) {
+  VerifyReport report;
+  report.config = cfg;
+  report.config.random_materials = 0;
+  report.config.furnace_samples = 0;
+  report.config.energy_floor = -1;
+  report.config.reciprocity_tolerance = cfg.file_reciprocity_tolerance;
+  report.files = true;
+  report.chi2_tests = static_cast<int>(cfg.chi2_theta_deg.size());
+  report.chi2_threshold = chi2_sidak_threshold(cfg.significance, report.chi2_tests);
+  const AnyBrdf brdf(&measured);
+  const BrdfFunctions fn = functions_of(brdf);
+  // χ² in cells uniform in wi's solid angle: in the half vector the paper's parameterisation puts a
+  // kink at every node of u(wm) that the half-vector cells' quadrature misses (bsdf/rgl.h).
+  const Chi2Runner chi2 = [&](Vec3 wo, int64_t n, uint64_t seed, const Chi2Config& cc) {
+    Chi2Config c = cc;
+    c.u_cells = 24, c.v_cells = 48;
+    return chi2_test(
+        Chi2Domain(Chi2Param::cos_theta_hemisphere, std::nullopt),
+        [&](Pcg32& rng) -> std::optional<Vec3> {
+          const BrdfSample s = measured.sample(wo, {rng.next_float(), rng.next_float()}, rng.next_float());
+          return s.valid() ? std::optional<Vec3>(s.wi) : std::nullopt;
+        },
+        [&](Vec3 wi) { return double(measured.pdf(wo, wi)); }, n, seed, c);
+  };
+  MaterialVerdict v = verify_functions({name, DisneyMaterial{}}, fn, fn, false, report.config, mix_seed(cfg.seed, 4000), report.chi2_tests, chi2, false);
+  v.passed = v.sampling_ok;
+  report.passed = v.passed;
+  report.gains = v.energy_gain ? 1 : 0;
+  report.rows.push_back(std::move(v));
   return report;
 }
 

@@ -29,6 +29,8 @@
 
 namespace facet {
 
+class RglBrdf;
+
 struct VerifyConfig {
   BrdfOptions options;
   int64_t samples = 100000;   // per albedo estimate and per χ² test
@@ -140,6 +142,10 @@ struct VerifyReport {
 VerifyReport run_verify(const VerifyConfig& config);
 // The same checks of one measured BRDF (positivity, reciprocity, albedo ≤ 1, χ², normalisation).
 VerifyReport run_verify_measured(const MerlBrdf& measured, const std::string& name, const VerifyConfig& config);
+// An RGL measured BRDF (bsdf/rgl.h) as one row of the files' table: a measurement claims nothing,
+// so positivity, reciprocity (how far from reciprocal) and the albedo (how large) are reported;
+// the verdict is the sampler's (χ² and normalisation at the configured views).
+VerifyReport run_verify_rgl(const RglBrdf& measured, const std::string& name, const VerifyConfig& config);
 // `.brdf` files (bsdf/file_brdf.h), one row each: positivity, reciprocity and albedo of the file's
 // GLSL itself (evaluated in batches), χ² and normalisation of facet's tabulated sampler for it.
 // A file claims nothing, so each criterion is reported as held or not; the report fails when

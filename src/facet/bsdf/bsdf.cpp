@@ -59,6 +59,11 @@ void AnyBrdf::eval_exact(std::span<const Vec3> wo, std::span<const Vec3> wi, std
   });
 }
 
+const RglBrdf* AnyBrdf::rgl() const {
+  if (const auto* p = std::get_if<const RglBrdf*>(&kind_)) return *p;
+  return nullptr;
+}
+
 const FileBrdf* AnyBrdf::file() const {
   if (const auto* p = std::get_if<const FileBrdf*>(&kind_)) return *p;
   return nullptr;

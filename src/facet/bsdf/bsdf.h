@@ -20,6 +20,7 @@
 #include "facet/bsdf/disney.h"
 #include "facet/bsdf/file_brdf.h"
 #include "facet/bsdf/merl.h"
+#include "facet/bsdf/rgl.h"
 #include "facet/bsdf/transmissive.h"
 #include "facet/math/frame.h"
 
@@ -58,6 +59,7 @@ class AnyBrdf {
   explicit AnyBrdf(const DisneyBrdf* shared) : kind_(shared) {}
   explicit AnyBrdf(const MerlBrdf* shared) : kind_(shared) {}
   explicit AnyBrdf(const FileBrdf* shared) : kind_(shared) {}
+  explicit AnyBrdf(const RglBrdf* shared) : kind_(shared) {}
   // By value: owns a BRDF built for one shading point (a textured hit) or one query.
   explicit AnyBrdf(DisneyBrdf own) : kind_(std::move(own)) {}
   explicit AnyBrdf(LambertBrdf own) : kind_(own) {}
@@ -96,6 +98,8 @@ class AnyBrdf {
   const DisneyBrdf* disney() const;
   // The `.brdf` file, or null.
   const FileBrdf* file() const;
+  // The RGL measured BRDF, or null.
+  const RglBrdf* rgl() const;
 
  private:
   struct OwnedTransmissive {
@@ -107,7 +111,9 @@ class AnyBrdf {
     BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const { return view().sample(wo, u, u_lobe); }
     TransmissiveView view() const { return {bsdf.get(), inside}; }
   };
-  std::variant<const DisneyBrdf*, DisneyBrdf, LambertBrdf, const MerlBrdf*, TransmissiveView, OwnedTransmissive, const FileBrdf*> kind_;
+  std::variant<const DisneyBrdf*, DisneyBrdf, LambertBrdf, const MerlBrdf*, TransmissiveView, OwnedTransmissive, const FileBrdf*,
+               const RglBrdf*>
+      kind_;
 };
 
 // The same, in world space: the shading frame is applied here and nowhere else.

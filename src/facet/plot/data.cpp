@@ -20,7 +20,7 @@ namespace facet::plot {
 
 double polar_span(const std::vector<MaterialSpec>& materials) {
   for (const MaterialSpec& m : materials)
-    if (!m.measured && is_transmissive(m.material)) return 180.0;
+    if (!is_measured(m) && is_transmissive(m.material)) return 180.0;
   return 90.0;
 }
 

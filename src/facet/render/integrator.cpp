@@ -97,6 +97,10 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
     sh->bsdf = Bsdf(frame, AnyBrdf(mat.measured.get()));
     return;
   }
+  if (mat.spec.rgl) {
+    sh->bsdf = Bsdf(frame, AnyBrdf(mat.spec.rgl.get()));
+    return;
+  }
   if (mat.spec.brdf_file) {  // its table: no GL call per sample (bsdf/file_brdf.h)
     sh->bsdf = Bsdf(frame, AnyBrdf(mat.spec.brdf_file.get()));
     return;
@@ -323,7 +327,7 @@ Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats, R
   std::vector<std::unique_ptr<TransmissiveBsdf>> transmissive(scene.materials.size());
   for (size_t i = 0; i < scene.materials.size(); ++i) {
     const Material& m = scene.materials[i];
-    if (m.measured || m.spec.brdf_file || m.lambert || !is_transmissive(m.spec.material)) continue;
+    if (m.measured || m.spec.rgl || m.spec.brdf_file || m.lambert || !is_transmissive(m.spec.material)) continue;
     BrdfOptions o = m.spec.options;
     if (st.model) o.model = *st.model;
     if (o.model == Model::disney2012)

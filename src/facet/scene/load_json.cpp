@@ -185,6 +185,7 @@ struct Loader {
     if (!n.j.is_object()) n.fail("a material must be an object");
     Material m;
     bool trilinear = false;
+    std::shared_ptr<const RglBrdf> rgl;  // a "measured" RGL .bsdf file (set on m.spec below)
     std::optional<Rgb> attenuation_colour;
     std::string brdf_path;
     FileBrdf::Params brdf_params;
@@ -204,7 +205,8 @@ struct Loader {
       else if (k == "attenuationDistance") attenuation_distance = c.number(1e-6f, 1e30f);
       else if (k == "measured") {
         const std::string path = resolve(c.string());
-        m.measured = nested(c, [&] { return std::make_shared<const MerlBrdf>(MerlBrdf::load(path)); });
+        if (is_rgl_path(path)) rgl = nested(c, [&] { return std::make_shared<const RglBrdf>(RglBrdf::load(path)); });
+        else m.measured = nested(c, [&] { return std::make_shared<const MerlBrdf>(MerlBrdf::load(path)); });
       } else if (k == "brdf") {
         brdf_path = resolve(c.string());
       } else if (k == "params") {
@@ -246,6 +248,10 @@ struct Loader {
       if (msg.find("unknown key") != std::string::npos)
         msg += ", emission, emissionStrength, baseColorTexture, metallicRoughnessTexture, normalTexture, normalScale, emissionTexture, attenuationColor, attenuationDistance, measured, lookup, brdf, params; model may also be lambert";
       throw InputError(msg);
+    }
+    if (rgl) {
+      if (trilinear) n.at("lookup").fail("lookup applies to a MERL .binary table, not an RGL .bsdf file");
+      m.spec.rgl = rgl;
     }
     if (!brdf_path.empty()) {
       const Node c = n.at("brdf");

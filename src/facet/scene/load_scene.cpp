@@ -54,7 +54,7 @@ std::string scene_info(const std::string& name, const LoadedScene& ls) {
   for (const Instance& in : s.instances) triangles += s.meshes[size_t(in.mesh)].triangle_count();
   for (const Texture& t : s.textures) texels += size_t(t.width) * size_t(t.height);
   for (const Material& m : s.materials) {
-    emissive += m.emissive(), unlit += m.unlit, measured += bool(m.measured) || bool(m.spec.brdf_file);
+    emissive += m.emissive(), unlit += m.unlit, measured += bool(m.measured) || bool(m.spec.rgl) || bool(m.spec.brdf_file);
     masked += m.alpha_mode == AlphaMode::mask, blended += m.alpha_mode == AlphaMode::blend;
   }
   const Camera& c = s.camera;

@@ -212,6 +212,7 @@ nlohmann::json material_to_json(const MaterialSpec& spec) {
 
 AnyBrdf brdf_of(const MaterialSpec& spec) {
   if (spec.measured) return AnyBrdf(spec.measured.get());
+  if (spec.rgl) return AnyBrdf(spec.rgl.get());
   if (spec.brdf_file) return AnyBrdf(spec.brdf_file.get());
   if (is_transmissive(spec.material)) return AnyBrdf(std::make_shared<const TransmissiveBsdf>(spec.material, spec.options));
   return AnyBrdf(DisneyBrdf(spec.material, spec.options));

@@ -27,8 +27,11 @@ struct MaterialSpec {
   BrdfOptions options;
   std::shared_ptr<const MerlBrdf> measured;  // when set, replaces the Disney model
   std::shared_ptr<const FileBrdf> brdf_file;  // a BRDF Explorer .brdf file: when set, likewise
+  std::shared_ptr<const RglBrdf> rgl;          // an RGL measured BRDF (.bsdf): when set, likewise
 };
 
+// Whether the spec is measured data (MERL or RGL): no Disney parameters, no material columns.
+inline bool is_measured(const MaterialSpec& spec) { return spec.measured || spec.rgl; }
 // The BRDF of a spec: the measured or .brdf one it refers to, or its Disney BRDF (built here, owned).
 AnyBrdf brdf_of(const MaterialSpec& spec);
 

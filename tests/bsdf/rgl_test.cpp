@@ -1,0 +1,269 @@
+// tests/bsdf/rgl_test.cpp — RGL measured BRDFs (bsdf/rgl.h): the piecewise-bilinear warp's
+// inverse and Jacobian, the tensor reader on the shared files and on broken ones (each one line
+// naming the field), sample/pdf/eval consistency, χ² of the sampler at three views, the albedo
+// (reported), and the sampler's variance against cosine sampling. The shared files' tests skip
+// where ../shared/data is absent.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "facet/analysis/checks.h"
+#include "facet/analysis/chi2.h"
+#include "facet/bsdf/bsdf.h"
+#include "facet/bsdf/rgl.h"
+#include "facet/error.h"
+#include "facet/file.h"
+#include "facet/sampling/pcg32.h"
+#include "facet/sampling/warp.h"
+
+namespace facet {
+namespace {
+
+const std::string kRgl = std::string(FACET_SOURCE_DIR) + "/../shared/data/rgl";
+#define REQUIRE_RGL() \
+  if (!std::filesystem::exists(kRgl)) GTEST_SKIP() << kRgl << " is absent"
+
+// A random grid with two parameters (3 and 2 nodes) for the warp's own tests.
+PiecewiseBilinear2D random_warp(Pcg32& rng, int nx, int ny) {
+  std::vector<float> data(size_t(3 * 2 * nx * ny));
+  for (float& v : data) v = 0.05f + rng.next_float() * rng.next_float() * 4;
+  return PiecewiseBilinear2D(data, nx, ny, {{0.0f, 0.4f, 1.0f}, {-1.0f, 2.0f}}, true);
+}
+
+TEST(PiecewiseBilinear2D, InvertUndoesSampleAndTheDensityIsNormalised) {
+  Pcg32 rng(34, 1);
+  const PiecewiseBilinear2D w = random_warp(rng, 9, 7);
+  double worst = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const float params[2] = {rng.next_float(), 3 * rng.next_float() - 1};
+    const Vec2 u{rng.next_float(), rng.next_float()};
+    const auto s = w.sample(u, params);
+    ASSERT_GT(s.pdf, 0);
+    EXPECT_NEAR(s.pdf, w.eval(s.p, params), 1e-5 * s.pdf);
+    const auto back = w.invert(s.p, params);
+    worst = std::max({worst, double(std::abs(back.p.x - u.x)), double(std::abs(back.p.y - u.y))});
+  }
+  EXPECT_LT(worst, 2e-4) << "forward then inverse";
+  // ∫ density = 1 at a parameter between nodes (midpoint rule, 400²: error ~1e-5).
+  const float params[2] = {0.7f, 0.3f};
+  double integral = 0;
+  constexpr int kN = 400;
+  for (int j = 0; j < kN; ++j)
+    for (int i = 0; i < kN; ++i) integral += w.eval({(float(i) + 0.5f) / kN, (float(j) + 0.5f) / kN}, params);
+  EXPECT_NEAR(integral / (kN * kN), 1.0, 1e-4);
+}
+
+TEST(PiecewiseBilinear2D, ItsJacobianIsTheDensity) {
+  // |det ∂invert/∂p| = pdf(p): central differences at random points, away from cell edges.
+  Pcg32 rng(34, 2);
+  const PiecewiseBilinear2D w = random_warp(rng, 6, 5);
+  const float params[2] = {0.25f, 0.5f};
+  for (int k = 0; k < 200; ++k) {
+    const Vec2 p{0.05f + 0.9f * rng.next_float(), 0.05f + 0.9f * rng.next_float()};
+    const float h = 1e-3f;
+    const auto at = [&](float dx, float dy) { return w.invert({p.x + dx, p.y + dy}, params).p; };
+    const Vec2 px = at(h, 0) - at(-h, 0), py = at(0, h) - at(0, -h);
+    const Vec2 ax{px.x / (2 * h), px.y / (2 * h)}, ay{py.x / (2 * h), py.y / (2 * h)};
+    const double det = double(ax.x) * ay.y - double(ax.y) * ay.x;
+    EXPECT_NEAR(det, w.eval(p, params), 2e-2 * w.eval(p, params)) << p.x << "," << p.y;
+  }
+}
+
+TEST(RglBrdf, ReadsTheSharedFiles) {
+  REQUIRE_RGL();
+  const RglBrdf paper = RglBrdf::load(kRgl + "/paper_white_rgb.bsdf");
+  EXPECT_EQ(paper.description(), "White A4 paper (160 gsm)");
+  EXPECT_TRUE(paper.isotropic());
+  EXPECT_EQ(paper.theta_nodes().size(), 8u);
+  const RglBrdf gold = RglBrdf::load(kRgl + "/vch_golden_yellow_rgb.bsdf");
+  EXPECT_NE(gold.description().find("Golden Yellow"), std::string::npos);
+  // Paper is near-diffuse (f ≈ 0.28 at normal view), the paint glossy (its mirror peak ≫ its body).
+  const Vec3 n{0, 0, 1};
+  EXPECT_NEAR(paper.eval(n, n).g, 0.28, 0.02);
+  const Vec3 wo{std::sin(1.0f), 0, std::cos(1.0f)}, mirror{-wo.x, 0, wo.z}, off{0, std::sin(1.0f), std::cos(1.0f)};
+  EXPECT_GT(gold.eval(wo, mirror).g, 50 * gold.eval(wo, off).g);
+  EXPECT_LT(paper.eval(wo, mirror).g, 3 * paper.eval(wo, off).g);
+}
+
+// A copy of a shared file with one thing broken: each is one line naming the file and the field.
+std::string broken(const std::string& bytes, const std::function<void(std::string&)>& edit) {
+  std::string b = bytes;
+  edit(b);
+  return b;
+}
+
+size_t field_entry(const std::string& b, const std::string& name) {  // where a field's name is in the table
+  const size_t at = b.find(name);
+  EXPECT_NE(at, std::string::npos) << name;
+  return at;
+}
+
+TEST(RglBrdf, BrokenFilesAreOneLineNamingTheField) {
+  REQUIRE_RGL();
+  const std::string path = kRgl + "/paper_white_rgb.bsdf";
+  const std::string good = read_input_file(path, "test", size_t(1) << 30);
+  const auto error = [&](const std::string& bytes) {
+    try {
+      RglBrdf::parse(bytes, "x.bsdf");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const auto offset_of = [&](const std::string& b, const std::string& name) {  // the field's data offset bytes
+    return field_entry(b, name) + name.size() + 3;
+  };
+  struct Case {
+    const char* what;
+    std::function<void(std::string&)> edit;
+  };
+  const Case cases[] = {
+      {"not an RGL tensor file", [](std::string& b) { b[0] = 'T'; }},
+      {"version 2.0", [](std::string& b) { b[12] = 2; }},
+      {"the file ends inside the field table", [](std::string& b) { b.resize(30); }},
+      {"field 'vndf': its", [](std::string& b) { b.resize(300000); }},
+      {"field 'ndf' is missing", [&](std::string& b) { b[field_entry(b, "ndf")] = 'm'; }},
+      {"field 'theta_i': value 3 is not finite",
+       [&](std::string& b) {
+         uint64_t off;
+         std::memcpy(&off, &b[offset_of(b, "theta_i")], 8);
+         const float nan = std::nanf("");
+         std::memcpy(&b[size_t(off) + 12], &nan, 4);
+       }},
+      {"field 'theta_i': nodes not increasing",
+       [&](std::string& b) {
+         uint64_t off;
+         std::memcpy(&off, &b[offset_of(b, "theta_i")], 8);
+         const float v = 0.1f;
+         std::memcpy(&b[size_t(off) + 8], &v, 4);
+       }},
+      {"field 'sigma': its", [&](std::string& b) { const uint64_t off = uint64_t(1) << 40; std::memcpy(&b[offset_of(b, "sigma")], &off, 8); }},
+      {"field 'jacobian' is 0", [&](std::string& b) {
+         uint64_t off;
+         std::memcpy(&off, &b[offset_of(b, "jacobian")], 8);
+         b[size_t(off)] = 0;
+       }},
+      {"field 'rgb': dimension 2 is", [&](std::string& b) {
+         const size_t at = offset_of(b, "rgb") + 8 + 16;  // its third dimension (3 channels)
+         const uint64_t two = 2;
+         std::memcpy(&b[at], &two, 8);
+       }},
+  };
+  for (const Case& c : cases) {
+    const std::string e = error(broken(good, c.edit));
+    EXPECT_NE(e.find(c.what), std::string::npos) << "expected '" << c.what << "', got: " << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    EXPECT_EQ(e.rfind("x.bsdf: ", 0), 0u) << e;
+  }
+  EXPECT_EQ(error(good), "accepted");
+}
+
+std::vector<RglBrdf> shared_files() {
+  return {RglBrdf::load(kRgl + "/paper_white_rgb.bsdf"), RglBrdf::load(kRgl + "/vch_golden_yellow_rgb.bsdf")};
+}
+
+TEST(RglBrdf, SampleAgreesWithEvalAndPdf) {
+  REQUIRE_RGL();
+  for (const RglBrdf& b : shared_files()) {
+    SCOPED_TRACE(b.path());
+    Pcg32 rng(34, 3);
+    int valid = 0, off = 0;
+    for (int k = 0; k < 4000; ++k) {
+      const Vec3 wo = square_to_uniform_hemisphere({rng.next_float(), rng.next_float()});
+      const BrdfSample s = b.sample(wo, {rng.next_float(), rng.next_float()}, rng.next_float());
+      if (!s.valid()) continue;
+      ++valid;
+      const float pdf = b.pdf(wo, s.wi);
+      const Rgb f = b.eval(wo, s.wi);
+      // wi → wm loses wm's azimuth near the pole (θm → 0), where a rounding moves u(wm)'s φ:
+      // a few in a thousand differ by up to 1 %; every other agrees to 2e-3.
+      bool near = std::abs(pdf - s.pdf) <= 2e-3f * s.pdf;
+      for (int c = 0; c < 3; ++c) near = near && std::abs(f[c] - s.f[c]) <= 2e-3f * s.f[c] + 1e-6f;
+      off += !near;
+      EXPECT_NEAR(pdf, s.pdf, 1e-2f * s.pdf);
+      const EvalPdf ep = b.eval_pdf(wo, s.wi);
+      EXPECT_EQ(ep.pdf, pdf);
+      EXPECT_EQ(ep.f.g, f.g);
+    }
+    EXPECT_GT(valid, 3800);
+    EXPECT_LE(off, valid / 200);
+  }
+}
+
+TEST(RglBrdf, SamplerPassesChi2AtThreeViews) {
+  REQUIRE_RGL();
+  // 2 files × 3 views, Šidák-corrected at α = 1 %; cells uniform in wi's solid angle. (In the half
+  // vector the density has the parameterisation's kinks at every node of u(wm), which the
+  // quadrature of 24 × 48 cells misses by up to 45 % of the integral: cells in wi pass at 4 M
+  // samples, p 0.64 and 0.67 for the paper at cos θo 0.6.)
+  Chi2Config cfg;
+  cfg.num_tests = 6;
+  cfg.u_cells = 24, cfg.v_cells = 48;
+  for (const RglBrdf& b : shared_files())
+    for (float c : {0.95f, 0.6f, 0.2f}) {
+      const Vec3 wo{std::sqrt(1 - c * c), 0, c};
+      const Chi2Result r = chi2_test(
+          Chi2Domain(Chi2Param::cos_theta_hemisphere, std::nullopt),
+          [&](Pcg32& rng) -> std::optional<Vec3> {
+            const BrdfSample s = b.sample(wo, {rng.next_float(), rng.next_float()}, rng.next_float());
+            return s.valid() ? std::optional<Vec3>(s.wi) : std::nullopt;
+          },
+          [&](Vec3 wi) { return double(b.pdf(wo, wi)); }, 400000, 7, cfg);
+      EXPECT_TRUE(r.passed) << b.path() << " cosθo " << c << ": " << r.message;
+      // The claimed density integrates to what was not refused (wi below the horizon).
+      EXPECT_NEAR(r.pdf_integral + r.failed_fraction, 1.0, 2e-3) << b.path() << " cosθo " << c;
+    }
+}
+
+TEST(RglBrdf, ImportanceSamplingBeatsCosineSampling) {
+  REQUIRE_RGL();
+  // The albedo's variance per sample at θo = 45° with the file's sampler and with cosine sampling;
+  // the paper's sampler must win by far on the glossy paint and hold its own on the paper.
+  const Vec3 wo{std::sqrt(0.5f), 0, std::sqrt(0.5f)};
+  const auto files = shared_files();
+  double ratio[2] = {0, 0};
+  for (size_t k = 0; k < files.size(); ++k) {
+    const RglBrdf& b = files[k];
+    Pcg32 rng(34, 4);
+    double s1 = 0, s2 = 0, c1 = 0, c2 = 0;
+    constexpr int kN = 200000;
+    for (int i = 0; i < kN; ++i) {
+      const BrdfSample s = b.sample(wo, {rng.next_float(), rng.next_float()}, 0);
+      const double w = s.valid() ? s.weight.g : 0;
+      s1 += w, s2 += w * w;
+      const Vec3 wi = square_to_cosine_hemisphere({rng.next_float(), rng.next_float()});
+      const double v = wi.z > 0 ? b.eval(wo, wi).g * kPi : 0;
+      c1 += v, c2 += v * v;
+    }
+    const double mean = s1 / kN, var = s2 / kN - mean * mean, cmean = c1 / kN, cvar = c2 / kN - cmean * cmean;
+    ratio[k] = cvar / var;
+    // Both estimate the same albedo: within 5 standard errors of their difference.
+    EXPECT_NEAR(mean, cmean, 5 * std::sqrt(var / kN + cvar / kN)) << b.path();
+    std::printf("%s: albedo at 45 deg %.4f (importance) %.4f (cosine); variance ratio cosine/importance %.1f\n",
+                b.description().c_str(), mean, cmean, ratio[k]);
+  }
+  EXPECT_GT(ratio[1], 10.0) << "the golden paint's sampler";
+  EXPECT_GT(ratio[0], 0.5) << "the paper's sampler";
+}
+
+TEST(RglBrdf, IsAKindOfAnyBrdf) {
+  REQUIRE_RGL();
+  const RglBrdf b = RglBrdf::load(kRgl + "/paper_white_rgb.bsdf");
+  const AnyBrdf any(&b);
+  EXPECT_EQ(any.rgl(), &b);
+  const Vec3 wo{0.6f, 0, 0.8f}, wi{-0.3f, 0.1f, 0.948683f};
+  EXPECT_EQ(any.eval(wo, wi).g, b.eval(wo, wi).g);
+  EXPECT_EQ(any.pdf(wo, wi), b.pdf(wo, wi));
+  EXPECT_TRUE(is_rgl_path("a/B.BSDF"));
+  EXPECT_FALSE(is_rgl_path("a/b.binary"));
+}
+
+}  // namespace
+}  // namespace facet
