@@ -115,6 +115,27 @@ def test_one_material_broadcast_matches_the_cli_and_the_per_row_form():
     assert facet.eval(gold, wo[0], wi).shape == (n, 3)
 
 
+RGL = os.path.join(ROOT, "..", "shared", "data", "rgl", "vch_golden_yellow_rgb.bsdf")
+
+
+@pytest.mark.skipif(not os.path.exists(RGL), reason="../shared/data/rgl is absent")
+def test_an_rgl_file_is_a_measured_brdf_as_on_the_cli(tmp_path):
+    m = facet.Measured.load(RGL)
+    assert m.invalid_samples == 0 and "vch_golden_yellow_rgb" in repr(m)
+    rng = np.random.default_rng(5)
+    n = 100
+    wo, wi = unit(rng, n), unit(rng, n)
+    lines = ["wo_x,wo_y,wo_z,wi_x,wi_y,wi_z"] + [",".join(fmt9(wo[i]) + fmt9(wi[i])) for i in range(n)]
+    _, cli_f = csv_floats(run_cli(["brdf", "eval", "--measured", RGL], "\n".join(lines) + "\n"))
+    np.testing.assert_array_equal(facet.eval(m, wo, wi), cli_f)
+    with pytest.raises(ValueError, match="RGL"):
+        m.save(str(tmp_path / "x.binary"))
+    with pytest.raises(ValueError, match="MERL"):
+        facet.Measured.load(RGL, trilinear=True)
+    fitted, residual = facet.fit(m, bins=500, starts=2, threads=2)
+    assert fitted.roughness < 0.6 and 0 < residual < 1
+
+
 def test_measured_matches_the_cli(tmp_path):
     m = facet.Material(baseColor=(0.8, 0.3, 0.2), roughness=0.4, name="red")
     table = facet.Measured.tabulate(m)
