@@ -15,6 +15,7 @@
 #include "options.h"
 #include "facet/analysis/fit.h"
 #include "facet/bsdf/rgl.h"
+#include "facet/math/shortest.h"
 #include "facet/bsdf/file_brdf.h"
 #include "facet/bsdf/glsl_brdf.h"
 #include "facet/error.h"
@@ -66,9 +67,9 @@ int fit_file_command(const FitArgs& a, const std::function<std::vector<FitBin>(i
   FileBrdf::Params fitted;
   for (const BrdfParam& q : r.params) {
     switch (q.type) {
-      case BrdfParam::Type::scalar: params[q.name] = q.value.r; break;
+      case BrdfParam::Type::scalar: params[q.name] = shortest(q.value.r); break;
       case BrdfParam::Type::boolean: params[q.name] = q.value.r != 0; break;
-      case BrdfParam::Type::color: params[q.name] = {q.value.r, q.value.g, q.value.b}; break;
+      case BrdfParam::Type::color: params[q.name] = {shortest(q.value.r), shortest(q.value.g), shortest(q.value.b)}; break;
     }
     fitted.emplace_back(q.name, param_value_text(q));
   }

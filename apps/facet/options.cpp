@@ -9,19 +9,18 @@ namespace facet::cli {
 
 namespace {
 
+// Damerau–Levenshtein distance (optimal string alignment): insertions, deletions, substitutions
+// and transpositions of two adjacent characters each count one (--modle is one edit from --model).
 size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
+  std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (size_t i = 1; i <= a.size(); ++i)
     for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
-  }
-  return row[b.size()];
+  return d[a.size()][b.size()];
 }
 
 // The known name closest to `word`, if close: within a third of its length in edits, or one a
@@ -67,16 +66,33 @@ std::string one_line_parse_error(const CLI::ParseError& e, const CLI::App& root)
   }
   for (const CLI::App* sub : app->get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
 
-  std::string hints;
+  // The words the parser did not take. When it stopped first for something missing (a required
+  // option, a subcommand), they are what went wrong and are reported instead: `facet rendr` is an
+  // unknown subcommand, not a missing one; `bake --lveels 2` an unknown option, not a missing --out.
+  std::vector<std::string> words;
   const std::string marker = "not expected:";
   const size_t at = msg.find(marker);
   if (at != std::string::npos) {
-    std::istringstream words(msg.substr(at + marker.size()));
-    for (std::string w; words >> w;) {
-      const std::string option = w.substr(0, w.find('='));
-      const std::string c = closest(option, names);
-      if (!c.empty()) hints += "; did you mean " + c + " for " + option + "?";
+    std::istringstream in(msg.substr(at + marker.size()));
+    for (std::string w; in >> w;) words.push_back(w);
+  } else if (const std::vector<std::string> extras = app->remaining(); !extras.empty()) {
+    words = extras;
+    const bool has_subcommands = !app->get_subcommands([](const CLI::App*) { return true; }).empty();
+    if (has_subcommands && extras[0].rfind('-', 0) != 0) {
+      msg = "unknown subcommand '" + extras[0] + "'";
+      words = {extras[0]};
+    } else {
+      std::string list;
+      for (const std::string& w : extras) list += (list.empty() ? "" : " ") + w;
+      msg = std::string(extras.size() == 1 ? "The following argument was not expected: " : "The following arguments were not expected: ") + list;
     }
+  }
+  std::string hints;
+  for (const std::string& w : words) {
+    if (w.empty() || (w[0] != '-' && names.empty())) continue;
+    const std::string option = w.substr(0, w.find('='));
+    const std::string c = closest(option, names);
+    if (!c.empty() && c != option) hints += "; did you mean " + c + " for " + option + "?";
   }
   return where + ": " + msg + hints + " (see " + where + " --help)";
 }

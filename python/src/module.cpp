@@ -15,6 +15,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -39,6 +40,7 @@
 #include "facet/bsdf/gtr.h"
 #include "facet/bsdf/smith.h"
 #include "facet/error.h"
+#include "facet/math/shortest.h"
 #include "facet/render/job.h"
 #include "facet/scene/material_spec.h"
 
@@ -624,7 +626,25 @@ py::array_t<float> render_scene(const py::object& scene, const std::string& scen
   if (!model.empty()) job.settings.model = options_of(model, false).model;
   job.env_path = env;
   job.env_strength = env_strength;
-  PreparedRender p = prepare(job);
+  // The job's checks name the CLI's options (--builtin, --spp): here they are Python arguments.
+  const auto as_python = [](const InputError& e) {
+    std::string m = e.what();
+    if (m.rfind("--", 0) == 0) {
+      size_t end = m.find_first_of(": =", 2);
+      if (end == std::string::npos) end = m.size();
+      std::string name = m.substr(2, end - 2);
+      std::replace(name.begin(), name.end(), '-', '_');
+      m = name + m.substr(end);
+    }
+    return InputError(m);
+  };
+  PreparedRender p = [&] {
+    try {
+      return prepare(job);
+    } catch (const InputError& e) {
+      throw as_python(e);
+    }
+  }();
   std::atomic<bool> cancel{false};
   p.settings.cancel = &cancel;
   Image img;
@@ -723,11 +743,11 @@ ValueError naming the key. The BRDF is built once, here, and shared by every cal
       .def_property_readonly("gRemap", [](const PyMaterial& pm) { return pm.spec.options.g_remap; })
       .def_property_readonly("baseColor", [](const PyMaterial& pm) {
         const Rgb c = pm.spec.material.base_color;
-        return py::make_tuple(c.r, c.g, c.b);
+        return py::make_tuple(shortest(c.r), shortest(c.g), shortest(c.b));
       }, "Linear RGB.")
-      .def_property_readonly("specTrans", [](const PyMaterial& pm) { return pm.spec.material.spec_trans; })
-      .def_property_readonly("diffTrans", [](const PyMaterial& pm) { return pm.spec.material.diff_trans; })
-      .def_property_readonly("ior", [](const PyMaterial& pm) { return pm.spec.material.ior; })
+      .def_property_readonly("specTrans", [](const PyMaterial& pm) { return shortest(pm.spec.material.spec_trans); })
+      .def_property_readonly("diffTrans", [](const PyMaterial& pm) { return shortest(pm.spec.material.diff_trans); })
+      .def_property_readonly("ior", [](const PyMaterial& pm) { return shortest(pm.spec.material.ior); })
       .def_property_readonly("thin", [](const PyMaterial& pm) { return pm.spec.material.thin; })
       .def_property_readonly("transmissive", [](const PyMaterial& pm) { return pm.brdf->transmissive() != nullptr; },
                              "Whether the material transmits (its BSDF covers the sphere).")
@@ -737,7 +757,7 @@ ValueError naming the key. The BRDF is built once, here, and shared by every cal
 
   for (MaterialParam p : all_params()) {
     if (p == MaterialParam::base_color_r || p == MaterialParam::base_color_g || p == MaterialParam::base_color_b) continue;
-    material_class.def_property_readonly(std::string(param_name(p)).c_str(), [p](const PyMaterial& pm) { return get_param(pm.spec.material, p); });
+    material_class.def_property_readonly(std::string(param_name(p)).c_str(), [p](const PyMaterial& pm) { return shortest(get_param(pm.spec.material, p)); });
   }
 
   py::class_<PyMeasured>(m, "Measured", R"doc(
@@ -924,7 +944,7 @@ fix: {"parameter": value} held fixed. Returns (Material, rms_log_error).
   m.def("_defaults", [] {
     py::dict d;
     const DisneyMaterial defaults;
-    for (MaterialParam p : all_params()) d[py::str(std::string(param_name(p)))] = get_param(defaults, p);
+    for (MaterialParam p : all_params()) d[py::str(std::string(param_name(p)))] = shortest(get_param(defaults, p));
     return d;
   });
   m.def("albedo_row_seed", &albedo_row_seed, py::arg("seed"), py::arg("row"));

@@ -189,10 +189,19 @@ for args, hint in [(["render", "--outfile", "x.png"], "did you mean --out for --
                    (["render", "--nthreads", "2"], "did you mean --threads for --nthreads?"),
                    (["verify", "--sample", "5000"], "did you mean --samples for --sample?"),
                    (["plot", "polar", "--thetai", "30"], "did you mean --theta-i for --thetai?"),
-                   (["fit", "x.binary", "--start", "3"], "did you mean --starts for --start?")]:
+                   (["fit", "x.binary", "--start", "3"], "did you mean --starts for --start?"),
+                   # A transposition is one edit (Damerau-Levenshtein); a mistyped subcommand is named.
+                   (["verify", "--modle", "x"], "did you mean --model for --modle?"),
+                   (["plot", "polar", "--wdith", "3"], "did you mean --width for --wdith?"),
+                   (["brdf", "eval", "--mdoel", "x"], "did you mean --model for --mdoel?"),
+                   (["rendr"], "unknown subcommand 'rendr'; did you mean render for rendr?"),
+                   (["plot", "polr"], "unknown subcommand 'polr'; did you mean polar for polr?"),
+                   (["brdf", "evl"], "unknown subcommand 'evl'; did you mean eval for evl?"),
+                   # An unknown option is reported before a missing required one.
+                   (["bake", "--lveels", "2"], "did you mean --levels for --lveels?")]:
     r = run(*args)
-    check("parse error for %s: one line with a suggestion" % args[1], r.returncode == 2 and one_line_error(r)
-          and r.stderr.startswith("facet: error: facet ") and hint in r.stderr, r.stderr)
+    check("parse error for %s: one line with a suggestion" % " ".join(args), r.returncode == 2 and one_line_error(r)
+          and r.stderr.startswith("facet: error: facet") and hint in r.stderr, r.stderr)
 r = run("verify", "--zzzz")
 check("no suggestion when nothing is close", r.returncode == 2 and one_line_error(r) and "did you mean" not in r.stderr, r.stderr)
 for sub in (["brdf", "albedo"], ["plot", "albedo"], ["verify"], ["fit"], ["render"]):

@@ -115,6 +115,20 @@ def test_one_material_broadcast_matches_the_cli_and_the_per_row_form():
     assert facet.eval(gold, wo[0], wi).shape == (n, 3)
 
 
+def test_render_errors_name_python_arguments():
+    with pytest.raises(ValueError) as e:
+        facet.render(builtin="grd")
+    assert str(e.value).startswith("builtin: 'grd'") and "--builtin" not in str(e.value), str(e.value)
+
+
+def test_numbers_read_as_written():
+    # A float widened to double is 0.949999988079071: attributes and repr show the float's
+    # shortest decimal instead, which is what the user wrote.
+    m = facet.Material(roughness=0.95, baseColor=(0.9, 0.6, 0.2))
+    assert m.roughness == 0.95 and m.baseColor == (0.9, 0.6, 0.2)
+    assert '"roughness":0.95' in repr(m) and "0.94999" not in repr(m), repr(m)
+
+
 RGL = os.path.join(ROOT, "..", "shared", "data", "rgl", "vch_golden_yellow_rgb.bsdf")
 
 

@@ -1,6 +1,8 @@
 // facet/bake/bake.cpp — `facet bake`: the assets, their folder and manifest, and the check (bake.h).
 #include "facet/bake/bake.h"
 
+#include "facet/math/shortest.h"
+
 #include <unistd.h>
 
 #include <chrono>
@@ -132,12 +134,12 @@ std::vector<std::string> write_bake(const BakeJob& job, const IblAssets& a) {
     write_exr(put("dfg.exr"), dfg, {}, {{"A", burley.data(), 1}});
     write_png16(put("dfg.png"), n, n, 3, png);
     nlohmann::json sh = nlohmann::json::array();
-    for (const Rgb& c : a.sh.coeffs) sh.push_back({c.r, c.g, c.b});
+    for (const Rgb& c : a.sh.coeffs) sh.push_back({shortest(c.r), shortest(c.g), shortest(c.b)});
     const nlohmann::json manifest = {
         {"generator", "facet bake"},
         {"source", job.env_path},
-        {"envRotation", job.env_rotation},
-        {"envStrength", job.env_strength},
+        {"envRotation", shortest(job.env_rotation)},
+        {"envStrength", shortest(job.env_strength)},
         {"cubemap", {{"faceOrder", {"px", "nx", "py", "ny", "pz", "nz"}},
                      {"convention", "OpenGL cube map faces and texel orientation (row 0 is t = 0, as uploaded by "
                                     "glTexImage2D), sampled with world directions in facet's frame (+y up)"},
@@ -150,7 +152,7 @@ std::vector<std::string> write_bake(const BakeJob& job, const IblAssets& a) {
         {"irradiance", {{"size", a.irradiance.size}, {"faces", irr}, {"unit", "irradiance E(n) (W/m^2 per unit radiance); divide by pi for diffuse"}}},
         {"sh", {{"coefficients", sh},
                 {"order", "(l,m) = (0,0) (1,-1) (1,0) (1,1) (2,-2) (2,-1) (2,0) (2,1) (2,2), real basis, x y z world"},
-                {"bands", {ShIrradiance::kBand[0], ShIrradiance::kBand[1], ShIrradiance::kBand[2]}},
+                {"bands", {shortest(ShIrradiance::kBand[0]), shortest(ShIrradiance::kBand[1]), shortest(ShIrradiance::kBand[2])}},
                 {"irradiance", "E(n) = sum_lm band_l L_lm Y_lm(n)"}}},
         {"dfg", {{"size", n},
                  {"exr", "dfg.exr"},

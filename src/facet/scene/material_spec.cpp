@@ -1,6 +1,8 @@
 // facet/scene/material_spec.cpp — see material_spec.h.
 #include "facet/scene/material_spec.h"
 
+#include "facet/math/shortest.h"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -194,17 +196,17 @@ nlohmann::json material_to_json(const MaterialSpec& spec) {
   j["model"] = std::string(model_name(spec.options.model));
   if (spec.options.g_remap) j["gRemap"] = true;
   const DisneyMaterial& m = spec.material;
-  j["baseColor"] = {m.base_color.r, m.base_color.g, m.base_color.b};
+  j["baseColor"] = {shortest(m.base_color.r), shortest(m.base_color.g), shortest(m.base_color.b)};
   for (MaterialParam p : all_params()) {
     if (p == MaterialParam::base_color_r || p == MaterialParam::base_color_g || p == MaterialParam::base_color_b) continue;
-    j[std::string(param_name(p))] = get_param(m, p);
+    j[std::string(param_name(p))] = shortest(get_param(m, p));
   }
   if (max_component(m.khr_sheen_color) > 0) {
-    j["khrSheenColor"] = {m.khr_sheen_color.r, m.khr_sheen_color.g, m.khr_sheen_color.b};
-    j["khrSheenRoughness"] = m.khr_sheen_roughness;
+    j["khrSheenColor"] = {shortest(m.khr_sheen_color.r), shortest(m.khr_sheen_color.g), shortest(m.khr_sheen_color.b)};
+    j["khrSheenRoughness"] = shortest(m.khr_sheen_roughness);
   }
   if (is_transmissive(m)) {
-    j["specTrans"] = m.spec_trans, j["diffTrans"] = m.diff_trans, j["ior"] = m.ior;
+    j["specTrans"] = shortest(m.spec_trans), j["diffTrans"] = shortest(m.diff_trans), j["ior"] = shortest(m.ior);
     if (m.thin) j["thin"] = true;
   }
   return j;
