@@ -140,14 +140,15 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
   };
   auto t = std::make_shared<TabArgs>();
   CLI::App* tab = brdf->add_subcommand("tabulate", "Write an analytic material as a MERL .binary file (90 x 90 x 180 bins, bin centres)");
-  tab->add_option("material", t->material, "inline material (roughness=0.3,metallic=1,baseColor=0.9/0.6/0.2) or a .json file");
+  tab->add_option("material", t->material, "inline material (roughness=0.3,metallic=1,baseColor=0.9/0.6/0.2), a .json file, or an RGL .bsdf file");
   add_model_option(tab, t->model, "disney2012 or principled (a material's own model key wins)")->capture_default_str();
   tab->add_flag("--g-remap", t->g_remap, "the 2012 notes' specular G remap");
   tab->add_option("-o,--out", t->out, "output .binary file (written atomically)")->required();
   tab->add_option("--brdf", t->brdf_file, "a BRDF Explorer .brdf file instead (a positional FILE.brdf too): its GLSL at the bins' centres");
   tab->add_option("--param", t->params, "NAME=VALUE: a parameter of the .brdf file (repeatable)")->type_name("NAME=VALUE");
   tab->footer("Examples:\n  facet brdf tabulate roughness=0.3,metallic=1,baseColor=0.95/0.64/0.54 --out copper.binary\n"
-              "  facet brdf tabulate walter.brdf --param alphaG=0.2 --out walter.binary");
+              "  facet brdf tabulate walter.brdf --param alphaG=0.2 --out walter.binary\n"
+              "  facet brdf tabulate paper_white_rgb.bsdf --out paper.binary");
   commands.push_back({tab, [t] {
     if (t->brdf_file.empty() && t->material.size() > 5 && t->material.compare(t->material.size() - 5, 5, ".brdf") == 0)
       t->brdf_file = t->material, t->material.clear();
@@ -159,6 +160,12 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
       return 0;
     }
     if (!t->params.empty()) throw InputError("facet brdf tabulate: --param applies to a .brdf file");
+    if (is_rgl_path(t->material)) {  // an RGL measured BRDF: its model at every bin's centre
+      const RglBrdf rgl = RglBrdf::load(t->material);
+      MerlBrdf::tabulate([&](Vec3 wo, Vec3 wi) { return rgl.eval(wo, wi); }).save(t->out);
+      fmt::print("facet brdf tabulate: {} (RGL, {}) -> {}\n", t->material, rgl.description(), t->out);
+      return 0;
+    }
     const Model model = model_option(t->model);
     MaterialSpec spec = parse_material_argument(t->material, {model, false});
     if (t->g_remap) spec.options.g_remap = true;

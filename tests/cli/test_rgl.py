@@ -105,6 +105,19 @@ if ok:
     ok = abs(centre - a0) < 4 * math.hypot(spread, se0) + 1e-3
 check("a furnace render of an RGL sphere shows its albedo", ok, r.stderr)
 
+# tabulate: the RGL model at MERL's bin centres; the table reads back (nearest lookup) as f at a
+# bin centre, which for a smooth lobe is close to the model anywhere near it.
+binary = os.path.join(tmp, "paper.binary")
+r = run("brdf", "tabulate", paper, "--out", binary)
+check("brdf tabulate FILE.bsdf writes a MERL table", r.returncode == 0 and os.path.getsize(binary) > 30_000_000, r.stderr)
+q = "wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n0.3,0.1,0.948683,-0.5,0.2,0.842615\n0,0,1,0.6,0,0.8\n"
+m = run("brdf", "eval", "--measured", binary, "--trilinear", stdin=q)
+g = run("brdf", "eval", "--measured", paper, stdin=q)
+mv = [list(map(float, l.split(","))) for l in m.stdout.strip().split("\n")[1:]] if m.returncode == 0 else []
+gv = [list(map(float, l.split(","))) for l in g.stdout.strip().split("\n")[1:]] if g.returncode == 0 else []
+check("the tabulated paper matches the RGL file (trilinear, within 3 %)", len(mv) == 2 and len(gv) == 2
+      and all(abs(a - b) <= 0.03 * b for ra, rb in zip(mv, gv) for a, b in zip(ra, rb)), m.stdout + g.stdout + m.stderr)
+
 # A broken file: one line naming the file and the field, exit 2.
 bad = os.path.join(tmp, "bad.bsdf")
 with open(paper, "rb") as f:
