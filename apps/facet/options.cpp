@@ -2,6 +2,7 @@
 #include "options.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <sstream>
 #include <vector>
 
@@ -40,6 +41,40 @@ std::string closest(const std::string& word, const std::vector<std::string>& nam
   return best;
 }
 
+// A number as people write it: CLI11 prints a float range's ends as "89.900000".
+std::string trim_number(const std::string& t) {
+  if (t.find('.') == std::string::npos || t.find_first_of("eE") != std::string::npos) return t;
+  std::string s = t;
+  while (!s.empty() && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s.empty() || s == "-" ? "0" : s;
+}
+
+bool is_number(const std::string& t) {
+  if (t.empty()) return false;
+  char* end = nullptr;
+  std::strtod(t.c_str(), &end);
+  return end && *end == '\0';
+}
+
+// CLI11's "Value X not in range A to B": a word that is no number says so; the range's ends read
+// as numbers ("0 to 89.9").
+std::string reword_range(const std::string& msg) {
+  const std::string value = "Value ", range = " not in range ", to = " to ";
+  const size_t v = msg.find(value), r = msg.find(range);
+  if (v == std::string::npos || r == std::string::npos || r < v) return msg;
+  const size_t t = msg.find(to, r + range.size());
+  if (t == std::string::npos) return msg;
+  const std::string x = msg.substr(v + value.size(), r - v - value.size());
+  const std::string lo = msg.substr(r + range.size(), t - r - range.size());
+  size_t hi_end = msg.find_first_of(" ;(", t + to.size());
+  if (hi_end == std::string::npos) hi_end = msg.size();
+  const std::string hi = msg.substr(t + to.size(), hi_end - t - to.size());
+  const std::string what = is_number(x) ? x + " is out of range " + trim_number(lo) + " to " + trim_number(hi)
+                                        : "'" + x + "' is not a number (" + trim_number(lo) + " to " + trim_number(hi) + ")";
+  return msg.substr(0, v) + what + msg.substr(hi_end);
+}
+
 }  // namespace
 
 std::string one_line_parse_error(const CLI::ParseError& e, const CLI::App& root) {
@@ -54,6 +89,7 @@ std::string one_line_parse_error(const CLI::ParseError& e, const CLI::App& root)
   }
   std::string msg = e.what();
   std::replace(msg.begin(), msg.end(), '\n', ' ');
+  msg = reword_range(msg);
   while (!msg.empty() && msg.back() == ' ') msg.pop_back();
   std::string where;
   for (const CLI::App* p = app; p && p != &root; p = p->get_parent()) where = p->get_name() + (where.empty() ? "" : " ") + where;

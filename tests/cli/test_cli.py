@@ -147,6 +147,13 @@ for args, what in [(["render", os.path.join(tmp, "scene.json")], "no such scene 
     r = run(*args)
     check("render error: %s" % what, r.returncode == 2 and one_line_error(r) and what in r.stderr, r.stderr)
 check("render --spp 0 is refused", run("render", "--spp", "0").returncode == 2)
+# One wording: a folder is "not a regular file", as every reader says; a non-number is named as one,
+# and a range's ends read as numbers (not "0.000000 to 89.900000").
+for args, what in [(["render", tmp], "not a regular file (a scene file must be one)"),
+                   (["render", "--spp", "abc"], "--spp: 'abc' is not a number (1 to 16777216)"),
+                   (["plot", "polar", "--theta-i", "100"], "--theta-i: 100 is out of range 0 to 89.9")]:
+    r = run(*args)
+    check("error wording for %s" % " ".join(args[1:]), r.returncode == 2 and one_line_error(r) and what in r.stderr, r.stderr)
 r = run("render", "--builtin", "grid", "--width", "16", "--height", "16", "--spp", "1", "--out", png_out)
 check("render --builtin grid", r.returncode == 0 and os.path.exists(png_out), r.stderr)
 scene_json = os.path.join(tmp, "info.json")

@@ -79,7 +79,11 @@ std::string scene_info(const std::string& name, const LoadedScene& ls) {
 
 LoadedScene load_scene(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(fmt::format("{}: no such scene file", path));
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    // One wording with the other readers (file.h): a folder is not a regular file, a typo is missing.
+    if (std::filesystem::exists(path, ec)) throw InputError(fmt::format("{}: not a regular file (a scene file must be one)", path));
+    throw InputError(fmt::format("{}: no such scene file", path));
+  }
   const std::string ext = lower_extension(path);
   LoadedScene out;
   if (ext == ".json") {
