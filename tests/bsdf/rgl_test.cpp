@@ -190,7 +190,9 @@ TEST(RglBrdf, SampleAgreesWithEvalAndPdf) {
       // Away from wm's pole every sample agrees to 1e-2; at it (sin θm < 0.05) u(wm)'s azimuth is
       // rounding, and the tables' values at different azimuths of the pole's cells differ.
       const Vec3 wm = normalize(wo + s.wi);
-      if (wm.x * wm.x + wm.y * wm.y > 0.05f * 0.05f) EXPECT_NEAR(pdf, s.pdf, 1e-2f * s.pdf);
+      if (wm.x * wm.x + wm.y * wm.y > 0.05f * 0.05f) {
+        EXPECT_NEAR(pdf, s.pdf, 1e-2f * s.pdf);
+      }
       const EvalPdf ep = b.eval_pdf(wo, s.wi);
       EXPECT_EQ(ep.pdf, pdf);
       EXPECT_EQ(ep.f.g, f.g);

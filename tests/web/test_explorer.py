@@ -113,7 +113,7 @@ def serve(folder):
     return httpd
 
 
-def compare_csv(native, wasm, label):
+def compare_csv(native, wasm, label, tol=1e-6, floor=1e-30, other="WebAssembly"):
     a = [r.split(",") for r in native.strip().splitlines()]
     b = [r.split(",") for r in wasm.strip().splitlines()]
     assert a[0] == b[0], f"{label}: header {a[0]} vs {b[0]}"
@@ -122,9 +122,9 @@ def compare_csv(native, wasm, label):
     for ra, rb in zip(a[1:], b[1:]):
         for x, y in zip(ra, rb):
             x, y = float(x), float(y)
-            rel = abs(x - y) / max(abs(x), 1e-30)
+            rel = abs(x - y) / max(abs(x), floor)
             worst = max(worst, rel)
-            assert rel <= 1e-6, f"{label}: native {x} vs WebAssembly {y}"
+            assert rel <= tol, f"{label}: native {x} vs {other} {y}"
     return worst
 
 
@@ -137,15 +137,7 @@ def compare_brdf_file(facet, brdf_path, result):
     for label, extra, wasm in (("defaults", [], b["eval"]), (b["param"], ["--param", b["param"]], b["eval_moved"])):
         native = subprocess.run([facet, "brdf", "eval", "--brdf", brdf_path] + extra, input=b["input"],
                                 capture_output=True, text=True, check=True).stdout
-        x = [r.split(",") for r in native.strip().splitlines()]
-        y = [r.split(",") for r in wasm.strip().splitlines()]
-        assert x[0] == y[0] and len(x) == len(y), f".brdf {label}: {x[0]} {len(x)} rows vs {y[0]} {len(y)} rows"
-        for rx, ry in zip(x[1:], y[1:]):
-            for u, v in zip(rx, ry):
-                u, v = float(u), float(v)
-                rel = abs(u - v) / max(abs(u), 1e-6)
-                worst = max(worst, rel)
-                assert rel <= 1e-4, f".brdf {label}: native {u} vs WebGL2 {v}"
+        worst = max(worst, compare_csv(native, wasm, f".brdf {label}", tol=1e-4, floor=1e-6, other="WebGL2"))
     assert b["eval"] != b["eval_moved"], "the slider did not change the values"
     return worst
 

@@ -216,7 +216,11 @@ VerifyReport run_verify_measured(const MerlBrdf& measured, const std::string& na
   return report;
 }
 
-VerifyReport run_verify_rgl(const RglBrdf& measured, const std::string& name, const VerifyConfig& cfg) {
+namespace {
+
+// A report of the files' table: BRDFs that claim nothing (`.brdf` files, RGL measurements), no
+// sweep, no furnace, no floor on the albedo, the files' reciprocity tolerance.
+VerifyReport files_report(const VerifyConfig& cfg) {
   VerifyReport report;
   report.config = cfg;
   report.config.random_materials = 0;
@@ -224,6 +228,13 @@ VerifyReport run_verify_rgl(const RglBrdf& measured, const std::string& name, co
   report.config.energy_floor = -1;
   report.config.reciprocity_tolerance = cfg.file_reciprocity_tolerance;
   report.files = true;
+  return report;
+}
+
+}  // namespace
+
+VerifyReport run_verify_rgl(const RglBrdf& measured, const std::string& name, const VerifyConfig& cfg) {
+  VerifyReport report = files_report(cfg);
   report.chi2_tests = static_cast<int>(cfg.chi2_theta_deg.size());
   report.chi2_threshold = chi2_sidak_threshold(cfg.significance, report.chi2_tests);
   const AnyBrdf brdf(&measured);
@@ -256,13 +267,7 @@ bool holds_reciprocity(const MaterialVerdict& r, const VerifyConfig& c) {
 bool holds_energy(const MaterialVerdict& r) { return r.albedo_finite && !r.energy_gain; }
 
 VerifyReport run_verify_files(const std::vector<const FileBrdf*>& files, const VerifyConfig& cfg, const std::vector<std::string>& required) {
-  VerifyReport report;
-  report.config = cfg;
-  report.config.random_materials = 0;
-  report.config.furnace_samples = 0;
-  report.config.energy_floor = -1;
-  report.config.reciprocity_tolerance = cfg.file_reciprocity_tolerance;
-  report.files = true;
+  VerifyReport report = files_report(cfg);
   report.required = required;
   for (const std::string& r : required)
     if (r != "positivity" && r != "reciprocity" && r != "energy")

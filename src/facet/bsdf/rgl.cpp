@@ -2,7 +2,6 @@
 #include "facet/bsdf/rgl.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -320,12 +319,7 @@ inline float wrap01(float u) { return u - std::floor(u); }
 
 }  // namespace
 
-bool is_rgl_path(std::string_view path) {
-  if (path.size() < 5) return false;
-  std::string ext(path.substr(path.size() - 5));
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".bsdf";
-}
+bool is_rgl_path(std::string_view path) { return lower_extension(std::string(path)) == ".bsdf"; }
 
 RglBrdf RglBrdf::load(const std::string& path) {
   const std::string bytes = read_input_file(path, "RGL measured BRDF", size_t(1) << 30);
@@ -362,14 +356,13 @@ RglBrdf RglBrdf::parse(std::string_view bytes, const std::string& path) {
     r.phi_period_ = kTwoPi / reduction;
   }
   const size_t nphi = r.phi_i_.size(), ntheta = r.theta_i_.size();
-  const auto grid = [&](const std::string& name, size_t extra_dims, std::vector<size_t> lead) {
+  const auto grid = [&](const std::string& name, std::vector<size_t> lead) {
     const Field& f = t.field(name);
     if (f.shape.size() != lead.size() + 2) t.fail(fmt::format("field '{}': {} dimensions ({} expected)", name, f.shape.size(), lead.size() + 2));
     for (size_t d = 0; d < lead.size(); ++d)
       if (f.shape[d] != lead[d]) t.fail(fmt::format("field '{}': dimension {} is {} ({} expected from phi_i, theta_i)", name, d, f.shape[d], lead[d]));
     const uint64_t ny = f.shape[lead.size()], nx = f.shape[lead.size() + 1];
     if (nx < 2 || ny < 2 || nx > 4096 || ny > 4096) t.fail(fmt::format("field '{}': grid {} x {} (2 to 4096 expected)", name, nx, ny));
-    (void)extra_dims;
     return std::pair<int, int>(int(nx), int(ny));
   };
   const auto nonnegative = [&](const std::vector<float>& v, const char* name) {
@@ -377,13 +370,13 @@ RglBrdf RglBrdf::parse(std::string_view bytes, const std::string& path) {
       if (v[i] < 0) t.fail(fmt::format("field '{}': value {} is negative ({})", name, i, v[i]));
   };
   {
-    const auto [nx, ny] = grid("ndf", 0, {});
+    const auto [nx, ny] = grid("ndf", {});
     std::vector<float> v = t.floats("ndf", 2);
     nonnegative(v, "ndf");
     r.ndf_ = PiecewiseBilinear2D(std::move(v), nx, ny, {}, false);
   }
   {
-    const auto [nx, ny] = grid("sigma", 0, {});
+    const auto [nx, ny] = grid("sigma", {});
     std::vector<float> v = t.floats("sigma", 2);
     nonnegative(v, "sigma");
     for (float x : v)
@@ -391,19 +384,19 @@ RglBrdf RglBrdf::parse(std::string_view bytes, const std::string& path) {
     r.sigma_ = PiecewiseBilinear2D(std::move(v), nx, ny, {}, false);
   }
   {
-    const auto [nx, ny] = grid("vndf", 0, {nphi, ntheta});
+    const auto [nx, ny] = grid("vndf", {nphi, ntheta});
     std::vector<float> v = t.floats("vndf", 4);
     nonnegative(v, "vndf");
     r.vndf_ = PiecewiseBilinear2D(std::move(v), nx, ny, {r.phi_i_, r.theta_i_}, true);
   }
   {
-    const auto [nx, ny] = grid("luminance", 0, {nphi, ntheta});
+    const auto [nx, ny] = grid("luminance", {nphi, ntheta});
     std::vector<float> v = t.floats("luminance", 4);
     nonnegative(v, "luminance");
     r.luminance_ = PiecewiseBilinear2D(std::move(v), nx, ny, {r.phi_i_, r.theta_i_}, true);
   }
   {
-    const auto [nx, ny] = grid("rgb", 0, {nphi, ntheta, 3});
+    const auto [nx, ny] = grid("rgb", {nphi, ntheta, 3});
     if (nx != r.luminance_.nx() || ny != r.luminance_.ny()) t.fail("field 'rgb': its grid differs from the luminance's");
     r.rgb_ = PiecewiseBilinear2D(t.floats("rgb", 5), nx, ny, {r.phi_i_, r.theta_i_, {0.0f, 1.0f, 2.0f}}, false);
   }
@@ -450,40 +443,42 @@ float RglBrdf::jacobian(Vec2 u_wm, float sin_theta_m, float wo_dot_wm) const {
   return 4.0f * wo_dot_wm * std::max(2.0f * kPi * kPi * u_wm.x * sin_theta_m, 1e-6f);
 }
 
+RglBrdf::Lookup RglBrdf::lookup(Vec3 wo, Vec3 wi) const {
+  Lookup l;
+  l.v = view(wo);
+  const Vec3 wm = normalize(wo + wi);
+  l.u_wm = u_of_half(wm, l.v);
+  const float params[2] = {l.v.phi, l.v.theta};
+  l.inv = vndf_.invert(l.u_wm, params);
+  l.sin_m = std::sqrt(std::max(0.0f, wm.x * wm.x + wm.y * wm.y));
+  l.wo_dot_wm = dot(wo, wm);
+  return l;
+}
+
+Rgb RglBrdf::f_at(Vec2 s, Vec2 u_wm, const View& v, float cos_i) const {
+  return reflectance(s, v) * (ndf_.eval(u_wm, {}) / (4.0f * sigma_.eval(v.u, {}) * cos_i));
+}
+
+float RglBrdf::pdf_at(const Lookup& l) const {
+  const float params[2] = {l.v.phi, l.v.theta};
+  return l.inv.pdf * luminance_.eval(l.inv.p, params) / jacobian(l.u_wm, l.sin_m, l.wo_dot_wm);
+}
+
 Rgb RglBrdf::eval(Vec3 wo, Vec3 wi) const {
   if (wo.z <= 0 || wi.z <= 0) return {};
-  const View v = view(wo);
-  const Vec3 wm = normalize(wo + wi);
-  const Vec2 u_wm = u_of_half(wm, v);
-  const float params[2] = {v.phi, v.theta};
-  const Vec2 s = vndf_.invert(u_wm, params).p;
-  const float scale = ndf_.eval(u_wm, {}) / (4.0f * sigma_.eval(v.u, {}) * wi.z);
-  return reflectance(s, v) * scale;
+  const Lookup l = lookup(wo, wi);
+  return f_at(l.inv.p, l.u_wm, l.v, wi.z);
 }
 
 float RglBrdf::pdf(Vec3 wo, Vec3 wi) const {
   if (wo.z <= 0 || wi.z <= 0) return 0;
-  const View v = view(wo);
-  const Vec3 wm = normalize(wo + wi);
-  const Vec2 u_wm = u_of_half(wm, v);
-  const float params[2] = {v.phi, v.theta};
-  const PiecewiseBilinear2D::Result inv = vndf_.invert(u_wm, params);
-  const float sin_m = std::sqrt(std::max(0.0f, wm.x * wm.x + wm.y * wm.y));
-  return inv.pdf * luminance_.eval(inv.p, params) / jacobian(u_wm, sin_m, dot(wo, wm));
+  return pdf_at(lookup(wo, wi));
 }
 
 EvalPdf RglBrdf::eval_pdf(Vec3 wo, Vec3 wi) const {
   if (wo.z <= 0 || wi.z <= 0) return {};
-  const View v = view(wo);
-  const Vec3 wm = normalize(wo + wi);
-  const Vec2 u_wm = u_of_half(wm, v);
-  const float params[2] = {v.phi, v.theta};
-  const PiecewiseBilinear2D::Result inv = vndf_.invert(u_wm, params);
-  const float sin_m = std::sqrt(std::max(0.0f, wm.x * wm.x + wm.y * wm.y));
-  EvalPdf out;
-  out.f = reflectance(inv.p, v) * (ndf_.eval(u_wm, {}) / (4.0f * sigma_.eval(v.u, {}) * wi.z));
-  out.pdf = inv.pdf * luminance_.eval(inv.p, params) / jacobian(u_wm, sin_m, dot(wo, wm));
-  return out;
+  const Lookup l = lookup(wo, wi);
+  return {f_at(l.inv.p, l.u_wm, l.v, wi.z), pdf_at(l)};
 }
 
 BrdfSample RglBrdf::sample(Vec3 wo, Vec2 u, float /*u_lobe*/) const {
@@ -503,7 +498,7 @@ BrdfSample RglBrdf::sample(Vec3 wo, Vec2 u, float /*u_lobe*/) const {
   const Vec3 wi = wm * (2.0f * c) - wo;
   if (wi.z <= 0 || c <= 0) return out;
   out.wi = wi;
-  out.f = reflectance(s.p, v) * (ndf_.eval(m.p, {}) / (4.0f * sigma_.eval(v.u, {}) * wi.z));
+  out.f = f_at(s.p, m.p, v, wi.z);
   out.pdf = s.pdf * m.pdf / jacobian(m.p, sin_m, c);
   if (!(out.pdf > 0) || !std::isfinite(out.pdf)) return BrdfSample{};
   out.weight = out.f * (wi.z / out.pdf);

@@ -110,7 +110,17 @@ class RglBrdf {
     float rotation = 0;        // subtracted from every azimuth to fold wo there
     Vec2 u{};                  // u(wo)
   };
+  // What eval and pdf share for one pair: the view, u(wm), the VNDF warp's inverse there.
+  struct Lookup {
+    View v;
+    Vec2 u_wm{};
+    PiecewiseBilinear2D::Result inv;
+    float sin_m = 0, wo_dot_wm = 0;
+  };
   View view(Vec3 wo) const;
+  Lookup lookup(Vec3 wo, Vec3 wi) const;
+  Rgb f_at(Vec2 s, Vec2 u_wm, const View& v, float cos_i) const;  // R(s) D / (4 σ cos θi)
+  float pdf_at(const Lookup& l) const;
   Vec2 u_of_half(Vec3 wm, const View& v) const;
   Rgb reflectance(Vec2 s, const View& v) const;
   float jacobian(Vec2 u_wm, float sin_theta_m, float wo_dot_wm) const;
