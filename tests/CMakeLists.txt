@@ -20,6 +20,7 @@ function(facet_test name)
 endfunction()
 
 facet_test(math_test math/vec_frame_test.cpp)
+facet_test(spectrum_test math/spectrum_test.cpp)
 facet_test(pcg32_test sampling/pcg32_test.cpp)
 facet_test(warp_test sampling/warp_test.cpp)
 facet_test(gtr_test bsdf/gtr_test.cpp)

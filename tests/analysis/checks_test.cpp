@@ -46,6 +46,19 @@ TEST(Checks, DetectsNonReciprocity) {
   EXPECT_GT(check_pairs(b, 1000, 1).worst_reciprocity, 1e-3);
 }
 
+TEST(Checks, TheTypicalReciprocityErrorIsTheMedianAwayFromGrazing) {
+  // f(wo, wi) = e^{cos θo}: a pair's error is 1 − e^{−|cos θo − cos θi|}. With the test's directions
+  // (cos θ uniform, 2 % at normal incidence, 10 % grazing and left out), the median over the pairs
+  // above 10° elevation is 0.2199 (numpy, 4·10⁶ pairs; 0.2150 without the normal-incidence share).
+  // 20 000 pairs: the median's standard error is ~0.002.
+  BrdfFunctions b = lambert(0.5f);
+  b.eval = [](Vec3 wo, Vec3 wi) { return wo.z > 0 && wi.z > 0 ? Rgb(std::exp(wo.z)) : Rgb(); };
+  const PairCheck p = check_pairs(b, 20000, 1);
+  EXPECT_NEAR(p.median_reciprocity, 0.2199, 0.008);
+  EXPECT_NEAR(p.worst_reciprocity, 1 - std::exp(-1.0), 0.01);
+  EXPECT_EQ(check_pairs(lambert(0.5f), 1000, 1).median_reciprocity, 0.0);
+}
+
 TEST(Checks, DetectsNegativeAndNonFiniteValues) {
   BrdfFunctions b = lambert(0.5f);
   b.eval = [](Vec3 wo, Vec3 wi) { return Rgb(wo.z - wi.z); };

@@ -9,6 +9,8 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <tuple>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,7 @@
 #include "facet/bsdf/rgl.h"
 #include "facet/error.h"
 #include "facet/file.h"
+#include "facet/math/spectrum.h"
 #include "facet/sampling/pcg32.h"
 #include "facet/sampling/warp.h"
 
@@ -256,6 +259,231 @@ TEST(RglBrdf, ImportanceSamplingBeatsCosineSampling) {
   }
   EXPECT_GT(ratio[1], 10.0) << "the golden paint's sampler";
   EXPECT_GT(ratio[0], 0.5) << "the paper's sampler";
+}
+
+// ---- a synthetic file: what the paper's acquisition would tabulate for a known BRDF -----------
+//
+// An anisotropic GGX (αx 0.15, αy 0.45, height-correlated Smith, Schlick F) written as an RGL
+// tensor file: D and σ = ∫ D ⟨wo·wm⟩ dωm over u, the VNDF at every view node, and R(s) =
+// f · 4 σ cos θi / D = F (1 + Λo) / (1 + Λo + Λi) at the nodes of s, each s mapped to u(wm) by the
+// VNDF warp. The file's φi nodes span [0, π] (the model is symmetric under a half turn: reduction
+// 2), so views at other azimuths are read by folding. With `spectral`, R is written as spectra (a
+// grey R at 20 wavelengths, or R's green times a ramp rising with λ) and `rgb` is left out.
+
+struct AnisoGgx {
+  double ax = 0.15, ay = 0.45;
+  Rgb f0{0.95f, 0.64f, 0.22f};
+  double lambda(Vec3 w) const { return 0.5 * (-1 + std::sqrt(1 + (double(w.x) * w.x * ax * ax + double(w.y) * w.y * ay * ay) / (double(w.z) * w.z))); }
+  double D(Vec3 m) const {
+    const double t = m.x * m.x / (ax * ax) + m.y * m.y / (ay * ay) + double(m.z) * m.z;
+    return 1 / (kPi * ax * ay * t * t);
+  }
+  double sigma(Vec3 w) const { return 0.5 * (w.z + std::sqrt(double(w.z) * w.z + double(w.x) * w.x * ax * ax + double(w.y) * w.y * ay * ay)); }
+  Rgb fresnel(double c) const { return f0 + (Rgb(1.0f) - f0) * float(std::pow(1 - c, 5)); }
+  Rgb R(Vec3 wo, Vec3 wi) const {
+    if (wi.z <= 0) return {};
+    const Vec3 wm = normalize(wo + wi);
+    return fresnel(dot(wo, wm)) * float((1 + lambda(wo)) / (1 + lambda(wo) + lambda(wi)));
+  }
+  Rgb f(Vec3 wo, Vec3 wi) const {
+    const Vec3 wm = normalize(wo + wi);
+    return fresnel(dot(wo, wm)) * float(D(wm) / ((1 + lambda(wo) + lambda(wi)) * 4 * wo.z * wi.z));
+  }
+};
+
+enum class Spectra { none, grey, ramp };
+
+std::string tensor_file(const std::vector<std::tuple<std::string, uint8_t, std::vector<uint64_t>, std::string>>& fields) {
+  std::string header("tensor_file\0", 12);
+  header += char(1), header += char(0);
+  const uint32_t count = uint32_t(fields.size());
+  header.append(reinterpret_cast<const char*>(&count), 4);
+  size_t table = 0;
+  for (const auto& [name, dtype, shape, bytes] : fields) table += 2 + name.size() + 11 + 8 * shape.size();
+  std::string t, data;
+  for (const auto& [name, dtype, shape, bytes] : fields) {
+    const uint16_t len = uint16_t(name.size()), ndim = uint16_t(shape.size());
+    const uint64_t offset = header.size() + table + data.size();
+    t.append(reinterpret_cast<const char*>(&len), 2), t += name;
+    t.append(reinterpret_cast<const char*>(&ndim), 2), t += char(dtype), t.append(reinterpret_cast<const char*>(&offset), 8);
+    for (uint64_t d : shape) t.append(reinterpret_cast<const char*>(&d), 8);
+    data += bytes;
+  }
+  return header + t + data;
+}
+
+std::string f32(const std::vector<float>& v) { return std::string(reinterpret_cast<const char*>(v.data()), v.size() * 4); }
+
+Vec3 from_u(float x, float y) {
+  const float theta = x * x * kPi / 2, phi = kTwoPi * y - kPi;
+  return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+}
+Vec3 direction(float theta, float phi) { return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)}; }
+
+std::string synthetic_file(const AnisoGgx& m, Spectra spectra = Spectra::none, std::vector<float> wavelengths = {}) {
+  constexpr int kU = 64, kS = 32, kTheta = 9, kPhi = 9;
+  std::vector<float> theta_i(kTheta), phi_i(kPhi);
+  for (int k = 0; k < kTheta; ++k) theta_i[size_t(k)] = 1.45f * float(k) / (kTheta - 1);
+  for (int k = 0; k < kPhi; ++k) phi_i[size_t(k)] = kPi * float(k) / (kPhi - 1);
+  std::vector<float> ndf, sigma, vndf;
+  for (int y = 0; y < kU; ++y)
+    for (int x = 0; x < kU; ++x) {
+      const Vec3 w = from_u(float(x) / (kU - 1), float(y) / (kU - 1));
+      ndf.push_back(float(m.D(w))), sigma.push_back(float(m.sigma(w)));
+    }
+  for (float phi : phi_i)
+    for (float theta : theta_i) {
+      const Vec3 wo = direction(theta, phi);
+      for (int y = 0; y < kU; ++y)
+        for (int x = 0; x < kU; ++x) {
+          const float ux = float(x) / (kU - 1);
+          const Vec3 wm = from_u(ux, float(y) / (kU - 1));
+          const float sin_m = std::sin(ux * ux * kPi / 2);
+          vndf.push_back(float(m.D(wm) * std::max(0.0f, dot(wo, wm)) * 2 * kPi * kPi * ux * sin_m));
+        }
+    }
+  const PiecewiseBilinear2D warp(vndf, kU, kU, {phi_i, theta_i}, true);
+  const size_t nl = wavelengths.size();
+  std::vector<float> luminance_grid, rgb, spec;
+  for (float phi : phi_i)
+    for (float theta : theta_i) {
+      const Vec3 wo = direction(theta, phi);
+      std::vector<Rgb> r;
+      for (int y = 0; y < kS; ++y)
+        for (int x = 0; x < kS; ++x) {
+          const float params[2] = {phi, theta};
+          const Vec2 u = warp.sample({float(x) / (kS - 1), float(y) / (kS - 1)}, params).p;
+          const Vec3 wm = from_u(u.x, u.y);
+          r.push_back(m.R(wo, wm * (2 * dot(wo, wm)) - wo));
+          luminance_grid.push_back(spectra == Spectra::none ? luminance(r.back()) : r.back().g);
+        }
+      for (int c = 0; c < 3; ++c)
+        for (const Rgb& v : r) rgb.push_back(spectra == Spectra::grey ? v.g : v[c]);
+      for (size_t k = 0; k < nl; ++k)
+        for (const Rgb& v : r) spec.push_back(v.g * (spectra == Spectra::grey ? 1.0f : (wavelengths[k] - wavelengths[0]) / (wavelengths[nl - 1] - wavelengths[0])));
+    }
+  std::vector<std::tuple<std::string, uint8_t, std::vector<uint64_t>, std::string>> fields = {
+      {"description", 1, {9}, "synthetic"},
+      {"theta_i", 10, {kTheta}, f32(theta_i)},
+      {"phi_i", 10, {kPhi}, f32(phi_i)},
+      {"ndf", 10, {kU, kU}, f32(ndf)},
+      {"sigma", 10, {kU, kU}, f32(sigma)},
+      {"vndf", 10, {kPhi, kTheta, kU, kU}, f32(vndf)},
+      {"luminance", 10, {kPhi, kTheta, kS, kS}, f32(luminance_grid)},
+      {"jacobian", 1, {1}, std::string(1, '\1')},
+  };
+  if (spectra == Spectra::none || wavelengths.empty()) {
+    fields.push_back({"rgb", 10, {kPhi, kTheta, 3, kS, kS}, f32(rgb)});
+  } else {
+    fields.push_back({"wavelengths", 10, {nl}, f32(wavelengths)});
+    fields.push_back({"spectra", 10, {kPhi, kTheta, nl, kS, kS}, f32(spec)});
+  }
+  return tensor_file(fields);
+}
+
+TEST(RglBrdf, AnAnisotropicFileIsTheBrdfItTabulates) {
+  // f from the synthetic file against the model, views at every azimuth (folded into the file's
+  // [0, π]) and between the nodes: the tables' interpolation error only.
+  const AnisoGgx m;
+  const RglBrdf b = RglBrdf::parse(synthetic_file(m), "aniso.bsdf");
+  EXPECT_FALSE(b.isotropic());
+  Pcg32 rng(34, 5);
+  std::vector<double> err;
+  double worst_fold = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Vec3 wo = direction(1.2f * std::sqrt(rng.next_float()), kTwoPi * rng.next_float() - kPi);
+    const Vec3 wi = square_to_cosine_hemisphere({rng.next_float(), rng.next_float()});
+    if (wi.z < 0.15f) continue;
+    const float want = m.f(wo, wi).g, got = b.eval(wo, wi).g;
+    if (want < 0.05f) continue;  // relative error where f is not ≈ 0
+    err.push_back(std::abs(got - want) / want);
+    // A half turn of both directions is the same configuration.
+    const Vec3 wo2{-wo.x, -wo.y, wo.z}, wi2{-wi.x, -wi.y, wi.z};
+    worst_fold = std::max(worst_fold, double(std::abs(b.eval(wo2, wi2).g - got) / got));
+  }
+  std::sort(err.begin(), err.end());
+  const double median = err[err.size() / 2], p90 = err[err.size() * 9 / 10];
+  std::printf("anisotropic GGX from its RGL tables: %zu pairs, relative error median %.4f, 90th pct %.4f; half-turn %.2g\n", err.size(), median, p90, worst_fold);
+  EXPECT_GT(err.size(), 1000u);
+  EXPECT_LT(median, 0.02);
+  EXPECT_LT(p90, 0.08);
+  EXPECT_LT(worst_fold, 1e-3);
+}
+
+TEST(RglBrdf, AnAnisotropicFilesSamplerIsItsPdf) {
+  // χ² at two views between φi nodes, one outside the file's range (folded), and the samples'
+  // f and pdf against eval and pdf.
+  const RglBrdf b = RglBrdf::parse(synthetic_file(AnisoGgx{}), "aniso.bsdf");
+  Chi2Config cfg;
+  cfg.num_tests = 2;
+  cfg.u_cells = 24, cfg.v_cells = 48;
+  for (const Vec3 wo : {direction(0.7f, 2.2f), direction(1.1f, -1.0f)}) {
+    const Chi2Result r = chi2_test(
+        Chi2Domain(Chi2Param::cos_theta_hemisphere, std::nullopt),
+        [&](Pcg32& rng) -> std::optional<Vec3> {
+          const BrdfSample s = b.sample(wo, {rng.next_float(), rng.next_float()}, rng.next_float());
+          return s.valid() ? std::optional<Vec3>(s.wi) : std::nullopt;
+        },
+        [&](Vec3 wi) { return double(b.pdf(wo, wi)); }, 300000, 8, cfg);
+    EXPECT_TRUE(r.passed) << "wo " << wo.x << "," << wo.y << "," << wo.z << ": " << r.message;
+    EXPECT_NEAR(r.pdf_integral + r.failed_fraction, 1.0, 3e-3);
+    Pcg32 rng(34, 6);
+    for (int k = 0; k < 500; ++k) {
+      const BrdfSample s = b.sample(wo, {rng.next_float(), rng.next_float()}, 0);
+      if (!s.valid()) continue;
+      const Vec3 wm = normalize(wo + s.wi);
+      if (wm.x * wm.x + wm.y * wm.y < 0.05f * 0.05f) continue;  // wm's pole: see SampleAgreesWithEvalAndPdf
+      EXPECT_NEAR(b.pdf(wo, s.wi), s.pdf, 1e-2f * s.pdf);
+      EXPECT_NEAR(b.eval(wo, s.wi).g, s.f.g, 1e-2f * s.f.g + 1e-6f);
+    }
+  }
+}
+
+TEST(RglBrdf, ASpectralFileIsItsSpectraSeenUnderD65) {
+  // A grey spectrum at 20 wavelengths reads as the RGB file holding that grey; a spectrum rising
+  // with λ as red > green > blue (its wavelengths in order); broken wavelengths one line each.
+  const AnisoGgx m;
+  std::vector<float> nm;
+  for (int k = 0; k < 20; ++k) nm.push_back(400 + 15.0f * float(k));
+  const RglBrdf grey = RglBrdf::parse(synthetic_file(m, Spectra::grey, nm), "spec.bsdf");
+  const RglBrdf rgb = RglBrdf::parse(synthetic_file(m, Spectra::grey), "rgb.bsdf");
+  const RglBrdf ramp = RglBrdf::parse(synthetic_file(m, Spectra::ramp, nm), "ramp.bsdf");
+  EXPECT_TRUE(grey.spectral());
+  EXPECT_FALSE(rgb.spectral());
+  Rgb ramp_colour;
+  const std::vector<Rgb> weights = reflectance_rgb_weights(nm);
+  for (size_t k = 0; k < nm.size(); ++k) ramp_colour += weights[k] * (float(k) / float(nm.size() - 1));
+  Pcg32 rng(34, 7);
+  for (int k = 0; k < 300; ++k) {
+    const Vec3 wo = direction(1.2f * rng.next_float(), kTwoPi * rng.next_float() - kPi);
+    const Vec3 wi = square_to_cosine_hemisphere({rng.next_float(), rng.next_float()});
+    const Rgb a = grey.eval(wo, wi), e = rgb.eval(wo, wi);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], e[c], 1e-5f * e[c] + 1e-7f);
+    // The ramp's colour is its spectrum's (math/spectrum.h, checked there): red > green > blue.
+    const Rgb r = ramp.eval(wo, wi);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(r[c], e.g * ramp_colour[c], 1e-5f * e.g + 1e-7f);
+  }
+  EXPECT_GT(ramp_colour.r, ramp_colour.g);
+  EXPECT_GT(ramp_colour.g, ramp_colour.b);
+  const auto error = [&](std::string bytes) {
+    try {
+      RglBrdf::parse(bytes, "x.bsdf");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  std::vector<float> reversed(nm.rbegin(), nm.rend()), metres(nm.size());
+  for (size_t k = 0; k < nm.size(); ++k) metres[k] = float(double(nm[k]) * 1e-9);
+  EXPECT_EQ(error(synthetic_file(m, Spectra::grey, reversed)), "x.bsdf: field 'wavelengths': wavelengths not increasing");
+  const std::string in_metres = error(synthetic_file(m, Spectra::grey, metres));
+  EXPECT_EQ(in_metres.rfind("x.bsdf: field 'wavelengths': value 0 is 4e-07 ", 0), 0u) << in_metres;
+  EXPECT_NE(in_metres.find("e-07 (nanometres, 100 to 5000 expected)"), std::string::npos) << in_metres;
+  std::string bytes = synthetic_file(m, Spectra::grey, nm);
+  const size_t at = bytes.find("wavelengths") + 11 + 11;  // its one dimension
+  const uint64_t nineteen = 19;
+  std::memcpy(&bytes[at], &nineteen, 8);
+  EXPECT_EQ(error(bytes), "x.bsdf: field 'spectra': dimension 2 is 20 (19 expected from its channels)");
 }
 
 TEST(RglBrdf, IsAKindOfAnyBrdf) {

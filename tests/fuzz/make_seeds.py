@@ -172,10 +172,12 @@ def main():
     out(os.path.join(root, "merl"), "header.bin", struct.pack("<3iI", 90, 90, 180, 1000) + struct.pack("<4d", 0.5, -1, 1e300, 2))
     out(os.path.join(root, "merl"), "overlay.bin", struct.pack("<3i", 90, 90, 180) + b"M\x10\0\0" + struct.pack("<3d", 0.5, -1, 3))
     out(os.path.join(root, "rgl"), "small_rgb.bsdf", rgl_tensor())
+    out(os.path.join(root, "rgl"), "small_spec.bsdf", rgl_tensor(spectral=True))
 
 
-def rgl_tensor():
-    """A small valid RGL tensor file: isotropic, 2 view nodes, 3 x 3 grids (bsdf/rgl.h)."""
+def rgl_tensor(spectral=False):
+    """A small valid RGL tensor file: isotropic, 2 view nodes, 3 x 3 grids (bsdf/rgl.h); RGB, or
+    spectral at 4 wavelengths."""
     fields = []
     def f32(name, shape, values):
         fields.append((name, 10, shape, struct.pack("<%df" % len(values), *values)))
@@ -186,7 +188,11 @@ def rgl_tensor():
     f32("ndf", (2, 3), [0.3, 0.2, 0.1] * 2)
     f32("vndf", (1, 2, 3, 3), [0.0, 0.5, 1.0] * 6)
     f32("luminance", (1, 2, 3, 3), [1.0, 2.0, 1.0] * 6)
-    f32("rgb", (1, 2, 3, 3, 3), [0.2, 0.3, 0.4] * 18)
+    if spectral:
+        f32("wavelengths", (4,), [400.0, 500.0, 600.0, 700.0])
+        f32("spectra", (1, 2, 4, 3, 3), [0.2, 0.3, 0.4] * 24)
+    else:
+        f32("rgb", (1, 2, 3, 3, 3), [0.2, 0.3, 0.4] * 18)
     fields.append(("jacobian", 1, (1,), b"\x01"))
     header = b"tensor_file\0" + bytes([1, 0]) + struct.pack("<I", len(fields))
     table_size = sum(2 + len(n) + 2 + 1 + 8 + 8 * len(shape) for n, _, shape, _ in fields)

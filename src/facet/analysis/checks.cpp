@@ -67,21 +67,32 @@ PairCheck check_pairs(const BrdfFunctions& brdf, int64_t pairs, uint64_t seed) {
     }
     return std::pair{wo, wi};
   };
+  std::vector<double> typical;
   const auto tally = [&](Vec3 wo, Vec3 wi, Rgb a, Rgb b) {
     if (!is_finite(a) || !is_finite(b)) {
       ++out.non_finite;
       return;
     }
     if (min_component(a) < 0 || min_component(b) < 0) ++out.negative;
+    double pair = -1;
     for (int c = 0; c < 3; ++c) {
       const double scale = std::max(std::abs(a[c]), std::abs(b[c]));
       if (scale == 0) continue;
       const double err = std::abs(double(a[c]) - double(b[c])) / scale;
+      pair = std::max(pair, err);
       if (err > out.worst_reciprocity) {
         out.worst_reciprocity = err;
         out.worst_wo = wo, out.worst_wi = wi;
       }
     }
+    constexpr float kCos80 = 0.17364818f;
+    if (pair >= 0 && std::abs(wo.z) >= kCos80 && std::abs(wi.z) >= kCos80) typical.push_back(pair);
+  };
+  const auto finish = [&]() {
+    if (typical.empty()) return;
+    const auto mid = typical.begin() + std::ptrdiff_t(typical.size() / 2);
+    std::nth_element(typical.begin(), mid, typical.end());
+    out.median_reciprocity = *mid;
   };
   if (brdf.eval_batch) {
     // The same pairs; f(wo, wi) and f(wi, wo) in one batch of 2·pairs.
@@ -95,6 +106,7 @@ PairCheck check_pairs(const BrdfFunctions& brdf, int64_t pairs, uint64_t seed) {
     brdf.eval_batch(a, b, f);
     for (size_t i = 0; i < n; ++i)
       tally(a[i], b[i], brdf.sphere() ? f[i] * brdf.flux_scale(a[i], b[i]) : f[i], f[n + i]);
+    finish();
     return out;
   }
   for (int64_t i = 0; i < pairs; ++i) {
@@ -103,6 +115,7 @@ PairCheck check_pairs(const BrdfFunctions& brdf, int64_t pairs, uint64_t seed) {
     const Rgb b = brdf.eval(wi, wo);
     tally(wo, wi, a, b);
   }
+  finish();
   return out;
 }
 

@@ -52,6 +52,10 @@ struct PairCheck {
   int64_t non_finite = 0;  // f NaN or infinite
   double worst_reciprocity = 0;  // max over pairs and channels of |f(wo,wi) − f(wi,wo)| / max|f|
   Vec3 worst_wo, worst_wi;
+  // The typical figure: the median over the pairs with both directions above 10° elevation (of
+  // the same error, worst channel): what a measurement's noise gives, where the worst pair is
+  // always one that grazes.
+  double median_reciprocity = 0;
 };
 
 // Directions: cosθ uniform on the upper hemisphere, plus a share at grazing angles

@@ -616,6 +616,9 @@ void print_file_report(const VerifyReport& rep, std::ostream& out) {
     any = true;
     fmt::print(out, "{:<20}{}\n", r.material.name, where);
   }
+  fmt::print(out, "\ntypical reciprocity error (median over the pairs with both directions above 10 deg elevation):");
+  for (const MaterialVerdict& r : rep.rows) fmt::print(out, " {} {:.2g}{}", r.material.name, r.pairs.median_reciprocity, &r == &rep.rows.back() ? "" : ",");
+  fmt::print(out, "\n");
   fmt::print(out, "\nheld: f>=0 by {} of {}, reciprocity by {}, E<=1 by {}; facet's sampler passed for {}\n",
              count([](auto& r) { return holds_positivity(r); }), rep.rows.size(), count([&](auto& r) { return holds_reciprocity(r, c); }),
              count([](auto& r) { return holds_energy(r); }), count([](auto& r) { return r.sampling_ok; }));

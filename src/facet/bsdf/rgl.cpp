@@ -12,6 +12,7 @@
 #include "facet/error.h"
 #include "facet/file.h"
 #include "facet/math/numeric.h"
+#include "facet/math/spectrum.h"
 
 namespace facet {
 
@@ -331,7 +332,6 @@ RglBrdf RglBrdf::parse(std::string_view bytes, const std::string& path) {
   RglBrdf r;
   r.path_ = path;
   if (t.has("description")) r.description_ = t.text("description");
-  if (t.has("spectra")) t.fail("field 'spectra': a spectral file; facet reads the database's RGB files (*_rgb.bsdf, field 'rgb')");
   if (t.has("jacobian")) {
     const Field& j = t.field("jacobian");
     if (j.dtype != Dtype::u8 || j.count() != 1) t.fail("field 'jacobian': one uint8 expected");
@@ -360,7 +360,8 @@ RglBrdf RglBrdf::parse(std::string_view bytes, const std::string& path) {
     const Field& f = t.field(name);
     if (f.shape.size() != lead.size() + 2) t.fail(fmt::format("field '{}': {} dimensions ({} expected)", name, f.shape.size(), lead.size() + 2));
     for (size_t d = 0; d < lead.size(); ++d)
-      if (f.shape[d] != lead[d]) t.fail(fmt::format("field '{}': dimension {} is {} ({} expected from phi_i, theta_i)", name, d, f.shape[d], lead[d]));
+      if (f.shape[d] != lead[d])
+        t.fail(fmt::format("field '{}': dimension {} is {} ({} expected from {})", name, d, f.shape[d], lead[d], d < 2 ? "phi_i, theta_i" : "its channels"));
     const uint64_t ny = f.shape[lead.size()], nx = f.shape[lead.size() + 1];
     if (nx < 2 || ny < 2 || nx > 4096 || ny > 4096) t.fail(fmt::format("field '{}': grid {} x {} (2 to 4096 expected)", name, nx, ny));
     return std::pair<int, int>(int(nx), int(ny));
@@ -395,10 +396,40 @@ RglBrdf RglBrdf::parse(std::string_view bytes, const std::string& path) {
     nonnegative(v, "luminance");
     r.luminance_ = PiecewiseBilinear2D(std::move(v), nx, ny, {r.phi_i_, r.theta_i_}, true);
   }
+  // The reflectance: an RGB file's `rgb` as it is; a spectral file's `spectra` (at `wavelengths`)
+  // converted node by node to linear Rec. 709 (math/spectrum.h: D65, the CIE 1931 observer).
+  const std::string channels = t.has("rgb") || !t.has("spectra") ? "rgb" : "spectra";
+  std::vector<Rgb> weights;
+  if (channels == "spectra") {
+    r.spectral_ = true;
+    const std::vector<float> nm = t.floats("wavelengths", 1);
+    for (size_t k = 0; k < nm.size(); ++k)
+      if (!(nm[k] >= 100 && nm[k] <= 5000)) t.fail(fmt::format("field 'wavelengths': value {} is {} (nanometres, 100 to 5000 expected)", k, nm[k]));
+    try {
+      weights = reflectance_rgb_weights(nm);
+    } catch (const std::invalid_argument& e) {
+      t.fail(fmt::format("field 'wavelengths': {}", e.what()));
+    }
+  }
   {
-    const auto [nx, ny] = grid("rgb", {nphi, ntheta, 3});
-    if (nx != r.luminance_.nx() || ny != r.luminance_.ny()) t.fail("field 'rgb': its grid differs from the luminance's");
-    r.rgb_ = PiecewiseBilinear2D(t.floats("rgb", 5), nx, ny, {r.phi_i_, r.theta_i_, {0.0f, 1.0f, 2.0f}}, false);
+    const size_t count = channels == "rgb" ? 3 : weights.size();
+    const auto [nx, ny] = grid(channels, {nphi, ntheta, count});
+    if (nx != r.luminance_.nx() || ny != r.luminance_.ny()) t.fail(fmt::format("field '{}': its grid differs from the luminance's", channels));
+    std::vector<float> values = t.floats(channels, 5);
+    if (channels == "spectra") {
+      const size_t cells = size_t(nx) * size_t(ny);
+      std::vector<float> rgb(nphi * ntheta * 3 * cells, 0.0f);
+      for (size_t v = 0; v < nphi * ntheta; ++v)
+        for (size_t k = 0; k < count; ++k)
+          for (int c = 0; c < 3; ++c) {
+            const float w = weights[k][c];
+            const float* from = &values[(v * count + k) * cells];
+            float* to = &rgb[(v * 3 + size_t(c)) * cells];
+            for (size_t i = 0; i < cells; ++i) to[i] += w * from[i];
+          }
+      values = std::move(rgb);
+    }
+    r.rgb_ = PiecewiseBilinear2D(std::move(values), nx, ny, {r.phi_i_, r.theta_i_, {0.0f, 1.0f, 2.0f}}, false);
   }
   return r;
 }

@@ -20,10 +20,12 @@
 //                             the shapes agree, offsets inside the file, finite values, sizes
 //                             checked before anything is allocated; InputError "<path>: field
 //                             '<name>': <what is wrong>" otherwise. RGB files (`rgb`, the
-//                             database's `*_rgb.bsdf`); a spectral file (`spectra`) is refused
-//                             with that reason, and a file whose `jacobian` flag is 0 (its
-//                             reflectance not divided by the parameterisation's Jacobian, as the
-//                             database's files all are) likewise.
+//                             database's `*_rgb.bsdf`) and spectral ones (`spectra` at
+//                             `wavelengths`, `*_spec.bsdf`: converted at load, node by node, to
+//                             linear Rec. 709 under D65 through the CIE 1931 observer,
+//                             math/spectrum.h). A file whose `jacobian` flag is 0 (its reflectance
+//                             not divided by the parameterisation's Jacobian, as the database's
+//                             files all are) is refused with that reason.
 //   eval / sample / pdf / eval_pdf   AnyBrdf's interface, local frame, wo = view
 #pragma once
 
