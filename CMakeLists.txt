@@ -101,6 +101,7 @@ add_library(facet
   src/facet/bsdf/merl.cpp
   src/facet/bsdf/rgl.cpp
   src/facet/math/spectrum.cpp
+  src/facet/suggest.cpp
   src/facet/bsdf/brdf_file.cpp
   src/facet/bsdf/glsl_brdf.cpp
   src/facet/bsdf/glsl_source.cpp

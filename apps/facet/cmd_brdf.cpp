@@ -24,6 +24,7 @@ struct BrdfArgs {
   std::string input, output, model = "principled", measured, brdf_file;
   std::vector<std::string> params;
   bool g_remap = false, trilinear = false;
+  CLI::Option* model_option = nullptr;  // given on the command line, or the default
   AlbedoBatch albedo;
 };
 
@@ -57,6 +58,13 @@ int run_brdf(BrdfQuery query, const BrdfArgs& a) {
   }
   const AnyBrdf* m = measured ? &*measured : nullptr;
   if (!a.brdf_file.empty() && m) throw InputError("facet brdf: give --measured or --brdf, not both");
+  // The Disney model's options mean nothing for a file's BRDF: said, not ignored.
+  if (m || !a.brdf_file.empty()) {
+    const char* what = m ? "--measured" : "--brdf";
+    if (a.model_option && a.model_option->count()) throw InputError(fmt::format("facet brdf: --model applies to the Disney model, not to {} FILE", what));
+    if (a.g_remap) throw InputError(fmt::format("facet brdf: --g-remap applies to the Disney model, not to {} FILE", what));
+  }
+  if (a.trilinear && !m) throw InputError("facet brdf: --trilinear applies to a --measured MERL file");
   if (a.brdf_file.empty() && !a.params.empty()) throw InputError("facet brdf: --param applies to a .brdf file (--brdf FILE)");
   std::shared_ptr<FileBrdf> brdf_file;
   if (!a.brdf_file.empty()) brdf_file = load_file_brdfs({a.brdf_file}, parse_param_assignments(a.params)).front();
@@ -106,7 +114,7 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
     add_out_option(sub, args->output, "CSV output file, written atomically (default: standard output)");
     add_hidden_alias(sub, "--input", args->input);
     add_hidden_alias(sub, "--output", args->output);
-    add_model_option(sub, args->model, "BRDF model: disney2012 or principled")->capture_default_str();
+    args->model_option = add_model_option(sub, args->model, "BRDF model: disney2012 or principled")->capture_default_str();
     sub->add_flag("--g-remap", args->g_remap, "use the 2012 notes' specular G remap alpha_g = (0.5 + roughness/2)^2");
     sub->add_option("--measured", args->measured, "query this measured BRDF instead of the Disney model (no material columns): a MERL .binary file or an RGL .bsdf file");
     sub->add_flag("--trilinear", args->trilinear, "with --measured: trilinear interpolation instead of the nearest bin");

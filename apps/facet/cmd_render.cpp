@@ -42,7 +42,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
   auto a = std::make_shared<Args>();
   CLI::App* sub = root.add_subcommand("render", "Path-trace a scene: a facet JSON scene, glTF 2.0 (.gltf/.glb) or OBJ; default: the built-in default scene (--builtin)");
   sub->add_option("scene", a->scene, "scene file: .json (docs/scene-format.md), .gltf, .glb or .obj; none: the built-in scene");
-  sub->add_option("--builtin", a->builtin, "built-in scene when no file is given: default (the README's picture: materials by roughness, lobes and glass on a floor) or grid (the benchmark's 5 x 5 spheres)")
+  CLI::Option* o_builtin = sub->add_option("--builtin", a->builtin, "built-in scene when no file is given: default (the README's picture: materials by roughness, lobes and glass on a floor) or grid (the benchmark's 5 x 5 spheres)")
       ->capture_default_str();
   sub->add_option("-o,--out", a->out, "output: .png (a linear .exr with metadata is written beside it), .exr or .pfm")->capture_default_str();
   CLI::Option* o_width = sub->add_option("--width", a->width, "image width (default: the scene's, else 800)")->check(CLI::Range(1, 65536));
@@ -79,6 +79,9 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
               "  facet render --model disney2012 --out disney.png\n"
               "  facet render --builtin grid --width 256 --height 256 --max-depth 64 --out grid.png");
   commands.push_back({sub, [=] {
+    if (o_builtin->count() && !a->scene.empty())
+      throw InputError(fmt::format("--builtin: a scene file is given too ({}); give one or the other", a->scene));
+    if (o_time->count() && !(a->time_limit > 0)) throw InputError(fmt::format("--time: {} is not a positive number of seconds", a->time_limit));
     if (a->info) {
       if (a->scene.empty()) throw InputError("--info: give a scene file");
       fmt::print(std::cout, "{}", scene_info(a->scene, load_scene(a->scene)));

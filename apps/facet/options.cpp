@@ -6,40 +6,11 @@
 #include <sstream>
 #include <vector>
 
+#include "facet/suggest.h"
+
 namespace facet::cli {
 
 namespace {
-
-// Damerau–Levenshtein distance (optimal string alignment): insertions, deletions, substitutions
-// and transpositions of two adjacent characters each count one (--modle is one edit from --model).
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
-  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (size_t i = 1; i <= a.size(); ++i)
-    for (size_t j = 1; j <= b.size(); ++j) {
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  return d[a.size()][b.size()];
-}
-
-// The known name closest to `word`, if close: within a third of its length in edits, or one a
-// prefix of the other (--outfile, --out).
-std::string closest(const std::string& word, const std::vector<std::string>& names) {
-  const auto bare = [](const std::string& s) { return s.substr(s.find_first_not_of('-') == std::string::npos ? 0 : s.find_first_not_of('-')); };
-  const std::string w = bare(word);
-  std::string best;
-  size_t best_d = std::string::npos;
-  for (const std::string& n : names) {
-    const std::string b = bare(n);
-    size_t d = edit_distance(w, b);
-    const bool prefix = std::min(w.size(), b.size()) >= 3 && (w.rfind(b, 0) == 0 || b.rfind(w, 0) == 0);
-    if (prefix) d = std::min(d, size_t(1));
-    if (d < best_d && (prefix || d <= std::max<size_t>(1, w.size() / 3))) best = n, best_d = d;
-  }
-  return best;
-}
 
 // A number as people write it: CLI11 prints a float range's ends as "89.900000".
 std::string trim_number(const std::string& t) {

@@ -95,6 +95,26 @@ void expect_model_passes(Model model) {
 TEST(Verify, BothModelsPassAndDisneysGainIsReported) { expect_model_passes(Model::disney2012); }
 TEST(Verify, PrincipledPassesTheReducedSweep) { expect_model_passes(Model::principled); }
 
+TEST(Verify, TheResultLineCountsWhatRan) {
+  // Materials, and the furnace's rows only where the furnace ran (--furnace-samples 0 skips it):
+  // "0 of 80 materials", not "0 of 140 materials and furnace rows" with no furnace table.
+  VerifyReport r;
+  r.rows.resize(3);
+  for (MaterialVerdict& v : r.rows) v.passed = true;
+  r.rows[1].passed = false;
+  r.furnace.resize(4);
+  r.furnace[2].passed = false;
+  r.config.furnace_samples = 0;
+  std::ostringstream skipped;
+  print_verify_report(r, skipped, false);
+  EXPECT_NE(skipped.str().find("(1 of 3 materials failed a check)"), std::string::npos) << skipped.str();
+  r.config.furnace_samples = 1000;
+  r.furnace[0].albedo = r.furnace[1].albedo = r.furnace[2].albedo = r.furnace[3].albedo = std::vector<double>(r.config.furnace_cos.size(), 1.0);
+  std::ostringstream ran;
+  print_verify_report(r, ran, false);
+  EXPECT_NE(ran.str().find("(1 of 3 materials and 1 of 4 furnace rows failed a check)"), std::string::npos) << ran.str();
+}
+
 TEST(Verify, AnEnergyConservingModelFailsOnAGain) {
   // The furnace check of an energy-conserving model is a real check: disney2012's numbers would
   // fail it. (Evaluated directly: the verdict logic is the one run_verify uses.) The furnace only.

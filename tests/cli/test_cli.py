@@ -154,6 +154,17 @@ for args, what in [(["render", tmp], "not a regular file (a scene file must be o
                    (["plot", "polar", "--theta-i", "100"], "--theta-i: 100 is out of range 0 to 89.9")]:
     r = run(*args)
     check("error wording for %s" % " ".join(args[1:]), r.returncode == 2 and one_line_error(r) and what in r.stderr, r.stderr)
+# Conflicting options are refused, not ignored (issue 38, item 4), and --time 0 is no budget.
+SRC = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+ward = os.path.join(SRC, "tests", "data", "brdf", "ward.brdf")
+pair = "wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n0,0,1,0,0,1\n"
+for args, what in [(["render", os.path.join(SRC, "scenes", "cornell.json"), "--builtin", "grid"], "--builtin: a scene file is given too"),
+                   (["brdf", "eval", "--brdf", ward, "--model", "disney2012"], "--model applies to the Disney model, not to --brdf FILE"),
+                   (["brdf", "eval", "--brdf", ward, "--g-remap"], "--g-remap applies to the Disney model"),
+                   (["brdf", "eval", "--trilinear"], "--trilinear applies to a --measured MERL file"),
+                   (["render", "--time", "0"], "--time: 0 is not a positive number of seconds")]:
+    r = run(*args, stdin=pair)
+    check("refused: %s" % " ".join(args[1:]), r.returncode == 2 and one_line_error(r) and what in r.stderr, r.stderr)
 r = run("render", "--builtin", "grid", "--width", "16", "--height", "16", "--spp", "1", "--out", png_out)
 check("render --builtin grid", r.returncode == 0 and os.path.exists(png_out), r.stderr)
 scene_json = os.path.join(tmp, "info.json")

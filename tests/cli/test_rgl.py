@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """RGL measured BRDFs (`.bsdf`, bsdf/rgl.h) through the command line's doors: brdf eval / sample /
 pdf / albedo --measured, verify --measured (one row: the criteria reported), plot --measured, fit
-FILE.bsdf, a scene's {"measured": FILE.bsdf} — rendered in a white furnace, where a sphere's centre
+FILE.bsdf (Disney, and a .brdf file's parameters), a scene's {"measured": FILE.bsdf} — rendered in a white furnace, where a sphere's centre
 shows its albedo at normal view — and a broken file's one-line error. Skips (exit 77) without
 ../shared/data/rgl.
 
@@ -75,6 +75,14 @@ for name, path in (("paper", paper), ("gold", gold)):
     else:
         check("the paint fits as glossier than the paper", fitted.get("roughness", 1) < fit_roughness["paper"] - 0.3, str(fitted))
     fit_roughness[name] = fitted.get("roughness", 0)
+
+# fit a .brdf file's parameters to the paint (ward.brdf, anisotropic Ward): the data are isotropic
+# and glossy, so the two widths come out alike and small.
+r = run("fit", gold, "--brdf", os.path.join(SRC, "tests", "data", "brdf", "ward.brdf"), "--bins", "300", "--starts", "8", "-q")
+ward = json.loads(r.stdout).get("params", {}) if r.returncode == 0 else {}
+ax, ay = ward.get("alpha_x", 1), ward.get("alpha_y", 0)
+check("fit FILE.bsdf --brdf ward.brdf: isotropic, glossy widths", ax < 0.3 and ay < 0.3 and abs(ax - ay) < 0.1 * max(ax, ay), r.stdout + r.stderr)
+print(f"fit gold --brdf ward.brdf: {json.dumps(ward)}; " + r.stderr.strip().split("\n")[-1])
 
 # A furnace: a white environment of radiance 1, one bounce; the sphere's centre faces the camera,
 # so its pixels show the albedo at normal view (the centre 2 x 2 of 64 x 64 pixels: views within

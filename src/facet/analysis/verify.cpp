@@ -709,8 +709,9 @@ void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_ro
       fmt::print(out, "{}{}\n", line, r.passed ? "" : "  FAIL");
     }
   }
-  const int failed = static_cast<int>(std::count_if(rep.rows.begin(), rep.rows.end(), [](auto& r) { return !r.passed; })) +
-                     static_cast<int>(std::count_if(rep.furnace.begin(), rep.furnace.end(), [](auto& r) { return !r.passed; }));
+  const auto failed_rows = std::count_if(rep.rows.begin(), rep.rows.end(), [](auto& r) { return !r.passed; });
+  const auto failed_furnace = std::count_if(rep.furnace.begin(), rep.furnace.end(), [](auto& r) { return !r.passed; });
+  const bool furnace_ran = c.furnace_samples > 0 && !rep.furnace.empty();
   fmt::print(out, "\n");
   if (rep.gains > 0 && !rep.energy_conserving_model) {
     fmt::print(out,
@@ -721,8 +722,8 @@ void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_ro
                std::max_element(rep.rows.begin(), rep.rows.end(), [](auto& a, auto& b) { return a.albedo_max < b.albedo_max; })->albedo_max,
                model_name(c.options.model));
   }
-  fmt::print(out, "result: {} ({} of {} materials and furnace rows failed a check)\n", rep.passed ? "PASS" : "FAIL", failed,
-             rep.rows.size() + rep.furnace.size());
+  fmt::print(out, "result: {} ({} of {} materials{} failed a check)\n", rep.passed ? "PASS" : "FAIL", failed_rows, rep.rows.size(),
+             furnace_ran ? fmt::format(" and {} of {} furnace rows", failed_furnace, rep.furnace.size()) : std::string());
 }
 
 }  // namespace facet

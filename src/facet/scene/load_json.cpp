@@ -14,6 +14,7 @@
 
 #include "facet/bsdf/conversions.h"
 #include "facet/error.h"
+#include "facet/suggest.h"
 #include "facet/file.h"
 #include "facet/math/numeric.h"
 #include "facet/scene/load.h"
@@ -42,9 +43,8 @@ struct Node {
       bool known = false;
       for (const char* key : keys) known = known || k == key;
       if (!known) {
-        std::string list;
-        for (const char* key : keys) list += (list.empty() ? "" : ", ") + std::string(key);
-        Node{v, file, ptr + "/" + k}.fail(fmt::format("unknown key \"{}\" (known here: {})", k, list));
+        const std::vector<std::string> names(keys.begin(), keys.end());
+        Node{v, file, ptr + "/" + k}.fail(unknown_word("key", k, names));
       }
     }
   }
@@ -240,15 +240,14 @@ struct Loader {
       copy->build_sampler();
       m.measured = copy;
     }
-    try {
-      m.spec = parse_material_json(disney, fmt::format("{}: {}", file, n.ptr));
-    } catch (const InputError& e) {
-      // parse_material_json names the key; add the list of scene-only keys for unknown ones.
-      std::string msg = e.what();
-      if (msg.find("unknown key") != std::string::npos)
-        msg += ", emission, emissionStrength, baseColorTexture, metallicRoughnessTexture, normalTexture, normalScale, emissionTexture, attenuationColor, attenuationDistance, measured, lookup, brdf, params; model may also be lambert";
-      throw InputError(msg);
-    }
+    if (m.lambert)
+      for (const auto& [k, v] : disney.items())
+        if (k != "model" && k != "name" && k != "baseColor")
+          n.at(k).fail("a lambert material takes baseColor (and the scene's keys: textures, emission), not the Disney model's parameters");
+    static const std::vector<std::string> kSceneKeys = {"emission", "emissionStrength", "baseColorTexture", "metallicRoughnessTexture", "normalTexture",
+                                                        "normalScale", "emissionTexture", "attenuationColor", "attenuationDistance", "measured",
+                                                        "lookup", "brdf", "params"};
+    m.spec = parse_material_json(disney, fmt::format("{}: {}", file, n.ptr), {}, kSceneKeys);
     if (rgl) {
       if (trilinear) n.at("lookup").fail("lookup applies to a MERL .binary table, not an RGL .bsdf file");
       m.spec.rgl = rgl;

@@ -15,15 +15,19 @@
 #include "facet/error.h"
 #include "facet/math/from_chars.h"
 #include "facet/file.h"
+#include "facet/suggest.h"
 
 namespace facet {
 
 namespace {
 
-std::string scalar_names() {
-  std::string s;
-  for (MaterialParam p : all_params()) s += fmt::format("{}{}", s.empty() ? "" : ", ", param_name(p));
-  return s + ", specTrans, diffTrans, ior, thin, khrSheenColor, khrSheenRoughness, baseColor, model, gRemap, name";
+std::vector<std::string> key_names(std::span<const std::string> extra = {}) {
+  std::vector<std::string> names;
+  for (MaterialParam p : all_params()) names.emplace_back(param_name(p));
+  for (const char* k : {"specTrans", "diffTrans", "ior", "thin", "khrSheenColor", "khrSheenRoughness", "baseColor", "model", "gRemap", "name"})
+    names.emplace_back(k);
+  names.insert(names.end(), extra.begin(), extra.end());
+  return names;
 }
 
 float checked_value(double v, const std::string& key, const std::string& where) {
@@ -115,14 +119,15 @@ MaterialSpec parse_material_inline(std::string_view text, const BrdfOptions& def
     } else if (key == "specTrans" || key == "diffTrans" || key == "ior") {
       set_transmission(spec, key, parse_double(value, key, where), where);
     } else {
-      throw InputError(fmt::format("{}: unknown key '{}' (known: {})", where, key, scalar_names()));
+      throw InputError(fmt::format("{}: {}", where, unknown_word("key", key, key_names())));
     }
   }
   check_model(spec, where);
   return spec;
 }
 
-MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& where, const BrdfOptions& defaults) {
+MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& where, const BrdfOptions& defaults,
+                                 std::span<const std::string> extra_keys) {
   if (!j.is_object()) throw InputError(fmt::format("{}: a material must be a JSON object", where));
   MaterialSpec spec;
   spec.options = defaults;
@@ -156,7 +161,7 @@ MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& whe
       if (!value.is_number()) throw InputError(at + " must be a number");
       set_transmission(spec, key, value.get<double>(), where);
     } else {
-      throw InputError(fmt::format("{}: unknown key \"{}\" (known: {})", where, key, scalar_names()));
+      throw InputError(fmt::format("{}: {}", where, unknown_word("key", key, key_names(extra_keys))));
     }
   }
   check_model(spec, where);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -37,7 +38,10 @@ AnyBrdf brdf_of(const MaterialSpec& spec);
 
 // `defaults`: the model options of a material that names none (the CLI's --model).
 MaterialSpec parse_material_inline(std::string_view text, const BrdfOptions& defaults = {});
-MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& where, const BrdfOptions& defaults = {});
+// `extra_keys`: the keys a caller reads itself (a scene's textures, emission, …), listed and
+// suggested with the material's own when a key is unknown.
+MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& where, const BrdfOptions& defaults = {},
+                                 std::span<const std::string> extra_keys = {});
 MaterialSpec load_material_file(const std::string& path, const BrdfOptions& defaults = {});
 // An argument that ends in ".json" is a file, anything else an inline list.
 MaterialSpec parse_material_argument(const std::string& arg, const BrdfOptions& defaults = {});
