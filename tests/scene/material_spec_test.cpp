@@ -35,7 +35,7 @@ TEST(MaterialSpec, Inline) {
 }
 
 TEST(MaterialSpec, InlineErrors) {
-  EXPECT_NE(error_of([] { parse_material_inline("roughnes=0.3"); }).find("unknown key 'roughnes'"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_material_inline("roughnes=0.3"); }).find("unknown key \"roughnes\" (did you mean \"roughness\"?"), std::string::npos);
   EXPECT_NE(error_of([] { parse_material_inline("roughness=1.2"); }).find("roughness = 1.2 is out of range"), std::string::npos);
   EXPECT_NE(error_of([] { parse_material_inline("roughness=abc"); }).find("'abc' is not a number"), std::string::npos);
   EXPECT_NE(error_of([] { parse_material_inline("roughness=nan"); }).find("not a finite number"), std::string::npos);

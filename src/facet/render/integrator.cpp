@@ -315,139 +315,197 @@ uint32_t pixel_key(uint64_t seed, uint64_t pixel) {
 
 }  // namespace
 
-Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats, RenderAovs* aovs) {
-  const auto t0 = std::chrono::steady_clock::now();
+// ---- units, the film, the pass loop ------------------------------------------------------------
+
+struct Renderer::Impl {
+  const Scene& scene;
+  RenderSettings st;
   std::vector<DisneyBrdf> brdfs;
-  brdfs.reserve(scene.materials.size());
-  for (const Material& m : scene.materials) {
-    BrdfOptions o = m.spec.options;
+  std::vector<std::unique_ptr<TransmissiveBsdf>> transmissive;
+  std::optional<tbb::global_control> limit;
+  std::optional<Accel> accel;
+  std::optional<LightSampler> lights;
+  std::optional<Context> ctx;
+  Camera::Basis camera;
+  double setup_seconds = 0;
+  int pass_spp = 1;
+  Impl(const Scene& s, const RenderSettings& settings) : scene(s), st(settings) {}
+};
+
+Renderer::Renderer(const Scene& scene, const RenderSettings& st) : impl_(std::make_unique<Impl>(scene, st)) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Impl& m = *impl_;
+  m.brdfs.reserve(scene.materials.size());
+  for (const Material& mat : scene.materials) {
+    BrdfOptions o = mat.spec.options;
     if (st.model) o.model = *st.model;
-    brdfs.emplace_back(m.spec.material, o);
+    m.brdfs.emplace_back(mat.spec.material, o);
   }
-  std::vector<std::unique_ptr<TransmissiveBsdf>> transmissive(scene.materials.size());
+  m.transmissive.resize(scene.materials.size());
   for (size_t i = 0; i < scene.materials.size(); ++i) {
-    const Material& m = scene.materials[i];
-    if (m.measured || m.spec.rgl || m.spec.brdf_file || m.lambert || !is_transmissive(m.spec.material)) continue;
-    BrdfOptions o = m.spec.options;
+    const Material& mat = scene.materials[i];
+    if (mat.measured || mat.spec.rgl || mat.spec.brdf_file || mat.lambert || !is_transmissive(mat.spec.material)) continue;
+    BrdfOptions o = mat.spec.options;
     if (st.model) o.model = *st.model;
     if (o.model == Model::disney2012)
-      throw InputError(fmt::format("material '{}' is transmissive: --model disney2012 has no transmission (use principled)", m.spec.name));
-    transmissive[i] = std::make_unique<TransmissiveBsdf>(m.spec.material, o);
-    if (st.glass_walk && !transmissive[i]->set_walk_reference())
+      throw InputError(fmt::format("material '{}' is transmissive: --model disney2012 has no transmission (use principled)", mat.spec.name));
+    m.transmissive[i] = std::make_unique<TransmissiveBsdf>(mat.spec.material, o);
+    if (st.glass_walk && !m.transmissive[i]->set_walk_reference())
       throw InputError(fmt::format("material '{}': the random-walk reference covers clear solid glass only (specTrans 1, "
-                                   "metallic 0, not thin)", m.spec.name));
+                                   "metallic 0, not thin)", mat.spec.name));
   }
   if (st.glass_walk && st.strategy != LightStrategy::brdf)
     throw InputError("the random-walk glass reference samples only: it needs BRDF sampling alone (--light-sampling brdf)");
   // The thread limit holds for the setup too (Embree builds its BVHs with TBB).
-  std::optional<tbb::global_control> limit;
-  if (st.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(st.threads));
-  const Accel accel(scene);
-  const LightSampler lights(scene, accel, st.env_importance);
-  const Context ctx{scene, accel, lights, brdfs, transmissive, st};
-  const double setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const size_t pixels = size_t(st.width) * size_t(st.height);
-  std::vector<double> accum(pixels * 3, 0.0);
-  std::vector<float> pass(pixels * 3, 0.0f);
-  // The AOVs: per pixel albedo (3), normal (3), depth and hits, per pass then accumulated like
-  // the beauty, so that a cancelled render's AOVs hold the same samples.
-  constexpr size_t kAov = 8;
-  std::vector<double> aov_accum(aovs ? pixels * kAov : 0, 0.0);
-  std::vector<float> aov_pass(aovs ? pixels * kAov : 0, 0.0f);
-  const Camera::Basis camera = scene.camera.basis(float(st.width) / float(st.height));
-  std::atomic<int64_t> total_rays{0};
+  if (st.threads > 0) m.limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(st.threads));
+  m.accel.emplace(scene);
+  m.lights.emplace(scene, *m.accel, st.env_importance);
+  m.ctx.emplace(Context{scene, *m.accel, *m.lights, m.brdfs, m.transmissive, m.st});
+  m.camera = scene.camera.basis(float(st.width) / float(st.height));
   // Passes of whole samples per pixel, at least 2^18 camera samples each so that small images
   // are not dominated by scheduling.
-  const int pass_spp = std::clamp(int((262144 + pixels - 1) / pixels), 1, std::max(1, st.spp));
+  const size_t pixels = size_t(st.width) * size_t(st.height);
+  m.pass_spp = std::clamp(int((262144 + pixels - 1) / pixels), 1, std::max(1, st.spp));
+  m.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
-  const auto cancelled = [&] { return st.cancel && st.cancel->load(std::memory_order_relaxed); };
-  int done = 0, passes = 0;
-  bool stopped = false, time_limited = false;
-  while (done < st.spp && !stopped) {
-    const int s0 = done, s1 = std::min(st.spp, done + pass_spp);
-    std::atomic<bool> aborted{false};
-    tbb::parallel_for(tbb::blocked_range2d<int>(0, st.height, 16, 0, st.width, 16), [&](const tbb::blocked_range2d<int>& r) {
-      if (cancelled()) {
-        aborted = true;
-        return;
-      }
-      int64_t rays = 0;
-      for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
-        for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
-          const size_t px = size_t(y) * size_t(st.width) + size_t(x);
-          const uint32_t key = pixel_key(st.seed, px);
-          Rgb sum;
-          float aov[kAov] = {0, 0, 0, 0, 0, 0, 0, 0};
-          for (int i = s0; i < s1; ++i) {
-            SobolSampler rng(key, uint32_t(i));
-            Vec2 off = rng.next_2d();
-            if (st.filter == PixelFilter::gaussian) {
-              Pcg32 retry(key, uint64_t(i));
-              const Vec2 g = gaussian_offset(off, retry);
-              off = {0.5f + g.x, 0.5f + g.y};
-            }
-            const float fx = (float(x) + off.x) / float(st.width), fy = (float(y) + off.y) / float(st.height);
-            FirstHit fh;
-            Rgb v = radiance(ctx, Camera::generate(camera, fx, fy), rng, &rays, aovs ? &fh : nullptr);
-            if (!is_finite(v)) v = Rgb();  // never let one bad sample poison a pixel
-            sum += v;
-            if (aovs && fh.hit) {
-              const float a[kAov] = {fh.albedo.r, fh.albedo.g, fh.albedo.b, fh.normal.x, fh.normal.y, fh.normal.z, fh.depth, 1.0f};
-              for (size_t k = 0; k < kAov; ++k) aov[k] += a[k];
-            }
+Renderer::~Renderer() = default;
+
+int Renderer::pass_spp() const { return impl_->pass_spp; }
+double Renderer::setup_seconds() const { return impl_->setup_seconds; }
+const RenderSettings& Renderer::settings() const { return impl_->st; }
+
+int64_t Renderer::render(const RenderUnit& u, float* beauty, float* aov, const std::atomic<bool>* cancel, bool* aborted) const {
+  const Impl& m = *impl_;
+  const RenderSettings& st = m.st;
+  std::atomic<int64_t> total_rays{0};
+  std::atomic<bool> stop{false};
+  tbb::parallel_for(tbb::blocked_range2d<int>(u.y0, u.y1, 16, 0, st.width, 16), [&](const tbb::blocked_range2d<int>& r) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) {
+      stop = true;
+      return;
+    }
+    int64_t rays = 0;
+    for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
+      for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
+        const size_t px = size_t(y) * size_t(st.width) + size_t(x);
+        const size_t at = size_t(y - u.y0) * size_t(st.width) + size_t(x);  // within the unit
+        const uint32_t key = pixel_key(st.seed, px);
+        Rgb sum;
+        float a_sum[kAovChannels] = {0, 0, 0, 0, 0, 0, 0, 0};
+        for (int i = u.s0; i < u.s1; ++i) {
+          SobolSampler rng(key, uint32_t(i));
+          Vec2 off = rng.next_2d();
+          if (st.filter == PixelFilter::gaussian) {
+            Pcg32 retry(key, uint64_t(i));
+            const Vec2 g = gaussian_offset(off, retry);
+            off = {0.5f + g.x, 0.5f + g.y};
           }
-          pass[3 * px] = sum.r, pass[3 * px + 1] = sum.g, pass[3 * px + 2] = sum.b;
-          if (aovs)
-            for (size_t k = 0; k < kAov; ++k) aov_pass[kAov * px + k] = aov[k];
+          const float fx = (float(x) + off.x) / float(st.width), fy = (float(y) + off.y) / float(st.height);
+          FirstHit fh;
+          Rgb v = radiance(*m.ctx, Camera::generate(m.camera, fx, fy), rng, &rays, aov ? &fh : nullptr);
+          if (!is_finite(v)) v = Rgb();  // never let one bad sample poison a pixel
+          sum += v;
+          if (aov && fh.hit) {
+            const float a[kAovChannels] = {fh.albedo.r, fh.albedo.g, fh.albedo.b, fh.normal.x, fh.normal.y, fh.normal.z, fh.depth, 1.0f};
+            for (size_t k = 0; k < kAovChannels; ++k) a_sum[k] += a[k];
+          }
         }
+        beauty[3 * at] = sum.r, beauty[3 * at + 1] = sum.g, beauty[3 * at + 2] = sum.b;
+        if (aov)
+          for (size_t k = 0; k < kAovChannels; ++k) aov[kAovChannels * at + k] = a_sum[k];
       }
-      total_rays += rays;
-      if (st.progress) *st.progress += int64_t(r.rows().size()) * int64_t(r.cols().size()) * (s1 - s0);
-    });
-    if (aborted) {
-      stopped = true;
+    }
+    total_rays += rays;
+    if (st.progress) *st.progress += int64_t(r.rows().size()) * int64_t(r.cols().size()) * (u.s1 - u.s0);
+  });
+  if (aborted) *aborted = stop;
+  return total_rays;
+}
+
+Film::Film(int w, int h, bool with_aovs)
+    : width(w), height(h), beauty(size_t(w) * size_t(h) * 3, 0.0), aov(with_aovs ? size_t(w) * size_t(h) * kAovChannels : 0, 0.0) {}
+
+void Film::add(const RenderUnit& u, const float* b, const float* a) {
+  const size_t first = size_t(u.y0) * size_t(width), count = size_t(u.y1 - u.y0) * size_t(width);
+  for (size_t k = 0; k < 3 * count; ++k) beauty[3 * first + k] += double(b[k]);
+  if (!aov.empty() && a)
+    for (size_t k = 0; k < kAovChannels * count; ++k) aov[kAovChannels * first + k] += double(a[k]);
+}
+
+Image Film::image() const {
+  Image img(width, height);
+  const size_t pixels = size_t(width) * size_t(height);
+  if (spp > 0)
+    for (size_t px = 0; px < pixels; ++px)
+      img.pixels[px] = Rgb(float(beauty[3 * px] / spp), float(beauty[3 * px + 1] / spp), float(beauty[3 * px + 2] / spp));
+  return img;
+}
+
+void Film::fill_aovs(RenderAovs* aovs) const {
+  // Albedo and depth are means over all samples (a miss counts 0 albedo); depth is the mean
+  // distance of the samples that hit (0 where none did); the normal is the mean, renormalised.
+  const size_t pixels = size_t(width) * size_t(height);
+  aovs->albedo = Image(width, height), aovs->normal = Image(width, height);
+  aovs->depth.assign(pixels, 0.0f);
+  if (spp > 0 && !aov.empty())
+    for (size_t px = 0; px < pixels; ++px) {
+      const double* a = &aov[kAovChannels * px];
+      aovs->albedo.pixels[px] = Rgb(float(a[0] / spp), float(a[1] / spp), float(a[2] / spp));
+      const Vec3 n{float(a[3]), float(a[4]), float(a[5])};
+      const float len = length(n);
+      aovs->normal.pixels[px] = len > 0 ? Rgb(n.x / len, n.y / len, n.z / len) : Rgb();
+      aovs->depth[px] = a[7] > 0 ? float(a[6] / a[7]) : 0.0f;
+    }
+}
+
+void render_passes(const Renderer& renderer, Film& film, RenderStats* stats, const std::function<void(const Film&)>& after_pass) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const RenderSettings& st = renderer.settings();
+  const auto cancelled = [&] { return st.cancel && st.cancel->load(std::memory_order_relaxed); };
+  const size_t pixels = size_t(st.width) * size_t(st.height);
+  std::vector<float> pass(pixels * 3, 0.0f), aov_pass(film.aov.empty() ? 0 : pixels * kAovChannels, 0.0f);
+  int64_t rays = 0;
+  int passes = 0;
+  bool time_limited = false;
+  const RenderUnit all{0, st.height, 0, 0};
+  while (film.spp < st.spp) {
+    RenderUnit u = all;
+    u.s0 = film.spp, u.s1 = std::min(st.spp, film.spp + renderer.pass_spp());
+    bool aborted = false;
+    rays += renderer.render(u, pass.data(), film.aov.empty() ? nullptr : aov_pass.data(), st.cancel, &aborted);
+    if (aborted) break;
+    film.add(u, pass.data(), aov_pass.data());
+    film.spp = u.s1, ++film.passes, ++passes;
+    if (after_pass) after_pass(film);
+    if (cancelled()) break;
+    if (st.time_limit_s > 0 && film.spp < st.spp && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= st.time_limit_s) {
+      time_limited = true;
       break;
     }
-    for (size_t k = 0; k < pixels * 3; ++k) accum[k] += double(pass[k]);
-    for (size_t k = 0; k < aov_pass.size(); ++k) aov_accum[k] += double(aov_pass[k]);
-    done = s1;
-    ++passes;
-    if (cancelled()) stopped = true;
-    if (st.time_limit_s > 0 && done < st.spp &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= st.time_limit_s)
-      stopped = time_limited = true;
-  }
-
-  Image img(st.width, st.height);
-  if (done > 0)
-    for (size_t px = 0; px < pixels; ++px)
-      img.pixels[px] = Rgb(float(accum[3 * px] / done), float(accum[3 * px + 1] / done), float(accum[3 * px + 2] / done));
-  if (aovs) {
-    // Albedo and depth are means over all samples (a miss counts 0 albedo); depth is the mean
-    // distance of the samples that hit (0 where none did); the normal is the mean, renormalised.
-    aovs->albedo = Image(st.width, st.height), aovs->normal = Image(st.width, st.height);
-    aovs->depth.assign(pixels, 0.0f);
-    if (done > 0)
-      for (size_t px = 0; px < pixels; ++px) {
-        const double* a = &aov_accum[kAov * px];
-        aovs->albedo.pixels[px] = Rgb(float(a[0] / done), float(a[1] / done), float(a[2] / done));
-        const Vec3 n{float(a[3]), float(a[4]), float(a[5])};
-        const float len = length(n);
-        aovs->normal.pixels[px] = len > 0 ? Rgb(n.x / len, n.y / len, n.z / len) : Rgb();
-        aovs->depth[px] = a[7] > 0 ? float(a[6] / a[7]) : 0.0f;
-      }
   }
   if (stats) {
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    stats->spp = done;
-    stats->camera_samples = int64_t(pixels) * done;
-    stats->rays = total_rays;
-    stats->cancelled = done < st.spp && !time_limited;
+    stats->spp = film.spp;
+    stats->camera_samples = int64_t(pixels) * film.spp;
+    stats->rays = rays;
+    stats->cancelled = film.spp < st.spp && !time_limited;
     stats->time_limited = time_limited;
     stats->passes = passes;
-    stats->setup_seconds = setup_seconds;
   }
-  return img;
+}
+
+Image render(const Scene& scene, const RenderSettings& st, RenderStats* stats, RenderAovs* aovs) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Renderer renderer(scene, st);
+  Film film(st.width, st.height, aovs != nullptr);
+  render_passes(renderer, film, stats, nullptr);
+  if (stats) {
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats->setup_seconds = renderer.setup_seconds();
+  }
+  if (aovs) film.fill_aovs(aovs);
+  return film.image();
 }
 
 }  // namespace facet

@@ -18,6 +18,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -79,5 +81,54 @@ struct RenderAovs {
 };
 
 Image render(const Scene& scene, const RenderSettings& settings, RenderStats* stats = nullptr, RenderAovs* aovs = nullptr);
+
+// ---- the pieces render() is made of, for renders that stop and resume or span processes --------
+//
+// A unit of work: rows [y0, y1), samples [s0, s1) of every pixel in them. Its result depends on
+// nothing else (a pixel's samples are keyed by the pixel and the sample index), so units rendered
+// anywhere — other threads, other processes, another run — add up to the same image, provided
+// the film adds each pixel's passes in order (Film::add, as render() does).
+struct RenderUnit {
+  int y0 = 0, y1 = 0, s0 = 0, s1 = 0;
+};
+
+inline constexpr size_t kAovChannels = 8;  // albedo 3, normal 3, depth, hits
+
+// The scene made ready to render (materials, BVH, light sampler): the set-up render() does once.
+class Renderer {
+ public:
+  Renderer(const Scene& scene, const RenderSettings& settings);  // keeps a reference to scene
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+  const RenderSettings& settings() const;
+  int pass_spp() const;  // samples per pixel in one pass: at least 2^18 camera samples a pass
+  double setup_seconds() const;
+  // One unit, in parallel over 16 × 16 tiles: per pixel of its rows the sum of its samples (3
+  // floats, row-major from row y0) and, when `aov` is not null, kAovChannels floats. `cancel`
+  // set: tiles not yet begun are skipped and *aborted is set (the unit is then incomplete).
+  int64_t render(const RenderUnit& unit, float* beauty, float* aov, const std::atomic<bool>* cancel = nullptr, bool* aborted = nullptr) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The accumulated passes: per pixel the sum of its samples in double, passes added in order.
+struct Film {
+  Film() = default;
+  Film(int width, int height, bool with_aovs);
+  int width = 0, height = 0;
+  int spp = 0, passes = 0;    // samples per pixel accumulated, in `passes` passes
+  std::vector<double> beauty;  // 3 per pixel
+  std::vector<double> aov;     // kAovChannels per pixel; empty without AOVs
+  void add(const RenderUnit& unit, const float* beauty_sums, const float* aov_sums);
+  Image image() const;  // the mean
+  void fill_aovs(RenderAovs* aovs) const;
+};
+
+// Passes from film.spp on — a resumed render continues where its film stopped — until the
+// settings' spp, time budget or cancel flag; `after_pass` after each complete one (checkpoints).
+void render_passes(const Renderer& renderer, Film& film, RenderStats* stats, const std::function<void(const Film&)>& after_pass);
 
 }  // namespace facet
