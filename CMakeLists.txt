@@ -61,6 +61,8 @@ find_package(TinyGLTF REQUIRED)
 find_package(Ceres REQUIRED)
 # The .brdf kind's GLSL: desktop OpenGL 4.3 compute through surfaceless EGL (gl/compute.h).
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+# Open MPI: one render over many processes (render/distributed.h, docs/distributed.md).
+find_package(MPI REQUIRED COMPONENTS CXX)
 
 # ---- generated tables ----------------------------------------------------------------------------
 # Directional albedos for the energy-conserving model, by quadrature at build time (about 3 min on
@@ -148,6 +150,8 @@ add_library(facet
   src/facet/render/job.cpp
   src/facet/render/compare.cpp
   src/facet/render/integrator.cpp
+  src/facet/render/checkpoint.cpp
+  src/facet/render/distributed.cpp
   src/facet/bake/ibl.cpp
   src/facet/bake/bake.cpp
 )
@@ -159,7 +163,8 @@ set_source_files_properties(${FACET_PLOT_SOURCES} PROPERTIES COMPILE_OPTIONS -Wn
 target_compile_definitions(facet PUBLIC FACET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(facet PUBLIC fmt::fmt Threads::Threads nlohmann_json::nlohmann_json PkgConfig::CAIRO
                       embree TBB::tbb OpenEXR::OpenEXR PkgConfig::STB PNG::PNG JPEG::JPEG TinyGLTF::TinyGLTF Ceres::ceres
-                      OpenGL::OpenGL OpenGL::EGL)
+                      OpenGL::OpenGL OpenGL::EGL MPI::MPI_CXX)
+target_compile_definitions(facet PUBLIC FACET_HAVE_MPI=1)
 
 # ---- the command-line tool ---------------------------------------------------------------------
 add_executable(facet_cli

@@ -22,6 +22,7 @@ packages=(
   glslang-tools                                 # the bake test compiles shaders/facet_ibl.glsl (GLSL ES 3.00)
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # and runs it: OpenGL ES 3 on Mesa llvmpipe, surfaceless EGL
   libopengl-dev libgl-dev                       # .brdf files: their GLSL as desktop OpenGL 4.3 compute shaders (same llvmpipe)
+  libopenmpi-dev openmpi-bin                    # mpirun facet render: one render over many processes (docs/distributed.md)
 )
 
 if [ "${1:-}" = fuzz ]; then

@@ -102,6 +102,9 @@ add_test(NAME cli.rgl_matches_independent_reference
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/compare_rgl.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.rgl_matches_independent_reference PROPERTIES SKIP_RETURN_CODE 77)
 # RGL measured BRDFs through the CLI's doors (skips, 77, without ../shared/data/rgl).
+# One render over many processes, checkpoints and resume (mpirun; skips, 77, without it).
+add_test(NAME cli.mpi COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mpi.py $<TARGET_FILE:facet_cli>)
+set_tests_properties(cli.mpi PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli.rgl
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_rgl.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.rgl PROPERTIES SKIP_RETURN_CODE 77)

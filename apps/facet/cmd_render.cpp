@@ -22,9 +22,16 @@ namespace facet::cli {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler needs a lock-free flag");
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free int");
 
-extern "C" void on_sigint(int) { g_interrupted.store(true, std::memory_order_relaxed); }
+// SIGINT (Ctrl-C) and SIGTERM (what schedulers send): stop at the end of the pass, write what is
+// done (and the checkpoint), exit 130 or 143.
+extern "C" void on_signal(int sig) {
+  g_signal.store(sig, std::memory_order_relaxed);
+  g_interrupted.store(true, std::memory_order_relaxed);
+}
 
 }  // namespace
 
@@ -33,6 +40,9 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     std::string scene, builtin = "default", out = "facet.png", model, tonemap = "neutral", filter = "box",
                 strategy = "mis", env_sampling = "importance", env;
     std::vector<std::string> aovs;
+    std::string checkpoint, resume;
+    double checkpoint_every = 60;
+    int checkpoint_passes = 0;
     int width = 800, height = 450, spp = 64, max_depth = 16, threads = 0;
     uint64_t seed = 1;
     float exposure = 0, env_strength = 1, env_rotation = 0;
@@ -70,6 +80,15 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
       ->check(CLI::Range(0.0, 1e7));
   sub->add_option("--aov", a->aovs, "AOV layers for denoisers in the EXR, comma-separated: albedo (first hit's base colour), normal (its shading normal), depth (Z)")
       ->delimiter(',');
+  sub->add_option("--checkpoint", a->checkpoint,
+                  "write the accumulated passes to this file (atomically) every --checkpoint-every seconds and when stopped "
+                  "(SIGINT, SIGTERM, --time); continue with --resume");
+  sub->add_option("--checkpoint-every", a->checkpoint_every, "seconds between checkpoints")->capture_default_str()->check(CLI::Range(1e-3, 1e9));
+  sub->add_option("--checkpoint-passes", a->checkpoint_passes, "also a checkpoint every this many passes (0: by time only)")
+      ->capture_default_str()->check(CLI::Range(0, 1 << 30));
+  sub->add_option("--resume", a->resume,
+                  "continue the render a --checkpoint file holds (the same scene and options, checked): the result is the "
+                  "uninterrupted render's, bit for bit, with or without mpirun");
   sub->add_flag("--stats", a->stats, "print where the time went: load, set-up (BVH, lights), passes, writing");
   sub->add_flag("--info", a->info, "print what the scene file loads, approximates and ignores, and render nothing");
   sub->footer("Ctrl-C stops the render at the end of the current pass and writes the image so far (its true spp in the\n"
@@ -79,6 +98,14 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
               "  facet render --model disney2012 --out disney.png\n"
               "  facet render --builtin grid --width 256 --height 256 --max-depth 64 --out grid.png");
   commands.push_back({sub, [=] {
+    // Under mpirun (several processes) every rank runs the job; rank 0 alone speaks and writes.
+    std::unique_ptr<MpiSession> mpi;
+    if (launched_by_mpi()) {
+      if (a->info) throw InputError("--info: run it without mpirun");
+      mpi = std::make_unique<MpiSession>();
+    }
+    const bool rank0 = !mpi || mpi->rank() == 0;
+    const bool quiet = a->quiet || !rank0;
     if (o_builtin->count() && !a->scene.empty())
       throw InputError(fmt::format("--builtin: a scene file is given too ({}); give one or the other", a->scene));
     if (o_time->count() && !(a->time_limit > 0)) throw InputError(fmt::format("--time: {} is not a positive number of seconds", a->time_limit));
@@ -122,6 +149,10 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     job.film_limit_bytes = a->film_limit_gb * 1024.0 * 1024.0 * 1024.0;
     job.force = a->force;
     job.aovs = a->aovs;
+    job.checkpoint = a->checkpoint, job.resume = a->resume;
+    job.checkpoint_every_s = a->checkpoint_every;
+    job.checkpoint_every_passes = a->checkpoint_passes;
+    job.mpi = mpi.get();
 
     if (o_time->count()) {
       job.settings.time_limit_s = a->time_limit;
@@ -139,44 +170,71 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
       }
       ~LoadingLine() { clear(); }
     } loading;
-    if (!a->quiet && !job.scene_path.empty() && tty) {
+    if (!quiet && !job.scene_path.empty() && tty) {
       fmt::print(stderr, "facet render: loading {} ...", job.scene_path);
       std::fflush(stderr);
       loading.shown = true;
     }
-    PreparedRender p = prepare(job);
+    PreparedRender p;
+    if (mpi) {  // every rank loads the scene; one line for the job if any fails
+      std::string error;
+      try {
+        p = prepare(job);
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+      const std::string first = mpi_first_error(*mpi, error);
+      if (first == "-") return 2;
+      if (!first.empty()) throw InputError(first);
+    } else {
+      p = prepare(job);
+    }
     const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
     loading.clear();
-    if (!a->quiet && !job.scene_path.empty()) fmt::print(stderr, "facet render: loaded {} in {:.2f} s\n", job.scene_path, load_seconds);
+    if (!quiet && !job.scene_path.empty()) fmt::print(stderr, "facet render: loaded {} in {:.2f} s\n", job.scene_path, load_seconds);
     std::atomic<int64_t> done{0};
     p.settings.cancel = &g_interrupted;
     p.settings.progress = &done;
     g_interrupted = false;
-    auto* previous = std::signal(SIGINT, on_sigint);
+    g_signal = 0;
+    auto* previous = std::signal(SIGINT, on_signal);
+    auto* previous_term = std::signal(SIGTERM, on_signal);
     RenderJobResult r;
     {
       // With a time budget the work is the time.
       std::unique_ptr<ProgressMeter> meter;
-      if (!a->quiet && p.settings.time_limit_s > 0)
+      if (!quiet && p.settings.time_limit_s > 0)
         meter = std::make_unique<ProgressMeter>(stderr, p.settings.time_limit_s);
-      else if (!a->quiet)
+      else if (!quiet)
         meter = std::make_unique<ProgressMeter>(stderr, done, int64_t(p.settings.width) * p.settings.height * p.settings.spp);
-      r = run_render_job(job, p);
+      try {
+        r = run_render_job(job, p);
+      } catch (const MpiQuietExit& e) {
+        return e.code;
+      }
     }
     std::signal(SIGINT, previous);
+    std::signal(SIGTERM, previous_term);
+    if (!rank0) return 0;
+    const int stopped_code = g_signal.load() == SIGTERM ? 143 : 130;
     const RenderStats& s = r.stats;
     if (s.spp == 0) {
       fmt::print(stderr, "facet render: interrupted before the first pass completed; nothing written\n");
-      return 130;
+      return stopped_code;
     }
-    if (!a->quiet) {
+    if (!quiet) {
       std::string files;
       for (const auto& f : r.written) files += (files.empty() ? "" : ", ") + f;
       // The rates are over the passes alone; the setup (BVH, light sampler) is given apart.
       const double tracing = std::max(1e-9, s.seconds - s.setup_seconds);
-      fmt::print(std::cout, "facet render: {}x{}, {} spp{} in {:.2f} s: {:.3g} camera samples/s, {:.3g} rays/s (setup {:.2f} s) -> {}\n",
+      fmt::print(std::cout, "facet render: {}x{}, {} spp{}{}{} in {:.2f} s: {:.3g} camera samples/s, {:.3g} rays/s (setup {:.2f} s) -> {}\n",
                  p.settings.width, p.settings.height, s.spp, s.cancelled ? fmt::format(" (interrupted; {} requested)", p.settings.spp) : "",
-                 s.seconds, double(s.camera_samples) / tracing, double(s.rays) / tracing, s.setup_seconds, files);
+                 r.resumed_spp > 0 ? fmt::format(" (resumed at {})", r.resumed_spp) : "",
+                 mpi ? fmt::format(" on {} processes", mpi->size()) : "", s.seconds, double(s.camera_samples) / tracing,
+                 double(s.rays) / tracing, s.setup_seconds, files);
+      if (r.checkpoints > 0)
+        fmt::print(std::cout, "facet render: {} checkpoint{} of {:.1f} MB to {} ({:.3f} s each)\n", r.checkpoints, r.checkpoints == 1 ? "" : "s",
+                   double(r.checkpoint_bytes) / 1e6, job.checkpoint, r.checkpoint_seconds / r.checkpoints);
     }
     if (a->stats)
       fmt::print(std::cout,
@@ -186,7 +244,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
                  (s.seconds - s.setup_seconds) / std::max(1, s.passes), 1e9 * (s.seconds - s.setup_seconds) / double(std::max<int64_t>(1, s.camera_samples)),
                  r.write_seconds, s.rays, double(s.rays) / double(std::max<int64_t>(1, s.camera_samples)),
                  s.time_limited ? fmt::format("; stopped by --time {:g} s at {} spp", p.settings.time_limit_s, s.spp) : "");
-    return s.cancelled ? 130 : 0;
+    return s.cancelled ? stopped_code : 0;
   }});
 }
 

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "facet/render/distributed.h"
 #include "options.h"
 #include "facet/error.h"
 
@@ -40,8 +41,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    // One line in facet's format, with a suggestion for a near-miss option.
-    fmt::print(stderr, "facet: error: {}\n", facet::cli::one_line_parse_error(e, app));
+    // One line in facet's format, with a suggestion for a near-miss option; under mpirun every
+    // rank parses the same arguments, and rank 0 says it for all.
+    if (facet::launched_rank() == 0) fmt::print(stderr, "facet: error: {}\n", facet::cli::one_line_parse_error(e, app));
     return 2;
   }
 
@@ -51,7 +53,9 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "facet: error: no command given (see facet --help)\n");
     return 2;
   } catch (const facet::InputError& e) {
-    fmt::print(stderr, "facet: error: {}\n", e.what());
+    // Under mpirun the render command agrees on one failing rank before throwing (rank 0's line);
+    // any other command runs whole on every rank, each with the same error: rank 0 says it.
+    if (facet::launched_rank() == 0) fmt::print(stderr, "facet: error: {}\n", e.what());
     return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "facet: internal error: {}\n", e.what());

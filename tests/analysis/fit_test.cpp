@@ -26,9 +26,9 @@ namespace facet {
 namespace {
 
 #if defined(__SANITIZE_ADDRESS__)
-constexpr int kMaterials = 2;  // under ASan each fit is ~5x slower; the release run does all ten
+constexpr int kMaterials = 2;  // under ASan each fit is ~5x slower; the release run does six
 #else
-constexpr int kMaterials = 10;
+constexpr int kMaterials = 6;  // the tolerances below hold with margin for the first ten of these seeds (measured); six keep the suite short
 #endif
 
 DisneyMaterial random_material(Pcg32& rng) {

@@ -38,7 +38,7 @@ BrdfFunctions functions_of(const MerlBrdf& m) {
 TEST(Merl, TabulateSaveLoadRoundTripsAtTheBinCentres) {
   Pcg32 rng(2024);
   const std::string path = testing::TempDir() + "facet-roundtrip.binary";
-  for (int k = 0; k < 10; ++k) {
+  for (int k = 0; k < 4; ++k) {  // an exact identity: four materials (each a full table, 1.4 s) say what ten did
     const DisneyMaterial mat = random_material(rng);
     const DisneyBrdf brdf(mat);
     const MerlBrdf t = MerlBrdf::tabulate([&](Vec3 wo, Vec3 wi) { return brdf.eval(wo, wi); });

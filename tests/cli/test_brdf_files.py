@@ -155,7 +155,7 @@ if os.path.isdir(SHARED):
     check("lambert holds every criterion", "f>=0 yes recip yes E<=1 yes" in table.get("lambert", ""), table.get("lambert", ""))
     check("phong (divided by N.L) is not reciprocal", "recip NO" in table.get("phong", ""), table.get("phong", ""))
     check("verify says where phong's reciprocity fails", "phong" in r.stdout.split("where the criteria fail:")[-1], r.stdout)
-    r = run("verify", *files, "-n", "20000", "--pairs", "2000", "--require", "reciprocity")
+    r = run("verify", files[1], "-n", "20000", "--pairs", "2000", "--require", "reciprocity")  # phong alone: the same row
     check("--require reciprocity fails phong: exit 1", r.returncode == 1 and "FAIL (required)" in r.stdout, r.stdout[-400:])
     r = run("brdf", "albedo", "--brdf", os.path.join(SHARED, "lambert.brdf"), "--param", "reflectance=0.6", "-n", "40000",
             stdin="wo_x,wo_y,wo_z\n0,0,1\n0.8,0,0.6\n")

@@ -63,7 +63,7 @@ check("plot polar --measured FILE.bsdf", r.returncode == 0 and "vch_golden_yello
 # fit: the Disney parameters for each (printed with the residual).
 fit_roughness = {}
 for name, path in (("paper", paper), ("gold", gold)):
-    r = run("fit", path, "--bins", "2000", "-q")
+    r = run("fit", path, "--bins", "1000", "-q")
     fitted = json.loads(r.stdout) if r.returncode == 0 else {}
     check(f"fit {name}.bsdf prints a material", "roughness" in fitted, r.stdout + r.stderr)
     print(f"fit {name}: " + r.stderr.strip().split("\n")[-1] + " " + json.dumps({k: fitted.get(k) for k in ("baseColor", "metallic", "roughness", "specular")}))

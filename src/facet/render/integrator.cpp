@@ -467,6 +467,7 @@ void render_passes(const Renderer& renderer, Film& film, RenderStats* stats, con
   std::vector<float> pass(pixels * 3, 0.0f), aov_pass(film.aov.empty() ? 0 : pixels * kAovChannels, 0.0f);
   int64_t rays = 0;
   int passes = 0;
+  const int start = film.spp;
   bool time_limited = false;
   const RenderUnit all{0, st.height, 0, 0};
   while (film.spp < st.spp) {
@@ -487,7 +488,7 @@ void render_passes(const Renderer& renderer, Film& film, RenderStats* stats, con
   if (stats) {
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats->spp = film.spp;
-    stats->camera_samples = int64_t(pixels) * film.spp;
+    stats->camera_samples = int64_t(pixels) * (film.spp - start);
     stats->rays = rays;
     stats->cancelled = film.spp < st.spp && !time_limited;
     stats->time_limited = time_limited;

@@ -8,11 +8,13 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "facet/error.h"
 #include "facet/file.h"
+#include "facet/render/checkpoint.h"
 
 namespace facet {
 
@@ -83,10 +85,70 @@ PreparedRender prepare(const RenderJob& job) {
 
 RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
   RenderJobResult r;
-  RenderAovs aovs;
-  const Image img = render(p.scene, p.settings, &r.stats, job.aovs.empty() ? nullptr : &aovs);
-  if (r.stats.spp == 0) return r;  // cancelled before the first pass: nothing to write
   const RenderSettings& st = p.settings;
+  const bool rank0 = !job.mpi || job.mpi->rank() == 0;
+  const bool with_aovs = !job.aovs.empty();
+  // The checkpoint first: a wrong one is refused before the set-up, not after.
+  std::string identity;
+  if (!job.checkpoint.empty() || !job.resume.empty()) {
+    if (!(job.checkpoint_every_s > 0)) throw InputError(fmt::format("--checkpoint-every: {} is not a positive number of seconds", job.checkpoint_every_s));
+    RenderIdentityInputs in;
+    in.scene_path = job.scene_path, in.builtin = job.builtin, in.env_path = job.env_path;
+    in.env_strength = job.env_strength.value_or(-1.0f), in.env_rotation = job.env_rotation.value_or(0.0f);
+    in.settings = st, in.aovs = with_aovs;
+    identity = render_identity(in);
+    if (!job.checkpoint.empty()) check_writable_destination(job.checkpoint);
+  }
+  Film film(st.width, st.height, with_aovs);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::optional<Renderer> renderer_slot;
+  std::string setup_error;
+  try {
+    if (!job.resume.empty() && rank0) {
+      film = read_checkpoint(job.resume, identity);
+      r.resumed_spp = film.spp;
+    }
+    renderer_slot.emplace(p.scene, st);
+  } catch (const std::exception& e) {
+    if (!job.mpi) throw;
+    setup_error = e.what();
+  }
+  if (job.mpi) {  // every rank set up, or the job ends with the first failing rank's one line
+    const std::string first = mpi_first_error(*job.mpi, setup_error);
+    if (first == "-") throw MpiQuietExit{};
+    if (!first.empty()) throw InputError(first);
+  }
+  const Renderer& renderer = *renderer_slot;
+  auto last = std::chrono::steady_clock::now();
+  int since_last = 0;
+  const auto checkpoint = [&](const Film& f) {
+    const auto t = std::chrono::steady_clock::now();
+    write_checkpoint(job.checkpoint, identity, f);
+    r.checkpoint_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    r.checkpoint_bytes = f.beauty.size() * sizeof(double) + f.aov.size() * sizeof(double) + identity.size();
+    ++r.checkpoints;
+    last = std::chrono::steady_clock::now(), since_last = 0;
+  };
+  const auto after_pass = [&](const Film& f) {
+    if (job.checkpoint.empty() || f.spp >= st.spp) return;  // the last pass: the image says it
+    ++since_last;
+    if ((job.checkpoint_every_passes > 0 && since_last >= job.checkpoint_every_passes) ||
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() >= job.checkpoint_every_s)
+      checkpoint(f);
+  };
+  if (job.mpi) render_passes_mpi(*job.mpi, renderer, film, &r.stats, after_pass, job.distributed, &r.distributed);
+  else render_passes(renderer, film, &r.stats, after_pass);
+  if (!rank0) return r;  // the other ranks write nothing
+  r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.stats.setup_seconds = renderer.setup_seconds();
+  // Stopped early (a signal, the budget): the film so far, to continue with --resume.
+  if (!job.checkpoint.empty() && film.spp < st.spp && film.spp > r.resumed_spp) checkpoint(film);
+  r.stats.spp = film.spp;
+  r.stats.cancelled = film.spp < st.spp && !r.stats.time_limited;
+  if (r.stats.spp == 0) return r;  // cancelled before the first pass: nothing to write
+  RenderAovs aovs;
+  if (with_aovs) film.fill_aovs(&aovs);
+  const Image img = film.image();
   // One id for the files of one run: the PNG, written last, carries the id of the EXR beside it,
   // so a reader can tell a matched pair from one a killed run left half-replaced.
   const std::string run_id = fmt::format("{}-{}", static_cast<long long>(std::time(nullptr)), static_cast<long>(getpid()));

@@ -19,6 +19,7 @@
 
 #include "facet/image/image.h"
 #include "facet/progress.h"
+#include "facet/render/distributed.h"
 #include "facet/render/integrator.h"
 #include "facet/scene/load.h"
 
@@ -42,6 +43,16 @@ struct RenderJob {
   bool force = false;                // render films larger than the limit
   // AOV layers in the EXR, for denoisers: any of "albedo", "normal", "depth" (RenderAovs).
   std::vector<std::string> aovs;
+  // Checkpoints (render/checkpoint.h): the film written to `checkpoint` every
+  // `checkpoint_every_s` seconds or `checkpoint_every_passes` passes (0: not by count), and when
+  // the render stops early; `resume` continues a checkpoint of this same render.
+  std::string checkpoint, resume;
+  double checkpoint_every_s = 60;
+  int checkpoint_every_passes = 0;
+  // Under mpirun: the session, with every rank running the job (render/distributed.h). Rank 0
+  // writes the outputs and checkpoints; the others render units and write nothing.
+  const MpiSession* mpi = nullptr;
+  DistributedOptions distributed;
 };
 
 struct PreparedRender {
@@ -54,6 +65,11 @@ struct RenderJobResult {
   RenderStats stats;
   std::vector<std::string> written;
   double write_seconds = 0;  // the output files
+  int resumed_spp = 0;       // samples per pixel the resumed checkpoint held
+  int checkpoints = 0;       // written
+  double checkpoint_seconds = 0;
+  size_t checkpoint_bytes = 0;
+  DistributedStats distributed;
 };
 
 PreparedRender prepare(const RenderJob& job);

@@ -1,0 +1,322 @@
+// facet/render/distributed.cpp — see distributed.h.
+#include "facet/render/distributed.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "facet/error.h"
+
+#ifdef FACET_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace facet {
+
+bool built_with_mpi() {
+#ifdef FACET_HAVE_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
+bool launched_by_mpi() {
+  const auto count = [](const char* name) {
+    const char* v = std::getenv(name);
+    return v ? std::atoi(v) : -1;
+  };
+  // Open MPI's mpirun, then PMI (MPICH, Slurm's PMI2), then Slurm with PMIx.
+  return count("OMPI_COMM_WORLD_SIZE") > 1 || count("PMI_SIZE") > 1 || (count("SLURM_NTASKS") > 1 && std::getenv("PMIX_RANK"));
+}
+
+int launched_rank() {
+  if (!launched_by_mpi()) return 0;
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
+    if (const char* v = std::getenv(name)) return std::atoi(v);
+  return 0;
+}
+
+#ifndef FACET_HAVE_MPI
+
+MpiSession::MpiSession() { throw std::runtime_error("this facet was built without MPI (libopenmpi-dev): it cannot run under mpirun"); }
+MpiSession::~MpiSession() = default;
+void MpiSession::abort(const std::string& message, int code) {
+  std::fprintf(stderr, "%s\n", message.c_str());
+  std::exit(code);
+}
+void render_passes_mpi(const MpiSession&, const Renderer&, Film&, RenderStats*, const std::function<void(const Film&)>&, const DistributedOptions&,
+                       DistributedStats*) {
+  throw std::runtime_error("this facet was built without MPI");
+}
+std::string mpi_first_error(const MpiSession&, const std::string& error) { return error; }
+
+#else
+
+namespace {
+
+enum Tag : int { kUnit = 1, kStop = 2, kResult = 3, kError = 4 };
+
+// What rank 0 sends: the unit, its id (pass · bands + band) and whether to compute the AOVs.
+struct UnitMsg {
+  int32_t id = 0, y0 = 0, y1 = 0, s0 = 0, s1 = 0, aov = 0;
+};
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A result: two int64 (the unit's id, its rays) in the first four floats, then the sums.
+size_t result_floats(const UnitMsg& m, int width) {
+  const size_t px = size_t(m.y1 - m.y0) * size_t(width);
+  return 4 + 3 * px + (m.aov ? kAovChannels * px : 0);
+}
+
+void render_into(const Renderer& r, const UnitMsg& m, std::vector<float>& buf) {
+  const int width = r.settings().width;
+  buf.assign(result_floats(m, width), 0.0f);
+  const RenderUnit u{m.y0, m.y1, m.s0, m.s1};
+  const size_t px = size_t(m.y1 - m.y0) * size_t(width);
+  const int64_t rays = r.render(u, buf.data() + 4, m.aov ? buf.data() + 4 + 3 * px : nullptr);
+  const int64_t id = m.id;
+  std::memcpy(buf.data(), &id, 8);
+  std::memcpy(buf.data() + 2, &rays, 8);
+}
+
+void worker(const Renderer& renderer) {
+  std::vector<float> buf;
+  // For the tests of the fault path: FACET_TEST_FAIL_UNIT=k makes this rank's k-th unit throw.
+  const char* fail_env = std::getenv("FACET_TEST_FAIL_UNIT");
+  const int fail_at = fail_env ? std::atoi(fail_env) : -1;
+  int count = 0;
+  for (;;) {
+    UnitMsg m;
+    MPI_Status status;
+    MPI_Recv(&m, int(sizeof m), MPI_BYTE, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+    if (status.MPI_TAG == kStop) return;
+    try {
+      if (++count == fail_at) throw std::runtime_error(fmt::format("unit {} failed (FACET_TEST_FAIL_UNIT={})", m.id, fail_at));
+      render_into(renderer, m, buf);
+      MPI_Send(buf.data(), int(buf.size()), MPI_FLOAT, 0, kResult, MPI_COMM_WORLD);
+    } catch (const std::exception& e) {
+      const std::string what = e.what();
+      MPI_Send(what.data(), int(what.size()), MPI_CHAR, 0, kError, MPI_COMM_WORLD);
+    }
+  }
+}
+
+}  // namespace
+
+MpiSession::MpiSession() {
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (!initialised) {
+    int provided = 0;
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  }
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+MpiSession::~MpiSession() {
+  int finalised = 0;
+  MPI_Finalized(&finalised);
+  if (!finalised) MPI_Finalize();
+}
+
+void MpiSession::abort(const std::string& message, int code) {
+  std::fprintf(stderr, "%s\n", message.c_str());
+  std::fflush(stderr);
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::exit(code);
+}
+
+std::string mpi_first_error(const MpiSession& mpi, const std::string& error) {
+  const int mine = error.empty() ? mpi.size() : mpi.rank();
+  int first = mpi.size();
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (first == mpi.size()) return "";
+  if (first == 0) return mpi.rank() == 0 ? error : "-";
+  if (mpi.rank() == first) {
+    MPI_Send(error.data(), int(error.size()), MPI_CHAR, 0, kError, MPI_COMM_WORLD);
+    return "-";
+  }
+  if (mpi.rank() != 0) return "-";
+  MPI_Status status;
+  MPI_Probe(first, kError, MPI_COMM_WORLD, &status);
+  int n = 0;
+  MPI_Get_count(&status, MPI_CHAR, &n);
+  std::string what(size_t(std::max(n, 0)), '\0');
+  MPI_Recv(what.data(), n, MPI_CHAR, first, kError, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return fmt::format("rank {}: {}", first, what);
+}
+
+void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& film, RenderStats* stats,
+                       const std::function<void(const Film&)>& after_pass, const DistributedOptions& opt, DistributedStats* dstats) {
+  if (mpi.rank() != 0) {
+    worker(renderer);
+    return;
+  }
+  const auto t0 = Clock::now();
+  const RenderSettings& st = renderer.settings();
+  const int band = std::max(1, opt.band_rows), bands = (st.height + band - 1) / band, pass_spp = renderer.pass_spp();
+  const int start = film.spp;
+  const int total_passes = start >= st.spp ? 0 : (st.spp - start + pass_spp - 1) / pass_spp;
+  const bool aov = !film.aov.empty();
+  const auto unit_of = [&](int pass, int b) {
+    UnitMsg m;
+    m.id = pass * bands + b;
+    m.y0 = b * band, m.y1 = std::min(st.height, (b + 1) * band);
+    m.s0 = start + pass * pass_spp, m.s1 = std::min(st.spp, m.s0 + pass_spp);
+    m.aov = aov;
+    return m;
+  };
+  int limit = total_passes, next_pass = 0, next_band = 0;
+  const auto issue = [&](UnitMsg* m) {
+    if (next_pass >= limit) return false;
+    *m = unit_of(next_pass, next_band);
+    if (++next_band == bands) next_band = 0, ++next_pass;
+    return true;
+  };
+  const auto stop_issuing = [&] { limit = std::min(limit, next_band == 0 ? next_pass : next_pass + 1); };
+
+  DistributedStats ds;
+  ds.units_per_rank.assign(size_t(mpi.size()), 0);
+  std::vector<int> merged(size_t(bands), 0);
+  std::map<int, std::vector<float>> early;  // results ahead of their band's turn
+  int complete = 0;
+  int64_t rays = 0;
+  bool time_limited = false;
+  std::string failure;
+  const auto cancelled = [&] { return st.cancel && st.cancel->load(std::memory_order_relaxed); };
+  const auto add = [&](int id, const float* data) {
+    const UnitMsg m = unit_of(id / bands, id % bands);
+    const size_t px = size_t(m.y1 - m.y0) * size_t(st.width);
+    film.add({m.y0, m.y1, m.s0, m.s1}, data + 4, aov ? data + 4 + 3 * px : nullptr);
+    ++merged[size_t(id % bands)];
+  };
+  const auto merge = [&](const std::vector<float>& buf) {
+    int64_t id64 = 0, r = 0;
+    std::memcpy(&id64, buf.data(), 8);
+    std::memcpy(&r, buf.data() + 2, 8);
+    rays += r;
+    ds.result_bytes += int64_t(buf.size() * sizeof(float));
+    const int id = int(id64), b = id % bands;
+    if (id / bands != merged[size_t(b)]) {
+      early.emplace(id, buf);
+      return;
+    }
+    add(id, buf.data());
+    for (auto it = early.find(merged[size_t(b)] * bands + b); it != early.end(); it = early.find(merged[size_t(b)] * bands + b)) {
+      add(it->first, it->second.data());
+      early.erase(it);
+    }
+    // Passes complete in every band, in order: the film's spp, checkpoints, budget, cancel.
+    while (complete < total_passes && *std::min_element(merged.begin(), merged.end()) > complete) {
+      film.spp = unit_of(complete, 0).s1, ++film.passes, ++complete;
+      if (after_pass) after_pass(film);
+      if (cancelled()) stop_issuing();
+      if (st.time_limit_s > 0 && film.spp < st.spp && since(t0) >= st.time_limit_s) {
+        if (next_pass < limit) time_limited = true;
+        stop_issuing();
+      }
+    }
+  };
+
+  // Two units to each rank at first, one for each result after: the next is always queued there.
+  const int ranks = mpi.size();
+  std::vector<int> outstanding(size_t(ranks), 0);
+  std::vector<Clock::time_point> heard(size_t(ranks), Clock::now());
+  const auto send_to = [&](int rank) {
+    UnitMsg m;
+    if (!failure.empty() || !issue(&m)) return;
+    MPI_Send(&m, int(sizeof m), MPI_BYTE, rank, kUnit, MPI_COMM_WORLD);
+    ++outstanding[size_t(rank)];
+  };
+  for (int k = 0; k < 2; ++k)
+    for (int r = 1; r < ranks; ++r) send_to(r);
+  std::vector<float> buf, own;
+  double own_seconds = 0;
+  int64_t own_units = 0;
+  for (;;) {
+    int flag = 0;
+    MPI_Status status;
+    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+    if (flag) {
+      const int src = status.MPI_SOURCE;
+      heard[size_t(src)] = Clock::now();
+      --outstanding[size_t(src)];
+      if (status.MPI_TAG == kError) {
+        int n = 0;
+        MPI_Get_count(&status, MPI_CHAR, &n);
+        std::string what(size_t(std::max(n, 0)), '\0');
+        MPI_Recv(what.data(), n, MPI_CHAR, src, kError, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        if (failure.empty()) failure = fmt::format("rank {}: {}", src, what);
+        limit = 0;
+        continue;
+      }
+      int n = 0;
+      MPI_Get_count(&status, MPI_FLOAT, &n);
+      buf.resize(size_t(std::max(n, 0)));
+      MPI_Recv(buf.data(), n, MPI_FLOAT, src, kResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      ++ds.units_per_rank[size_t(src)];
+      if (failure.empty()) {
+        int64_t id64 = 0;
+        std::memcpy(&id64, buf.data(), 8);
+        const UnitMsg m = unit_of(int(id64) / bands, int(id64) % bands);
+        if (st.progress) *st.progress += int64_t(m.y1 - m.y0) * st.width * (m.s1 - m.s0);
+        merge(buf);
+      }
+      send_to(src);
+      continue;
+    }
+    UnitMsg m;
+    if (failure.empty() && issue(&m)) {  // rank 0's own share, between messages
+      const auto t = Clock::now();
+      try {
+        render_into(renderer, m, own);
+      } catch (const std::exception& e) {
+        failure = fmt::format("rank 0: {}", e.what());
+        limit = 0;
+        continue;
+      }
+      own_seconds += since(t), ++own_units, ++ds.units_per_rank[0];
+      merge(own);
+      continue;
+    }
+    if (std::all_of(outstanding.begin() + 1, outstanding.end(), [](int o) { return o == 0; })) break;
+    for (int r = 1; r < ranks; ++r)
+      if (outstanding[size_t(r)] > 0 && since(heard[size_t(r)]) > opt.unit_timeout_s)
+        MpiSession::abort(fmt::format("facet: error: rank {} holds {} unit(s) and has sent nothing for {:g} s: stopping the job", r,
+                                      outstanding[size_t(r)], opt.unit_timeout_s),
+                          2);
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
+  for (int r = 1; r < ranks; ++r) MPI_Send(nullptr, 0, MPI_BYTE, r, kStop, MPI_COMM_WORLD);
+  if (!failure.empty()) throw InputError(failure);
+  ds.units = 0;
+  for (int64_t u : ds.units_per_rank) ds.units += u;
+  ds.mean_unit_seconds = own_units > 0 ? own_seconds / double(own_units) : 0;
+  if (dstats) *dstats = ds;
+  if (stats) {
+    const size_t pixels = size_t(st.width) * size_t(st.height);
+    stats->seconds = since(t0);
+    stats->spp = film.spp;
+    stats->camera_samples = int64_t(pixels) * (film.spp - start);
+    stats->rays = rays;
+    stats->cancelled = film.spp < st.spp && !time_limited;
+    stats->time_limited = time_limited;
+    stats->passes = complete;
+  }
+}
+
+#endif
+
+}  // namespace facet
