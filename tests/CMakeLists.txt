@@ -56,6 +56,7 @@ facet_test(sobol_test sampling/sobol_test.cpp)
 facet_test(texture_test image/texture_test.cpp)
 facet_test(lights_test render/lights_test.cpp)
 facet_test(integrator_test render/integrator_test.cpp)
+facet_test(ordered_merge_test render/ordered_merge_test.cpp)
 facet_test(load_test scene/load_test.cpp)
 facet_test(bake_test bake/bake_test.cpp)
 # shaders/facet_ibl.glsl in the process's GL context (gl/compute.h: Mesa's llvmpipe, surfaceless

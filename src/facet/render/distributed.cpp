@@ -38,6 +38,48 @@ bool launched_by_mpi() {
   return count("OMPI_COMM_WORLD_SIZE") > 1 || count("PMI_SIZE") > 1 || (count("SLURM_NTASKS") > 1 && std::getenv("PMIX_RANK"));
 }
 
+OrderedMerge::OrderedMerge(Film& film, int band_rows, int spp, int pass_spp)
+    : film_(film), band_rows_(std::max(1, band_rows)), bands_((film.height + band_rows_ - 1) / band_rows_), spp_(spp),
+      pass_spp_(std::max(1, pass_spp)), start_(film.spp), total_passes_(film.spp >= spp ? 0 : (spp - film.spp + pass_spp_ - 1) / pass_spp_),
+      merged_(size_t(bands_), 0) {}
+
+RenderUnit OrderedMerge::unit(int id) const {
+  const int pass = id / bands_, b = id % bands_;
+  RenderUnit u;
+  u.y0 = b * band_rows_, u.y1 = std::min(film_.height, (b + 1) * band_rows_);
+  u.s0 = start_ + pass * pass_spp_, u.s1 = std::min(spp_, u.s0 + pass_spp_);
+  return u;
+}
+
+void OrderedMerge::add_now(int id, const float* beauty, const float* aov) {
+  film_.add(unit(id), beauty, aov);
+  ++merged_[size_t(id % bands_)];
+}
+
+int OrderedMerge::add(int id, const float* beauty, const float* aov) {
+  const int b = id % bands_;
+  if (id / bands_ != merged_[size_t(b)]) {
+    const RenderUnit u = unit(id);
+    const size_t px = size_t(u.y1 - u.y0) * size_t(film_.width);
+    std::vector<float>& held = early_[id];
+    held.assign(beauty, beauty + 3 * px);
+    if (aov) held.insert(held.end(), aov, aov + kAovChannels * px);
+    return 0;
+  }
+  add_now(id, beauty, aov);
+  for (auto it = early_.find(merged_[size_t(b)] * bands_ + b); it != early_.end(); it = early_.find(merged_[size_t(b)] * bands_ + b)) {
+    const RenderUnit u = unit(it->first);
+    const size_t px = size_t(u.y1 - u.y0) * size_t(film_.width);
+    add_now(it->first, it->second.data(), it->second.size() > 3 * px ? it->second.data() + 3 * px : nullptr);
+    early_.erase(it);
+  }
+  int newly = 0;
+  while (complete_ < total_passes_ && *std::min_element(merged_.begin(), merged_.end()) > complete_) {
+    film_.spp = unit(complete_ * bands_).s1, ++film_.passes, ++complete_, ++newly;
+  }
+  return newly;
+}
+
 int launched_rank() {
   if (!launched_by_mpi()) return 0;
   for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
@@ -91,7 +133,13 @@ void render_into(const Renderer& r, const UnitMsg& m, std::vector<float>& buf) {
 }
 
 void worker(const Renderer& renderer) {
-  std::vector<float> buf;
+  // Results go out with MPI_Isend from three buffers in turn: a result is large (rendezvous), and
+  // a blocking send would wait for rank 0 to receive it — rank 0 may be rendering a unit of its
+  // own — instead of rendering the next unit, already queued here.
+  constexpr int kSlots = 3;
+  std::vector<float> bufs[kSlots];
+  MPI_Request sends[kSlots] = {MPI_REQUEST_NULL, MPI_REQUEST_NULL, MPI_REQUEST_NULL};
+  int slot = 0;
   // For the tests of the fault path: FACET_TEST_FAIL_UNIT=k makes this rank's k-th unit throw.
   const char* fail_env = std::getenv("FACET_TEST_FAIL_UNIT");
   const int fail_at = fail_env ? std::atoi(fail_env) : -1;
@@ -100,16 +148,20 @@ void worker(const Renderer& renderer) {
     UnitMsg m;
     MPI_Status status;
     MPI_Recv(&m, int(sizeof m), MPI_BYTE, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
-    if (status.MPI_TAG == kStop) return;
+    if (status.MPI_TAG == kStop) break;
     try {
       if (++count == fail_at) throw std::runtime_error(fmt::format("unit {} failed (FACET_TEST_FAIL_UNIT={})", m.id, fail_at));
+      MPI_Wait(&sends[slot], MPI_STATUS_IGNORE);  // the buffer's previous result is out
+      std::vector<float>& buf = bufs[slot];
       render_into(renderer, m, buf);
-      MPI_Send(buf.data(), int(buf.size()), MPI_FLOAT, 0, kResult, MPI_COMM_WORLD);
+      MPI_Isend(buf.data(), int(buf.size()), MPI_FLOAT, 0, kResult, MPI_COMM_WORLD, &sends[slot]);
+      slot = (slot + 1) % kSlots;
     } catch (const std::exception& e) {
       const std::string what = e.what();
       MPI_Send(what.data(), int(what.size()), MPI_CHAR, 0, kError, MPI_COMM_WORLD);
     }
   }
+  MPI_Waitall(kSlots, sends, MPI_STATUSES_IGNORE);
 }
 
 }  // namespace
@@ -166,15 +218,15 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
   }
   const auto t0 = Clock::now();
   const RenderSettings& st = renderer.settings();
-  const int band = std::max(1, opt.band_rows), bands = (st.height + band - 1) / band, pass_spp = renderer.pass_spp();
   const int start = film.spp;
-  const int total_passes = start >= st.spp ? 0 : (st.spp - start + pass_spp - 1) / pass_spp;
+  OrderedMerge order(film, opt.band_rows, st.spp, renderer.pass_spp());
+  const int bands = order.bands(), total_passes = order.total_passes();
   const bool aov = !film.aov.empty();
   const auto unit_of = [&](int pass, int b) {
+    const RenderUnit u = order.unit(pass * bands + b);
     UnitMsg m;
     m.id = pass * bands + b;
-    m.y0 = b * band, m.y1 = std::min(st.height, (b + 1) * band);
-    m.s0 = start + pass * pass_spp, m.s1 = std::min(st.spp, m.s0 + pass_spp);
+    m.y0 = u.y0, m.y1 = u.y1, m.s0 = u.s0, m.s1 = u.s1;
     m.aov = aov;
     return m;
   };
@@ -189,38 +241,21 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
 
   DistributedStats ds;
   ds.units_per_rank.assign(size_t(mpi.size()), 0);
-  std::vector<int> merged(size_t(bands), 0);
-  std::map<int, std::vector<float>> early;  // results ahead of their band's turn
-  int complete = 0;
   int64_t rays = 0;
   bool time_limited = false;
   std::string failure;
   const auto cancelled = [&] { return st.cancel && st.cancel->load(std::memory_order_relaxed); };
-  const auto add = [&](int id, const float* data) {
-    const UnitMsg m = unit_of(id / bands, id % bands);
-    const size_t px = size_t(m.y1 - m.y0) * size_t(st.width);
-    film.add({m.y0, m.y1, m.s0, m.s1}, data + 4, aov ? data + 4 + 3 * px : nullptr);
-    ++merged[size_t(id % bands)];
-  };
   const auto merge = [&](const std::vector<float>& buf) {
     int64_t id64 = 0, r = 0;
     std::memcpy(&id64, buf.data(), 8);
     std::memcpy(&r, buf.data() + 2, 8);
     rays += r;
     ds.result_bytes += int64_t(buf.size() * sizeof(float));
-    const int id = int(id64), b = id % bands;
-    if (id / bands != merged[size_t(b)]) {
-      early.emplace(id, buf);
-      return;
-    }
-    add(id, buf.data());
-    for (auto it = early.find(merged[size_t(b)] * bands + b); it != early.end(); it = early.find(merged[size_t(b)] * bands + b)) {
-      add(it->first, it->second.data());
-      early.erase(it);
-    }
-    // Passes complete in every band, in order: the film's spp, checkpoints, budget, cancel.
-    while (complete < total_passes && *std::min_element(merged.begin(), merged.end()) > complete) {
-      film.spp = unit_of(complete, 0).s1, ++film.passes, ++complete;
+    const int id = int(id64);
+    const RenderUnit u = order.unit(id);
+    const size_t px = size_t(u.y1 - u.y0) * size_t(st.width);
+    // Passes complete in every band, in order: checkpoints, budget, cancel.
+    for (int k = order.add(id, buf.data() + 4, aov ? buf.data() + 4 + 3 * px : nullptr); k > 0; --k) {
       if (after_pass) after_pass(film);
       if (cancelled()) stop_issuing();
       if (st.time_limit_s > 0 && film.spp < st.spp && since(t0) >= st.time_limit_s) {
@@ -230,7 +265,8 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
     }
   };
 
-  // Two units to each rank at first, one for each result after: the next is always queued there.
+  // kQueued units to each rank at first, one for each result after: the next ones are always
+  // queued there, however long rank 0 is busy with a unit of its own.
   const int ranks = mpi.size();
   std::vector<int> outstanding(size_t(ranks), 0);
   std::vector<Clock::time_point> heard(size_t(ranks), Clock::now());
@@ -240,7 +276,8 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
     MPI_Send(&m, int(sizeof m), MPI_BYTE, rank, kUnit, MPI_COMM_WORLD);
     ++outstanding[size_t(rank)];
   };
-  for (int k = 0; k < 2; ++k)
+  constexpr int kQueued = 4;
+  for (int k = 0; k < kQueued; ++k)
     for (int r = 1; r < ranks; ++r) send_to(r);
   std::vector<float> buf, own;
   double own_seconds = 0;
@@ -309,11 +346,11 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
     const size_t pixels = size_t(st.width) * size_t(st.height);
     stats->seconds = since(t0);
     stats->spp = film.spp;
-    stats->camera_samples = int64_t(pixels) * (film.spp - start);
+    stats->camera_samples = int64_t(pixels) * (film.spp - start);  // start: the film's spp on entry
     stats->rays = rays;
     stats->cancelled = film.spp < st.spp && !time_limited;
     stats->time_limited = time_limited;
-    stats->passes = complete;
+    stats->passes = order.complete();
   }
 }
 

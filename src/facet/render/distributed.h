@@ -23,6 +23,8 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <vector>
 #include <string>
 
 #include "facet/render/integrator.h"
@@ -59,6 +61,29 @@ std::string mpi_first_error(const MpiSession& mpi, const std::string& error);
 // Thrown on ranks other than 0 to end without a message when rank 0 reports the job's error.
 struct MpiQuietExit {
   int code = 2;
+};
+
+// The merge rank 0 does, apart from MPI (and tested on its own): units numbered id = pass · bands
+// + band over passes of `pass_spp` from the film's spp on; results added to the film in a fixed
+// order — each band's passes in pass order, a result that arrives early held until its turn — so
+// the film does not depend on the order results arrive in. `add` returns how many passes it
+// completed in every band (the film's spp and passes then count them).
+class OrderedMerge {
+ public:
+  OrderedMerge(Film& film, int band_rows, int spp, int pass_spp);
+  int bands() const { return bands_; }
+  int total_passes() const { return total_passes_; }
+  RenderUnit unit(int id) const;
+  // `beauty` and `aov` (null without AOVs) as Renderer::render writes them for unit(id).
+  int add(int id, const float* beauty, const float* aov);
+  int complete() const { return complete_; }  // passes done in every band
+
+ private:
+  void add_now(int id, const float* beauty, const float* aov);
+  Film& film_;
+  int band_rows_, bands_, spp_, pass_spp_, start_, total_passes_, complete_ = 0;
+  std::vector<int> merged_;                       // passes added, per band
+  std::map<int, std::vector<float>> early_;       // id → beauty then aov, ahead of its turn
 };
 
 struct DistributedOptions {
