@@ -49,6 +49,8 @@ add_executable(facet_explorer
   ${FACET_ROOT}/src/facet/bsdf/transmissive.cpp
   ${FACET_ROOT}/src/facet/bsdf/merl.cpp
   ${FACET_ROOT}/src/facet/bsdf/rgl.cpp
+  ${FACET_ROOT}/src/facet/math/spectrum.cpp
+  ${FACET_ROOT}/src/facet/suggest.cpp
   ${FACET_ROOT}/src/facet/bsdf/brdf_file.cpp
   ${FACET_ROOT}/src/facet/bsdf/file_brdf.cpp
   ${FACET_ROOT}/src/facet/bsdf/glsl_source.cpp

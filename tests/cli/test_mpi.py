@@ -32,6 +32,12 @@ if not shutil.which("mpirun"):
     sys.exit(77)
 # Open MPI as root (containers, CI) and more ranks than cores.
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
+# Under the sanitizers (scripts/test.sh sanitize): Open MPI's components are loaded with dlopen and
+# unloaded by MPI_Finalize, so LeakSanitizer sees their allocations in no module and no
+# suppression can name them; leaks are off for the ranks (every other test checks them), the
+# address and undefined-behaviour checks stay on.
+if "ASAN_OPTIONS" in env:
+    env["ASAN_OPTIONS"] += ":detect_leaks=0"
 tmp = tempfile.mkdtemp(prefix="facet-mpi-")
 # The built-in grid (the benchmark's spheres), 64 x 48 at 512 spp: 86 spp a pass, 6 passes, 3 bands
 # of 16 rows, 0.25 s.

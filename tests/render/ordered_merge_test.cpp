@@ -19,7 +19,7 @@ namespace {
 std::vector<float> unit_data(const RenderUnit& u, int width, size_t channels, uint64_t id) {
   Pcg32 rng(id, 7);
   std::vector<float> v(size_t(u.y1 - u.y0) * size_t(width) * channels);
-  for (float& x : v) x = std::ldexp(rng.next_float() + 0.5f, int(rng.next_u32() % 40) - 20);
+  for (float& x : v) x = std::ldexp(rng.next_float() + 0.5f, int(rng.next_u32() % 120) - 60);
   return v;
 }
 

@@ -64,8 +64,8 @@ void write_checkpoint(const std::string& path, const std::string& identity, cons
   out += identity;
   put(out, int32_t(film.width)), put(out, int32_t(film.height)), put(out, int32_t(film.spp)), put(out, int32_t(film.passes));
   put(out, uint8_t(film.aov.empty() ? 0 : 1));
-  out.append(reinterpret_cast<const char*>(film.beauty.data()), film.beauty.size() * sizeof(double));
-  out.append(reinterpret_cast<const char*>(film.aov.data()), film.aov.size() * sizeof(double));
+  if (!film.beauty.empty()) out.append(reinterpret_cast<const char*>(film.beauty.data()), film.beauty.size() * sizeof(double));
+  if (!film.aov.empty()) out.append(reinterpret_cast<const char*>(film.aov.data()), film.aov.size() * sizeof(double));
   write_file_atomic(path, out);
 }
 
@@ -109,7 +109,7 @@ Film read_checkpoint(const std::string& path, const std::string& identity) {
   const size_t bytes = (film.beauty.size() + film.aov.size()) * sizeof(double);
   if (b.size() - at != bytes) fail(fmt::format("the checkpoint holds {} bytes of film, {} expected", b.size() - at, bytes));
   std::memcpy(film.beauty.data(), b.data() + at, film.beauty.size() * sizeof(double));
-  std::memcpy(film.aov.data(), b.data() + at + film.beauty.size() * sizeof(double), film.aov.size() * sizeof(double));
+  if (!film.aov.empty()) std::memcpy(film.aov.data(), b.data() + at + film.beauty.size() * sizeof(double), film.aov.size() * sizeof(double));
   return film;
 }
 
