@@ -2,6 +2,8 @@
 // BRDF Explorer file's, that best reproduce a measured BRDF, another `.brdf` file or a facet
 // material (facet/analysis/fit.h), printed as a JSON material usable in a scene, with the residual;
 // and optionally a side-by-side picture of the measured data and the fit.
+#include <chrono>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -22,18 +24,34 @@
 #include "facet/file.h"
 #include "facet/progress.h"
 #include "facet/render/compare.h"
+#include "facet/render/distributed.h"
 
 namespace facet::cli {
 
 namespace {
 
 struct FitArgs {
+  std::vector<std::string> files;  // the targets as given; `file` is the one being fitted
   std::string file, measured, model = "principled", out, compare, name, brdf;
+  // Several targets (fit_many): the one-line result goes here instead of the JSON to stdout.
+  std::string* summary = nullptr;
   std::vector<std::string> fix, params, target_params;
   int bins = 1500, starts = FitOptions{}.starts, threads = 0;
   uint64_t seed = 1;
   bool trilinear = false, quiet = false;
 };
+
+int fit_many(const FitArgs& a);
+int fit_one(const std::shared_ptr<FitArgs>& a);
+
+// A target's name: its file name without the folder and the format's extension.
+std::string target_stem(const std::string& file) {
+  std::string stem = file;
+  if (const size_t slash = stem.find_last_of('/'); slash != std::string::npos) stem = stem.substr(slash + 1);
+  for (std::string_view ext : {".binary", ".brdf", ".bsdf"})
+    if (stem.size() >= ext.size() && stem.compare(stem.size() - ext.size(), ext.size(), ext) == 0) stem.resize(stem.size() - ext.size());
+  return stem;
+}
 
 // `--brdf MODEL.brdf`: the file's parameters, printed as a scene material {"brdf", "params"}.
 int fit_file_command(const FitArgs& a, const std::function<std::vector<FitBin>(int, uint64_t)>& bins,
@@ -78,11 +96,16 @@ int fit_file_command(const FitArgs& a, const std::function<std::vector<FitBin>(i
   j["brdf"] = a.brdf;
   j["params"] = params;
   const std::string json = j.dump(2);
-  fmt::print(std::cout, "{}\n", json);
-  fmt::print(std::cerr, "facet fit: {} bins, {} starts, {} parameters fitted ({}), RMS log error {:.3e} (at the start {:.3e}), "
-                        "{} GLSL batches, {:.2f} s\n",
-             data.size(), r.starts, r.fitted.size(), fmt::join(r.fitted, ", "), r.rms_log_error, r.start_rms_log_error,
-             r.evaluations, r.seconds);
+  const std::string line = fmt::format("{} bins, {} starts, {} parameters fitted ({}), RMS log error {:.3e} (at the start {:.3e}), "
+                                       "{} GLSL batches, {:.2f} s",
+                                       data.size(), r.starts, r.fitted.size(), fmt::join(r.fitted, ", "), r.rms_log_error,
+                                       r.start_rms_log_error, r.evaluations, r.seconds);
+  if (a.summary) {
+    *a.summary = line;
+  } else {
+    fmt::print(std::cout, "{}\n", json);
+    fmt::print(std::cerr, "facet fit: {}\n", line);
+  }
   if (r.non_finite > 0)
     fmt::print(std::cerr, "facet fit: warning: {} is not finite at {} of the {} bins with the fitted parameters (counted as 0)\n",
                a.brdf, r.non_finite, data.size());
@@ -101,7 +124,9 @@ int fit_file_command(const FitArgs& a, const std::function<std::vector<FitBin>(i
 void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
   auto a = std::make_shared<FitArgs>();
   CLI::App* sub = root.add_subcommand("fit", "Fit the Disney parameters, or a .brdf file's, to a measured MERL BRDF or another BRDF (Ceres Solver)");
-  sub->add_option("file", a->file, "the target: a MERL .binary file (or --measured FILE), an RGL .bsdf file, a .brdf file, or a facet material (roughness=0.3,...)");
+  sub->add_option("file", a->files,
+                  "the target: a MERL .binary file (or --measured FILE), an RGL .bsdf file, a .brdf file, or a facet material (roughness=0.3,...); "
+                  "several: each fitted, one JSON each in --out DIR (and spread over the ranks under mpirun)");
   sub->add_option("--measured", a->measured, "MERL .binary file, as for brdf, verify and plot");
   add_model_option(sub, a->model, "model to fit: principled or disney2012")->capture_default_str();
   sub->add_option("--fix", a->fix, "hold a parameter: name=value (repeatable), e.g. --fix metallic=0 --fix subsurface=0; with --brdf, NAME or NAME=VALUE");
@@ -114,7 +139,7 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
   add_seed_option(sub, a->seed, "which bins and which random starts");
   add_quiet_flag(sub, a->quiet);
   sub->add_flag("--trilinear", a->trilinear, "read the measured data with trilinear interpolation");
-  sub->add_option("-o,--out", a->out, "also write the fitted material to this .json file (atomically)");
+  sub->add_option("-o,--out", a->out, "also write the fitted material to this .json file (atomically); with several targets, the folder for their FILE.json");
   sub->add_option("--name", a->name, "the fitted material's name (default: the file's stem)");
   sub->add_option("--compare", a->compare, "write a PNG: the measured BRDF (left) and the fit (right) on spheres, path-traced");
   sub->footer("The error is the cosine-weighted log difference, sum of [log(1 + cos(theta_i) f_fit) - log(1 + cos(theta_i) f_measured)]^2\n"
@@ -124,6 +149,16 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
               "  facet fit copper.binary --brdf cooktorrance.brdf      a Cook-Torrance lobe's m and f0 for the measured copper\n"
               "  facet fit roughness=0.4 --brdf ward.brdf --fix rho_d   a Ward lobe for facet's material, rho_d held");
   commands.push_back({sub, [a] {
+    if (a->files.size() > 1 || launched_by_mpi()) return fit_many(*a);
+    a->file = a->files.empty() ? std::string() : a->files[0];
+    return fit_one(a);
+  }});
+}
+
+namespace {
+
+int fit_one(const std::shared_ptr<FitArgs>& a) {
+  {
     if (a->file.empty() == a->measured.empty())
       throw InputError("fit: give the target once, as FILE or --measured FILE");
     if (a->file.empty()) a->file = a->measured;
@@ -162,10 +197,7 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
     if (!a->compare.empty() && !measured)
       throw InputError("fit: --compare draws the measured data beside the fit; the target is not a .binary file");
     const auto bins = [&](int count, uint64_t seed) { return measured ? fit_bins(*measured, count, seed) : fit_bins(target, count, seed); };
-    std::string stem = a->file;
-    if (const size_t slash = stem.find_last_of('/'); slash != std::string::npos) stem = stem.substr(slash + 1);
-    for (std::string_view ext : {".binary", ".brdf", ".bsdf"})
-      if (ends_with(stem, ext)) stem.resize(stem.size() - ext.size());
+    const std::string stem = target_stem(a->file);
 
     if (!a->brdf.empty()) return fit_file_command(*a, bins, measured, stem);
     if (!a->params.empty()) throw InputError("fit: --param sets a --brdf file's parameter; give --brdf");
@@ -205,12 +237,82 @@ void add_fit_command(CLI::App& root, std::vector<Command>& commands) {
     spec.name = a->name;
     if (spec.name.empty()) spec.name = stem;
     const std::string json = material_to_json(spec).dump(2);
-    fmt::print(std::cout, "{}\n", json);
-    fmt::print(std::cerr, "facet fit: {} bins, {} starts, RMS log error {:.3e}, {:.2f} s\n", a->bins, r.starts, r.rms_log_error, r.seconds);
+    const std::string line = fmt::format("{} bins, {} starts, RMS log error {:.3e}, {:.2f} s", a->bins, r.starts, r.rms_log_error, r.seconds);
+    if (a->summary) {
+      *a->summary = line;
+    } else {
+      fmt::print(std::cout, "{}\n", json);
+      fmt::print(std::cerr, "facet fit: {}\n", line);
+    }
     if (!a->out.empty()) write_file_atomic(a->out, json + "\n");
     if (!a->compare.empty()) write_png(a->compare, render_measured_vs_fit(measured, spec));
     return 0;
-  }});
+  }
 }
+
+// Several targets: each fitted as alone (the same JSON), into --out DIR as STEM.json; under mpirun
+// rank r fits targets r, r + N, …, and rank 0 prints every target's line in the order given.
+int fit_many(const FitArgs& a) {
+  if (!a.measured.empty()) throw InputError("fit: --measured takes one file; give several targets as arguments");
+  if (a.out.empty()) throw InputError("fit: several targets need --out DIR (one STEM.json each)");
+  if (!a.name.empty() || !a.compare.empty()) throw InputError("fit: --name and --compare apply to one target");
+  if (a.files.empty()) throw InputError("fit: give the targets");
+  std::unique_ptr<MpiSession> mpi;
+  if (launched_by_mpi()) mpi = std::make_unique<MpiSession>();
+  const int rank = mpi ? mpi->rank() : 0, size = mpi ? mpi->size() : 1;
+  std::string error;
+  try {
+    std::filesystem::create_directories(a.out);
+  } catch (const std::exception& e) {
+    error = fmt::format("--out {}: cannot make the folder ({})", a.out, e.what());
+  }
+  std::string mine;  // "index<TAB>line" rows for this rank's targets
+  const auto t0 = std::chrono::steady_clock::now();
+  for (size_t i = size_t(rank); error.empty() && i < a.files.size(); i += size_t(size)) {
+    auto one = std::make_shared<FitArgs>(a);
+    one->file = a.files[i];
+    one->quiet = true;
+    one->out = (std::filesystem::path(a.out) / (target_stem(a.files[i]) + ".json")).string();
+    std::string line;
+    one->summary = &line;
+    try {
+      fit_one(one);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    mine += fmt::format("{}\t{}: {} -> {}\n", i, a.files[i], line, one->out);
+  }
+  std::vector<std::string> rows(a.files.size());
+  if (mpi) {
+    const std::string first = mpi_first_error(*mpi, error);
+    if (first == "-") return 2;
+    if (!first.empty()) throw InputError(first);
+    if (rank != 0) {
+      mpi_gather_text(*mpi, mine);
+      return 0;
+    }
+    for (const std::string& text : mpi_gather_text(*mpi, mine)) {
+      size_t at = 0;
+      for (size_t nl = text.find('\n'); nl != std::string::npos; at = nl + 1, nl = text.find('\n', at)) {
+        const std::string row = text.substr(at, nl - at);
+        rows[std::stoul(row.substr(0, row.find('\t')))] = row.substr(row.find('\t') + 1);
+      }
+    }
+  } else {
+    if (!error.empty()) throw InputError(error);
+    size_t at = 0;
+    for (size_t nl = mine.find('\n'); nl != std::string::npos; at = nl + 1, nl = mine.find('\n', at)) {
+      const std::string row = mine.substr(at, nl - at);
+      rows[std::stoul(row.substr(0, row.find('\t')))] = row.substr(row.find('\t') + 1);
+    }
+  }
+  for (const std::string& r : rows) fmt::print(std::cout, "{}\n", r);
+  if (!a.quiet)
+    fmt::print(std::cerr, "facet fit: {} targets fitted into {}{} in {:.2f} s\n", a.files.size(), a.out,
+               mpi ? fmt::format(" on {} processes", size) : "", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return 0;
+}
+
+}  // namespace
 
 }  // namespace facet::cli

@@ -8,6 +8,7 @@
   one, and so is an mpirun -n 3 render stopped by SIGTERM (sent to every rank, as schedulers do)
   and resumed in one process;
 - a checkpoint of another render (other spp) or not a checkpoint at all is refused: exit 2, one line;
+- `facet fit` over several targets gives the same JSON files under mpirun -n 3 as in one process;
 - a rank killed mid-render ends the job (non-zero, mpirun names the rank and the signal), a unit
   that fails on a rank ends it with one line naming the rank (FACET_TEST_FAIL_UNIT), and neither
   leaves an output file.
@@ -26,6 +27,8 @@ import tempfile
 import time
 
 from cli_common import FACET, check, failures, one_line_error, run
+
+SOURCE = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 
 if not shutil.which("mpirun"):
     print("SKIP: mpirun is absent (scripts/setup.sh installs openmpi-bin)")
@@ -74,6 +77,19 @@ for n, threads in ((2, 2), (3, 1), (4, 1)):
           r.stdout + r.stderr)
     if n == 3:
         check("rank 0 alone reports, naming the processes", r.stdout.count("facet render:") == 1 and "on 3 processes" in r.stdout, r.stdout)
+
+# facet fit over several targets: one JSON each in --out DIR; under mpirun the targets are spread
+# over the ranks and every JSON is the one-process one, byte for byte; rank 0 lists them in order.
+brdfs = [os.path.join(SOURCE, "tests", "data", "brdf", n + ".brdf") for n in ("ward", "lambert_sampled", "blinnphong_normalised")]
+one_dir, many_dir = os.path.join(tmp, "fit1"), os.path.join(tmp, "fit3")
+r1 = run("fit", *brdfs, "--out", one_dir, "--bins", "100", "--starts", "2", "-j", "1", "-q")
+r3 = mpirun(3, "fit", *brdfs, "--out", many_dir, "--bins", "100", "--starts", "2", "-j", "1", "-q")
+same = r1.returncode == 0 and r3.returncode == 0 and all(
+    open(os.path.join(one_dir, n + ".json")).read() == open(os.path.join(many_dir, n + ".json")).read()
+    for n in ("ward", "lambert_sampled", "blinnphong_normalised"))
+check("fit FILES --out DIR under mpirun -n 3: the one-process JSONs", same, r1.stderr + r3.stderr)
+listed = [l.split(":")[0] for l in r3.stdout.strip().split("\n")]
+check("... listed once, in the order given", listed == brdfs, r3.stdout)
 
 # SIGKILL after the first checkpoint, resumed under mpirun -n 2.
 ck, out = os.path.join(tmp, "kill.ckpt"), os.path.join(tmp, "kill.pfm")

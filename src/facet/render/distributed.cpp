@@ -100,6 +100,7 @@ void render_passes_mpi(const MpiSession&, const Renderer&, Film&, RenderStats*, 
   throw std::runtime_error("this facet was built without MPI");
 }
 std::string mpi_first_error(const MpiSession&, const std::string& error) { return error; }
+std::vector<std::string> mpi_gather_text(const MpiSession&, const std::string& mine) { return {mine}; }
 
 #else
 
@@ -208,6 +209,20 @@ std::string mpi_first_error(const MpiSession& mpi, const std::string& error) {
   std::string what(size_t(std::max(n, 0)), '\0');
   MPI_Recv(what.data(), n, MPI_CHAR, first, kError, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
   return fmt::format("rank {}: {}", first, what);
+}
+
+std::vector<std::string> mpi_gather_text(const MpiSession& mpi, const std::string& mine) {
+  const int n = int(mine.size());
+  std::vector<int> sizes(size_t(mpi.size()), 0), offsets(size_t(mpi.size()), 0);
+  MPI_Gather(&n, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  size_t total = 0;
+  for (size_t r = 0; r < sizes.size(); ++r) offsets[r] = int(total), total += size_t(sizes[r]);
+  std::string all(mpi.rank() == 0 ? total : 0, '\0');
+  MPI_Gatherv(mine.data(), n, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+  std::vector<std::string> out;
+  if (mpi.rank() == 0)
+    for (size_t r = 0; r < sizes.size(); ++r) out.push_back(all.substr(size_t(offsets[r]), size_t(sizes[r])));
+  return out;
 }
 
 void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& film, RenderStats* stats,

@@ -58,6 +58,9 @@ class MpiSession {
 // on the other ranks "-" (they end quietly: MpiQuietExit).
 std::string mpi_first_error(const MpiSession& mpi, const std::string& error);
 
+// Collective: every rank's text, in rank order, on rank 0 (the others get an empty list).
+std::vector<std::string> mpi_gather_text(const MpiSession& mpi, const std::string& mine);
+
 // Thrown on ranks other than 0 to end without a message when rank 0 reports the job's error.
 struct MpiQuietExit {
   int code = 2;
