@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "options.h"
 #include "facet/analysis/verify.h"
+#include "facet/render/distributed.h"
 #include "facet/bsdf/rgl.h"
 #include "facet/error.h"
 #include "facet/progress.h"
@@ -58,6 +59,8 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       "  facet verify --only metallic=,metal   the metallic rows and the metal furnace rows\n"
       "  facet verify ../shared/data/brdf-explorer/*.brdf   a table for the user's own BRDFs");
   commands.push_back({sub, [a] {
+    if (launched_by_mpi() && (!a->files.empty() || !a->measured.empty()))
+      throw InputError("facet verify: under mpirun the model sweep is spread over the ranks; check .brdf files and --measured without mpirun");
     VerifyConfig cfg;
     cfg.options.model = model_option(a->model);
     cfg.options.g_remap = a->g_remap;
@@ -93,6 +96,25 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       measured.emplace(MerlBrdf::load(a->measured));
       if (a->trilinear) measured->set_lookup(MerlLookup::trilinear), measured->build_sampler();
       cfg.furnace_samples = 0;
+    }
+    if (launched_by_mpi()) {  // the sweep's rows dealt out over the ranks; rank 0 merges and prints
+      MpiSession mpi;
+      std::string error, bytes;
+      VerifyReport report;
+      try {
+        report = run_verify_shard(cfg, mpi.rank(), mpi.size());
+        bytes = verify_shard_bytes(report, mpi.rank(), mpi.size());
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+      const std::string first = mpi_first_error(mpi, error);
+      if (first == "-") return 2;
+      if (!first.empty()) throw InputError(first);
+      const std::vector<std::string> shards = mpi_gather_text(mpi, bytes);
+      if (mpi.rank() != 0) return 0;
+      verify_merge_shards(report, shards, mpi.size());
+      print_verify_report(report, std::cout, a->all);
+      return report.passed ? 0 : 1;
     }
     std::atomic<int64_t> done{0};
     std::unique_ptr<ProgressMeter> meter;

@@ -8,7 +8,7 @@
   one, and so is an mpirun -n 3 render stopped by SIGTERM (sent to every rank, as schedulers do)
   and resumed in one process;
 - a checkpoint of another render (other spp) or not a checkpoint at all is refused: exit 2, one line;
-- `facet fit` over several targets gives the same JSON files under mpirun -n 3 as in one process;
+- `facet verify`'s sweep over 3 ranks prints the one-process report, and `facet fit` over several targets gives the same JSON files under mpirun -n 3 as in one process;
 - a rank killed mid-render ends the job (non-zero, mpirun names the rank and the signal), a unit
   that fails on a rank ends it with one line naming the rank (FACET_TEST_FAIL_UNIT), and neither
   leaves an output file.
@@ -90,6 +90,13 @@ same = r1.returncode == 0 and r3.returncode == 0 and all(
 check("fit FILES --out DIR under mpirun -n 3: the one-process JSONs", same, r1.stderr + r3.stderr)
 listed = [l.split(":")[0] for l in r3.stdout.strip().split("\n")]
 check("... listed once, in the order given", listed == brdfs, r3.stdout)
+
+# facet verify's sweep dealt out over 3 ranks: the same report, line for line (a few rows and
+# furnace rows, small counts: the table, not the statistics, is what is compared).
+VERIFY = ["verify", "--only", "roughness,metallic,metal", "--samples", "5000", "--pairs", "500", "--furnace-samples", "5000", "-q", "-j", "1"]
+r1, r3 = run(*VERIFY), mpirun(3, *VERIFY)
+check("verify under mpirun -n 3: the one-process report, line for line",
+      r1.returncode == 0 and r3.returncode == 0 and "white furnace" in r1.stdout and r1.stdout == r3.stdout, r1.stdout[-300:] + r3.stdout[-300:] + r3.stderr)
 
 # SIGKILL after the first checkpoint, resumed under mpirun -n 2.
 ck, out = os.path.join(tmp, "kill.ckpt"), os.path.join(tmp, "kill.pfm")

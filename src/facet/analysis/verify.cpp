@@ -13,6 +13,9 @@
 #include "facet/parallel.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <type_traits>
+#include <cstring>
 #include <cmath>
 #include <ostream>
 
@@ -446,7 +449,101 @@ void estimate_furnace_row(FurnaceRow& row, size_t index, const VerifyConfig& cfg
   }
 }
 
-VerifyReport run_verify(const VerifyConfig& cfg) {
+VerifyReport run_verify(const VerifyConfig& cfg) { return run_verify_shard(cfg, 0, 1); }
+
+namespace {
+
+void finish_report(VerifyReport& report) {
+  report.passed = std::all_of(report.rows.begin(), report.rows.end(), [](auto& r) { return r.passed; }) &&
+                  std::all_of(report.furnace.begin(), report.furnace.end(), [](auto& r) { return r.passed; });
+  report.gains = static_cast<int>(std::count_if(report.rows.begin(), report.rows.end(), [](auto& r) { return r.energy_gain; }));
+  report.losses = static_cast<int>(std::count_if(report.rows.begin(), report.rows.end(), [](auto& r) { return r.energy_loss; }));
+}
+
+// The computed fields of a shard's rows, in a flat byte string (the materials and names are the
+// same list on every process and are not sent).
+struct Bytes {
+  std::string s;
+  size_t at = 0;
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    s.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void put_text(const std::string& t) {
+    put(uint64_t(t.size()));
+    s += t;
+  }
+  template <class T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (at + sizeof(T) > s.size()) throw std::runtime_error("verify: a shard's report is truncated");
+    T v;
+    std::memcpy(&v, s.data() + at, sizeof v);
+    at += sizeof v;
+    return v;
+  }
+  std::string get_text() {
+    const uint64_t n = get<uint64_t>();
+    if (n > s.size() - at) throw std::runtime_error("verify: a shard's report is truncated");
+    std::string t = s.substr(at, size_t(n));
+    at += size_t(n);
+    return t;
+  }
+};
+
+void put_verdict(Bytes& b, const MaterialVerdict& v) {
+  b.put(v.pairs.pairs), b.put(v.pairs.negative), b.put(v.pairs.non_finite), b.put(v.pairs.worst_reciprocity);
+  b.put(v.pairs.worst_wo), b.put(v.pairs.worst_wi), b.put(v.pairs.median_reciprocity);
+  b.put(v.albedo_max), b.put(v.albedo_max_se), b.put(v.albedo_max_cos), b.put(v.albedo_max_phi);
+  b.put(v.albedo_min), b.put(v.albedo_min_se), b.put(v.albedo_min_cos), b.put(v.albedo_min_phi);
+  b.put(v.coloured_max), b.put(v.coloured_max_se), b.put(v.albedo_finite), b.put(v.energy_gain), b.put(v.energy_loss);
+  b.put(v.chi2_min_p), b.put_text(v.chi2_message), b.put(v.norm_error), b.put(v.norm_tolerance), b.put(v.sampling_ok), b.put(v.passed);
+}
+
+void get_verdict(Bytes& b, MaterialVerdict& v) {
+  v.pairs.pairs = b.get<int64_t>(), v.pairs.negative = b.get<int64_t>(), v.pairs.non_finite = b.get<int64_t>();
+  v.pairs.worst_reciprocity = b.get<double>(), v.pairs.worst_wo = b.get<Vec3>(), v.pairs.worst_wi = b.get<Vec3>();
+  v.pairs.median_reciprocity = b.get<double>();
+  v.albedo_max = b.get<double>(), v.albedo_max_se = b.get<double>(), v.albedo_max_cos = b.get<float>(), v.albedo_max_phi = b.get<float>();
+  v.albedo_min = b.get<double>(), v.albedo_min_se = b.get<double>(), v.albedo_min_cos = b.get<float>(), v.albedo_min_phi = b.get<float>();
+  v.coloured_max = b.get<double>(), v.coloured_max_se = b.get<double>();
+  v.albedo_finite = b.get<bool>(), v.energy_gain = b.get<bool>(), v.energy_loss = b.get<bool>();
+  v.chi2_min_p = b.get<double>(), v.chi2_message = b.get_text(), v.norm_error = b.get<double>(), v.norm_tolerance = b.get<double>();
+  v.sampling_ok = b.get<bool>(), v.passed = b.get<bool>();
+}
+
+}  // namespace
+
+std::string verify_shard_bytes(const VerifyReport& report, int shard, int shards) {
+  Bytes b;
+  for (size_t k = size_t(shard); k < report.rows.size(); k += size_t(shards)) put_verdict(b, report.rows[k]);
+  for (size_t k = size_t(shard); k < report.furnace.size(); k += size_t(shards)) {
+    const FurnaceRow& f = report.furnace[k];
+    b.put(uint64_t(f.albedo.size()));
+    for (size_t i = 0; i < f.albedo.size(); ++i) b.put(f.albedo[i]), b.put(f.std_error[i]);
+    b.put(f.passed);
+  }
+  return b.s;
+}
+
+void verify_merge_shards(VerifyReport& report, const std::vector<std::string>& shard_bytes, int shards) {
+  for (int shard = 0; shard < int(shard_bytes.size()) && shard < shards; ++shard) {
+    Bytes b{shard_bytes[size_t(shard)], 0};
+    for (size_t k = size_t(shard); k < report.rows.size(); k += size_t(shards)) get_verdict(b, report.rows[k]);
+    for (size_t k = size_t(shard); k < report.furnace.size(); k += size_t(shards)) {
+      FurnaceRow& f = report.furnace[k];
+      const uint64_t n = b.get<uint64_t>();
+      if (n > 1024) throw std::runtime_error("verify: a shard's report is corrupt");
+      f.albedo.resize(size_t(n)), f.std_error.resize(size_t(n));
+      for (size_t i = 0; i < size_t(n); ++i) f.albedo[i] = b.get<double>(), f.std_error[i] = b.get<double>();
+      f.passed = b.get<bool>();
+    }
+  }
+  finish_report(report);
+}
+
+VerifyReport run_verify_shard(const VerifyConfig& cfg, int shard, int shards) {
   VerifyReport report;
   report.config = cfg;
   report.energy_conserving_model = DisneyBrdf(DisneyMaterial{}, cfg.options).energy_conserving();
@@ -461,9 +558,13 @@ VerifyReport run_verify(const VerifyConfig& cfg) {
     if (!cfg.select || cfg.select(materials[i].name, materials[i].material)) chosen.push_back(i);
   report.rows.resize(chosen.size());
 
-  // Materials are independent and seeded by index, so the result does not depend on threads.
-  parallel_indices(chosen.size(), cfg.threads, [&](size_t k) {
-    const size_t i = chosen[k];
+  // Materials are independent and seeded by index, so the result does not depend on threads (or
+  // on the shard that computes them).
+  for (size_t k = 0; k < chosen.size(); ++k) report.rows[k].material = materials[chosen[k]];
+  std::vector<size_t> mine;
+  for (size_t k = size_t(shard); k < chosen.size(); k += size_t(std::max(shards, 1))) mine.push_back(k);
+  parallel_indices(mine.size(), cfg.threads, [&](size_t m) {
+    const size_t k = mine[m], i = chosen[k];
     report.rows[k] = verify_one(materials[i], cfg, mix_seed(cfg.seed, 1000 + i), report.chi2_tests);
     if (cfg.progress) *cfg.progress += work_units(materials[i]);
   });
@@ -474,18 +575,15 @@ VerifyReport run_verify(const VerifyConfig& cfg) {
   for (size_t i = 0; i < all_furnace.size(); ++i)
     if (!cfg.select_furnace || cfg.select_furnace(all_furnace[i].name)) report.furnace.push_back(all_furnace[i]), furnace_index.push_back(i);
   if (cfg.furnace_samples > 0) {
-    parallel_indices(report.furnace.size(), cfg.threads, [&](size_t k) {
+    std::vector<size_t> mine_f;
+    for (size_t k = size_t(shard); k < report.furnace.size(); k += size_t(std::max(shards, 1))) mine_f.push_back(k);
+    parallel_indices(mine_f.size(), cfg.threads, [&](size_t m) {
+      const size_t k = mine_f[m];
       estimate_furnace_row(report.furnace[k], furnace_index[k], cfg, report.energy_conserving_model);
       if (cfg.progress) ++*cfg.progress;
     });
   }
-
-  report.passed = std::all_of(report.rows.begin(), report.rows.end(), [](auto& r) { return r.passed; }) &&
-                  std::all_of(report.furnace.begin(), report.furnace.end(), [](auto& r) { return r.passed; });
-  report.gains = static_cast<int>(std::count_if(report.rows.begin(), report.rows.end(),
-                                                [](auto& r) { return r.energy_gain; }));
-  report.losses = static_cast<int>(std::count_if(report.rows.begin(), report.rows.end(),
-                                                 [](auto& r) { return r.energy_loss; }));
+  finish_report(report);
   return report;
 }
 

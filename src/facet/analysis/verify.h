@@ -140,6 +140,14 @@ struct VerifyReport {
 };
 
 VerifyReport run_verify(const VerifyConfig& config);
+
+// The sweep over processes (mpirun facet verify): run_verify_shard computes only the rows and
+// furnace rows k with k % shards == shard (the others stay as listed, unverified); each process
+// sends verify_shard_bytes of its report to one, which verify_merge_shards into its own and
+// finishes — the same report as run_verify's for any number of shards (rows are seeded by index).
+VerifyReport run_verify_shard(const VerifyConfig& config, int shard, int shards);
+std::string verify_shard_bytes(const VerifyReport& report, int shard, int shards);
+void verify_merge_shards(VerifyReport& report, const std::vector<std::string>& shard_bytes, int shards);
 // The same checks of one measured BRDF (positivity, reciprocity, albedo ≤ 1, χ², normalisation).
 VerifyReport run_verify_measured(const MerlBrdf& measured, const std::string& name, const VerifyConfig& config);
 // An RGL measured BRDF (bsdf/rgl.h) as one row of the files' table: a measurement claims nothing,
