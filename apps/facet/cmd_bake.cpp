@@ -43,7 +43,9 @@ void add_bake_command(CLI::App& root, std::vector<Command>& commands) {
   commands.push_back({sub, [a] {
     BakeJob& job = a->job;
     check_bake_job(job);
-    const Environment env = load_bake_environment(job);
+    std::string note;
+    const Environment env = load_bake_environment(job, &note);
+    if (!note.empty()) fmt::print(stderr, "facet bake: warning: {}\n", note.substr(14));
     std::atomic<int64_t> done{0};
     std::unique_ptr<ProgressMeter> meter;
     if (!a->quiet) {

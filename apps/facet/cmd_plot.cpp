@@ -217,7 +217,9 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
       const std::vector<MaterialSpec> mats = materials_of(*a);
       Environment map;
       if (!env->empty()) {
-        map = environment_from_file(*env, *env_rotation, *env_strength);
+        std::string note;
+        map = environment_from_file(*env, *env_rotation, *env_strength, &note);
+        if (!note.empty() && !*quiet) fmt::print(stderr, "facet plot: warning: {}\n", note.substr(14));
         o->environment = &map;
         if (o_light->count() == 0) o->light_intensity = 0;
         if (o_samples->count() == 0) o->ambient_samples = 64;

@@ -192,6 +192,17 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
     loading.clear();
     if (!quiet && !job.scene_path.empty()) fmt::print(stderr, "facet render: loaded {} in {:.2f} s\n", job.scene_path, load_seconds);
+    // What loading lost is said, not silent: an 8-bit environment map in full, the rest counted.
+    if (!quiet) {
+      size_t others = 0;
+      for (const std::string& n : p.notes) {
+        if (n.find("approximated: environment ") == 0) fmt::print(stderr, "facet render: warning: {}\n", n.substr(14));
+        else ++others;
+      }
+      if (others > 0)
+        fmt::print(stderr, "facet render: {} thing{} in the scene approximated or ignored ('facet render --info {}' lists them)\n", others,
+                   others == 1 ? "" : "s", job.scene_path);
+    }
     std::atomic<int64_t> done{0};
     p.settings.cancel = &g_interrupted;
     p.settings.progress = &done;

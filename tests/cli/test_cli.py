@@ -165,6 +165,24 @@ for args, what in [(["render", os.path.join(SRC, "scenes", "cornell.json"), "--b
                    (["render", "--time", "0"], "--time: 0 is not a positive number of seconds")]:
     r = run(*args, stdin=pair)
     check("refused: %s" % " ".join(args[1:]), r.returncode == 2 and one_line_error(r) and what in r.stderr, r.stderr)
+# One wording for an unwritable output (issue 38, item 3): plot says what render says.
+for args in (["plot", "polar", "roughness=0.3", "-o", "/nonexistent/a.png"], ["render", "--spp", "1", "--width", "16", "--height", "16", "-o", "/nonexistent/a.png"]):
+    r = run(*args)
+    check("%s to a missing folder: 'cannot write: No such file or directory'" % args[0],
+          r.returncode == 2 and one_line_error(r) and "/nonexistent/a.png: cannot write: No such file or directory" in r.stderr, r.stderr)
+# Environment maps: a glTF given as one is named as not a map (with the formats that are); an 8-bit
+# 2:1 PNG is read as sRGB-decoded radiance, and the render says so.
+glb = os.path.join(tmp, "model.glb")
+open(glb, "wb").write(b"glTF")
+for args in (["render", "--env", glb, "--spp", "1", "--width", "16", "--height", "16", "-o", png_out], ["bake", glb, "--out", os.path.join(tmp, "bk")]):
+    r = run(*args)
+    check("%s: a .glb is not an environment map" % args[0], r.returncode == 2 and one_line_error(r)
+          and "not an environment map: an equirectangular .hdr, .exr or .pfm" in r.stderr, r.stderr)
+sky = os.path.join(tmp, "sky.png")
+run("render", "--builtin", "grid", "--width", "64", "--height", "32", "--spp", "1", "--out", sky, "-q")
+r = run("render", "--env", sky, "--spp", "1", "--width", "16", "--height", "16", "--out", png_out)
+check("an 8-bit PNG environment: rendered, with a warning that it is read as sRGB 0 to 1",
+      r.returncode == 0 and "warning: environment" in r.stderr and "sRGB-decoded radiance 0 to 1" in r.stderr, r.stderr)
 r = run("render", "--builtin", "grid", "--width", "16", "--height", "16", "--spp", "1", "--out", png_out)
 check("render --builtin grid", r.returncode == 0 and os.path.exists(png_out), r.stderr)
 scene_json = os.path.join(tmp, "info.json")

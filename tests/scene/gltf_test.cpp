@@ -795,3 +795,26 @@ TEST(Gltf, SharedSampleModelsLoadAndRender) {
 
 }  // namespace
 }  // namespace facet
+
+namespace facet {
+namespace {
+
+TEST(Gltf, ANestedFilesLossesReachTheScenesNotes) {
+  // A JSON scene that places the generated glTF as a shape says what the glTF lost, as the glTF
+  // given directly does, each line naming the nested file (--info and the render's warning).
+  const std::string d = test::temp_dir("gltf-nested");
+  const std::string gltf = write_gltf(d, feature_gltf());
+  const LoadedScene direct = load_scene(gltf);
+  ASSERT_FALSE(direct.notes.empty());
+  const std::string scene = test::write_text(d + "wrap.json", R"({"shapes": [{"type": "gltf", "file": "test.gltf"}]})");
+  const LoadedScene wrapped = load_scene(scene);
+  EXPECT_EQ(wrapped.notes.size(), direct.notes.size());
+  for (const std::string& n : wrapped.notes) {
+    EXPECT_NE(n.find("test.gltf: "), std::string::npos) << n;
+    EXPECT_TRUE(n.rfind("approximated: ", 0) == 0 || n.rfind("ignored: ", 0) == 0 || n.rfind("skipped: ", 0) == 0) << n;
+  }
+  EXPECT_EQ(scene_info(scene, wrapped).find("nothing approximated"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace facet

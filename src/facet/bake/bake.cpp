@@ -71,8 +71,8 @@ void check_bake_job(const BakeJob& job, bool destination) {
   if (::access(parent.c_str(), W_OK) != 0) throw InputError(fmt::format("{}: cannot write here", parent.string()));
 }
 
-Environment load_bake_environment(const BakeJob& job) {
-  return environment_from_file(job.env_path, job.env_rotation, job.env_strength);
+Environment load_bake_environment(const BakeJob& job, std::string* note) {
+  return environment_from_file(job.env_path, job.env_rotation, job.env_strength, note);
 }
 
 IblAssets bake_assets(const BakeJob& job, const Environment& env, double* seconds) {

@@ -39,7 +39,8 @@ int64_t bake_work(const BakeJob& job);
 // The face size of the cube the levels are filtered from: a power of two ≥ size and ≥ ¼ the map's width.
 int bake_source_size(const BakeJob& job, const Environment& env);
 // Reads the map (read_image refuses NaN and infinite texels) and checks it is 2:1; InputError naming what is wrong.
-Environment load_bake_environment(const BakeJob& job);
+// `note`: said for an 8-bit map (read_environment_image).
+Environment load_bake_environment(const BakeJob& job, std::string* note = nullptr);
 // The job's numbers and (with `destination`) that out_dir can be created or replaced.
 void check_bake_job(const BakeJob& job, bool destination = true);
 IblAssets bake_assets(const BakeJob& job, const Environment& env, double* seconds = nullptr);

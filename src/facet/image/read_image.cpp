@@ -175,4 +175,16 @@ Texture read_image(const std::string& path, bool srgb) {
   return t;
 }
 
+Texture read_environment_image(const std::string& path, std::string* note) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".exr" || ext == ".hdr" || ext == ".pfm") return read_image(path, false);
+  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") {
+    if (note) *note = fmt::format("approximated: environment {}: an 8-bit image, read as sRGB-decoded radiance 0 to 1 "
+                                  "(an HDR map, .hdr, .exr or .pfm, holds the sky's real range)", path);
+    return read_image(path, true);
+  }
+  throw InputError(fmt::format("{}: not an environment map: an equirectangular .hdr, .exr or .pfm (or an 8-bit .png or .jpg, "
+                               "read as sRGB)", path));
+}
+
 }  // namespace facet

@@ -39,6 +39,10 @@ struct Texture {
 // `bits` 8 or 16; `srgb` decodes the colour channels (never alpha).
 Texture texture_from_pixels(const void* data, int width, int height, int channels, int bits, bool srgb);
 Texture read_image(const std::string& path, bool srgb);
+// An environment map by its extension: .hdr, .exr, .pfm as they are (linear radiance); an 8-bit
+// .png or .jpg decoded from sRGB as radiance in [0, 1], with `note` saying so (the CLI prints it:
+// an LDR panorama clips the sun and the sky's range); anything else an InputError naming the file.
+Texture read_environment_image(const std::string& path, std::string* note = nullptr);
 // Radiance RGBE alone (image/hdr.cpp, no image library): what the WebAssembly explorer reads.
 Texture read_hdr(const std::string& path);
 

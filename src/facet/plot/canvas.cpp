@@ -40,6 +40,9 @@ Canvas::Canvas(const std::string& path, int width, int height)
   if (width < 16 || height < 16 || width > kMaxSide || height > kMaxSide)
     throw InputError(fmt::format("{}: size {}x{} is out of range (16 to {} pixels a side)", path, width,
                                  height, kMaxSide));
+  // The destination's folder first, in the words every writer uses ("cannot write: No such file
+  // or directory"), not Cairo's "error while writing to output stream" at the end.
+  check_writable_destination(path);
   const std::string ext = extension(path);
   tmp_path_ = fmt::format("{}.tmp-{}.{}", path, static_cast<long>(getpid()), ext);
   if (ext == "png") {

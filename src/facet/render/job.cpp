@@ -30,6 +30,7 @@ PreparedRender prepare(const RenderJob& job) {
                          : load_scene(job.scene_path);
     p.scene = std::move(ls.scene);
     hints = ls.hints;
+    p.notes = std::move(ls.notes);
     p.scene_name = job.scene_path.empty() ? "<scene>" : job.scene_path;
     if (!job.scene_text.empty() && !ls.has_camera) frame_camera(p.scene);
   } else if (job.builtin == "default") {
@@ -44,7 +45,9 @@ PreparedRender prepare(const RenderJob& job) {
   Environment& env = p.scene.environment;
   if (!job.env_path.empty()) {
     env.kind = Environment::Kind::map;
-    env.map = std::make_shared<Texture>(read_image(job.env_path, false));
+    std::string note;
+    env.map = std::make_shared<Texture>(read_environment_image(job.env_path, &note));
+    if (!note.empty()) p.notes.push_back(note);
     env.map_path = job.env_path;
   }
   if (job.env_strength) {

@@ -59,6 +59,9 @@ struct PreparedRender {
   Scene scene;
   RenderSettings settings;
   std::string scene_name;
+  // What loading approximated or ignored (LoadedScene::notes, the --env map's note): the CLI
+  // says how many, and `--info` lists them.
+  std::vector<std::string> notes;
 };
 
 struct RenderJobResult {

@@ -137,6 +137,7 @@ struct Loader {
   std::string file;
   std::filesystem::path dir;
   Scene& scene;
+  std::vector<std::string>* notes;  // what nested files lost, for --info and the render's warning
   std::map<std::string, int> material_ids;
   std::map<std::pair<std::string, bool>, int> texture_ids;  // (path, sRGB) → index
   std::map<std::string, std::pair<size_t, size_t>> mesh_files;  // OBJ path → meshes [begin, end)
@@ -332,7 +333,14 @@ struct Loader {
       const Affine t = n.has("transform") ? parse_transform(n.at("transform")) : Affine::identity();
       if (type == "gltf") {
         if (n.has("material")) n.at("material").fail("a glTF file brings its own materials");
-        nested(n.at("file"), [&] { return append_gltf(path, t, scene, false); });
+        std::vector<std::string> lost;
+        nested(n.at("file"), [&] { return append_gltf(path, t, scene, false, &lost); });
+        // "approximated: materials[2] ...": the kind first, then the file it is in.
+        for (const std::string& l : lost) {
+          const size_t colon = l.find(": ");
+          notes->push_back(colon == std::string::npos ? fmt::format("{}: {}", printable(path, 200), l)
+                                                      : fmt::format("{}: {}: {}", l.substr(0, colon), printable(path, 200), l.substr(colon + 2)));
+        }
         return;
       }
       // The same OBJ (with the same material override) twice is one set of meshes with more
@@ -410,7 +418,9 @@ struct Loader {
       if (!n.has("file")) n.fail("a map environment needs \"file\"");
       e.kind = Environment::Kind::map;
       e.map_path = resolve(n.at("file").string());
-      e.map = std::make_shared<Texture>(nested(n.at("file"), [&] { return read_image(e.map_path, false); }));
+      std::string note;
+      e.map = std::make_shared<Texture>(nested(n.at("file"), [&] { return read_environment_image(e.map_path, &note); }));
+      if (!note.empty()) notes->push_back(note);
       if (n.has("rotation")) e.rotation_deg = n.at("rotation").number(-36000, 36000);
     } else if (type == "none") {
       n.object({"type"});
@@ -454,7 +464,7 @@ struct Loader {
 // A parsed facet scene: what load_json_scene and load_json_scene_text share.
 LoadedScene load_json_scene_value(const json& j, const std::string& path, const std::string& base_dir) {
   LoadedScene out;
-  Loader ld{path, std::filesystem::path(base_dir), out.scene, {}, {}, {}};
+  Loader ld{path, std::filesystem::path(base_dir), out.scene, &out.notes, {}, {}, {}};
   const Node root{j, path, ""};
   root.object({"camera", "render", "environment", "materials", "shapes", "lights", "comment"});
   if (root.has("materials")) {

@@ -124,8 +124,8 @@ float surface_alpha(const Scene& scene, const Material& mat, const Mesh& m, uint
   return a;
 }
 
-Environment environment_from_file(const std::string& path, float rotation_deg, float strength) {
-  return environment_from_map(read_image(path, false), path, rotation_deg, strength);
+Environment environment_from_file(const std::string& path, float rotation_deg, float strength, std::string* note) {
+  return environment_from_map(read_environment_image(path, note), path, rotation_deg, strength);
 }
 
 int Scene::add_material(const std::string& name, const DisneyMaterial& m, Rgb emission) {

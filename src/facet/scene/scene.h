@@ -179,7 +179,8 @@ struct Environment {
 
 // An equirectangular map from a file (HDR, EXR, PFM, PNG), 2:1, as an Environment: the bake's
 // and the plot sphere's loader. InputError naming the file otherwise.
-Environment environment_from_file(const std::string& path, float rotation_deg = 0, float strength = 1);
+// `note`: read_environment_image's, for an 8-bit map.
+Environment environment_from_file(const std::string& path, float rotation_deg = 0, float strength = 1, std::string* note = nullptr);
 // The same from an image already read (`path` names it in errors): environment.cpp, which the
 // WebAssembly explorer builds without the other image formats.
 Environment environment_from_map(Texture map, const std::string& path, float rotation_deg = 0, float strength = 1);
