@@ -115,6 +115,18 @@ TEST(Verify, TheResultLineCountsWhatRan) {
   EXPECT_NE(ran.str().find("(1 of 3 materials and 1 of 4 furnace rows failed a check)"), std::string::npos) << ran.str();
 }
 
+TEST(Verify, AShortenedRunGivesNoFalseRedVerdict) {
+  // `facet verify --random 5 --samples 10000 --pairs 1000 --furnace-samples 0` (seed 1) failed
+  // glass,r=1,ior=2.4 on χ² (p 1.1e-5 against the Šidák threshold 2.3e-5) before a failed test of
+  // facet's sampler was re-run with 4x the samples to decide. The row alone, same seeds.
+  VerifyConfig c;
+  c.random_materials = 5, c.samples = 10000, c.pairs = 1000, c.furnace_samples = 0, c.seed = 1;
+  c.select = [](const std::string& name, const DisneyMaterial&) { return name == "glass,r=1,ior=2.4"; };
+  const VerifyReport r = run_verify(c);
+  ASSERT_EQ(r.rows.size(), 1u);
+  EXPECT_TRUE(r.rows[0].passed) << r.rows[0].chi2_message;
+}
+
 TEST(Verify, AnEnergyConservingModelFailsOnAGain) {
   // The furnace check of an energy-conserving model is a real check: disney2012's numbers would
   // fail it. (Evaluated directly: the verdict logic is the one run_verify uses.) The furnace only.

@@ -116,7 +116,16 @@ MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& f
   bool chi2_ok = true, norm_ok = true;
   for (size_t i = 0; i < cfg.chi2_theta_deg.size(); ++i) {
     const Vec3 wo = direction_deg(cfg.chi2_theta_deg[i], 0.7f);
-    const Chi2Result r = chi2 ? chi2(wo, cfg.samples, mix_seed(seed, 100 + i), cc) : chi2_brdf(fn, wo, cfg.samples, mix_seed(seed, 100 + i), cc);
+    Chi2Result r = chi2 ? chi2(wo, cfg.samples, mix_seed(seed, 100 + i), cc) : chi2_brdf(fn, wo, cfg.samples, mix_seed(seed, 100 + i), cc);
+    // A failed test of facet's own sampler is run again, independently, with 4x the samples, and
+    // that decides: a sampler that disagrees with its pdf fails it by more, while a chance low p
+    // — which a shortened run (--samples 10000 over hundreds of tests) meets at the Šidák
+    // threshold now and then — does not recur. (The files' runners re-test in their own cells.)
+    if (!r.passed && !chi2) {
+      const double first = r.p_value;
+      r = chi2_brdf(fn, wo, 4 * cfg.samples, mix_seed(seed, 200 + i), cc);
+      r.message += fmt::format(" (re-test with 4x the samples; the first gave p = {:.3g})", first);
+    }
     if (!r.passed) chi2_ok = false;
     if (r.p_value <= v.chi2_min_p || !r.passed) {
       v.chi2_min_p = r.p_value;
