@@ -7,7 +7,7 @@ the same cores (issue 19).
         [--pairing MODEL] [--no-scaling] [--out build/bench]
 
 The scenes, each with its Cycles twin:
-  grid     facet's `--builtin grid` (5 x 5 spheres, metallic x roughness, a white furnace), 256 x 256;
+  grid     facet's `--builtin furnace` (5 x 5 spheres, metallic x roughness, a white furnace), 256 x 256;
            bench/grid_cycles.py
   default  facet's built-in default scene (21 spheres, glass, a floor, an emissive panel: triangle-light
            NEE, the procedural sky), 256 x 144; bench/default_cycles.py (its header says what differs)
@@ -105,7 +105,7 @@ def gltf_scene(args, name, asset, camera, env, size, note):
 
 def make_scenes(args):
     scenes = {
-        "grid": Scene("grid", 256, 256, ["--builtin", "grid"], "grid_cycles.py", ["--size", "256"]),
+        "grid": Scene("grid", 256, 256, ["--builtin", "furnace"], "grid_cycles.py", ["--size", "256"]),
         "default": Scene("default", 256, 144, ["--builtin", "default"], "default_cycles.py", ["--width", "256", "--height", "144"],
                          "Cycles' subsurface sphere is diffuse (bench/default_cycles.py)", glass=True),
     }

@@ -52,7 +52,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
   auto a = std::make_shared<Args>();
   CLI::App* sub = root.add_subcommand("render", "Path-trace a scene: a facet JSON scene, glTF 2.0 (.gltf/.glb) or OBJ; default: the built-in default scene (--builtin)");
   sub->add_option("scene", a->scene, "scene file: .json (docs/scene-format.md), .gltf, .glb or .obj; none: the built-in scene");
-  CLI::Option* o_builtin = sub->add_option("--builtin", a->builtin, "built-in scene when no file is given: default (the README's picture: materials by roughness, lobes and glass on a floor) or grid (the benchmark's 5 x 5 spheres)")
+  CLI::Option* o_builtin = sub->add_option("--builtin", a->builtin, "built-in scene when no file is given: default (the README's picture: materials by roughness, lobes and glass on a floor), grid (5 x 5 spheres, metallic x roughness, under the sky) or furnace (the same grid in a white furnace: the benchmark's)")
       ->capture_default_str();
   sub->add_option("-o,--out", a->out, "output: .png (a linear .exr with metadata is written beside it), .exr or .pfm")->capture_default_str();
   CLI::Option* o_width = sub->add_option("--width", a->width, "image width (default: the scene's, else 800)")->check(CLI::Range(1, 65536));

@@ -42,9 +42,9 @@ env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIR
 if "ASAN_OPTIONS" in env:
     env["ASAN_OPTIONS"] += ":detect_leaks=0"
 tmp = tempfile.mkdtemp(prefix="facet-mpi-")
-# The built-in grid (the benchmark's spheres), 64 x 48 at 512 spp: 86 spp a pass, 6 passes, 3 bands
+# The built-in furnace grid (the benchmark's spheres), 64 x 48 at 512 spp: 86 spp a pass, 6 passes, 3 bands
 # of 16 rows, 0.25 s.
-SIZE = ["--builtin", "grid", "--width", "64", "--height", "48"]
+SIZE = ["--builtin", "furnace", "--width", "64", "--height", "48"]
 SCENE = SIZE + ["--spp", "512"]
 LONG = SIZE + ["--spp", "1024"]  # 12 passes: long enough to be stopped
 

@@ -39,8 +39,11 @@ PreparedRender prepare(const RenderJob& job) {
   } else if (job.builtin == "grid") {
     p.scene = grid_scene();
     p.scene_name = "built-in grid";
+  } else if (job.builtin == "furnace") {
+    p.scene = furnace_grid_scene();
+    p.scene_name = "built-in furnace";
   } else {
-    throw InputError(fmt::format("--builtin: '{}' is not default or grid", job.builtin));
+    throw InputError(fmt::format("--builtin: '{}' is not default, grid or furnace", job.builtin));
   }
   Environment& env = p.scene.environment;
   if (!job.env_path.empty()) {

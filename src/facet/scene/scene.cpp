@@ -290,22 +290,44 @@ Scene default_scene() {
 // Spheres of radius 0.4 at x = col − 2, y = 2 − row, z = 0; rows metallic 0, .25, .5, .75, 1;
 // columns roughness .1, .3, .5, .7, .9; base colour 0.8; a uniform white environment of strength
 // 1 and nothing else; the camera at (0, 0, 10) looking down −z with a 30° field of view.
-Scene grid_scene() {
+namespace {
+
+// 5 × 5 spheres, metallic 0 → 1 down the rows, roughness 0.1 → 0.9 across.
+Scene sphere_grid(Rgb base_color, const char* name) {
   Scene s;
   s.camera.position = {0, 0, 10};
   s.camera.look_at = {0, 0, 0};
   s.camera.fov_deg = 30;
-  s.environment.kind = Environment::Kind::uniform;
-  s.environment.color = Rgb(1.0f);
   for (int row = 0; row < 5; ++row)
     for (int col = 0; col < 5; ++col) {
       DisneyMaterial m;
-      m.base_color = Rgb(0.8f);
+      m.base_color = base_color;
       m.metallic = 0.25f * float(row);
       m.roughness = 0.1f + 0.2f * float(col);
-      s.spheres.push_back({{float(col) - 2.0f, 2.0f - float(row), 0.0f}, 0.4f, s.add_material("grid", m)});
+      s.spheres.push_back({{float(col) - 2.0f, 2.0f - float(row), 0.0f}, 0.4f, s.add_material(name, m)});
     }
+  return s;
+}
+
+}  // namespace
+
+Scene grid_scene() {
+  // To look at: a gold base colour under the procedural sky, whose bright horizon, blue zenith
+  // and dark ground show in each sphere's reflection as sharp or as blurred as its roughness, and
+  // the metallic rows turn from an orange-yellow plastic (white highlights) to gold (coloured ones).
+  Scene s = sphere_grid(Rgb(1.0f, 0.71f, 0.29f), "grid");
+  s.environment.kind = Environment::Kind::sky;
   s.finalize("built-in grid scene");
+  return s;
+}
+
+Scene furnace_grid_scene() {
+  // The benchmark's (bench/render_bench.py, bench/grid_cycles.py): a white furnace, where an
+  // energy-conserving white sphere vanishes into the background — what it measures.
+  Scene s = sphere_grid(Rgb(0.8f), "grid");
+  s.environment.kind = Environment::Kind::uniform;
+  s.environment.color = Rgb(1.0f);
+  s.finalize("built-in furnace grid scene");
   return s;
 }
 

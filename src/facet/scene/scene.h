@@ -9,7 +9,7 @@
 //   Light         point, spot, directional (KHR_lights_punctual semantics)
 //   Environment   uniform colour, procedural sky, or an equirectangular map with rotation
 //   Scene         all of the above; materials[0] exists after finalize()
-//   default_scene(), grid_scene()   the built-in scenes (docs/renderer.md)
+//   default_scene(), grid_scene(), furnace_grid_scene()   the built-in scenes (docs/renderer.md)
 #pragma once
 
 #include <array>
@@ -212,6 +212,7 @@ float surface_alpha(const Scene& scene, const Material& mat, const Mesh& m, uint
                     float b1, float b2);
 
 Scene default_scene();
-Scene grid_scene();
+Scene grid_scene();          // the metallic × roughness grid under the sky (to look at)
+Scene furnace_grid_scene();  // the same grid, base 0.8, in a white furnace (the benchmark's)
 
 }  // namespace facet
