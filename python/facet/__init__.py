@@ -112,7 +112,7 @@ def render(scene=None, *, builtin="default", spp=None, width=None, height=None, 
 
     scene: a file (facet JSON, glTF .gltf/.glb, OBJ), a dict in facet's JSON scene form
     (docs/scene-format.md; relative paths from the working directory), or None for the built-in
-    scene `builtin` ("default" or "grid"). spp, width, height, max_depth: None keeps the scene's
+    scene `builtin` ("default", "grid" or "furnace"). spp, width, height, max_depth: None keeps the scene's
     own (else 64 spp, 800 x 450, depth 16). model overrides every Disney material's model; env
     replaces the environment with a map (.hdr, .exr). The image is bit-identical for any thread
     count, and the same as `facet render` writes to its EXR. Ctrl-C (KeyboardInterrupt) stops
