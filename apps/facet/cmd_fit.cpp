@@ -236,8 +236,17 @@ int fit_one(const std::shared_ptr<FitArgs>& a) {
     spec.options = opt.options;
     spec.name = a->name;
     if (spec.name.empty()) spec.name = stem;
-    const std::string json = material_to_json(spec).dump(2);
-    const std::string line = fmt::format("{} bins, {} starts, RMS log error {:.3e}, {:.2f} s", a->bins, r.starts, r.rms_log_error, r.seconds);
+    nlohmann::json j = material_to_json(spec);
+    std::string undetermined;
+    for (MaterialParam q : r.undetermined) {
+      j["undetermined"].push_back(param_name(q));
+      undetermined += (undetermined.empty() ? "" : ", ") + std::string(param_name(q));
+    }
+    const std::string json = j.dump(2);
+    const std::string line = fmt::format("{} bins, {} starts, RMS log error {:.3e}, {:.2f} s{}", a->bins, r.starts, r.rms_log_error, r.seconds,
+                                         undetermined.empty() ? ""
+                                                              : fmt::format("; the data do not determine {} (the residual does not change "
+                                                                            "with them: their values are arbitrary)", undetermined));
     if (a->summary) {
       *a->summary = line;
     } else {
@@ -245,7 +254,13 @@ int fit_one(const std::shared_ptr<FitArgs>& a) {
       fmt::print(std::cerr, "facet fit: {}\n", line);
     }
     if (!a->out.empty()) write_file_atomic(a->out, json + "\n");
-    if (!a->compare.empty()) write_png(a->compare, render_measured_vs_fit(measured, spec));
+    if (!a->compare.empty()) {
+      const auto t = std::chrono::steady_clock::now();
+      if (!a->quiet) fmt::print(std::cerr, "facet fit: rendering the comparison {} ...\n", a->compare);
+      write_png(a->compare, render_measured_vs_fit(measured, spec));
+      if (!a->quiet)
+        fmt::print(std::cerr, "facet fit: comparison {} in {:.2f} s\n", a->compare, std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count());
+    }
     return 0;
   }
 }

@@ -240,3 +240,33 @@ TEST(Fit, FixedParametersStayFixed) {
 
 }  // namespace
 }  // namespace facet
+
+namespace facet {
+namespace {
+
+TEST(Fit, SaysWhatTheDataDoNotDetermine) {
+  // A pure metal has no diffuse or dielectric specular part: its sheen, subsurface, specular
+  // (the dielectric F0) and specularTint change nothing, and with no clearcoat its gloss neither;
+  // the fit says so instead of printing their arbitrary values as results. Roughness, metallic
+  // and the base colour are determined.
+  DisneyMaterial m;
+  m.metallic = 1, m.roughness = 0.3f, m.base_color = {0.95f, 0.64f, 0.54f};
+  FitOptions opt;
+  opt.bins = 300;
+  opt.starts = 8;
+  const FitResult r = fit_measured(noisy_table(m, opt.options, 0.0f), opt);
+  const auto said = [&](MaterialParam q) { return std::find(r.undetermined.begin(), r.undetermined.end(), q) != r.undetermined.end(); };
+  for (MaterialParam q : {MaterialParam::sheen, MaterialParam::subsurface, MaterialParam::specular, MaterialParam::specular_tint})
+    EXPECT_TRUE(said(q)) << param_name(q);
+  for (MaterialParam q : {MaterialParam::roughness, MaterialParam::metallic, MaterialParam::base_color_r, MaterialParam::base_color_g})
+    EXPECT_FALSE(said(q)) << param_name(q);
+  // A rough dielectric with every lobe on determines its diffuse and specular parts.
+  DisneyMaterial d;
+  d.roughness = 0.5f, d.sheen = 0.5f, d.subsurface = 0.5f, d.clearcoat = 0.5f, d.base_color = {0.6f, 0.3f, 0.2f};
+  const FitResult rd = fit_measured(noisy_table(d, opt.options, 0.0f), opt);
+  for (MaterialParam q : {MaterialParam::roughness, MaterialParam::specular, MaterialParam::clearcoat, MaterialParam::base_color_r})
+    EXPECT_EQ(std::find(rd.undetermined.begin(), rd.undetermined.end(), q), rd.undetermined.end()) << param_name(q);
+}
+
+}  // namespace
+}  // namespace facet

@@ -267,6 +267,33 @@ FitResult fit_disney(const std::vector<FitBin>& bins, const FitOptions& opt) {
     }
   }
   best.rms_log_error = std::sqrt(2 * best_cost / (3.0 * double(bins.size())));  // Ceres' cost is ½ Σ r²
+  // What the data do not determine: a free parameter whose Jacobian column — the residuals'
+  // change per unit of it, central differences of ±0.01 at the fit (one-sided at a bound) — is
+  // below 10⁻³ of the largest column's. Its value is then wherever the solver left it.
+  {
+    Params p{};
+    for (MaterialParam q : all_params()) p[size_t(q)] = get_param(best.material, q);
+    Mapping plain = mapping;
+    plain.form = Mapping::Bounded;  // p = u
+    const LogCosineResiduals res{&bins, opt.options, plain};
+    std::vector<double> r_plus(3 * bins.size()), r_minus(3 * bins.size());
+    std::array<double, kMaterialParamCount> norm{};
+    double largest = 0;
+    for (MaterialParam q : all_params()) {
+      const size_t i = size_t(q);
+      if (!mapping.free[i]) continue;
+      Params a = p, b = p;
+      a[i] = std::min(1.0, p[i] + 0.01), b[i] = std::max(0.0, p[i] - 0.01);
+      res(a.data(), r_plus.data());
+      res(b.data(), r_minus.data());
+      double n2 = 0;
+      for (size_t k = 0; k < r_plus.size(); ++k) n2 += (r_plus[k] - r_minus[k]) * (r_plus[k] - r_minus[k]);
+      norm[i] = std::sqrt(n2) / (a[i] - b[i]);
+      largest = std::max(largest, norm[i]);
+    }
+    for (MaterialParam q : all_params())
+      if (mapping.free[size_t(q)] && !(norm[size_t(q)] >= 1e-3 * largest)) best.undetermined.push_back(q);
+  }
   best.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return best;
 }

@@ -72,6 +72,10 @@ struct FitResult {
   double seconds = 0;
   int starts = 0;
   int iterations = 0;        // refine + polish of the best start
+  // Free parameters the data do not determine: the residual does not change with them (their
+  // Jacobian column below 10⁻³ of the largest), so their values say nothing (a pure metal's
+  // sheen, subsurface and specularTint).
+  std::vector<MaterialParam> undetermined;
 };
 
 // One bin of the error: a direction pair at a MERL bin's centre and the target's f there.

@@ -24,7 +24,7 @@ namespace {
 std::vector<std::string> key_names(std::span<const std::string> extra = {}) {
   std::vector<std::string> names;
   for (MaterialParam p : all_params()) names.emplace_back(param_name(p));
-  for (const char* k : {"specTrans", "diffTrans", "ior", "thin", "khrSheenColor", "khrSheenRoughness", "baseColor", "model", "gRemap", "name"})
+  for (const char* k : {"specTrans", "diffTrans", "ior", "thin", "khrSheenColor", "khrSheenRoughness", "baseColor", "model", "gRemap", "name", "undetermined"})
     names.emplace_back(k);
   names.insert(names.end(), extra.begin(), extra.end());
   return names;
@@ -136,6 +136,9 @@ MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& whe
     if (key == "name") {
       if (!value.is_string()) throw InputError(at + " must be a string");
       spec.name = value.get<std::string>();
+    } else if (key == "undetermined") {
+      // facet fit's note of the parameters its data did not determine: information, not a setting.
+      if (!value.is_array()) throw InputError(at + " must be an array of parameter names");
     } else if (key == "model") {
       if (!value.is_string()) throw InputError(at + " must be a string");
       set_model(spec, value.get<std::string>(), where);
