@@ -55,8 +55,14 @@ def wait_for(path, proc):
         time.sleep(0.002)
 
 
+def own_env():
+    """Each mpirun its own session folder: Open MPI 4's mpiruns started at the same moment race to
+    create the same /tmp/ompi.HOST.UID ('mkdir ... File exists', orte_init fails)."""
+    return dict(env, OMPI_MCA_orte_tmpdir_base=tempfile.mkdtemp(prefix="ompi-", dir=tmp))
+
+
 def mpirun(n, *args, extra=(), **kw):
-    return subprocess.run(["mpirun", "--oversubscribe", "-n", str(n), *extra, FACET, *args], capture_output=True, text=True, env=env,
+    return subprocess.run(["mpirun", "--oversubscribe", "-n", str(n), *extra, FACET, *args], capture_output=True, text=True, env=own_env(),
                           timeout=120, **kw)
 
 
@@ -113,7 +119,7 @@ check("resumed under mpirun -n 2: the uninterrupted image", r.returncode == 0 an
 # at the pass it stops at and exits non-zero; resumed in one process.
 ck, out = os.path.join(tmp, "term.ckpt"), os.path.join(tmp, "term.pfm")
 mp = subprocess.Popen(["mpirun", "--oversubscribe", "-n", "3", FACET, "render", *LONG, "-j", "1", "--out", out, "--checkpoint", ck,
-                       "--checkpoint-passes", "1", "-q"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                       "--checkpoint-passes", "1", "-q"], env=own_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
 wait_for(ck, mp)
 subprocess.run(["pkill", "-TERM", "-f", f"^{FACET} render"])
 mp.communicate(timeout=60)
@@ -135,7 +141,7 @@ check("not a checkpoint: exit 2, one line", r.returncode == 2 and one_line_error
 # The fault paths under mpirun, side by side (each ends in mpirun's teardown, a second or two of
 # waiting): a checkpoint rank 0 cannot read, a rank killed mid-render, a unit that fails.
 def popen_mpirun(n, *args, extra=()):
-    return subprocess.Popen(["mpirun", "--oversubscribe", "-n", str(n), *extra, FACET, *args], env=env, stdout=subprocess.PIPE,
+    return subprocess.Popen(["mpirun", "--oversubscribe", "-n", str(n), *extra, FACET, *args], env=own_env(), stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
 
 
