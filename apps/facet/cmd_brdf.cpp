@@ -127,8 +127,10 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
     sub->footer(fmt::format(
         "Columns: {} (required, local frame: normal = +z, tangent = +x), plus any material column:\n"
         "  baseColor_r baseColor_g baseColor_b (linear) metallic subsurface specular roughness\n"
-        "  specularTint anisotropic sheen sheenTint clearcoat clearcoatGloss, in [0, 1]; missing ones\n"
-        "  take the Disney defaults. Bad rows are reported as FILE:LINE:COLUMN and exit 2.\n"
+        "  specularTint anisotropic sheen sheenTint clearcoat clearcoatGloss, in [0, 1]; transmission: specTrans\n"
+        "  diffTrans (in [0, 1]), ior (in [1, 3]), thin (0 or 1) -- a transmissive row is the BSDF, wi below the\n"
+        "  surface transmits; glTF's sheen layer: khrSheenColor_r _g _b khrSheenRoughness. Missing ones take the\n"
+        "  Disney defaults. Bad rows are reported as FILE:LINE:COLUMN and exit 2.\n"
         "Example:\n"
         "  printf '{}\\n{}\\n' | facet brdf {} --model disney2012",
         k.columns, std::string("roughness,") + k.columns,

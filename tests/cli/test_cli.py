@@ -154,6 +154,22 @@ for args, what in [(["render", tmp], "not a regular file (a scene file must be o
                    (["plot", "polar", "--theta-i", "100"], "--theta-i: 100 is out of range 0 to 89.9")]:
     r = run(*args)
     check("error wording for %s" % " ".join(args[1:]), r.returncode == 2 and one_line_error(r) and what in r.stderr, r.stderr)
+# Transmission and the KHR sheen layer reach the CSV door (issue 38, item 7): a transmissive row is
+# the BSDF (wi below the surface transmits), and white clear glass reflects and transmits all it
+# receives (albedo 1 within 4 standard errors; verify's furnace checks the same from its side).
+r = run("brdf", "eval", stdin="specTrans,ior,roughness,wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n1,1.5,0.3,0,0,1,0,0,-1\n0,1.5,0.3,0,0,1,0,0,-1\n")
+rows = [list(map(float, l.split(","))) for l in r.stdout.strip().split("\n")[1:]] if r.returncode == 0 else []
+check("brdf eval: a specTrans row transmits, an opaque one does not", len(rows) == 2 and min(rows[0]) > 0 and max(rows[1]) == 0, r.stdout + r.stderr)
+r = run("brdf", "albedo", "-n", "200000", stdin="specTrans,ior,roughness,baseColor_r,baseColor_g,baseColor_b,wo_x,wo_y,wo_z\n1,1.5,0.5,1,1,1,0.6,0,0.8\n")
+vals = [list(map(float, l.split(","))) for l in r.stdout.strip().split("\n")[1:]] if r.returncode == 0 else []
+check("brdf albedo: white clear glass keeps all the light", len(vals) == 1 and abs(vals[0][0] - 1) < 4 * vals[0][3] + 1e-4, r.stdout + r.stderr)
+r = run("brdf", "eval", stdin="thin,diffTrans,khrSheenColor_r,khrSheenRoughness,wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n1,0.7,0.5,0.3,0,0,1,0.3,0,-0.953939\n")
+check("brdf eval: thin, diffTrans and the KHR sheen columns are read", r.returncode == 0 and min(map(float, r.stdout.split("\n")[1].split(","))) > 0, r.stdout + r.stderr)
+for stdin, what in [("specTrans,wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n1,0,0,1,0,0,-1\n", "need model principled"),
+                    ("ior,wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n5,0,0,1,0,0,-1\n", "ior = 5 is out of range [1, 3]")]:
+    r = run("brdf", "eval", *(["--model", "disney2012"] if "principled" in what else []), stdin=stdin)
+    check("brdf eval refuses: " + what, r.returncode == 2 and one_line_error(r) and what in r.stderr, r.stderr)
+
 # Conflicting options are refused, not ignored (issue 38, item 4), and --time 0 is no budget.
 SRC = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 ward = os.path.join(SRC, "tests", "data", "brdf", "ward.brdf")

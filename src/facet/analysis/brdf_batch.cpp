@@ -1,6 +1,8 @@
 // facet/analysis/brdf_batch.cpp — see brdf_batch.h.
 #include "facet/analysis/brdf_batch.h"
 
+#include "facet/bsdf/transmissive.h"
+
 #include "facet/bsdf/bsdf.h"
 
 #include <charconv>
@@ -21,7 +23,16 @@ namespace facet {
 namespace {
 
 // What a column means: a material parameter, or one of the direction/uniform components.
-enum class Field { param, wo_x, wo_y, wo_z, wi_x, wi_y, wi_z, u1, u2, u3 };
+enum class Field { param, wo_x, wo_y, wo_z, wi_x, wi_y, wi_z, u1, u2, u3, spec_trans, diff_trans, ior, thin, sheen_r, sheen_g, sheen_b, sheen_roughness };
+
+// The material columns besides the thirteen Disney parameters: transmission and glTF's sheen layer
+// (scene/material_spec.h's specTrans, diffTrans, ior, thin, khrSheenColor, khrSheenRoughness).
+constexpr std::pair<std::string_view, Field> kMoreMaterialColumns[] = {
+    {"specTrans", Field::spec_trans}, {"diffTrans", Field::diff_trans}, {"ior", Field::ior}, {"thin", Field::thin},
+    {"khrSheenColor_r", Field::sheen_r}, {"khrSheenColor_g", Field::sheen_g}, {"khrSheenColor_b", Field::sheen_b},
+    {"khrSheenRoughness", Field::sheen_roughness},
+};
+bool is_material_field(Field f) { return f == Field::param || f >= Field::spec_trans; }
 
 struct Column {
   std::string name;
@@ -66,7 +77,7 @@ class Reader {
   // The first material column, for refusing them with a measured BRDF.
   const Column* material_column(size_t* index) const {
     for (size_t i = 0; i < columns_.size(); ++i)
-      if (columns_[i].field == Field::param) {
+      if (is_material_field(columns_[i].field)) {
         *index = i;
         return &columns_[i];
       }
@@ -86,6 +97,8 @@ class Reader {
       }
       std::optional<Field> field;
       for (const auto& [n, f] : kDirectionColumns)
+        if (n == name) field = f;
+      for (const auto& [n, f] : kMoreMaterialColumns)
         if (n == name) field = f;
       if (!field || !allowed(*field))
         fail(line_no, i, fmt::format("unknown column '{}' for 'brdf {}' (expected: {})", name,
@@ -127,6 +140,22 @@ class Reader {
         case Field::wi_x: row.wi.x = f; break;
         case Field::wi_y: row.wi.y = f; break;
         case Field::wi_z: row.wi.z = f; break;
+        case Field::spec_trans: case Field::diff_trans: case Field::sheen_r: case Field::sheen_g: case Field::sheen_b:
+        case Field::sheen_roughness:
+          if (v < 0.0 || v > 1.0) fail(line_no, i, fmt::format("{} = {} is out of range [0, 1]", c.name, fields[i]));
+          if (c.field == Field::spec_trans) row.material.spec_trans = f;
+          else if (c.field == Field::diff_trans) row.material.diff_trans = f;
+          else if (c.field == Field::sheen_roughness) row.material.khr_sheen_roughness = f;
+          else row.material.khr_sheen_color[c.field == Field::sheen_r ? 0 : c.field == Field::sheen_g ? 1 : 2] = f;
+          break;
+        case Field::ior:
+          if (v < 1.0 || v > 3.0) fail(line_no, i, fmt::format("ior = {} is out of range [1, 3]", fields[i]));
+          row.material.ior = f;
+          break;
+        case Field::thin:
+          if (v != 0.0 && v != 1.0) fail(line_no, i, fmt::format("thin = {} must be 0 or 1", fields[i]));
+          row.material.thin = v == 1.0;
+          break;
         case Field::u1: case Field::u2: case Field::u3: {
           if (v < 0.0 || v >= 1.0) fail(line_no, i, fmt::format("{} = {} is out of range [0, 1)", c.name, fields[i]));
           (c.field == Field::u1 ? row.u.x : c.field == Field::u2 ? row.u.y : row.u.z) = f;
@@ -141,6 +170,7 @@ class Reader {
 
  private:
   bool allowed(Field f) const {
+    if (is_material_field(f)) return true;
     const bool is_wi = f == Field::wi_x || f == Field::wi_y || f == Field::wi_z;
     const bool is_u = f == Field::u1 || f == Field::u2 || f == Field::u3;
     if (query_ == BrdfQuery::sample) return !is_wi;
@@ -248,7 +278,15 @@ int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream
       continue;
     }
     const Reader::Row row = reader.read_row(line, line_no);
-    const AnyBrdf brdf = file ? AnyBrdf(file) : measured ? *measured : AnyBrdf(DisneyBrdf(row.material, options));
+    // A transmissive row (specTrans, or a thin sheet's diffTrans) is the BSDF: wi below the
+    // surface is transmission, as the renderer sees it.
+    const bool transmissive = !file && !measured && is_transmissive(row.material);
+    if (transmissive && options.model == Model::disney2012)
+      reader.fail(line_no, 0, "specTrans/diffTrans need model principled (disney2012 has no transmission)");
+    const AnyBrdf brdf = file       ? AnyBrdf(file)
+                         : measured ? *measured
+                         : transmissive ? AnyBrdf(std::make_shared<const TransmissiveBsdf>(row.material, options))
+                                        : AnyBrdf(DisneyBrdf(row.material, options));
     if (file && (query == BrdfQuery::eval || query == BrdfQuery::sample)) {
       batch_wo.push_back(row.wo);
       if (query == BrdfQuery::eval) {
