@@ -60,6 +60,10 @@ _DEFAULTS = _facet._defaults()
 #: The material parameters of the CSV contract, in order (the library's names): the fields of
 #: material_array.
 PARAMETERS = tuple(_DEFAULTS)
+#: The other fields material_array takes (and the CSV columns of the same names): transmission
+#: (specTrans, diffTrans in [0, 1], ior in [1, 3], thin 0 or 1; a transmissive row is the BSDF) and
+#: glTF's sheen layer (khrSheenColor_r/_g/_b, khrSheenRoughness; or khrSheenColor as a triple).
+EXTRA_PARAMETERS = ("specTrans", "diffTrans", "ior", "thin", "khrSheenColor_r", "khrSheenColor_g", "khrSheenColor_b", "khrSheenRoughness")
 
 
 def G2(cos_theta_o, cos_theta_i, alpha, correlated=True):
@@ -81,6 +85,14 @@ def material_array(n=None, **params):
 
         facet.material_array(roughness=np.linspace(0, 1, 100), metallic=1)
     """
+    sheen = params.pop("khrSheenColor", None)
+    if sheen is not None:
+        c3 = _np.asarray(sheen, dtype=_np.float64)
+        c3 = c3[None, :] if c3.shape == (3,) else c3
+        if c3.ndim != 2 or c3.shape[1] != 3:
+            raise ValueError(f"khrSheenColor: expected an RGB triple or an (N, 3) array, got shape {c3.shape}")
+        for k, c in enumerate("rgb"):
+            params.setdefault(f"khrSheenColor_{c}", c3[:, k] if c3.shape[0] > 1 else float(c3[0, k]))
     base = params.pop("baseColor", None)
     if base is not None:
         b = _np.asarray(base, dtype=_np.float64)
@@ -91,8 +103,9 @@ def material_array(n=None, **params):
         for k, c in enumerate("rgb"):
             params.setdefault(f"baseColor_{c}", b[:, k] if b.shape[0] > 1 else float(b[0, k]))
     for name in params:
-        if name not in PARAMETERS:
-            raise ValueError(f"material_array: '{name}' is not a material parameter (known: baseColor, {', '.join(PARAMETERS)})")
+        if name not in PARAMETERS and name not in EXTRA_PARAMETERS:
+            raise ValueError(f"material_array: '{name}' is not a material parameter (known: baseColor, {', '.join(PARAMETERS)}, "
+                             f"khrSheenColor, {', '.join(EXTRA_PARAMETERS)})")
     lengths = {name: len(_np.atleast_1d(v)) for name, v in params.items() if _np.ndim(v) > 0}
     counts = set(lengths.values())
     if len(counts) > 1:
@@ -100,9 +113,12 @@ def material_array(n=None, **params):
     rows = counts.pop() if counts else (1 if n is None else int(n))
     if n is not None and rows != int(n):
         raise ValueError(f"material_array: n = {n} but the arrays have {rows} rows")
-    out = _np.empty(rows, dtype=[(p, _np.float32) for p in PARAMETERS])
+    extras = [p for p in EXTRA_PARAMETERS if p in params]  # transmission, the sheen layer: only where given
+    out = _np.empty(rows, dtype=[(p, _np.float32) for p in PARAMETERS + tuple(extras)])
     for p in PARAMETERS:
         out[p] = params.get(p, _DEFAULTS[p])
+    for p in extras:
+        out[p] = params[p]
     return out
 
 

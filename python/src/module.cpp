@@ -165,23 +165,37 @@ void structured_materials(const py::array& a, const BrdfOptions& options, Bsdfs&
   for (const auto& [key, v] : fields) {
     const std::string name = py::str(key);
     const auto param = param_from_name(name);
-    if (!param) {
+    const auto extras = extra_material_fields();
+    const bool extra = std::find(extras.begin(), extras.end(), std::string_view(name)) != extras.end();
+    if (!param && !extra) {
       std::string known;
       for (MaterialParam p : all_params()) known += fmt::format("{}{}", known.empty() ? "" : ", ", param_name(p));
+      for (std::string_view e : extras) known += fmt::format(", {}", e);
       throw py::value_error(fmt::format("material: field '{}' is not a material parameter (known: {})", name, known));
     }
     const Rows col(a[py::str(name)], "material field", 1);
     for (py::ssize_t i = 0; i < n; ++i) {
       const float x = col.value(i);
+      if (extra) {
+        if (const std::string e = set_extra_material_field(mats[size_t(i)], name, x); !e.empty())
+          throw py::value_error(fmt::format("material['{}'][{}]: {}", name, i, e));
+        continue;
+      }
       if (!(x >= 0.0f && x <= 1.0f))
         throw py::value_error(fmt::format("material['{}'][{}] = {} is out of range [0, 1]", name, i, x));
       set_param(mats[size_t(i)], *param, x);
     }
   }
+  // A transmissive row (specTrans, a thin sheet's diffTrans) is the BSDF, as in a scene.
+  for (py::ssize_t i = 0; i < n; ++i)
+    if (options.model == Model::disney2012 && is_transmissive(mats[size_t(i)]))
+      throw py::value_error(fmt::format("material row {}: specTrans/diffTrans need model='principled' (disney2012 has no transmission)", i));
   out.owned.resize(size_t(n));
   py::gil_scoped_release release;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(n), 256), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i != r.end(); ++i) out.owned[i] = AnyBrdf(DisneyBrdf(mats[i], options));
+    for (size_t i = r.begin(); i != r.end(); ++i)
+      out.owned[i] = is_transmissive(mats[i]) ? AnyBrdf(std::make_shared<const TransmissiveBsdf>(mats[i], options))
+                                              : AnyBrdf(DisneyBrdf(mats[i], options));
   });
   for (const AnyBrdf& b : out.owned) out.rows.push_back(&b);
 }

@@ -532,3 +532,24 @@ def test_brdf_file_sample_pdf_albedo_and_bad_input():
         facet.Brdf.load(WARD, beta=1)
     with pytest.raises(facet.InputError, match="missing.brdf"):
         facet.Brdf.load(os.path.join(ROOT, "missing.brdf"))
+
+
+def test_transmission_and_the_sheen_layer_reach_material_arrays():
+    # specTrans, diffTrans, ior, thin and the KHR sheen layer as fields (issue 38, item 7): a
+    # transmissive row is the BSDF, bit for bit the CLI's; white clear glass keeps all the light.
+    m = facet.material_array(specTrans=[1, 0, 0], diffTrans=[0, 0.7, 0], thin=[0, 1, 0], ior=[1.5, 1.5, 2.0],
+                             khrSheenColor=(0.5, 0.2, 0.1), khrSheenRoughness=0.3, roughness=0.3)
+    wo = np.array([[0, 0, 1]] * 3, np.float32)
+    wi = np.array([[0.3, 0, -0.953939], [0.3, 0, -0.953939], [0.3, 0, 0.953939]], np.float32)
+    f = facet.eval(m, wo, wi)
+    assert f[0].min() > 0 and f[1].min() > 0 and f[2].min() > 0
+    csv = materials_csv(m, (["wo_x", "wo_y", "wo_z"], wo), (["wi_x", "wi_y", "wi_z"], wi))
+    cli = run_cli(["brdf", "eval"], stdin=csv).strip().split("\n")[1:]
+    assert [",".join(fmt9(row)) for row in f] == cli
+    a, se = facet.albedo(facet.material_array(specTrans=1, ior=1.5, roughness=0.5, baseColor=(1, 1, 1)),
+                         np.array([[0.6, 0, 0.8]], np.float32), n=100000)
+    assert abs(a[0, 0] - 1) < 4 * se[0, 0] + 1e-4
+    with pytest.raises(ValueError, match=r"ior = 5 is out of range \[1, 3\]"):
+        facet.eval(facet.material_array(ior=5), wo[:1], wi[:1])
+    with pytest.raises(ValueError, match="need model='principled'"):
+        facet.eval(facet.material_array(specTrans=1), wo[:1], wi[:1], model="disney2012")

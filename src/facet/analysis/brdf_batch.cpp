@@ -2,6 +2,7 @@
 #include "facet/analysis/brdf_batch.h"
 
 #include "facet/bsdf/transmissive.h"
+#include "facet/scene/material_spec.h"
 
 #include "facet/bsdf/bsdf.h"
 
@@ -23,16 +24,11 @@ namespace facet {
 namespace {
 
 // What a column means: a material parameter, or one of the direction/uniform components.
-enum class Field { param, wo_x, wo_y, wo_z, wi_x, wi_y, wi_z, u1, u2, u3, spec_trans, diff_trans, ior, thin, sheen_r, sheen_g, sheen_b, sheen_roughness };
+enum class Field { param, extra, wo_x, wo_y, wo_z, wi_x, wi_y, wi_z, u1, u2, u3 };
 
-// The material columns besides the thirteen Disney parameters: transmission and glTF's sheen layer
-// (scene/material_spec.h's specTrans, diffTrans, ior, thin, khrSheenColor, khrSheenRoughness).
-constexpr std::pair<std::string_view, Field> kMoreMaterialColumns[] = {
-    {"specTrans", Field::spec_trans}, {"diffTrans", Field::diff_trans}, {"ior", Field::ior}, {"thin", Field::thin},
-    {"khrSheenColor_r", Field::sheen_r}, {"khrSheenColor_g", Field::sheen_g}, {"khrSheenColor_b", Field::sheen_b},
-    {"khrSheenRoughness", Field::sheen_roughness},
-};
-bool is_material_field(Field f) { return f == Field::param || f >= Field::spec_trans; }
+// A material column: a Disney parameter, or one of material_spec.h's extra fields (transmission,
+// glTF's sheen layer).
+bool is_material_field(Field f) { return f == Field::param || f == Field::extra; }
 
 struct Column {
   std::string name;
@@ -98,8 +94,8 @@ class Reader {
       std::optional<Field> field;
       for (const auto& [n, f] : kDirectionColumns)
         if (n == name) field = f;
-      for (const auto& [n, f] : kMoreMaterialColumns)
-        if (n == name) field = f;
+      for (std::string_view n : extra_material_fields())
+        if (n == name) field = Field::extra;
       if (!field || !allowed(*field))
         fail(line_no, i, fmt::format("unknown column '{}' for 'brdf {}' (expected: {})", name,
                                      query_name(), expected_columns()));
@@ -140,21 +136,8 @@ class Reader {
         case Field::wi_x: row.wi.x = f; break;
         case Field::wi_y: row.wi.y = f; break;
         case Field::wi_z: row.wi.z = f; break;
-        case Field::spec_trans: case Field::diff_trans: case Field::sheen_r: case Field::sheen_g: case Field::sheen_b:
-        case Field::sheen_roughness:
-          if (v < 0.0 || v > 1.0) fail(line_no, i, fmt::format("{} = {} is out of range [0, 1]", c.name, fields[i]));
-          if (c.field == Field::spec_trans) row.material.spec_trans = f;
-          else if (c.field == Field::diff_trans) row.material.diff_trans = f;
-          else if (c.field == Field::sheen_roughness) row.material.khr_sheen_roughness = f;
-          else row.material.khr_sheen_color[c.field == Field::sheen_r ? 0 : c.field == Field::sheen_g ? 1 : 2] = f;
-          break;
-        case Field::ior:
-          if (v < 1.0 || v > 3.0) fail(line_no, i, fmt::format("ior = {} is out of range [1, 3]", fields[i]));
-          row.material.ior = f;
-          break;
-        case Field::thin:
-          if (v != 0.0 && v != 1.0) fail(line_no, i, fmt::format("thin = {} must be 0 or 1", fields[i]));
-          row.material.thin = v == 1.0;
+        case Field::extra:
+          if (const std::string e = set_extra_material_field(row.material, c.name, v); !e.empty()) fail(line_no, i, e);
           break;
         case Field::u1: case Field::u2: case Field::u3: {
           if (v < 0.0 || v >= 1.0) fail(line_no, i, fmt::format("{} = {} is out of range [0, 1)", c.name, fields[i]));

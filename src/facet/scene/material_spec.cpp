@@ -220,6 +220,35 @@ nlohmann::json material_to_json(const MaterialSpec& spec) {
   return j;
 }
 
+std::span<const std::string_view> extra_material_fields() {
+  static constexpr std::string_view kNames[] = {"specTrans", "diffTrans", "ior", "thin", "khrSheenColor_r", "khrSheenColor_g", "khrSheenColor_b",
+                                                "khrSheenRoughness"};
+  return kNames;
+}
+
+std::string set_extra_material_field(DisneyMaterial& m, std::string_view name, double v) {
+  if (name == "ior") {
+    if (!(v >= 1.0 && v <= 3.0)) return fmt::format("ior = {} is out of range [1, 3]", v);
+    m.ior = float(v);
+    return "";
+  }
+  if (name == "thin") {
+    if (v != 0.0 && v != 1.0) return fmt::format("thin = {} must be 0 or 1", v);
+    m.thin = v == 1.0;
+    return "";
+  }
+  if (!(v >= 0.0 && v <= 1.0)) return fmt::format("{} = {} is out of range [0, 1]", name, v);
+  const float f = float(v);
+  if (name == "specTrans") m.spec_trans = f;
+  else if (name == "diffTrans") m.diff_trans = f;
+  else if (name == "khrSheenColor_r") m.khr_sheen_color.r = f;
+  else if (name == "khrSheenColor_g") m.khr_sheen_color.g = f;
+  else if (name == "khrSheenColor_b") m.khr_sheen_color.b = f;
+  else if (name == "khrSheenRoughness") m.khr_sheen_roughness = f;
+  else return fmt::format("'{}' is not a material field", name);
+  return "";
+}
+
 AnyBrdf brdf_of(const MaterialSpec& spec) {
   if (spec.measured) return AnyBrdf(spec.measured.get());
   if (spec.rgl) return AnyBrdf(spec.rgl.get());

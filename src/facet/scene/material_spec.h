@@ -31,6 +31,13 @@ struct MaterialSpec {
   std::shared_ptr<const RglBrdf> rgl;          // an RGL measured BRDF (.bsdf): when set, likewise
 };
 
+// The material fields of the batch doors (CSV columns, Python's structured arrays) besides the
+// thirteen Disney parameters: specTrans, diffTrans (in [0, 1]), ior (in [1, 3]), thin (0 or 1),
+// khrSheenColor_r, _g, _b and khrSheenRoughness (in [0, 1]). set_extra_material_field returns ""
+// once set, else what is wrong ("ior = 5 is out of range [1, 3]").
+std::span<const std::string_view> extra_material_fields();
+std::string set_extra_material_field(DisneyMaterial& m, std::string_view name, double v);
+
 // Whether the spec is measured data (MERL or RGL): no Disney parameters, no material columns.
 inline bool is_measured(const MaterialSpec& spec) { return spec.measured || spec.rgl; }
 // The BRDF of a spec: the measured or .brdf one it refers to, or its Disney BRDF (built here, owned).
