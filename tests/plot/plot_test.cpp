@@ -323,6 +323,16 @@ TEST(Plot, TermsDataIdentities) {
   EXPECT_GT(t.rows[170][13] - t.rows[170][12], 0.02);
 }
 
+TEST(Plot, ALogAxisEndsAtTheFirstRoundValueAboveTheData) {
+  // polar --log's outer ring: max 14.1 reaches 20 (it ended at 100, its outer decade empty).
+  EXPECT_DOUBLE_EQ(log_axis_top(14.1), 20);
+  EXPECT_DOUBLE_EQ(log_axis_top(20), 20);
+  EXPECT_DOUBLE_EQ(log_axis_top(0.3), 0.5);
+  EXPECT_DOUBLE_EQ(log_axis_top(1), 1);
+  EXPECT_DOUBLE_EQ(log_axis_top(99), 100);
+  EXPECT_DOUBLE_EQ(log_axis_top(501), 1000);
+}
+
 TEST(Plot, LogAxesLabelDecadesInOneStyle) {
   EXPECT_EQ(decade_label(5), "10⁵");
   EXPECT_EQ(decade_label(-3), "10⁻³");

@@ -150,4 +150,11 @@ void XYPlot::legend(const std::vector<LegendEntry>& entries, bool right, bool to
   }
 }
 
+double log_axis_top(double vmax) {
+  const double decade = std::pow(10.0, std::floor(std::log10(vmax)));
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * decade >= vmax * (1 - 1e-9)) return m * decade;
+  return 10 * decade;
+}
+
 }  // namespace facet::plot

@@ -3,6 +3,7 @@
 //
 //   Axis                      range, log flag, label
 //   nice_ticks(lo, hi, n)     about n ticks at 1, 2, 5 × 10^k
+//   log_axis_top(vmax)        a log axis's outer value: the first 1, 2, 5 × 10^k ≥ vmax
 //   tick_label(v)             compact label (no trailing zeros; 1e-3 style for small/large)
 //   decade_label(e)           "10⁵": the labels of a log axis that spans many decades
 //   XYPlot                    the frame; to_px maps data to pixels
@@ -23,6 +24,9 @@ struct Axis {
 };
 
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
+// The outer value of a log axis for data up to `vmax` > 0: the first of 1, 2, 5 × 10^k at or above
+// it (a max of 14.1 gets 20, not an empty decade to 100).
+double log_axis_top(double vmax);
 std::string tick_label(double v);
 // A power of ten with a superscript exponent: decade_label(-3) = "10⁻³".
 std::string decade_label(int e);

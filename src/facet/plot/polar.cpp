@@ -34,12 +34,14 @@ void plot_polar(const std::vector<MaterialSpec>& materials, const PolarOptions& 
     for (int ch : channels) vmax = std::max(vmax, row[10 + ch]);
   if (!(vmax > 0)) vmax = 1;
   const double decades = 4;
-  // The outer ring is a round value at or above the largest: a decade on the log scale (rings at
-  // powers of ten), the first tick past it on the linear one, so that no lobe runs past it.
+  // The outer ring is a round value at or above the largest, so that no lobe runs past it: on the
+  // log scale the first of 1, 2, 5 × 10^k (rings a decade apart below it: a max of 14.1 gets 20,
+  // 2, 0.2, 0.02 — at the next decade, 100, the outer one would be empty), on the linear one the
+  // first tick past it.
   double top = vmax;
   std::vector<double> ticks;
   if (o.log) {
-    top = std::pow(10.0, std::ceil(std::log10(vmax) - 1e-9));
+    top = log_axis_top(vmax);
   } else {
     ticks = nice_ticks(0, vmax, 5);
     const double step = ticks.size() >= 2 ? ticks[1] - ticks[0] : vmax;
