@@ -149,6 +149,8 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
     s->add_option("--azimuth", o->azimuth, "camera azimuth (degrees)")->capture_default_str();
     s->add_flag("--cos", o->times_cos, "multiply by cos(theta_o)");
     s->add_flag("--wireframe", o->wireframe, "draw a wireframe instead of a shaded surface");
+    s->add_flag("--own-scale{false}", o->shared_scale,
+                "scale each material's panel to its own largest value (default: one scale for all, so that sizes compare)");
     s->add_option("--resolution", o->resolution, "theta steps (phi uses twice as many)")->capture_default_str()->check(CLI::Range(4, 256));
     commands.push_back({s, [a, o] {
       plot::plot_lobe(materials_of(*a), *o, output_of(*a));

@@ -44,19 +44,28 @@ void plot_lobe(const std::vector<MaterialSpec>& materials, const LobeOptions& o,
 
   // Each lobe is scaled to unit size (its largest value has length 1); everything drawn in a panel
   // — lobe, horizon, axes, wi — is then fitted to the panel, so the picture has no empty band.
+  // Comparing materials (o.shared_scale, the default), every panel has the largest lobe's scale —
+  // unit length and pixels alike — so that sizes compare; with --own-scale each fills its panel.
   struct Panel {
     Table table;
-    double vmax = 1;
+    double vmax = 1, own_max = 1;
     double u0 = 1e30, u1 = -1e30, v0 = 1e30, v1 = -1e30;  // projected bounds, unit lengths
   };
   std::vector<Panel> panels(k);
   const std::pair<Vec3, const char*> axes[] = {{{1.15f, 0, 0}, "x (tangent)"}, {{0, 1.15f, 0}, "y"}, {{0, 0, 1.15f}, "z (normal)"}};
+  double shared_max = 0;
   for (size_t mi = 0; mi < k; ++mi) {
     Panel& P = panels[mi];
     P.table = lobe_data(materials[mi], o);
     P.vmax = 0;
     for (const auto& row : P.table.rows) P.vmax = std::max(P.vmax, row[11]);
     if (!(P.vmax > 0)) P.vmax = 1;
+    P.own_max = P.vmax;
+    shared_max = std::max(shared_max, P.vmax);
+  }
+  for (size_t mi = 0; mi < k; ++mi) {
+    Panel& P = panels[mi];
+    if (o.shared_scale) P.vmax = shared_max;
     auto grow = [&](Vec3 p) {
       const double u = dot(p, cam.right), v = dot(p, cam.up);
       P.u0 = std::min(P.u0, u), P.u1 = std::max(P.u1, u), P.v0 = std::min(P.v0, v), P.v1 = std::max(P.v1, v);
@@ -102,7 +111,9 @@ void plot_lobe(const std::vector<MaterialSpec>& materials, const LobeOptions& o,
       return Vec3{float(row[2]) * sc, float(row[3]) * sc, float(row[4]) * sc};
     };
     const double px0 = pw * double(mi % cols), py0 = kTitle + ph * double(mi / cols);
-    const double scale = std::max(1.0, fit_scale(P, ph));
+    double scale = std::max(1.0, fit_scale(P, ph));
+    if (o.shared_scale)
+      for (const Panel& Q : panels) scale = std::min(scale, std::max(1.0, fit_scale(Q, ph)));
     // Centre the bounds in the area between the header and the footer.
     const double cx = px0 + pw / 2 - scale * (P.u0 + P.u1) / 2;
     const double cy = py0 + kHeader + (ph - kHeader - kFooter) / 2 + scale * (P.v0 + P.v1) / 2;
@@ -157,7 +168,8 @@ void plot_lobe(const std::vector<MaterialSpec>& materials, const LobeOptions& o,
     c.line({bx + bar_px, by - 4}, {bx + bar_px, by + 4}, kInk, 1.2);
     const std::string unit = o.times_cos ? "f·cos θo" : "f";
     c.text({bx + bar_px + 8, by + 4},
-           fmt::format("{} = {} 1/sr   (largest: {})", unit, tick_label(bar), tick_label(P.vmax)), 10.5, kInk);
+           fmt::format("{} = {} 1/sr   (largest: {}{})", unit, tick_label(bar), tick_label(P.own_max),
+                       o.shared_scale && k > 1 ? "; one scale for all" : ""), 10.5, kInk);
   }
   c.text({W / 2, 20}, fmt::format("{}(wo) for θi = {:g}°, φi = {:g}° — camera elevation {:g}°, azimuth {:g}°",
                                   o.times_cos ? "Lobe f · cos θo" : "Lobe f", o.theta_i, o.phi_i, o.elevation, o.azimuth),

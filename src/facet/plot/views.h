@@ -73,6 +73,7 @@ struct LobeOptions {
   float elevation = 25, azimuth = -60;  // camera
   bool times_cos = false;
   bool wireframe = false;
+  bool shared_scale = true;  // one scale for every panel (false: each to its own largest value)
   int resolution = 48;  // θ steps; φ uses 2× as many
 };
 Table lobe_data(const MaterialSpec& material, const LobeOptions& o);
