@@ -215,6 +215,21 @@ TEST(Plot, ColormapIsCubehelixWithBrightnessT) {
 // The slice reads with its defaults: the Disney defaults' values sit mid-scale (median display
 // value 0.3–0.9, few saturated), on the linear scale and on the log one. Scaling by the largest
 // value (the old display) put the median at 10⁻⁴ — a black picture.
+TEST(Plot, SliceTitleMentionsGreyOnlyWhereItIsDrawn) {
+  // At φd = 90° every (θh, θd) is above the horizon: no grey pixel, no legend for it; at φd = 0°
+  // the corner past θh + θd = 90° has no value (drawn grey), and the title says what grey is.
+  const MaterialSpec m = parse_material_inline("roughness=0.3");
+  for (float phi_d : {90.0f, 0.0f}) {
+    SliceOptions o;
+    o.resolution = 32, o.phi_d = phi_d;
+    bool missing = false;
+    for (const auto& row : slice_data(m, o).rows) missing = missing || !std::isfinite(row[12]);
+    EXPECT_EQ(missing, phi_d == 0) << phi_d;
+    const std::string title = slice_title(o, missing, 1.0);
+    EXPECT_EQ(title.find("grey: below the horizon") != std::string::npos, phi_d == 0) << title;
+  }
+}
+
 TEST(Plot, SliceDefaultsAreReadable) {
   for (const char* spec : {"name=defaults", "metallic=1,roughness=0.3", "roughness=0.6,sheen=1"}) {
     const MaterialSpec m = parse_material_inline(spec);

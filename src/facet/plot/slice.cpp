@@ -11,6 +11,13 @@
 
 namespace facet::plot {
 
+std::string slice_title(const SliceOptions& o, bool grey, double log_top) {
+  const std::string what = o.channel < 0 ? "luminance" : std::string(1, "RGB"[o.channel]);
+  const std::string scale = o.log ? fmt::format("log scale, saturating above {}", tick_label(log_top))
+                                  : fmt::format("(f·2^{:g})^(1/{:g})", o.exposure, o.gamma);
+  return fmt::format("f(θh, θd) at φd = {:g}°, φh = {:g}° — {}, {}{}", o.phi_d, o.phi_h, what, scale, grey ? "; grey: below the horizon" : "");
+}
+
 void plot_slice(const std::vector<MaterialSpec>& materials, const SliceOptions& o, const Output& out) {
   Table all;
   std::vector<Table> tables;
@@ -43,12 +50,14 @@ void plot_slice(const std::vector<MaterialSpec>& materials, const SliceOptions& 
   const double side = std::max(16.0, std::min(fit, H - top - bottom));
   const double left_used = left + std::max(0.0, (W - left - bar_w - gap * double(k - 1) - side * double(k)) / 2);
   const int n = o.resolution;
+  bool grey = false;  // a pixel below the horizon (no value) is drawn grey; the title says so then
   for (size_t mi = 0; mi < k; ++mi) {
     std::vector<uint8_t> rgb(size_t(n) * n * 3);
     for (int j = 0; j < n; ++j) {
       for (int i = 0; i < n; ++i) {
         const double v = tables[mi].rows[size_t(j) * n + i][12];
         const Color col = std::isfinite(v) ? colormap(normalised(v)) : Color{0.8, 0.8, 0.8};
+        grey = grey || !std::isfinite(v);
         uint8_t* p = &rgb[(size_t(n - 1 - j) * n + i) * 3];  // θd up: row 0 is the top (θd = 90°)
         p[0] = to_byte(col.r), p[1] = to_byte(col.g), p[2] = to_byte(col.b);
       }
@@ -105,12 +114,7 @@ void plot_slice(const std::vector<MaterialSpec>& materials, const SliceOptions& 
     c.text({bx + 24, y + 4}, tick_label(v), 10.5, kInk);
   }
   c.text({bx + 84, top + bh / 2}, "f (1/sr)", 12, kInk, Align::center, M_PI / 2);
-  const std::string what = o.channel < 0 ? "luminance" : std::string(1, "RGB"[o.channel]);
-  const std::string scale = o.log ? fmt::format("log scale, saturating above {}", tick_label(vmax))
-                                  : fmt::format("(f·2^{:g})^(1/{:g})", o.exposure, o.gamma);
-  c.text({W / 2, 24},
-         fmt::format("f(θh, θd) at φd = {:g}°, φh = {:g}° — {}, {}; grey: below the horizon", o.phi_d, o.phi_h, what,
-                     scale),
+  c.text({W / 2, 24}, slice_title(o, grey, vmax),
          13.5, kInk, Align::center, 0, true);
   finish(c, all, out);
 }

@@ -64,6 +64,8 @@ Table slice_data(const MaterialSpec& material, const SliceOptions& o);
 // A value's place on the colour scale, 0…1: linear (f·2^exposure)^(1/gamma), or log over the four
 // decades below log_top (plot_slice uses the 99th percentile of the values drawn).
 double slice_display(double v, const SliceOptions& o, double log_top);
+// The slice's title; "grey: below the horizon" only when a pixel is (`grey`).
+std::string slice_title(const SliceOptions& o, bool grey, double log_top);
 // The log scale's top: the 99th percentile of the positive finite values (1 when there are none).
 double slice_log_top(std::vector<double> values);
 void plot_slice(const std::vector<MaterialSpec>& materials, const SliceOptions& o, const Output& out);
