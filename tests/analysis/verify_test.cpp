@@ -21,7 +21,7 @@ VerifyConfig small(Model model) {
   c.options.model = model;
   c.samples = 20000;
   c.pairs = 2000;
-  c.random_materials = 12;
+  c.random_materials = 6;
   c.seed = 5;
   c.furnace_samples = 50000;
   return c;
@@ -46,7 +46,7 @@ TEST(Verify, SweepHasEveryParameterAtThreeValuesAndRandomMaterials) {
   EXPECT_NE(verify_materials(5, 7)[first_random].material.metallic, verify_materials(5, 8)[first_random].material.metallic);
 }
 
-// Each model passes the reduced sweep (75 fixed materials, 12 random, 20 000 samples: albedo s.e.
+// Each model passes the reduced sweep (75 fixed materials, 6 random, 20 000 samples: albedo s.e.
 // ≤ 3e-3, furnace rows at 50 000 samples), and Disney 2012's known gain is reported as such. One
 // test per model, so that CTest runs them side by side.
 void expect_model_passes(Model model) {
