@@ -121,7 +121,7 @@ ck, out = os.path.join(tmp, "term.ckpt"), os.path.join(tmp, "term.pfm")
 mp = subprocess.Popen(["mpirun", "--oversubscribe", "-n", "3", FACET, "render", *LONG, "-j", "1", "--out", out, "--checkpoint", ck,
                        "--checkpoint-passes", "1", "-q"], env=own_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
 wait_for(ck, mp)
-subprocess.run(["pkill", "-TERM", "-f", f"^{FACET} render"])
+subprocess.run(["pkill", "-TERM", "-f", f"^{FACET} render .*{out}"])  # this render's ranks only: other tests run beside this one
 mp.communicate(timeout=60)
 check("SIGTERM: a checkpoint, exit non-zero", os.path.exists(ck) and mp.returncode != 0, str(mp.returncode))
 ref_long = os.path.join(tmp, "ref-long.pfm")
