@@ -297,27 +297,21 @@ int fit_many(const FitArgs& a) {
     }
     mine += fmt::format("{}\t{}: {} -> {}\n", i, a.files[i], line, one->out);
   }
-  std::vector<std::string> rows(a.files.size());
+  std::vector<std::string> texts = {mine};  // every rank's rows, on rank 0
   if (mpi) {
     const std::string first = mpi_first_error(*mpi, error);
     if (first == "-") return 2;
     if (!first.empty()) throw InputError(first);
-    if (rank != 0) {
-      mpi_gather_text(*mpi, mine);
-      return 0;
-    }
-    for (const std::string& text : mpi_gather_text(*mpi, mine)) {
-      size_t at = 0;
-      for (size_t nl = text.find('\n'); nl != std::string::npos; at = nl + 1, nl = text.find('\n', at)) {
-        const std::string row = text.substr(at, nl - at);
-        rows[std::stoul(row.substr(0, row.find('\t')))] = row.substr(row.find('\t') + 1);
-      }
-    }
-  } else {
-    if (!error.empty()) throw InputError(error);
+    texts = mpi_gather_text(*mpi, mine);
+    if (rank != 0) return 0;
+  } else if (!error.empty()) {
+    throw InputError(error);
+  }
+  std::vector<std::string> rows(a.files.size());
+  for (const std::string& text : texts) {
     size_t at = 0;
-    for (size_t nl = mine.find('\n'); nl != std::string::npos; at = nl + 1, nl = mine.find('\n', at)) {
-      const std::string row = mine.substr(at, nl - at);
+    for (size_t nl = text.find('\n'); nl != std::string::npos; at = nl + 1, nl = text.find('\n', at)) {
+      const std::string row = text.substr(at, nl - at);
       rows[std::stoul(row.substr(0, row.find('\t')))] = row.substr(row.find('\t') + 1);
     }
   }

@@ -18,6 +18,7 @@
 
 #include "facet/analysis/checks.h"
 #include "facet/analysis/chi2.h"
+#include "facet/analysis/measured_checks.h"
 #include "facet/bsdf/bsdf.h"
 #include "facet/bsdf/rgl.h"
 #include "facet/error.h"
@@ -213,17 +214,10 @@ TEST(RglBrdf, SamplerPassesChi2AtThreeViews) {
   // samples, p 0.64 and 0.67 for the paper at cos θo 0.6.)
   Chi2Config cfg;
   cfg.num_tests = 6;
-  cfg.u_cells = 24, cfg.v_cells = 48;
   for (const RglBrdf& b : shared_files())
     for (float c : {0.95f, 0.6f, 0.2f}) {
       const Vec3 wo{std::sqrt(1 - c * c), 0, c};
-      const Chi2Result r = chi2_test(
-          Chi2Domain(Chi2Param::cos_theta_hemisphere, std::nullopt),
-          [&](Pcg32& rng) -> std::optional<Vec3> {
-            const BrdfSample s = b.sample(wo, {rng.next_float(), rng.next_float()}, rng.next_float());
-            return s.valid() ? std::optional<Vec3>(s.wi) : std::nullopt;
-          },
-          [&](Vec3 wi) { return double(b.pdf(wo, wi)); }, 400000, 7, cfg);
+      const Chi2Result r = chi2_rgl(b, wo, 400000, 7, cfg);
       EXPECT_TRUE(r.passed) << b.path() << " cosθo " << c << ": " << r.message;
       // The claimed density integrates to what was not refused (wi below the horizon).
       EXPECT_NEAR(r.pdf_integral + r.failed_fraction, 1.0, 2e-3) << b.path() << " cosθo " << c;
@@ -416,15 +410,8 @@ TEST(RglBrdf, AnAnisotropicFilesSamplerIsItsPdf) {
   const RglBrdf b = RglBrdf::parse(synthetic_file(AnisoGgx{}), "aniso.bsdf");
   Chi2Config cfg;
   cfg.num_tests = 2;
-  cfg.u_cells = 24, cfg.v_cells = 48;
   for (const Vec3 wo : {direction(0.7f, 2.2f), direction(1.1f, -1.0f)}) {
-    const Chi2Result r = chi2_test(
-        Chi2Domain(Chi2Param::cos_theta_hemisphere, std::nullopt),
-        [&](Pcg32& rng) -> std::optional<Vec3> {
-          const BrdfSample s = b.sample(wo, {rng.next_float(), rng.next_float()}, rng.next_float());
-          return s.valid() ? std::optional<Vec3>(s.wi) : std::nullopt;
-        },
-        [&](Vec3 wi) { return double(b.pdf(wo, wi)); }, 300000, 8, cfg);
+    const Chi2Result r = chi2_rgl(b, wo, 300000, 8, cfg);
     EXPECT_TRUE(r.passed) << "wo " << wo.x << "," << wo.y << "," << wo.z << ": " << r.message;
     EXPECT_NEAR(r.pdf_integral + r.failed_fraction, 1.0, 3e-3);
     Pcg32 rng(34, 6);

@@ -6,13 +6,19 @@
 //
 //   chi2_measured(m, wo, n, seed, config)   a Chi2Result as chi2_brdf gives, with the integral of
 //                                           the claimed density and the failed fraction
+//   chi2_rgl(b, wo, n, seed, config)        an RGL file's sampler (bsdf/rgl.h) against its pdf, in
+//                                           24 × 48 cells uniform in wi's solid angle
 #pragma once
 
 #include "facet/analysis/chi2.h"
 #include "facet/bsdf/merl.h"
+#include "facet/bsdf/rgl.h"
 
 namespace facet {
 
 Chi2Result chi2_measured(const MerlBrdf& m, Vec3 wo, int64_t samples, uint64_t seed, const Chi2Config& config);
+// The cells are in wi, not in the half vector: the paper's parameterisation puts a kink at every
+// node of u(wm), which half-vector cells' quadrature misses by up to 45 % of the integral.
+Chi2Result chi2_rgl(const RglBrdf& b, Vec3 wo, int64_t samples, uint64_t seed, const Chi2Config& config);
 
 }  // namespace facet

@@ -251,19 +251,8 @@ VerifyReport run_verify_rgl(const RglBrdf& measured, const std::string& name, co
   report.chi2_threshold = chi2_sidak_threshold(cfg.significance, report.chi2_tests);
   const AnyBrdf brdf(&measured);
   const BrdfFunctions fn = functions_of(brdf);
-  // χ² in cells uniform in wi's solid angle: in the half vector the paper's parameterisation puts a
-  // kink at every node of u(wm) that the half-vector cells' quadrature misses (bsdf/rgl.h).
-  const Chi2Runner chi2 = [&](Vec3 wo, int64_t n, uint64_t seed, const Chi2Config& cc) {
-    Chi2Config c = cc;
-    c.u_cells = 24, c.v_cells = 48;
-    return chi2_test(
-        Chi2Domain(Chi2Param::cos_theta_hemisphere, std::nullopt),
-        [&](Pcg32& rng) -> std::optional<Vec3> {
-          const BrdfSample s = measured.sample(wo, {rng.next_float(), rng.next_float()}, rng.next_float());
-          return s.valid() ? std::optional<Vec3>(s.wi) : std::nullopt;
-        },
-        [&](Vec3 wi) { return double(measured.pdf(wo, wi)); }, n, seed, c);
-  };
+  // χ² in cells uniform in wi's solid angle (chi2_rgl).
+  const Chi2Runner chi2 = [&](Vec3 wo, int64_t n, uint64_t seed, const Chi2Config& cc) { return chi2_rgl(measured, wo, n, seed, cc); };
   MaterialVerdict v = verify_functions({name, DisneyMaterial{}}, fn, fn, false, report.config, mix_seed(cfg.seed, 4000), report.chi2_tests, chi2, false);
   v.passed = v.sampling_ok;
   report.passed = v.passed;

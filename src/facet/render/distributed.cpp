@@ -95,8 +95,7 @@ void MpiSession::abort(const std::string& message, int code) {
   std::fprintf(stderr, "%s\n", message.c_str());
   std::exit(code);
 }
-void render_passes_mpi(const MpiSession&, const Renderer&, Film&, RenderStats*, const std::function<void(const Film&)>&, const DistributedOptions&,
-                       DistributedStats*) {
+void render_passes_mpi(const MpiSession&, const Renderer&, Film&, RenderStats*, const std::function<void(const Film&)>&, const DistributedOptions&) {
   throw std::runtime_error("this facet was built without MPI");
 }
 std::string mpi_first_error(const MpiSession&, const std::string& error) { return error; }
@@ -131,6 +130,15 @@ void render_into(const Renderer& r, const UnitMsg& m, std::vector<float>& buf) {
   const int64_t id = m.id;
   std::memcpy(buf.data(), &id, 8);
   std::memcpy(buf.data() + 2, &rays, 8);
+}
+
+// A text message (an error) from `src` whose envelope `status` holds.
+std::string receive_text(int src, int tag, MPI_Status& status) {
+  int n = 0;
+  MPI_Get_count(&status, MPI_CHAR, &n);
+  std::string what(size_t(std::max(n, 0)), '\0');
+  MPI_Recv(what.data(), n, MPI_CHAR, src, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return what;
 }
 
 void worker(const Renderer& renderer) {
@@ -204,11 +212,7 @@ std::string mpi_first_error(const MpiSession& mpi, const std::string& error) {
   if (mpi.rank() != 0) return "-";
   MPI_Status status;
   MPI_Probe(first, kError, MPI_COMM_WORLD, &status);
-  int n = 0;
-  MPI_Get_count(&status, MPI_CHAR, &n);
-  std::string what(size_t(std::max(n, 0)), '\0');
-  MPI_Recv(what.data(), n, MPI_CHAR, first, kError, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  return fmt::format("rank {}: {}", first, what);
+  return fmt::format("rank {}: {}", first, receive_text(first, kError, status));
 }
 
 std::vector<std::string> mpi_gather_text(const MpiSession& mpi, const std::string& mine) {
@@ -226,7 +230,7 @@ std::vector<std::string> mpi_gather_text(const MpiSession& mpi, const std::strin
 }
 
 void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& film, RenderStats* stats,
-                       const std::function<void(const Film&)>& after_pass, const DistributedOptions& opt, DistributedStats* dstats) {
+                       const std::function<void(const Film&)>& after_pass, const DistributedOptions& opt) {
   if (mpi.rank() != 0) {
     worker(renderer);
     return;
@@ -237,10 +241,10 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
   OrderedMerge order(film, opt.band_rows, st.spp, renderer.pass_spp());
   const int bands = order.bands(), total_passes = order.total_passes();
   const bool aov = !film.aov.empty();
-  const auto unit_of = [&](int pass, int b) {
-    const RenderUnit u = order.unit(pass * bands + b);
+  const auto unit_of = [&](int id) {
+    const RenderUnit u = order.unit(id);
     UnitMsg m;
-    m.id = pass * bands + b;
+    m.id = id;
     m.y0 = u.y0, m.y1 = u.y1, m.s0 = u.s0, m.s1 = u.s1;
     m.aov = aov;
     return m;
@@ -248,14 +252,12 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
   int limit = total_passes, next_pass = 0, next_band = 0;
   const auto issue = [&](UnitMsg* m) {
     if (next_pass >= limit) return false;
-    *m = unit_of(next_pass, next_band);
+    *m = unit_of(next_pass * bands + next_band);
     if (++next_band == bands) next_band = 0, ++next_pass;
     return true;
   };
   const auto stop_issuing = [&] { limit = std::min(limit, next_band == 0 ? next_pass : next_pass + 1); };
 
-  DistributedStats ds;
-  ds.units_per_rank.assign(size_t(mpi.size()), 0);
   int64_t rays = 0;
   bool time_limited = false;
   std::string failure;
@@ -265,7 +267,6 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
     std::memcpy(&id64, buf.data(), 8);
     std::memcpy(&r, buf.data() + 2, 8);
     rays += r;
-    ds.result_bytes += int64_t(buf.size() * sizeof(float));
     const int id = int(id64);
     const RenderUnit u = order.unit(id);
     const size_t px = size_t(u.y1 - u.y0) * size_t(st.width);
@@ -295,8 +296,6 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
   for (int k = 0; k < kQueued; ++k)
     for (int r = 1; r < ranks; ++r) send_to(r);
   std::vector<float> buf, own;
-  double own_seconds = 0;
-  int64_t own_units = 0;
   for (;;) {
     int flag = 0;
     MPI_Status status;
@@ -306,10 +305,7 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
       heard[size_t(src)] = Clock::now();
       --outstanding[size_t(src)];
       if (status.MPI_TAG == kError) {
-        int n = 0;
-        MPI_Get_count(&status, MPI_CHAR, &n);
-        std::string what(size_t(std::max(n, 0)), '\0');
-        MPI_Recv(what.data(), n, MPI_CHAR, src, kError, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        const std::string what = receive_text(src, kError, status);
         if (failure.empty()) failure = fmt::format("rank {}: {}", src, what);
         limit = 0;
         continue;
@@ -318,12 +314,11 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
       MPI_Get_count(&status, MPI_FLOAT, &n);
       buf.resize(size_t(std::max(n, 0)));
       MPI_Recv(buf.data(), n, MPI_FLOAT, src, kResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      ++ds.units_per_rank[size_t(src)];
       if (failure.empty()) {
         int64_t id64 = 0;
         std::memcpy(&id64, buf.data(), 8);
-        const UnitMsg m = unit_of(int(id64) / bands, int(id64) % bands);
-        if (st.progress) *st.progress += int64_t(m.y1 - m.y0) * st.width * (m.s1 - m.s0);
+        const RenderUnit u = order.unit(int(id64));
+        if (st.progress) *st.progress += int64_t(u.y1 - u.y0) * st.width * (u.s1 - u.s0);
         merge(buf);
       }
       send_to(src);
@@ -331,7 +326,6 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
     }
     UnitMsg m;
     if (failure.empty() && issue(&m)) {  // rank 0's own share, between messages
-      const auto t = Clock::now();
       try {
         render_into(renderer, m, own);
       } catch (const std::exception& e) {
@@ -339,7 +333,6 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
         limit = 0;
         continue;
       }
-      own_seconds += since(t), ++own_units, ++ds.units_per_rank[0];
       merge(own);
       continue;
     }
@@ -353,10 +346,6 @@ void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& fi
   }
   for (int r = 1; r < ranks; ++r) MPI_Send(nullptr, 0, MPI_BYTE, r, kStop, MPI_COMM_WORLD);
   if (!failure.empty()) throw InputError(failure);
-  ds.units = 0;
-  for (int64_t u : ds.units_per_rank) ds.units += u;
-  ds.mean_unit_seconds = own_units > 0 ? own_seconds / double(own_units) : 0;
-  if (dstats) *dstats = ds;
   if (stats) {
     const size_t pixels = size_t(st.width) * size_t(st.height);
     stats->seconds = since(t0);

@@ -94,17 +94,7 @@ struct DistributedOptions {
   double unit_timeout_s = 600;   // a rank holding units that sends nothing for this long is overdue
 };
 
-// Statistics of the distribution, on rank 0: units, bytes of results merged, and the units each
-// rank rendered.
-struct DistributedStats {
-  int64_t units = 0;
-  int64_t result_bytes = 0;
-  std::vector<int64_t> units_per_rank;
-  double mean_unit_seconds = 0;  // rank 0's own units
-};
-
 void render_passes_mpi(const MpiSession& mpi, const Renderer& renderer, Film& film, RenderStats* stats,
-                       const std::function<void(const Film&)>& after_pass, const DistributedOptions& options = {},
-                       DistributedStats* dstats = nullptr);
+                       const std::function<void(const Film&)>& after_pass, const DistributedOptions& options = {});
 
 }  // namespace facet

@@ -142,7 +142,7 @@ RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() >= job.checkpoint_every_s)
       checkpoint(f);
   };
-  if (job.mpi) render_passes_mpi(*job.mpi, renderer, film, &r.stats, after_pass, job.distributed, &r.distributed);
+  if (job.mpi) render_passes_mpi(*job.mpi, renderer, film, &r.stats, after_pass, job.distributed);
   else render_passes(renderer, film, &r.stats, after_pass);
   if (!rank0) return r;  // the other ranks write nothing
   r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

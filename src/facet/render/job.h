@@ -72,7 +72,6 @@ struct RenderJobResult {
   int checkpoints = 0;       // written
   double checkpoint_seconds = 0;
   size_t checkpoint_bytes = 0;
-  DistributedStats distributed;
 };
 
 PreparedRender prepare(const RenderJob& job);

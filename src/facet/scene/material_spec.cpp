@@ -49,13 +49,9 @@ double parse_double(std::string_view text, const std::string& key, const std::st
 // The transmission keys (Burley 2015): specTrans, diffTrans in [0, 1], ior in [1, 3]; thin is
 // a flag. False for any other key.
 bool set_transmission(MaterialSpec& spec, const std::string& key, double v, const std::string& where) {
-  DisneyMaterial& m = spec.material;
-  if (key == "specTrans") m.spec_trans = checked_value(v, key, where);
-  else if (key == "diffTrans") m.diff_trans = checked_value(v, key, where);
-  else if (key == "ior") {
-    if (!std::isfinite(v) || v < 1.0 || v > 3.0) throw InputError(fmt::format("{}: ior = {} is out of range [1, 3]", where, v));
-    m.ior = float(v);
-  } else return false;
+  if (key != "specTrans" && key != "diffTrans" && key != "ior") return false;
+  if (key != "ior" && !std::isfinite(v)) throw InputError(fmt::format("{}: {} is not a finite number", where, key));
+  if (const std::string e = set_extra_material_field(spec.material, key, v); !e.empty()) throw InputError(fmt::format("{}: {}", where, e));
   return true;
 }
 
