@@ -99,6 +99,7 @@ add_library(facet
   src/facet/bsdf/dielectric.cpp
   src/facet/bsdf/random_walk.cpp
   src/facet/bsdf/disney.cpp
+  src/facet/bsdf/openpbr.cpp
   src/facet/bsdf/transmissive.cpp
   src/facet/bsdf/merl.cpp
   src/facet/bsdf/rgl.cpp

@@ -46,6 +46,7 @@ add_executable(facet_explorer
   ${FACET_ROOT}/src/facet/bsdf/dielectric.cpp
   ${FACET_ROOT}/src/facet/bsdf/random_walk.cpp
   ${FACET_ROOT}/src/facet/bsdf/disney.cpp
+  ${FACET_ROOT}/src/facet/bsdf/openpbr.cpp
   ${FACET_ROOT}/src/facet/bsdf/transmissive.cpp
   ${FACET_ROOT}/src/facet/bsdf/merl.cpp
   ${FACET_ROOT}/src/facet/bsdf/rgl.cpp

@@ -49,7 +49,7 @@ inline HalfVector half_vector(Vec3 wo, Vec3 wi) {
 }
 
 // Which part of the BRDF produced a sample. `none` marks a failed sample.
-enum class Lobe { none, diffuse, specular, clearcoat, transmission };
+enum class Lobe { none, diffuse, specular, clearcoat, transmission, fuzz };
 
 struct BrdfSample {
   Vec3 wi{0, 0, 1};

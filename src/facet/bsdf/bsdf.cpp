@@ -42,6 +42,12 @@ float AnyBrdf::flux_scale(Vec3 wo, Vec3 wi) const {
   return 1.0f;
 }
 
+const OpenPbrBrdf* AnyBrdf::openpbr() const {
+  if (const auto* p = std::get_if<const OpenPbrBrdf*>(&kind_)) return *p;
+  if (const auto* o = std::get_if<OwnedOpenPbr>(&kind_)) return o->brdf.get();
+  return nullptr;
+}
+
 const DisneyBrdf* AnyBrdf::disney() const {
   if (const auto* p = std::get_if<const DisneyBrdf*>(&kind_)) return *p;
   if (const auto* d = std::get_if<DisneyBrdf>(&kind_)) return d;

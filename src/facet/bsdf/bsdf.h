@@ -5,7 +5,7 @@
 //   EvalPdf            f and the density of the sampling routine at one direction pair, at once
 //   AnyBrdf            a Disney BRDF (either model; owned, or shared with the material that keeps
 //                      it), a Lambertian one, a measured table, or a user's `.brdf` file (its
-//                      table per sample; file_brdf.h), behind eval / sample / pdf /
+//                      table per sample; file_brdf.h), or an OpenPBR Surface (openpbr.h), behind eval / sample / pdf /
 //                      eval_pdf in the local frame (brdf.h); the kinds are chosen in this file only,
 //                      by std::visit
 //   Bsdf               an AnyBrdf at a shading point: it owns the shading frame and is the only
@@ -20,6 +20,7 @@
 #include "facet/bsdf/disney.h"
 #include "facet/bsdf/file_brdf.h"
 #include "facet/bsdf/merl.h"
+#include "facet/bsdf/openpbr.h"
 #include "facet/bsdf/rgl.h"
 #include "facet/bsdf/transmissive.h"
 #include "facet/math/frame.h"
@@ -60,6 +61,8 @@ class AnyBrdf {
   explicit AnyBrdf(const MerlBrdf* shared) : kind_(shared) {}
   explicit AnyBrdf(const FileBrdf* shared) : kind_(shared) {}
   explicit AnyBrdf(const RglBrdf* shared) : kind_(shared) {}
+  explicit AnyBrdf(const OpenPbrBrdf* shared) : kind_(shared) {}
+  explicit AnyBrdf(std::shared_ptr<const OpenPbrBrdf> own) : kind_(OwnedOpenPbr{std::move(own)}) {}
   // By value: owns a BRDF built for one shading point (a textured hit) or one query.
   explicit AnyBrdf(DisneyBrdf own) : kind_(std::move(own)) {}
   explicit AnyBrdf(LambertBrdf own) : kind_(own) {}
@@ -100,6 +103,8 @@ class AnyBrdf {
   const FileBrdf* file() const;
   // The RGL measured BRDF, or null.
   const RglBrdf* rgl() const;
+  // The OpenPBR BRDF, or null.
+  const OpenPbrBrdf* openpbr() const;
 
  private:
   struct OwnedTransmissive {
@@ -111,8 +116,15 @@ class AnyBrdf {
     BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const { return view().sample(wo, u, u_lobe); }
     TransmissiveView view() const { return {bsdf.get(), inside}; }
   };
+  struct OwnedOpenPbr {
+    std::shared_ptr<const OpenPbrBrdf> brdf;
+    Rgb eval(Vec3 wo, Vec3 wi) const { return brdf->eval(wo, wi); }
+    float pdf(Vec3 wo, Vec3 wi) const { return brdf->pdf(wo, wi); }
+    EvalPdf eval_pdf(Vec3 wo, Vec3 wi) const { return brdf->eval_pdf(wo, wi); }
+    BrdfSample sample(Vec3 wo, Vec2 u, float u_lobe) const { return brdf->sample(wo, u, u_lobe); }
+  };
   std::variant<const DisneyBrdf*, DisneyBrdf, LambertBrdf, const MerlBrdf*, TransmissiveView, OwnedTransmissive, const FileBrdf*,
-               const RglBrdf*>
+               const RglBrdf*, const OpenPbrBrdf*, OwnedOpenPbr>
       kind_;
 };
 
