@@ -39,8 +39,10 @@ MerlBrdf load_measured(const std::string& path, bool trilinear) {
 
 int run_brdf(BrdfQuery query, const BrdfArgs& a) {
   BrdfOptions options;
-  options.model = model_option(a.model);
+  const bool openpbr = a.model == "openpbr";
+  if (!openpbr) options.model = model_option(a.model);
   options.g_remap = a.g_remap;
+  if (openpbr && a.g_remap) throw InputError("facet brdf: --g-remap is a Disney option; openpbr has no G remap");
 
   // --measured: a MERL .binary table, or an RGL .bsdf tensor file (bsdf/rgl.h).
   std::optional<MerlBrdf> merl;
@@ -78,11 +80,11 @@ int run_brdf(BrdfQuery query, const BrdfArgs& a) {
   }
   if (a.output.empty() || a.output == "-") {
     std::ostringstream buffer;  // nothing reaches stdout unless every row was valid
-    run_brdf_batch(query, options, *in, source, buffer, m, a.albedo, brdf_file.get());
+    run_brdf_batch(query, options, *in, source, buffer, m, a.albedo, brdf_file.get(), openpbr);
     std::cout << buffer.str() << std::flush;
   } else {
     std::ostringstream buffer;
-    run_brdf_batch(query, options, *in, source, buffer, m, a.albedo, brdf_file.get());
+    run_brdf_batch(query, options, *in, source, buffer, m, a.albedo, brdf_file.get(), openpbr);
     write_file_atomic(a.output, buffer.str());
   }
   return 0;
@@ -114,7 +116,7 @@ void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
     add_out_option(sub, args->output, "CSV output file, written atomically (default: standard output)");
     add_hidden_alias(sub, "--input", args->input);
     add_hidden_alias(sub, "--output", args->output);
-    args->model_option = add_model_option(sub, args->model, "BRDF model: disney2012 or principled")->capture_default_str();
+    args->model_option = add_model_option(sub, args->model, "BRDF model: disney2012, principled or openpbr (OpenPBR Surface: its material columns are its own names)")->capture_default_str();
     sub->add_flag("--g-remap", args->g_remap, "use the 2012 notes' specular G remap alpha_g = (0.5 + roughness/2)^2");
     sub->add_option("--measured", args->measured, "query this measured BRDF instead of the Disney model (no material columns): a MERL .binary file or an RGL .bsdf file");
     sub->add_flag("--trilinear", args->trilinear, "with --measured: trilinear interpolation instead of the nearest bin");

@@ -71,7 +71,7 @@ std::vector<MaterialSpec> materials_of(const PlotArgs& a) {
     else measured.measured = std::make_shared<const MerlBrdf>(MerlBrdf::load(a.measured));
     out.push_back(std::move(measured));
   }
-  if (out.empty()) out.push_back({"defaults", DisneyMaterial{}, BrdfOptions{model, false}, nullptr, nullptr, nullptr});
+  if (out.empty()) out.push_back({"defaults", DisneyMaterial{}, BrdfOptions{model, false}, nullptr, nullptr, nullptr, nullptr});
   return out;
 }
 

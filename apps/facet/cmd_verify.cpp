@@ -28,7 +28,7 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* sub = root.add_subcommand("verify", "Check positivity, reciprocity, energy and sampling over a sweep of materials");
-  sub->add_option("-m,--model", a->model, "BRDF model: disney2012 or principled")->capture_default_str();
+  sub->add_option("-m,--model", a->model, "BRDF model: disney2012, principled or openpbr")->capture_default_str();
   sub->add_flag("--g-remap", a->g_remap, "use the 2012 notes' specular G remap");
   sub->add_option("-n,--samples", a->samples, "samples per albedo estimate and per chi-square test")
       ->capture_default_str()->check(CLI::Range(int64_t{1000}, int64_t{100000000}));
@@ -55,6 +55,7 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       "Examples:\n"
       "  facet verify                        the principled model, default sweep\n"
       "  facet verify --model disney2012     reports Disney 2012's known energy gain\n"
+      "  facet verify --model openpbr        OpenPBR Surface: its sweep and the specification's furnace list\n"
       "  facet verify --samples 1000000 --seed 7 --all\n"
       "  facet verify --only metallic=,metal   the metallic rows and the metal furnace rows\n"
       "  facet verify ../shared/data/brdf-explorer/*.brdf   a table for the user's own BRDFs");
@@ -62,7 +63,8 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
     if (launched_by_mpi() && (!a->files.empty() || !a->measured.empty()))
       throw InputError("facet verify: under mpirun the model sweep is spread over the ranks; check .brdf files and --measured without mpirun");
     VerifyConfig cfg;
-    cfg.options.model = model_option(a->model);
+    const bool openpbr = a->model == "openpbr";
+    if (!openpbr) cfg.options.model = model_option(a->model);
     cfg.options.g_remap = a->g_remap;
     cfg.samples = a->samples;
     cfg.pairs = a->pairs;
@@ -80,6 +82,31 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       return report.passed ? 0 : 1;
     }
     if (!a->params.empty() || !a->require.empty()) throw InputError("facet verify: --param and --require apply to .brdf files");
+    if (openpbr) {
+      if (!a->measured.empty()) throw InputError("facet verify: --model openpbr checks the model; --measured checks data (give one)");
+      if (a->g_remap) throw InputError("facet verify: --g-remap is a Disney option; openpbr has no G remap");
+      if (launched_by_mpi()) throw InputError("facet verify: --model openpbr runs in one process (its sweep is not spread over mpirun's ranks yet)");
+      if (!a->only.empty()) {
+        const auto only = a->only;
+        const auto matches = [only](const std::string& name) {
+          return std::any_of(only.begin(), only.end(), [&](const std::string& p) { return name.rfind(p, 0) == 0; });
+        };
+        cfg.select = [matches](const std::string& name, const DisneyMaterial&) { return matches(name); };
+        cfg.select_furnace = matches;
+      }
+      std::atomic<int64_t> done{0};
+      std::unique_ptr<ProgressMeter> meter;
+      if (!a->quiet) {
+        cfg.progress = &done;
+        meter = std::make_unique<ProgressMeter>(stderr, done, int64_t(openpbr_verify_materials(cfg.random_materials, cfg.seed).size() +
+                                                                       (cfg.furnace_samples > 0 ? openpbr_furnace_list().size() : 0)),
+                                                "facet verify");
+      }
+      const VerifyReport report = run_verify_openpbr(cfg);
+      if (meter) meter->stop();
+      print_verify_report(report, std::cout, a->all);
+      return report.passed ? 0 : 1;
+    }
     if (!a->only.empty()) {
       if (!a->measured.empty()) throw InputError("facet verify: --only selects rows of the model sweep, not of --measured");
       select_rows_by_prefix(cfg, a->only);

@@ -519,7 +519,7 @@ py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t
   py::list rows;
   for (const MaterialVerdict& v : report.rows) {
     py::dict d = material_row(v);
-    MaterialSpec spec{v.material.name, v.material.material, cfg.options, nullptr, nullptr, nullptr};
+    MaterialSpec spec{v.material.name, v.material.material, cfg.options, nullptr, nullptr, nullptr, nullptr};
     d["material"] = report.measured.empty() ? py::cast(PyMaterial(spec)) : py::none();
     rows.append(d);
   }
@@ -598,7 +598,7 @@ py::tuple fit(const py::object& target, const std::string& model, const py::obje
     py::gil_scoped_release release;
     r = fit_disney(data, o);
   }
-  MaterialSpec spec{"fit of " + target_name(target), r.material, o.options, nullptr, nullptr, nullptr};
+  MaterialSpec spec{"fit of " + target_name(target), r.material, o.options, nullptr, nullptr, nullptr, nullptr};
   return py::make_tuple(PyMaterial(spec), r.rms_log_error);
 }
 

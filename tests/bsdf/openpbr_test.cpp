@@ -168,52 +168,10 @@ TEST(OpenPbr, LobeAlbedoMatchesTheBuildTimeTablesAndAQuadrature) {
 // The specification's white-furnace list ("White furnace testing"), each configuration at three
 // view angles: the directional albedo by the BRDF's own sampler, 2^17 samples (standard error
 // ≤ 1.5e-3 on these), must read 1 within [0.99, 1.001] widened by 3 s.e.
-struct Furnace {
-  const char* name;
-  OpenPbrMaterial m;
-};
-
-std::vector<Furnace> furnace_list() {
-  std::vector<Furnace> list;
-  auto white = [] {
-    OpenPbrMaterial m;
-    m.base_color = Rgb(1.0f);
-    return m;
-  };
-  OpenPbrMaterial m = white();
-  m.base_metalness = 1, m.specular_roughness = 0.5f;
-  list.push_back({"white metal r 0.5", m});
-  m.specular_roughness = 1.0f, m.specular_roughness_anisotropy = 0.8f;
-  list.push_back({"white metal r 1 anisotropic 0.8", m});
-  m = white();
-  m.specular_roughness = 0.2f;
-  list.push_back({"white diffuse under a dielectric r 0.2", m});
-  m.base_diffuse_roughness = 1.0f, m.specular_roughness = 0.7f, m.specular_ior = 2.2f, m.specular_weight = 0.5f;
-  list.push_back({"white rough diffuse, ior 2.2, specular_weight 0.5", m});
-  m = white();
-  m.subsurface_weight = 1, m.subsurface_color = Rgb(1.0f);
-  list.push_back({"white subsurface", m});
-  m = white();
-  m.base_metalness = 0.4f, m.subsurface_weight = 0.3f, m.subsurface_color = Rgb(1.0f), m.specular_roughness = 0.35f;
-  list.push_back({"a mix of metal, diffuse and subsurface", m});
-  OpenPbrMaterial c = m;
-  c.coat_weight = 1, c.coat_roughness = 0.25f;
-  list.push_back({"the mix under a white coat r 0.25", c});
-  c.coat_weight = 0.6f, c.coat_ior = 1.3f, c.coat_roughness_anisotropy = 0.5f;
-  list.push_back({"the mix under 0.6 of a white anisotropic coat, ior 1.3", c});
-  OpenPbrMaterial f = c;
-  f.fuzz_weight = 1, f.fuzz_roughness = 0.3f;
-  list.push_back({"all of it under white fuzz r 0.3", f});
-  f = white();
-  f.fuzz_weight = 0.7f, f.fuzz_roughness = 0.8f, f.specular_roughness = 0.05f;
-  list.push_back({"white fuzz 0.7 over a smooth dielectric", f});
-  return list;
-}
-
 TEST(OpenPbr, WhiteFurnaceListReadsOne) {
-  for (const Furnace& c : furnace_list()) {
-    ASSERT_EQ(validate_openpbr(c.m), "") << c.name;
-    const OpenPbrBrdf b(c.m);
+  for (const OpenPbrNamed& c : openpbr_furnace_list()) {
+    ASSERT_EQ(validate_openpbr(c.material), "") << c.name;
+    const OpenPbrBrdf b(c.material);
     const AnyBrdf any(&b);
     const BrdfFunctions fn = functions_of(any);
     for (float theta : {0.0f, 50.0f, 80.0f}) {

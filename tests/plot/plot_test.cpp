@@ -50,7 +50,7 @@ void expect_svg(const std::string& path, int w, int h) {
 }
 
 std::vector<MaterialSpec> two_materials() {
-  MaterialSpec a{"rough", {}, {}, nullptr, nullptr, nullptr}, b{"metal", {}, {Model::disney2012, false}, nullptr, nullptr, nullptr};
+  MaterialSpec a{"rough", {}, {}, nullptr, nullptr, nullptr, nullptr}, b{"metal", {}, {Model::disney2012, false}, nullptr, nullptr, nullptr, nullptr};
   a.material.roughness = 0.6f;
   b.material.metallic = 1, b.material.roughness = 0.3f, b.material.anisotropic = 0.5f;
   return {a, b};
@@ -307,7 +307,7 @@ TEST(Plot, LobeAndSliceFitTheirCanvas) {
 
 TEST(Plot, AlbedoDataOfAWhiteMetalMatchesTheReferenceTable) {
   // REFERENCES.md: single-scattering GGX, separable G, roughness 0.5, E(μ = 1) = 0.91593.
-  MaterialSpec m{"metal", {}, {Model::disney2012, false}, nullptr, nullptr, nullptr};
+  MaterialSpec m{"metal", {}, {Model::disney2012, false}, nullptr, nullptr, nullptr, nullptr};
   m.material.metallic = 1;
   AlbedoOptions o;
   o.white = true, o.samples = 200000, o.step = 45;

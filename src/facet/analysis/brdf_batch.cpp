@@ -7,6 +7,7 @@
 #include "facet/bsdf/bsdf.h"
 
 #include <charconv>
+#include <memory>
 #include <cmath>
 #include <istream>
 #include <optional>
@@ -24,16 +25,18 @@ namespace facet {
 namespace {
 
 // What a column means: a material parameter, or one of the direction/uniform components.
-enum class Field { param, extra, wo_x, wo_y, wo_z, wi_x, wi_y, wi_z, u1, u2, u3 };
+enum class Field { param, extra, openpbr, wo_x, wo_y, wo_z, wi_x, wi_y, wi_z, u1, u2, u3 };
 
 // A material column: a Disney parameter, or one of material_spec.h's extra fields (transmission,
 // glTF's sheen layer).
-bool is_material_field(Field f) { return f == Field::param || f == Field::extra; }
+bool is_material_field(Field f) { return f == Field::param || f == Field::extra || f == Field::openpbr; }
 
 struct Column {
   std::string name;
   Field field;
   MaterialParam param = MaterialParam::metallic;
+  std::string openpbr;  // Field::openpbr: the parameter, and the channel of a colour
+  int channel = 0;
 };
 
 constexpr std::pair<std::string_view, Field> kDirectionColumns[] = {
@@ -62,9 +65,16 @@ std::vector<std::string_view> split(std::string_view line) {
 
 bool is_blank(std::string_view line) { return trim(line).empty(); }
 
+bool same_openpbr(const OpenPbrMaterial& a, const OpenPbrMaterial& b) {
+  for (const OpenPbrParam& p : openpbr_params())
+    for (int c = 0; c < (p.kind == OpenPbrKind::color ? 3 : 1); ++c)
+      if (get_openpbr_param(a, p.name, c) != get_openpbr_param(b, p.name, c)) return false;
+  return true;
+}
+
 class Reader {
  public:
-  Reader(BrdfQuery q, const std::string& source) : query_(q), source_(source) {}
+  Reader(BrdfQuery q, const std::string& source, bool openpbr) : query_(q), source_(source), openpbr_(openpbr) {}
 
   [[noreturn]] void fail(int64_t line, size_t column, const std::string& what) const {
     throw InputError(fmt::format("{}:{}:{}: {}", source_, line, column + 1, what));
@@ -87,19 +97,37 @@ class Reader {
       if (name.empty()) fail(line_no, i, "empty column name in the header");
       for (const Column& c : columns_)
         if (c.name == name) fail(line_no, i, fmt::format("column '{}' appears twice", name));
-      if (const auto p = param_from_name(name)) {
-        columns_.push_back({name, Field::param, *p});
+      if (openpbr_) {  // OpenPBR's names; a colour's channels are NAME_r, NAME_g, NAME_b
+        const OpenPbrParam* p = find_openpbr_param(name);
+        int channel = 0;
+        if (!p && name.size() > 2 && name[name.size() - 2] == '_') {
+          const char c = name.back();
+          const OpenPbrParam* q = find_openpbr_param(std::string_view(name).substr(0, name.size() - 2));
+          if (q && q->kind == OpenPbrKind::color && (c == 'r' || c == 'g' || c == 'b')) p = q, channel = c == 'r' ? 0 : c == 'g' ? 1 : 2;
+        }
+        if (p && p->kind == OpenPbrKind::color && name == p->name)
+          fail(line_no, i, fmt::format("column '{}' is a colour: give {}_r, {}_g, {}_b", name, name, name, name));
+        if (p) {
+          columns_.push_back({name, Field::openpbr, MaterialParam::metallic, std::string(p->name), channel});
+          continue;
+        }
+        if (param_from_name(name))
+          fail(line_no, i, fmt::format("column '{}' is a Disney parameter; --model openpbr takes OpenPBR Surface's names "
+                                       "(base_color_r, specular_roughness, coat_weight, ...)", name));
+      } else if (const auto p = param_from_name(name)) {
+        columns_.push_back({name, Field::param, *p, {}, 0});
         continue;
       }
       std::optional<Field> field;
       for (const auto& [n, f] : kDirectionColumns)
         if (n == name) field = f;
-      for (std::string_view n : extra_material_fields())
-        if (n == name) field = Field::extra;
+      if (!openpbr_)
+        for (std::string_view n : extra_material_fields())
+          if (n == name) field = Field::extra;
       if (!field || !allowed(*field))
         fail(line_no, i, fmt::format("unknown column '{}' for 'brdf {}' (expected: {})", name,
                                      query_name(), expected_columns()));
-      columns_.push_back({name, *field});
+      columns_.push_back({name, *field, MaterialParam::metallic, {}, 0});
     }
     for (const auto& [n, f] : kDirectionColumns) {
       if (!allowed(f)) continue;
@@ -111,6 +139,7 @@ class Reader {
 
   struct Row {
     DisneyMaterial material;
+    OpenPbrMaterial openpbr;
     Vec3 wo, wi;
     Vec3 u;
   };
@@ -138,6 +167,9 @@ class Reader {
         case Field::wi_z: row.wi.z = f; break;
         case Field::extra:
           if (const std::string e = set_extra_material_field(row.material, c.name, v); !e.empty()) fail(line_no, i, e);
+          break;
+        case Field::openpbr:
+          if (const std::string e = set_openpbr_param(row.openpbr, c.openpbr, f, c.channel); !e.empty()) fail(line_no, i, e);
           break;
         case Field::u1: case Field::u2: case Field::u3: {
           if (v < 0.0 || v >= 1.0) fail(line_no, i, fmt::format("{} = {} is out of range [0, 1)", c.name, fields[i]));
@@ -204,6 +236,7 @@ class Reader {
 
   BrdfQuery query_;
   std::string source_;
+  bool openpbr_ = false;
   std::vector<Column> columns_;
 };
 
@@ -229,8 +262,12 @@ AlbedoEstimate contract_albedo(const AnyBrdf& brdf, Vec3 wo, const AlbedoBatch& 
 
 int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream& in,
                        const std::string& source_name, std::ostream& out, const AnyBrdf* measured,
-                       const AlbedoBatch& albedo, const FileBrdf* file) {
-  Reader reader(query, source_name);
+                       const AlbedoBatch& albedo, const FileBrdf* file, bool openpbr) {
+  Reader reader(query, source_name, openpbr);
+  // OpenPBR rows: the BRDF of the previous row is reused while the material stays the same (its
+  // construction integrates the albedo curves; openpbr.h).
+  std::optional<OpenPbrMaterial> last_openpbr;
+  std::shared_ptr<const OpenPbrBrdf> openpbr_brdf;
   // A .brdf file's eval and sample rows are evaluated by its GLSL in one batch at the end.
   std::vector<Vec3> batch_wo, batch_wi;
   std::vector<BrdfSample> batch_samples;
@@ -263,10 +300,18 @@ int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream
     const Reader::Row row = reader.read_row(line, line_no);
     // A transmissive row (specTrans, or a thin sheet's diffTrans) is the BSDF: wi below the
     // surface is transmission, as the renderer sees it.
-    const bool transmissive = !file && !measured && is_transmissive(row.material);
+    const bool transmissive = !openpbr && !file && !measured && is_transmissive(row.material);
     if (transmissive && options.model == Model::disney2012)
       reader.fail(line_no, 0, "specTrans/diffTrans need model principled (disney2012 has no transmission)");
-    const AnyBrdf brdf = file       ? AnyBrdf(file)
+    if (openpbr) {
+      if (const std::string e = validate_openpbr(row.openpbr); !e.empty()) reader.fail(line_no, 0, e);
+      if (!last_openpbr || !same_openpbr(*last_openpbr, row.openpbr)) {
+        openpbr_brdf = std::make_shared<const OpenPbrBrdf>(row.openpbr);
+        last_openpbr = row.openpbr;
+      }
+    }
+    const AnyBrdf brdf = openpbr    ? AnyBrdf(openpbr_brdf.get())
+                         : file     ? AnyBrdf(file)
                          : measured ? *measured
                          : transmissive ? AnyBrdf(std::make_shared<const TransmissiveBsdf>(row.material, options))
                                         : AnyBrdf(DisneyBrdf(row.material, options));

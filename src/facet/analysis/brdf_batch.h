@@ -63,9 +63,11 @@ AlbedoEstimate contract_albedo(const AnyBrdf& brdf, Vec3 wo, const AlbedoBatch& 
 // AnyBrdf) and material columns are refused. With `file`
 // (a `.brdf` file), the same: eval is its GLSL's value (all rows in one batch), sample and pdf are
 // its table's sampler, with the weight f·cos/pdf from the GLSL's f at the sampled direction, and
-// albedo estimates the GLSL's albedo with that sampler.
+// albedo estimates the GLSL's albedo with that sampler. With `openpbr` (--model openpbr), the
+// material columns are OpenPBR Surface's parameters by their own names (a colour as NAME_r,
+// NAME_g, NAME_b; missing ones take the specification's defaults; ranges as openpbr.h).
 int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream& in,
                        const std::string& source_name, std::ostream& out, const AnyBrdf* measured = nullptr,
-                       const AlbedoBatch& albedo = {}, const FileBrdf* file = nullptr);
+                       const AlbedoBatch& albedo = {}, const FileBrdf* file = nullptr, bool openpbr = false);
 
 }  // namespace facet

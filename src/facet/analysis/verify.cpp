@@ -585,6 +585,100 @@ VerifyReport run_verify_shard(const VerifyConfig& cfg, int shard, int shards) {
   return report;
 }
 
+std::vector<OpenPbrNamed> openpbr_verify_materials(int random_count, uint64_t seed) {
+  std::vector<OpenPbrNamed> list;
+  const OpenPbrMaterial d;
+  list.push_back({"default", d});
+  auto add = [&](const char* name, auto&& set) {
+    OpenPbrMaterial m = d;
+    set(m);
+    list.push_back({name, m});
+  };
+  add("gold F82 edge tint", [](OpenPbrMaterial& m) { m.base_metalness = 1, m.base_color = {0.94f, 0.78f, 0.37f}, m.specular_color = {0.99f, 0.92f, 0.7f}; });
+  add("brushed metal aniso 0.9", [](OpenPbrMaterial& m) { m.base_metalness = 1, m.specular_roughness = 0.45f, m.specular_roughness_anisotropy = 0.9f; });
+  add("mirror metal r 0", [](OpenPbrMaterial& m) { m.base_metalness = 1, m.specular_roughness = 0; });
+  add("rough diffuse r 1", [](OpenPbrMaterial& m) { m.base_diffuse_roughness = 1, m.specular_roughness = 1; });
+  add("specular_weight 0", [](OpenPbrMaterial& m) { m.specular_weight = 0; });
+  add("specular_weight 20", [](OpenPbrMaterial& m) { m.specular_weight = 20; });
+  add("ior 1.01 / ior 3", [](OpenPbrMaterial& m) { m.specular_ior = 3, m.coat_weight = 1, m.coat_ior = 1.01f; });
+  add("coat ior > base ior", [](OpenPbrMaterial& m) { m.coat_weight = 1, m.coat_ior = 2.5f, m.specular_ior = 1.3f, m.coat_roughness = 0.2f; });
+  add("red lacquer coat", [](OpenPbrMaterial& m) { m.coat_weight = 1, m.coat_color = {0.8f, 0.1f, 0.05f}, m.coat_roughness = 0.05f; });
+  add("rough coat, no darkening", [](OpenPbrMaterial& m) { m.coat_weight = 0.7f, m.coat_roughness = 0.8f, m.coat_darkening = 0; });
+  add("velvet fuzz", [](OpenPbrMaterial& m) { m.fuzz_weight = 1, m.fuzz_color = {0.5f, 0.1f, 0.2f}, m.fuzz_roughness = 0.3f; });
+  add("dusty fuzz r 1", [](OpenPbrMaterial& m) { m.fuzz_weight = 1, m.fuzz_roughness = 1; });
+  add("subsurface skin", [](OpenPbrMaterial& m) { m.subsurface_weight = 1, m.subsurface_color = {0.85f, 0.55f, 0.45f}; });
+  add("all layers", [](OpenPbrMaterial& m) {
+    m.base_metalness = 0.5f, m.subsurface_weight = 0.5f, m.coat_weight = 0.5f, m.coat_roughness_anisotropy = 0.6f, m.fuzz_weight = 0.5f;
+  });
+  Pcg32 rng(seed, 36);
+  auto u = [&] { return rng.next_float(); };
+  for (int i = 0; i < random_count; ++i) {
+    OpenPbrMaterial m;
+    m.base_weight = u(), m.base_color = {u(), u(), u()}, m.base_metalness = u(), m.base_diffuse_roughness = u();
+    m.specular_weight = 1.5f * u(), m.specular_color = {u(), u(), u()}, m.specular_roughness = u();
+    m.specular_roughness_anisotropy = 0.9f * u(), m.specular_ior = 1 + 2 * u();
+    m.subsurface_weight = u(), m.subsurface_color = {u(), u(), u()};
+    m.coat_weight = u(), m.coat_color = {u(), u(), u()}, m.coat_roughness = u(), m.coat_roughness_anisotropy = 0.9f * u();
+    m.coat_ior = 1 + 2 * u(), m.coat_darkening = u();
+    m.fuzz_weight = u(), m.fuzz_color = {u(), u(), u()}, m.fuzz_roughness = u();
+    list.push_back({fmt::format("random#{}", i), m});
+  }
+  return list;
+}
+
+VerifyReport run_verify_openpbr(const VerifyConfig& cfg) {
+  VerifyReport report;
+  report.config = cfg;
+  report.openpbr = true;
+  report.energy_conserving_model = true;
+  const std::vector<OpenPbrNamed> materials = openpbr_verify_materials(cfg.random_materials, cfg.seed);
+  report.chi2_tests = static_cast<int>(materials.size() * cfg.chi2_theta_deg.size());
+  report.chi2_threshold = chi2_sidak_threshold(cfg.significance, report.chi2_tests);
+  std::vector<size_t> chosen;
+  for (size_t i = 0; i < materials.size(); ++i)
+    if (!cfg.select || cfg.select(materials[i].name, DisneyMaterial{})) chosen.push_back(i);
+  report.rows.resize(chosen.size());
+  parallel_indices(chosen.size(), cfg.threads, [&](size_t k) {
+    const size_t i = chosen[k];
+    const OpenPbrBrdf brdf(materials[i].material), white(openpbr_white(materials[i].material));
+    const AnyBrdf b(&brdf), w(&white);
+    MaterialVerdict v = verify_functions({materials[i].name, DisneyMaterial{}}, functions_of(b), functions_of(w), true, cfg,
+                                         mix_seed(cfg.seed, 3000 + i), report.chi2_tests);
+    // Reciprocity is reported, not claimed (openpbr.h): the verdict is the other criteria.
+    v.passed = holds_positivity(v) && v.albedo_finite && !v.energy_gain && !v.energy_loss && v.sampling_ok;
+    report.rows[k] = v;
+    if (cfg.progress) ++*cfg.progress;
+  });
+  std::vector<OpenPbrNamed> furnace;
+  for (const OpenPbrNamed& f : openpbr_furnace_list())
+    if (!cfg.select_furnace || cfg.select_furnace(f.name)) furnace.push_back(f);
+  if (cfg.furnace_samples > 0) {
+    report.furnace.resize(furnace.size());
+    parallel_indices(furnace.size(), cfg.threads, [&](size_t k) {
+      const OpenPbrBrdf brdf(furnace[k].material);
+      const AnyBrdf b(&brdf);
+      const BrdfFunctions fn = functions_of(b);
+      FurnaceRow& row = report.furnace[k];
+      row.name = furnace[k].name;
+      for (size_t j = 0; j < cfg.furnace_cos.size(); ++j) {
+        const AlbedoEstimate e = directional_albedo(fn, direction_cos_phi(cfg.furnace_cos[j], 30.0f), cfg.furnace_samples,
+                                                    mix_seed(cfg.seed, 70000 + 100 * k + j));
+        for (int ch = 0; ch < 3; ++ch)
+          if (e.mean[ch] < cfg.energy_floor - 3.0 * e.std_error[ch] || e.mean[ch] > 1.0 + cfg.energy_margin + 3.0 * e.std_error[ch])
+            row.passed = false;
+        row.albedo.push_back(e.mean.g);
+        row.std_error.push_back(e.std_error.g);
+      }
+      if (cfg.progress) ++*cfg.progress;
+    });
+  }
+  if (report.rows.empty() && report.furnace.empty())
+    throw InputError("facet verify --model openpbr: --only matches no row (rows are named like 'default', 'gold F82 edge tint', "
+                     "'random#3'; furnace rows like 'white metal r 0.5')");
+  finish_report(report);
+  return report;
+}
+
 std::vector<FurnaceRow> furnace_rows(const VerifyConfig& cfg) {
   std::vector<FurnaceRow> rows;
   DisneyMaterial white;
@@ -734,6 +828,9 @@ void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_ro
                                                   [](const MaterialVerdict& r) { return r.material.name.rfind("random#", 0) == 0; }));
   if (!rep.measured.empty())
     fmt::print(out, "facet verify: measured BRDF {} (seed {}); albedo is of the data as measured\n", rep.measured, c.seed);
+  else if (rep.openpbr)
+    fmt::print(out, "facet verify: model openpbr (OpenPBR Surface 1.1), {} materials ({} fixed: the default, one layer at a time and corner cases, + {} random, seed {})\n",
+               rep.rows.size(), rep.rows.size() - random_rows, random_rows, c.seed);
   else
     fmt::print(out, "facet verify: model {}{}, {} materials ({} fixed: one parameter at a time and corner cases, + {} random, seed {})\n",
                model_name(c.options.model), c.options.g_remap ? " with G remap" : "", rep.rows.size(),
@@ -746,17 +843,20 @@ void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_ro
   fmt::print(out,
              "checks (per material):\n"
              "  positivity     f >= 0 and finite over {} direction pairs (10% grazing, 2% normal)\n"
-             "  reciprocity    |f(wo,wi) - f(wi,wo)| <= {:g} * max|f|, per channel, same pairs\n",
-             c.pairs, c.reciprocity_tolerance);
+             "  reciprocity    |f(wo,wi) - f(wi,wo)| <= {:g} * max|f|, per channel, same pairs{}\n",
+             c.pairs, c.reciprocity_tolerance,
+             rep.openpbr ? "\n                 (reported, not claimed: the specification's albedo-scaled layering\n"
+                           "                 f_top + (1 - E_top(wo)) f_below is not reciprocal; a row fails on the others)"
+                         : "");
   if (rep.measured.empty())
     fmt::print(out,
-               "  energy         directional albedo E of the material with white baseColor, {} samples\n"
+               "  energy         directional albedo E of the material with white {}, {} samples\n"
                "                 at cos(theta_o) in {{{}}} x phi_o in {{{}}} deg, and of the material as it is\n"
                "                 at cos(theta_o) in {{{}}}, phi_o 45 deg, per channel; a gain is E > 1 + {:g}\n"
                "                 + {:g} s.e.; for a model that claims energy conservation ({}) a gain\n"
                "                 fails, and so does a white material's loss, E < {:g} - {:g} s.e. (a bound\n"
                "                 crossed is measured again with 10x the samples, which decides)\n",
-               c.samples, cosines, phis, coloured, c.energy_margin, c.energy_sigmas,
+               rep.openpbr ? "colours and weights 1" : "baseColor", c.samples, cosines, phis, coloured, c.energy_margin, c.energy_sigmas,
                rep.energy_conserving_model ? "this one does" : "this one does not", c.energy_floor, c.energy_sigmas);
   else
     fmt::print(out,
@@ -793,14 +893,16 @@ void print_verify_report(const VerifyReport& rep, std::ostream& out, bool all_ro
   }
 
   if (!rep.furnace.empty() && c.furnace_samples > 0) {
-    fmt::print(out, "\nwhite furnace: albedo of baseColor 1, {} samples each{}\n", c.furnace_samples,
+    fmt::print(out, "\nwhite furnace{}: albedo of {}, {} samples each{}\n", rep.openpbr ? " (the OpenPBR specification's list)" : "",
+               rep.openpbr ? "white materials (green channel shown; all three are checked)" : "baseColor 1", c.furnace_samples,
                rep.energy_conserving_model ? fmt::format("; must lie in [{:g}, {:g}] (+-3 s.e.)", c.energy_floor, 1 + c.energy_margin)
                                            : std::string(" (reported; this model does not conserve energy)"));
-    std::string header = fmt::format("{:<32}", "material            cos(theta_o):");
+    const size_t width = rep.openpbr ? 52 : 32;
+    std::string header = fmt::format("{:<{}}", "material            cos(theta_o):", width);
     for (float x : c.furnace_cos) header += fmt::format(" {:>8g}", x);
     fmt::print(out, "{}\n", header);
     for (const FurnaceRow& r : rep.furnace) {
-      std::string line = fmt::format("{:<32}", r.name);
+      std::string line = fmt::format("{:<{}}", r.name, width);
       for (double a : r.albedo) line += fmt::format(" {:>8.4f}", a);
       fmt::print(out, "{}{}\n", line, r.passed ? "" : "  FAIL");
     }

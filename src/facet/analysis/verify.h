@@ -136,6 +136,7 @@ struct VerifyReport {
   int losses = 0;  // white materials whose albedo is below the floor
   std::string measured;  // the file, for a measured BRDF's report
   bool files = false;    // a report of `.brdf` files (run_verify_files)
+  bool openpbr = false;  // a report of the OpenPBR sweep (run_verify_openpbr)
   std::vector<std::string> required;  // the criteria that decide a file's verdict (run_verify_files)
 };
 
@@ -166,6 +167,18 @@ VerifyReport run_verify_files(const std::vector<const FileBrdf*>& files, const V
 bool holds_positivity(const MaterialVerdict& r);
 bool holds_reciprocity(const MaterialVerdict& r, const VerifyConfig& config);
 bool holds_energy(const MaterialVerdict& r);
+// The OpenPBR Surface model (bsdf/openpbr.h): fixed materials (the default, one layer at a time,
+// the parameters at their range's ends) and `random_count` random ones, every parameter the BRDF
+// reads uniform in its range (specular_weight in [0, 1.5], IORs in [1, 3], anisotropies in
+// [0, 0.9]: an aspect αt/αb of at most 10, as Disney's sweep; beyond it the lobe is a line that
+// the χ² check's 32 × 64 cells do not resolve, though it is evaluated and sampled alike). Each must be
+// positive and finite, conserve energy (a gain fails; its white version — openpbr_white — must
+// read [0.99, 1.001]) and pass the sampling checks; reciprocity is reported, not required (the
+// specification's albedo scaling is not reciprocal). The furnace table is the specification's
+// list (openpbr_furnace_list).
+std::vector<OpenPbrNamed> openpbr_verify_materials(int random_count, uint64_t seed);
+VerifyReport run_verify_openpbr(const VerifyConfig& config);
+
 void print_verify_report(const VerifyReport& report, std::ostream& out, bool all_rows);
 
 }  // namespace facet

@@ -311,6 +311,52 @@ float fresnel_average(float eta) {
   return float(sum);
 }
 
+std::vector<OpenPbrNamed> openpbr_furnace_list() {
+  std::vector<OpenPbrNamed> list;
+  auto white = [] {
+    OpenPbrMaterial m;
+    m.base_color = Rgb(1.0f);
+    return m;
+  };
+  OpenPbrMaterial m = white();
+  m.base_metalness = 1, m.specular_roughness = 0.5f;
+  list.push_back({"white metal r 0.5", m});
+  m.specular_roughness = 1.0f, m.specular_roughness_anisotropy = 0.8f;
+  list.push_back({"white metal r 1 anisotropic 0.8", m});
+  m = white();
+  m.specular_roughness = 0.2f;
+  list.push_back({"white diffuse under a dielectric r 0.2", m});
+  m.base_diffuse_roughness = 1.0f, m.specular_roughness = 0.7f, m.specular_ior = 2.2f, m.specular_weight = 0.5f;
+  list.push_back({"white rough diffuse, ior 2.2, specular_weight 0.5", m});
+  m = white();
+  m.subsurface_weight = 1, m.subsurface_color = Rgb(1.0f);
+  list.push_back({"white subsurface", m});
+  m = white();
+  m.base_metalness = 0.4f, m.subsurface_weight = 0.3f, m.subsurface_color = Rgb(1.0f), m.specular_roughness = 0.35f;
+  list.push_back({"a mix of metal, diffuse and subsurface", m});
+  OpenPbrMaterial c = m;
+  c.coat_weight = 1, c.coat_roughness = 0.25f;
+  list.push_back({"the mix under a white coat r 0.25", c});
+  c.coat_weight = 0.6f, c.coat_ior = 1.3f, c.coat_roughness_anisotropy = 0.5f;
+  list.push_back({"the mix under 0.6 of a white anisotropic coat, ior 1.3", c});
+  OpenPbrMaterial rough = white();
+  rough.coat_weight = 1, rough.coat_roughness = 0.9f, rough.coat_ior = 2.5f, rough.base_metalness = 1;
+  list.push_back({"white metal under a rough white coat, ior 2.5", rough});
+  OpenPbrMaterial f = c;
+  f.fuzz_weight = 1, f.fuzz_roughness = 0.3f;
+  list.push_back({"all of it under white fuzz r 0.3", f});
+  f = white();
+  f.fuzz_weight = 0.7f, f.fuzz_roughness = 0.8f, f.specular_roughness = 0.05f;
+  list.push_back({"white fuzz 0.7 over a smooth dielectric", f});
+  return list;
+}
+
+OpenPbrMaterial openpbr_white(OpenPbrMaterial m) {
+  m.base_color = m.specular_color = m.coat_color = m.fuzz_color = m.subsurface_color = Rgb(1.0f);
+  m.base_weight = m.specular_weight = 1.0f;
+  return m;
+}
+
 // ---- LobeAlbedo ------------------------------------------------------------------------------
 
 LobeAlbedo::LobeAlbedo(AlphaXY alpha, int channels, const std::function<void(float, float*)>& fresnel)

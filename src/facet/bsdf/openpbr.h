@@ -170,6 +170,18 @@ class LobeAlbedo {
   std::vector<float> avg_;
 };
 
+// The specification's white-furnace list ("White furnace testing"): white metal, white diffuse
+// under the dielectric, white subsurface, a mix of them, all of it under a white coat and under
+// white fuzz, at several roughnesses, anisotropies and IORs. Each must reflect what it receives.
+struct OpenPbrNamed {
+  std::string name;
+  OpenPbrMaterial material;
+};
+std::vector<OpenPbrNamed> openpbr_furnace_list();
+// "White" for the energy check of any material: every colour 1, base_weight and specular_weight
+// 1 (the specification's furnace list holds only for those; weights below 1 absorb by design).
+OpenPbrMaterial openpbr_white(OpenPbrMaterial m);
+
 struct OpenPbrOptions {
   // The coat's darkening Δ uses the specification's suggested scheme; off, the coat layer is the
   // plain albedo scaling (a diagnostic for tests).

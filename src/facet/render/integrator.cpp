@@ -101,6 +101,11 @@ void shade(const Context& c, const Hit& hit, Vec3 wo_world, Shading* sh) {
     sh->bsdf = Bsdf(frame, AnyBrdf(mat.spec.rgl.get()));
     return;
   }
+  if (mat.spec.openpbr) {  // untextured (the scene loader refuses textures on it)
+    sh->bsdf = Bsdf(frame, AnyBrdf(mat.spec.openpbr.get()));
+    sh->roughness = mat.spec.openpbr->material().specular_roughness;
+    return;
+  }
   if (mat.spec.brdf_file) {  // its table: no GL call per sample (bsdf/file_brdf.h)
     sh->bsdf = Bsdf(frame, AnyBrdf(mat.spec.brdf_file.get()));
     return;

@@ -249,6 +249,13 @@ struct Loader {
                                                         "normalScale", "emissionTexture", "attenuationColor", "attenuationDistance", "measured",
                                                         "lookup", "brdf", "params"};
     m.spec = parse_material_json(disney, fmt::format("{}: {}", file, n.ptr), {}, kSceneKeys);
+    if (m.spec.openpbr) {
+      for (const char* k : {"baseColorTexture", "metallicRoughnessTexture", "normalTexture", "emissionTexture", "measured", "brdf",
+                            "attenuationColor"})
+        if (n.has(k)) n.at(k).fail("an openpbr material takes constant parameters (no textures, measured data or volume) in this version");
+      if (m.spec.openpbr->material().emission_luminance > 0)
+        n.at("emission_luminance").fail("an openpbr material's emission_luminance (cd/m²) has no radiometric scale in facet yet: give the scene's \"emission\" key");
+    }
     if (rgl) {
       if (trilinear) n.at("lookup").fail("lookup applies to a MERL .binary table, not an RGL .bsdf file");
       m.spec.rgl = rgl;

@@ -64,14 +64,88 @@ void check_model(const MaterialSpec& spec, const std::string& where) {
 
 void set_model(MaterialSpec& spec, const std::string& value, const std::string& where) {
   const auto m = parse_model(value);
-  if (!m) throw InputError(fmt::format("{}: model '{}' is unknown (disney2012 or principled)", where, value));
+  if (!m) throw InputError(fmt::format("{}: model '{}' is unknown (disney2012, principled or openpbr)", where, value));
   spec.options.model = *m;
+}
+
+}  // namespace
+
+namespace {
+
+// {"model": "openpbr", "name": ..., OpenPBR's parameters by their own names}.
+MaterialSpec parse_openpbr_json(const nlohmann::json& j, const std::string& where, std::span<const std::string> extra_keys) {
+  MaterialSpec spec;
+  OpenPbrMaterial m;
+  for (const auto& [key, value] : j.items()) {
+    const std::string at = fmt::format("{}: \"{}\"", where, key);
+    if (key == "model") continue;
+    if (key == "name") {
+      if (!value.is_string()) throw InputError(at + " must be a string");
+      spec.name = value.get<std::string>();
+      continue;
+    }
+    const OpenPbrParam* p = find_openpbr_param(key);
+    if (!p) {
+      std::vector<std::string> names = {"model", "name"};
+      for (const OpenPbrParam& q : openpbr_params()) names.emplace_back(q.name);
+      names.insert(names.end(), extra_keys.begin(), extra_keys.end());
+      throw InputError(fmt::format("{}: {} (an openpbr material takes OpenPBR Surface's parameter names)", where, unknown_word("key", key, names)));
+    }
+    std::string e;
+    if (p->kind == OpenPbrKind::color) {
+      if (!value.is_array() || value.size() != 3 || !value[0].is_number() || !value[1].is_number() || !value[2].is_number())
+        throw InputError(at + " must be an array of 3 numbers (linear RGB)");
+      for (int c = 0; c < 3 && e.empty(); ++c) e = set_openpbr_param(m, key, value[size_t(c)].get<float>(), c);
+    } else if (p->kind == OpenPbrKind::flag) {
+      if (!value.is_boolean()) throw InputError(at + " must be true or false");
+      e = set_openpbr_param(m, key, value.get<bool>() ? 1.0f : 0.0f);
+    } else {
+      if (!value.is_number()) throw InputError(at + " must be a number");
+      const double v = value.get<double>();
+      e = set_openpbr_param(m, key, std::isfinite(v) && std::abs(v) > 3.4e38 ? float(std::copysign(HUGE_VALF, v)) : float(v));
+    }
+    if (!e.empty()) throw InputError(fmt::format("{}: {}", where, e));
+  }
+  if (const std::string e = validate_openpbr(m); !e.empty()) throw InputError(fmt::format("{}: {}", where, e));
+  spec.openpbr = std::make_shared<const OpenPbrBrdf>(m);
+  return spec;
 }
 
 }  // namespace
 
 MaterialSpec parse_material_inline(std::string_view text, const BrdfOptions& defaults) {
   const std::string where = fmt::format("material '{}'", text);
+  // model=openpbr anywhere: the list is OpenPBR's names, a colour as r/g/b, a flag true or false.
+  if (("," + std::string(text) + ",").find(",model=openpbr,") != std::string::npos) {
+    nlohmann::json j = nlohmann::json::object();
+    size_t start = 0;
+    while (start <= text.size()) {
+      const size_t comma = std::min(text.find(',', start), text.size());
+      const std::string item(text.substr(start, comma - start));
+      start = comma + 1;
+      if (item.empty()) continue;
+      const size_t eq = item.find('=');
+      if (eq == std::string::npos) throw InputError(fmt::format("{}: '{}' is not key=value", where, item));
+      const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+      if (key == "model" || key == "name") {
+        j[key] = value;
+      } else if (value == "true" || value == "false") {
+        j[key] = value == "true";
+      } else if (value.find('/') != std::string::npos) {
+        nlohmann::json rgb = nlohmann::json::array();
+        size_t s = 0;
+        while (s <= value.size()) {
+          const size_t slash = std::min(value.find('/', s), value.size());
+          rgb.push_back(parse_double(std::string_view(value).substr(s, slash - s), key, where));
+          s = slash + 1;
+        }
+        j[key] = rgb;
+      } else {
+        j[key] = parse_double(value, key, where);
+      }
+    }
+    return parse_openpbr_json(j, where, {});
+  }
   MaterialSpec spec;
   spec.options = defaults;
   size_t start = 0;
@@ -125,6 +199,8 @@ MaterialSpec parse_material_inline(std::string_view text, const BrdfOptions& def
 MaterialSpec parse_material_json(const nlohmann::json& j, const std::string& where, const BrdfOptions& defaults,
                                  std::span<const std::string> extra_keys) {
   if (!j.is_object()) throw InputError(fmt::format("{}: a material must be a JSON object", where));
+  if (j.contains("model") && j["model"].is_string() && j["model"].get<std::string>() == "openpbr")
+    return parse_openpbr_json(j, where, extra_keys);
   MaterialSpec spec;
   spec.options = defaults;
   for (const auto& [key, value] : j.items()) {
@@ -197,6 +273,20 @@ MaterialSpec parse_material_argument(const std::string& arg, const BrdfOptions& 
 nlohmann::json material_to_json(const MaterialSpec& spec) {
   nlohmann::json j;
   if (!spec.name.empty()) j["name"] = spec.name;
+  if (spec.openpbr) {
+    j["model"] = "openpbr";
+    const OpenPbrMaterial& m = spec.openpbr->material();
+    for (const OpenPbrParam& p : openpbr_params()) {
+      const std::string name(p.name);
+      if (p.kind == OpenPbrKind::color)
+        j[name] = {shortest(get_openpbr_param(m, p.name, 0)), shortest(get_openpbr_param(m, p.name, 1)), shortest(get_openpbr_param(m, p.name, 2))};
+      else if (p.kind == OpenPbrKind::flag)
+        j[name] = get_openpbr_param(m, p.name) != 0;
+      else
+        j[name] = shortest(get_openpbr_param(m, p.name));
+    }
+    return j;
+  }
   j["model"] = std::string(model_name(spec.options.model));
   if (spec.options.g_remap) j["gRemap"] = true;
   const DisneyMaterial& m = spec.material;
@@ -246,6 +336,7 @@ std::string set_extra_material_field(DisneyMaterial& m, std::string_view name, d
 }
 
 AnyBrdf brdf_of(const MaterialSpec& spec) {
+  if (spec.openpbr) return AnyBrdf(spec.openpbr.get());
   if (spec.measured) return AnyBrdf(spec.measured.get());
   if (spec.rgl) return AnyBrdf(spec.rgl.get());
   if (spec.brdf_file) return AnyBrdf(spec.brdf_file.get());

@@ -5,7 +5,10 @@
 //   brdf_of(spec)                   the spec's BRDF as the closed value type (bsdf.h)
 //   parse_material_inline(text)     "roughness=0.3,metallic=1,baseColor=0.9/0.6/0.2,model=disney2012,name=gold"
 //   parse_material_json(j, where)   {"name": ..., "model": ..., "gRemap": false, "baseColor": [r, g, b],
-//                                    "metallic": ..., ...}; parameter names as in the CSV contract
+//                                    "metallic": ..., ...}; parameter names as in the CSV contract;
+//                                   with "model": "openpbr", OpenPBR Surface's own names instead
+//                                   ("base_color": [r, g, b], "specular_roughness": ..., colours as
+//                                   arrays, "geometry_thin_walled" a boolean; openpbr.h)
 //   load_material_file(path)        a JSON file holding one such object
 //   material_to_json(spec)          the inverse, for printing
 // Every error is an InputError naming the source and the key. baseColor is linear RGB.
@@ -29,6 +32,8 @@ struct MaterialSpec {
   std::shared_ptr<const MerlBrdf> measured;  // when set, replaces the Disney model
   std::shared_ptr<const FileBrdf> brdf_file;  // a BRDF Explorer .brdf file: when set, likewise
   std::shared_ptr<const RglBrdf> rgl;          // an RGL measured BRDF (.bsdf): when set, likewise
+  // "model": "openpbr": the OpenPBR Surface parameters (OpenPBR's own names) and their BRDF.
+  std::shared_ptr<const OpenPbrBrdf> openpbr;
 };
 
 // The material fields of the batch doors (CSV columns, Python's structured arrays) besides the

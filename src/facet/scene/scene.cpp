@@ -130,7 +130,7 @@ Environment environment_from_file(const std::string& path, float rotation_deg, f
 
 int Scene::add_material(const std::string& name, const DisneyMaterial& m, Rgb emission) {
   Material mat;
-  mat.spec = {name, m, {}, nullptr, nullptr, nullptr};
+  mat.spec = {name, m, {}, nullptr, nullptr, nullptr, nullptr};
   mat.emission = emission;
   materials.push_back(std::move(mat));
   return static_cast<int>(materials.size()) - 1;
