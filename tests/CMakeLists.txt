@@ -99,6 +99,9 @@ add_test(NAME cli.render
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_render.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.disney2012_matches_independent_reference
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reference/compare_eval.py $<TARGET_FILE:facet_cli>)
+# OpenPBR Surface against the independent numpy implementation of the specification.
+add_test(NAME cli.openpbr_matches_independent_reference
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/compare_openpbr.py $<TARGET_FILE:facet_cli>)
 # RGL measured BRDFs against the independent numpy evaluation of the paper (skips, 77, without ../shared/data/rgl).
 add_test(NAME cli.rgl_matches_independent_reference
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/compare_rgl.py $<TARGET_FILE:facet_cli> ${PROJECT_SOURCE_DIR})
