@@ -21,7 +21,8 @@ if [ "${1:-}" = --renders ]; then
   "$facet" render --quiet --out docs/images/facet.png           # the README's picture (the main job's render)
   "$facet" render scenes/cornell.json --quiet --out docs/images/cornell.png
   "$facet" render scenes/lights.json --quiet --out docs/images/lights.png
-  rm -f docs/images/facet.exr docs/images/cornell.exr docs/images/lights.exr
+  "$facet" render scenes/openpbr.json --quiet --out docs/images/openpbr.png   # the OpenPBR material ball row
+  rm -f docs/images/facet.exr docs/images/cornell.exr docs/images/lights.exr docs/images/openpbr.exr
 fi
 if [ "${1:-}" = --readme ]; then
   out=$(mktemp)

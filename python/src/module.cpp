@@ -143,6 +143,15 @@ nlohmann::json material_json(const py::handle& kw) {
     const double v = j["baseColor"].get<double>();
     j["baseColor"] = {v, v, v};
   }
+  // OpenPBR's colours (model="openpbr") may be one grey value too.
+  if (j.contains("model") && j["model"] == "openpbr")
+    for (const OpenPbrParam& p : openpbr_params()) {
+      const std::string name(p.name);
+      if (p.kind == OpenPbrKind::color && j.contains(name) && j[name].is_number()) {
+        const double v = j[name].get<double>();
+        j[name] = {v, v, v};
+      }
+    }
   return j;
 }
 
@@ -718,7 +727,11 @@ PYBIND11_MODULE(_facet, m) {
   });
 
   py::class_<PyMaterial> material_class(m, "Material", R"doc(
-A Disney principled material: the parameters of the CSV contract and of facet's JSON materials.
+A Disney principled material: the parameters of the CSV contract and of facet's JSON materials;
+or, with model="openpbr", an OpenPBR Surface material by the specification's own names
+(base_color, base_metalness, specular_roughness, coat_weight, fuzz_weight, ...; a colour as three
+numbers or one grey value; docs/openpbr.md), e.g. Material(model="openpbr", base_metalness=1,
+base_color=[0.94, 0.78, 0.37], specular_color=[0.99, 0.92, 0.7]).
 
 Material(**params) takes the JSON form's keys as keyword arguments — baseColor (linear RGB, three
 numbers or one grey value), metallic, subsurface, specular, roughness, specularTint, anisotropic,
@@ -753,7 +766,7 @@ ValueError naming the key. The BRDF is built once, here, and shared by every cal
       .def("to_json", [](const PyMaterial& pm) { return from_json(material_to_json(pm.spec)); },
            "The JSON form as a dict: Material(**m.to_json()) is the same material.")
       .def_property_readonly("name", [](const PyMaterial& pm) { return pm.spec.name; })
-      .def_property_readonly("model", [](const PyMaterial& pm) { return std::string(model_name(pm.spec.options.model)); })
+      .def_property_readonly("model", [](const PyMaterial& pm) { return pm.spec.openpbr ? std::string("openpbr") : std::string(model_name(pm.spec.options.model)); })
       .def_property_readonly("gRemap", [](const PyMaterial& pm) { return pm.spec.options.g_remap; })
       .def_property_readonly("baseColor", [](const PyMaterial& pm) {
         const Rgb c = pm.spec.material.base_color;

@@ -59,10 +59,23 @@ tmp = tempfile.mkdtemp(prefix="facet-render-")
 out = lambda name: os.path.join(tmp, name)
 
 # The example scenes render (small), with the scene's own settings overridden.
-for scene in ("cornell.json", "lights.json"):
+for scene in ("cornell.json", "lights.json", "openpbr.json"):
     png = out(scene.replace(".json", ".png"))
     r = run("render", os.path.join(SOURCE, "scenes", scene), "--width", "48", "--height", "32", "--spp", "4", "--out", png)
     check("scenes/%s renders" % scene, r.returncode == 0 and os.path.exists(png) and os.path.exists(png[:-4] + ".exr"), r.stderr)
+
+# An openpbr material the BRDF does not express yet, or with a key of the Disney model, is one line
+# naming the file and the material; nothing is written.
+for material, expect in (('{"model": "openpbr", "transmission_weight": 1}', "transmission_weight > 0"),
+                         ('{"model": "openpbr", "roughness": 0.3}', 'kin of it is "specular_roughness"'),
+                         ('{"model": "openpbr", "coat_wieght": 0.3}', 'did you mean "coat_weight"'),
+                         ('{"model": "openpbr", "coat_ior": -1}', "coat_ior = -1 is out of range (0, ∞)"),
+                         ('{"model": "openpbr", "base_color": [1, 1, 1], "baseColorTexture": "x.png"}', "constant parameters")):
+    with open(out("bad-openpbr.json"), "w") as f:
+        f.write('{"materials": {"m": %s}, "shapes": [{"type": "sphere", "material": "m"}]}' % material)
+    r = run("render", out("bad-openpbr.json"), "--spp", "1", "--width", "8", "--height", "8", "--out", out("bad-openpbr.png"))
+    check("openpbr: %s is refused" % expect, r.returncode != 0 and expect in r.stderr and "bad-openpbr.json" in r.stderr
+          and r.stderr.count("\n") == 1 and not os.path.exists(out("bad-openpbr.png")), r.stderr)
 
 # EXR metadata; PFM output; the same seed gives the same image for any thread count.
 r = run("render", "--width", "24", "--height", "16", "--spp", "3", "--seed", "5", "--out", out("meta.png"))

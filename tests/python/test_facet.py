@@ -366,6 +366,31 @@ def test_white_furnace_through_python():
         assert np.all(a >= 0.99 - 3 * se) and np.all(a <= 1.001 + 3 * se), (m, a, se)
 
 
+def test_openpbr_material_matches_the_cli_and_reads_one_when_white():
+    """model="openpbr": OpenPBR's names, the CLI's floats bit for bit, the specification's furnace."""
+    gold = facet.Material(model="openpbr", base_metalness=1, base_color=[0.94, 0.78, 0.37],
+                          specular_color=[0.99, 0.92, 0.7], coat_weight=0.5, fuzz_weight=0.3)
+    assert gold.model == "openpbr" and gold.energy_conserving
+    rng = np.random.default_rng(36)
+    wo, wi = unit(rng, 64), unit(rng, 64)
+    f = facet.eval(gold, wo, wi)
+    params = "base_metalness,base_color_r,base_color_g,base_color_b,specular_color_r,specular_color_g,specular_color_b,coat_weight,fuzz_weight"
+    lines = [params + ",wo_x,wo_y,wo_z,wi_x,wi_y,wi_z"]
+    for i in range(64):
+        lines.append(",".join(["1", "0.94", "0.78", "0.37", "0.99", "0.92", "0.7", "0.5", "0.3"] + fmt9(wo[i]) + fmt9(wi[i])))
+    _, cli = csv_floats(run_cli(["brdf", "eval", "--model", "openpbr"], "\n".join(lines) + "\n"))
+    np.testing.assert_array_equal(f, cli)
+    again = facet.Material(**gold.to_json())
+    np.testing.assert_array_equal(facet.eval(again, wo, wi), f)
+    white = facet.Material(model="openpbr", base_color=1, coat_weight=1, coat_roughness=0.3, fuzz_weight=0.5)
+    a, se = facet.albedo(white, np.array([1.0, 0.5, 0.1]), 200000)
+    assert np.all(a >= 0.99 - 3 * se) and np.all(a <= 1.001 + 3 * se), (a, se)
+    with pytest.raises(ValueError, match="coat_wieght"):
+        facet.Material(model="openpbr", coat_wieght=1)
+    with pytest.raises(ValueError, match="specular_ior = 0 is out of range"):
+        facet.Material(model="openpbr", specular_ior=0)
+
+
 # ---- verify, fit, render -----------------------------------------------------------------------
 
 def test_verify_returns_its_table():

@@ -192,6 +192,10 @@ struct Loader {
     FileBrdf::Params brdf_params;
     float attenuation_distance = 0;
     json disney = json::object();
+    if (n.j.contains("model") && n.j["model"] == "openpbr")
+      for (const char* k : {"baseColorTexture", "metallicRoughnessTexture", "normalTexture", "emissionTexture", "measured", "brdf",
+                            "attenuationColor", "attenuationDistance"})
+        if (n.has(k)) n.at(k).fail("an openpbr material takes constant parameters (no textures, measured data or volume) in this version");
     for (const auto& [k, v] : n.j.items()) {
       const Node c{v, file, n.ptr + "/" + k};
       if (k == "model" && v.is_string() && v.get<std::string>() == "lambert") m.lambert = true;
@@ -250,9 +254,6 @@ struct Loader {
                                                         "lookup", "brdf", "params"};
     m.spec = parse_material_json(disney, fmt::format("{}: {}", file, n.ptr), {}, kSceneKeys);
     if (m.spec.openpbr) {
-      for (const char* k : {"baseColorTexture", "metallicRoughnessTexture", "normalTexture", "emissionTexture", "measured", "brdf",
-                            "attenuationColor"})
-        if (n.has(k)) n.at(k).fail("an openpbr material takes constant parameters (no textures, measured data or volume) in this version");
       if (m.spec.openpbr->material().emission_luminance > 0)
         n.at("emission_luminance").fail("an openpbr material's emission_luminance (cd/m²) has no radiometric scale in facet yet: give the scene's \"emission\" key");
     }

@@ -89,6 +89,15 @@ MaterialSpec parse_openpbr_json(const nlohmann::json& j, const std::string& wher
       std::vector<std::string> names = {"model", "name"};
       for (const OpenPbrParam& q : openpbr_params()) names.emplace_back(q.name);
       names.insert(names.end(), extra_keys.begin(), extra_keys.end());
+      // The Disney names a user of the principled model reaches for first, with their OpenPBR kin.
+      static const std::pair<std::string_view, std::string_view> kKin[] = {
+          {"baseColor", "base_color"}, {"metallic", "base_metalness"}, {"roughness", "specular_roughness"},
+          {"anisotropic", "specular_roughness_anisotropy"}, {"specular", "specular_weight"}, {"specularTint", "specular_color"},
+          {"clearcoat", "coat_weight"}, {"clearcoatGloss", "coat_roughness"}, {"sheen", "fuzz_weight"}, {"subsurface", "subsurface_weight"},
+          {"ior", "specular_ior"}, {"specTrans", "transmission_weight"}};
+      for (const auto& [disney, openpbr] : kKin)
+        if (key == disney)
+          throw InputError(fmt::format("{}: \"{}\" is a Disney parameter; the openpbr model's kin of it is \"{}\"", where, key, openpbr));
       throw InputError(fmt::format("{}: {} (an openpbr material takes OpenPBR Surface's parameter names)", where, unknown_word("key", key, names)));
     }
     std::string e;
@@ -116,7 +125,12 @@ MaterialSpec parse_openpbr_json(const nlohmann::json& j, const std::string& wher
 MaterialSpec parse_material_inline(std::string_view text, const BrdfOptions& defaults) {
   const std::string where = fmt::format("material '{}'", text);
   // model=openpbr anywhere: the list is OpenPBR's names, a colour as r/g/b, a flag true or false.
-  if (("," + std::string(text) + ",").find(",model=openpbr,") != std::string::npos) {
+  bool openpbr = false;
+  for (size_t at = text.find("model=openpbr"); at != std::string_view::npos; at = text.find("model=openpbr", at + 1)) {
+    const size_t end = at + 13;
+    openpbr = openpbr || ((at == 0 || text[at - 1] == ',') && (end == text.size() || text[end] == ','));
+  }
+  if (openpbr) {
     nlohmann::json j = nlohmann::json::object();
     size_t start = 0;
     while (start <= text.size()) {
