@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
 
 #include "facet/analysis/checks.h"
@@ -14,6 +15,7 @@
 #include "facet/bsdf/smith.h"
 #include "facet/bsdf/fresnel.h"
 #include "facet/math/quadrature.h"
+#include "facet/math/spectrum.h"
 #include "facet/sampling/pcg32.h"
 #include "facet/sampling/warp.h"
 
@@ -127,6 +129,55 @@ TEST(OpenPbr, FresnelAverageIsItsClosedFormAndObeysItsIdentity) {
   }
 }
 
+// The film's reflectance by the direct sum the closed form avoids: per wavelength (380–780 nm,
+// 1 nm) and polarisation, the Airy amplitude r = (r12 + r23 e^{iδ})/(1 + r12 r23 e^{iδ}) with
+// complex Fresnel amplitudes, integrated against CIE 1931's tables (math/spectrum.h) for an
+// equal-energy illuminant, in Rec. 709 relative to that illuminant's white.
+Rgb airy_reference(double c1, double n1, double n2, double d_nm, std::complex<double> n3) {
+  auto amplitudes = [](double c, std::complex<double> na, std::complex<double> nb, std::complex<double>* rs, std::complex<double>* rp) {
+    const std::complex<double> eta = nb / na, ct = std::sqrt(1.0 - (1.0 - c * c) / (eta * eta));
+    *rs = (c - eta * ct) / (c + eta * ct);
+    *rp = (eta * c - ct) / (eta * c + ct);
+    return ct;
+  };
+  std::complex<double> rs12, rp12, rs23, rp23;
+  const double c2 = amplitudes(c1, n1, n2, &rs12, &rp12).real();
+  amplitudes(c2, n2, n3, &rs23, &rp23);
+  Vec3 xyz{0, 0, 0}, white{0, 0, 0};
+  for (double nm = 380; nm <= 780; nm += 1) {
+    const std::complex<double> e = std::polar(1.0, 2 * M_PI * 2 * n2 * d_nm * c2 / nm);
+    const double R = 0.5 * (std::norm((rs12 + rs23 * e) / (1.0 + rs12 * rs23 * e)) + std::norm((rp12 + rp23 * e) / (1.0 + rp12 * rp23 * e)));
+    const Vec3 cmf = cie1931_xyz(nm);
+    xyz = xyz + cmf * float(R), white = white + cmf;
+  }
+  const Vec3 a = xyz_to_rec709(xyz), b = xyz_to_rec709(white);
+  return {a.x / b.x, a.y / b.y, a.z / b.z};
+}
+
+TEST(OpenPbr, ThinFilmIsTheAirySumOverWavelengths) {
+  // Belcour & Barla's closed form (three harmonics, Gaussian fits of the observer) against the
+  // direct sum, over a dielectric (n 1.5) and a metal (0.2 + 3.5i) base, films of 0–1 µm in air
+  // and under a coat (n1 1.5): within 6e-3 absolute (measured worst 3.9e-3, under the coat at 70°).
+  double worst = 0;
+  for (double n1 : {1.0, 1.5})
+    for (double d : {0.0, 100.0, 300.0, 500.0, 1000.0})
+      for (double theta : {0.0, 45.0, 70.0})
+        for (std::complex<double> n3 : {std::complex<double>(1.5, 0), std::complex<double>(0.2, 3.5)}) {
+          const double c = std::cos(theta * M_PI / 180);
+          const Rgb closed = thin_film_reflectance(float(c), float(n1), 1.33f, float(d), float(n3.real()), float(n3.imag()));
+          const Rgb direct = airy_reference(c, n1, 1.33, d, n3);
+          for (int ch = 0; ch < 3; ++ch) {
+            worst = std::max(worst, double(std::abs(closed[ch] - direct[ch])));
+            EXPECT_NEAR(closed[ch], direct[ch], 6e-3) << "n1 " << n1 << " d " << d << " θ " << theta << " n3 " << n3 << " ch " << ch;
+          }
+        }
+  std::printf("thin film: closed form vs the direct Airy sum, worst |ΔR| %.2e\n", worst);
+  // No film (thickness 0): the bare interface's Fresnel.
+  EXPECT_NEAR(thin_film_reflectance(0.8f, 1.0f, 1.33f, 0.0f, 1.5f, 0.0f).g, F_dielectric(0.8f, 1.5f), 3e-4);
+  // A film whose top reflects totally (1.5 over 1.2 beyond the critical angle): 1.
+  EXPECT_EQ(thin_film_reflectance(0.3f, 1.5f, 1.2f, 300.0f, 1.5f, 0.0f).r, 1.0f);
+}
+
 TEST(OpenPbr, LobeAlbedoMatchesTheBuildTimeTablesAndAQuadrature) {
   // Isotropic, F = 1 and Schlick's weight: the build-time table of `principled` (its own
   // quadrature, error 3e-4), at table rows exactly.
@@ -203,6 +254,7 @@ TEST(OpenPbr, ColouredMaterialsReflectLessAndNeverNegative) {
     m.coat_roughness = rng.next_float(), m.coat_ior = 1.0f + 2.0f * rng.next_float(), m.coat_darkening = rng.next_float();
     m.fuzz_weight = rng.next_float(), m.fuzz_color = {rng.next_float(), rng.next_float(), rng.next_float()};
     m.fuzz_roughness = rng.next_float();
+    if (i % 3 == 0) m.thin_film_weight = rng.next_float(), m.thin_film_thickness = rng.next_float(), m.thin_film_ior = 1.0f + 2.0f * rng.next_float();
     ASSERT_EQ(validate_openpbr(m), "");
     const OpenPbrBrdf b(m);
     for (int k = 0; k < 256; ++k) {

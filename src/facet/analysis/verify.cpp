@@ -607,6 +607,8 @@ std::vector<OpenPbrNamed> openpbr_verify_materials(int random_count, uint64_t se
   add("velvet fuzz", [](OpenPbrMaterial& m) { m.fuzz_weight = 1, m.fuzz_color = {0.5f, 0.1f, 0.2f}, m.fuzz_roughness = 0.3f; });
   add("dusty fuzz r 1", [](OpenPbrMaterial& m) { m.fuzz_weight = 1, m.fuzz_roughness = 1; });
   add("subsurface skin", [](OpenPbrMaterial& m) { m.subsurface_weight = 1, m.subsurface_color = {0.85f, 0.55f, 0.45f}; });
+  add("soap film 0.4 um", [](OpenPbrMaterial& m) { m.thin_film_weight = 1, m.thin_film_thickness = 0.4f, m.thin_film_ior = 1.33f, m.specular_roughness = 0.1f; });
+  add("iridescent metal", [](OpenPbrMaterial& m) { m.base_metalness = 1, m.base_color = {0.9f, 0.9f, 0.9f}, m.thin_film_weight = 0.8f, m.thin_film_thickness = 0.6f; });
   add("all layers", [](OpenPbrMaterial& m) {
     m.base_metalness = 0.5f, m.subsurface_weight = 0.5f, m.coat_weight = 0.5f, m.coat_roughness_anisotropy = 0.6f, m.fuzz_weight = 0.5f;
   });
@@ -621,6 +623,7 @@ std::vector<OpenPbrNamed> openpbr_verify_materials(int random_count, uint64_t se
     m.coat_weight = u(), m.coat_color = {u(), u(), u()}, m.coat_roughness = u(), m.coat_roughness_anisotropy = 0.9f * u();
     m.coat_ior = 1 + 2 * u(), m.coat_darkening = u();
     m.fuzz_weight = u(), m.fuzz_color = {u(), u(), u()}, m.fuzz_roughness = u();
+    if (i % 3 == 0) m.thin_film_weight = u(), m.thin_film_thickness = u(), m.thin_film_ior = 1 + 2 * u();
     list.push_back({fmt::format("random#{}", i), m});
   }
   return list;

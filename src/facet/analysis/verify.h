@@ -170,7 +170,7 @@ bool holds_energy(const MaterialVerdict& r);
 // The OpenPBR Surface model (bsdf/openpbr.h): fixed materials (the default, one layer at a time,
 // the parameters at their range's ends) and `random_count` random ones, every parameter the BRDF
 // reads uniform in its range (specular_weight in [0, 1.5], IORs in [1, 3], anisotropies in
-// [0, 0.9]: an aspect αt/αb of at most 10, as Disney's sweep; beyond it the lobe is a line that
+// [0, 0.9]: an aspect αt/αb of at most 10, as Disney's sweep; a thin film on every third; beyond it the lobe is a line that
 // the χ² check's 32 × 64 cells do not resolve, though it is evaluated and sampled alike). Each must be
 // positive and finite, conserve energy (a gain fails; its white version — openpbr_white — must
 // read [0.99, 1.001]) and pass the sampling checks; reciprocity is reported, not required (the

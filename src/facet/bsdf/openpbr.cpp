@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 
 #include <fmt/format.h>
@@ -15,6 +16,7 @@
 #include "facet/bsdf/vndf.h"
 #include "facet/math/numeric.h"
 #include "facet/math/quadrature.h"
+#include "facet/math/spectrum.h"
 #include "facet/sampling/warp.h"
 
 namespace facet {
@@ -152,7 +154,6 @@ std::string validate_openpbr(const OpenPbrMaterial& m) {
   }
   if (m.transmission_weight > 0)
     return "transmission_weight > 0: OpenPBR's translucent base is not in facet's openpbr BRDF yet (use model principled's specTrans)";
-  if (m.thin_film_weight > 0) return "thin_film_weight > 0: OpenPBR's thin film is not in facet's openpbr BRDF yet";
   if (m.geometry_opacity < 1) return "geometry_opacity < 1: facet's renderer has no cut-out surfaces yet";
   if (m.geometry_thin_walled && m.subsurface_weight > 0)
     return "geometry_thin_walled with subsurface_weight > 0 (diffuse transmission) is not in facet's openpbr BRDF yet";
@@ -348,6 +349,11 @@ std::vector<OpenPbrNamed> openpbr_furnace_list() {
   f = white();
   f.fuzz_weight = 0.7f, f.fuzz_roughness = 0.8f, f.specular_roughness = 0.05f;
   list.push_back({"white fuzz 0.7 over a smooth dielectric", f});
+  OpenPbrMaterial film = white();
+  film.thin_film_weight = 1, film.thin_film_thickness = 0.4f, film.thin_film_ior = 1.33f, film.specular_roughness = 0.3f;
+  list.push_back({"white diffuse under a dielectric with a thin film", film});
+  film.base_metalness = 1, film.coat_weight = 1, film.coat_roughness = 0.2f;
+  list.push_back({"white metal with a thin film under a coat", film});
   return list;
 }
 
@@ -355,6 +361,79 @@ OpenPbrMaterial openpbr_white(OpenPbrMaterial m) {
   m.base_color = m.specular_color = m.coat_color = m.fuzz_color = m.subsurface_color = Rgb(1.0f);
   m.base_weight = m.specular_weight = 1.0f;
   return m;
+}
+
+// ---- thin film (Belcour & Barla 2017) --------------------------------------------------------
+
+namespace {
+
+// The Fresnel amplitude of natural light's two polarisations, s and p, from a medium of real index
+// n1 into one of complex index n2 (κ2 = 0 for a dielectric), at cos θ1 (not beyond the critical
+// angle): r = (c1 − η c2)/(c1 + η c2), (η c1 − c2)/(η c1 + c2), η = n2/n1, c2 from Snell's law.
+void fresnel_amplitudes(double cos1, double n1, std::complex<double> n2, std::complex<double>* rs, std::complex<double>* rp) {
+  const std::complex<double> eta = n2 / n1;
+  const std::complex<double> c2 = std::sqrt(1.0 - (1.0 - cos1 * cos1) / (eta * eta));
+  *rs = (cos1 - eta * c2) / (cos1 + eta * c2);
+  *rp = (eta * cos1 - c2) / (eta * cos1 + c2);
+}
+
+// The real part of the Fourier transform of the CIE 1931 colour-matching functions at optical
+// path difference opd (nm) and phase `shift`, in XYZ normalised to 1 at opd 0: Belcour & Barla's
+// Gaussian fits (val, pos, var per channel; a second lobe for x̄).
+Vec3 film_sensitivity(double opd, double shift) {
+  const double phase = 2.0 * M_PI * opd * 1e-9;
+  const double val[3] = {5.4856e-13, 4.4201e-13, 5.2481e-13}, pos[3] = {1.6810e6, 1.7953e6, 2.2084e6},
+               var[3] = {4.3278e9, 9.3046e9, 6.6121e9};
+  double xyz[3];
+  for (int c = 0; c < 3; ++c) xyz[c] = val[c] * std::sqrt(2.0 * M_PI * var[c]) * std::cos(pos[c] * phase + shift) * std::exp(-var[c] * phase * phase);
+  xyz[0] += 9.7470e-14 * std::sqrt(2.0 * M_PI * 4.5282e9) * std::cos(2.2399e6 * phase + shift) * std::exp(-4.5282e9 * phase * phase);
+  return {float(xyz[0] / 1.0685e-7), float(xyz[1] / 1.0685e-7), float(xyz[2] / 1.0685e-7)};
+}
+
+// XYZ → linear Rec. 709, divided by the equal-energy white's Rec. 709 value: a flat spectrum grey.
+Rgb film_rgb(Vec3 xyz) {
+  static const Vec3 white = xyz_to_rec709(Vec3{1.0f, 1.0f, 1.0f});
+  const Vec3 c = xyz_to_rec709(xyz);
+  return {c.x / white.x, c.y / white.y, c.z / white.z};
+}
+
+}  // namespace
+
+Rgb thin_film_reflectance(float cos1, float n1, float n2, float thickness_nm, float n3, float k3) {
+  const double c1 = std::clamp(double(cos1), 0.0, 1.0);
+  const double sin2_2 = sqr(double(n1) / n2) * (1.0 - c1 * c1);
+  if (sin2_2 >= 1.0) return Rgb(1.0f);  // total internal reflection at the film's top
+  const double c2 = std::sqrt(1.0 - sin2_2);
+  std::complex<double> r12[2], r23[2];
+  fresnel_amplitudes(c1, n1, n2, &r12[0], &r12[1]);
+  fresnel_amplitudes(c2, n2, std::complex<double>(n3, k3), &r23[0], &r23[1]);
+  const double opd = 2.0 * n2 * thickness_nm * c2;
+  Rgb out;
+  for (int pol = 0; pol < 2; ++pol) {
+    // Airy: r = r12 + t12 t21 r23 e^{iδ}/(1 − r21 r23 e^{iδ}); as a series in the round trips m,
+    // R = C0 + Σ Cm 2 cos(m δ + m φ), with r21 = −r12, T121 = 1 − R12 and the phases of r21, r23.
+    const double R12 = std::norm(r12[pol]), R23 = std::norm(r23[pol]);
+    const double phi = std::arg(-r12[pol]) + std::arg(r23[pol]);
+    const double T121 = 1.0 - R12;
+    const double R123 = std::clamp(R12 * R23, 1e-12, 0.9999);
+    const double r123 = std::sqrt(R123);
+    const double Rs = T121 * T121 * R23 / (1.0 - R123);
+    Rgb I(float(R12 + Rs));
+    double cm = Rs - T121;
+    for (int m = 1; m <= 3; ++m) {
+      cm *= r123;
+      const Rgb sm = film_rgb(film_sensitivity(m * opd, m * phi));
+      I += sm * float(2.0 * cm);
+    }
+    out += I * 0.5f;
+  }
+  return {clamp01(out.r), clamp01(out.g), clamp01(out.b)};
+}
+
+void gulbrandsen_index(float r, float g, float* n, float* k) {
+  const float rc = std::clamp(r, 0.0f, 0.9999f), sr = std::sqrt(rc);
+  *n = g * (1.0f - rc) / (1.0f + rc) + (1.0f - g) * (1.0f + sr) / (1.0f - sr);
+  *k = std::sqrt(std::max(0.0f, (rc * sqr(*n + 1.0f) - sqr(*n - 1.0f)) / (1.0f - rc)));
 }
 
 // ---- LobeAlbedo ------------------------------------------------------------------------------
@@ -456,14 +535,14 @@ namespace {
 // Kulla–Conty's colour of the multiple-scattering lobe for mean Fresnel f_avg: 1 for f_avg = 1.
 float kc_colour(float f_avg, float e_avg) { return f_avg * f_avg * e_avg / (1.0f - f_avg * (1.0f - e_avg)); }
 
-// 2∫F(μ) μ dμ of a metal's F82-tint curve (channel by channel), by Gauss–Legendre.
-Rgb metal_average(Rgb f0, Rgb tint, float weight) {
-  const GaussLegendre q(32);
+// 2∫F(μ) μ dμ of a Fresnel curve (channel by channel), by Gauss–Legendre.
+template <typename F>
+Rgb fresnel_curve_average(F&& f) {
+  static const GaussLegendre q(48);
   Rgb sum;
   for (size_t i = 0; i < q.x.size(); ++i) {
     const float mu = float(q.x[i]);
-    const Rgb f = openpbr_f82(f0, tint, mu);
-    for (int c = 0; c < 3; ++c) sum[c] += float(q.w[i]) * 2.0f * mu * clamp01(weight * f[c]);
+    sum += f(mu) * float(q.w[i] * 2.0 * q.x[i]);
   }
   return sum;
 }
@@ -489,19 +568,38 @@ OpenPbrBrdf::OpenPbrBrdf(const OpenPbrMaterial& material, OpenPbrOptions options
   metal_f0_ = m_.base_color * m_.base_weight;
   metal_tint_ = m_.specular_color;
 
-  const float eta_b = eta_base_, xi = m_.specular_weight;
-  const Rgb f0 = metal_f0_, tint = metal_tint_;
-  base_e_ = LobeAlbedo(base_alpha_, 5, [&](float cos_d, float* out) {
+  const float xi = m_.specular_weight;
+  if (m_.thin_film_weight > 0) {
+    // The film under the coat: the medium above it has the coat's index where the coat is (the
+    // same statistical blend as the base's IOR ratio); below it the dielectric (index η′ relative
+    // to that medium) or the metal (Gulbrandsen's complex index of its F82 colours).
+    const float n1 = lerp(1.0f, m_.coat_ior, C), n2 = m_.thin_film_ior, d = m_.thin_film_thickness * 1000.0f, w = m_.thin_film_weight;
+    Rgb metal_n, metal_k;
+    for (int c = 0; c < 3; ++c) gulbrandsen_index(metal_f0_[c], metal_tint_[c], &metal_n[c], &metal_k[c]);
+    film_diel_.resize(kFresnelNodes);
+    film_metal_.resize(kFresnelNodes);
+    for (int i = 0; i < kFresnelNodes; ++i) {
+      const float mu = float(i) / float(kFresnelNodes - 1);
+      const Rgb film_d = thin_film_reflectance(mu, n1, n2, d, eta_base_ * n1, 0.0f);
+      film_diel_[size_t(i)] = lerp(Rgb(F_dielectric(mu, eta_base_)), film_d, w);
+      Rgb film_m;
+      for (int c = 0; c < 3; ++c) film_m[c] = thin_film_reflectance(mu, n1, n2, d, metal_n[c], metal_k[c])[c];
+      const Rgb fm = openpbr_f82(metal_f0_, metal_tint_, mu);
+      Rgb plain;
+      for (int c = 0; c < 3; ++c) plain[c] = clamp01(xi * fm[c]);
+      film_metal_[size_t(i)] = lerp(plain, film_m * std::min(1.0f, xi), w);
+    }
+  }
+  base_e_ = LobeAlbedo(base_alpha_, 7, [&](float cos_d, float* out) {
     out[0] = 1.0f;
-    out[1] = F_dielectric(cos_d, eta_b);
-    const Rgb fm = openpbr_f82(f0, tint, cos_d);
-    for (int c = 0; c < 3; ++c) out[2 + c] = clamp01(xi * fm[c]);
+    const Rgb fd = fresnel_dielectric(cos_d), fm = fresnel_metal(cos_d);
+    for (int c = 0; c < 3; ++c) out[1 + c] = fd[c], out[4 + c] = fm[c];
   });
   const float e_avg = base_e_.average(0);
   ms_base_scale_ = 1.0f / (kPi * std::max(1e-6f, 1.0f - e_avg));
-  ms_spec_ = kc_colour(fresnel_average(eta_base_), e_avg);
-  const Rgb metal_avg = metal_average(f0, tint, xi);
-  for (int c = 0; c < 3; ++c) ms_metal_[c] = kc_colour(metal_avg[c], e_avg);
+  const Rgb diel_avg = fresnel_curve_average([&](float mu) { return fresnel_dielectric(mu); });
+  const Rgb metal_avg = fresnel_curve_average([&](float mu) { return fresnel_metal(mu); });
+  for (int c = 0; c < 3; ++c) ms_spec_[c] = kc_colour(diel_avg[c], e_avg), ms_metal_[c] = kc_colour(metal_avg[c], e_avg);
   if (C > 0) {
     const float eta_c = eta_coat_;
     coat_e_ = LobeAlbedo(coat_alpha_, 2, [&](float cos_d, float* out) {
@@ -521,7 +619,8 @@ OpenPbrBrdf::OpenPbrBrdf(const OpenPbrMaterial& material, OpenPbrOptions options
   const float r_d = lerp(1.0f, rb, std::min(1.0f, xi * fs));
   r_b_ = lerp(r_d, rb, m_.base_metalness);
   const Vec3 up{0, 0, 1};
-  const float e_spec0 = base_e_.at(up, 1) + ms_spec_ * (1.0f - base_e_.at(up, 0));
+  Rgb e_spec0;
+  for (int c = 0; c < 3; ++c) e_spec0[c] = base_e_.at(up, 1 + c) + ms_spec_[c] * (1.0f - base_e_.at(up, 0));
   auto eon_albedo_rgb = [&](Rgb rho) {
     if (sigma_ <= 0) return rho;
     const float ehat = eon_albedo(1.0f, sigma_), avg = eon_average_albedo(sigma_);
@@ -532,7 +631,7 @@ OpenPbrBrdf::OpenPbrBrdf(const OpenPbrMaterial& material, OpenPbrOptions options
   const Rgb e_t = lerp(eon_albedo_rgb(diffuse_rho_) * m_.base_weight, eon_albedo_rgb(sss_rho_), m_.subsurface_weight);
   const Rgb e_diel = m_.specular_color * e_spec0 + (1.0f - e_spec0) * e_t;
   Rgb e_metal;
-  for (int c = 0; c < 3; ++c) e_metal[c] = base_e_.at(up, 2 + c) + ms_metal_[c] * (1.0f - base_e_.at(up, 0));
+  for (int c = 0; c < 3; ++c) e_metal[c] = base_e_.at(up, 4 + c) + ms_metal_[c] * (1.0f - base_e_.at(up, 0));
   base_e0_ = lerp(e_diel, e_metal, m_.base_metalness);
   for (int c = 0; c < 3; ++c) coat_t_log_[c] = 0.5f * std::log(std::max(m_.coat_color[c], 1e-30f));
 }
@@ -554,6 +653,23 @@ Rgb OpenPbrBrdf::coat_tint(Vec3 wo, Vec3 wi) const {
   return {std::exp(coat_t_log_.r * path), std::exp(coat_t_log_.g * path), std::exp(coat_t_log_.b * path)};
 }
 
+Rgb OpenPbrBrdf::fresnel_dielectric(float cos_d) const {
+  if (film_diel_.empty()) return Rgb(F_dielectric(cos_d, eta_base_));
+  const float x = clamp01(cos_d) * float(kFresnelNodes - 1);
+  const int i = std::min(int(x), kFresnelNodes - 2);
+  return lerp(film_diel_[size_t(i)], film_diel_[size_t(i) + 1], x - float(i));
+}
+
+Rgb OpenPbrBrdf::fresnel_metal(float cos_d) const {
+  if (film_metal_.empty()) {
+    const Rgb fm = openpbr_f82(metal_f0_, metal_tint_, cos_d);
+    return {clamp01(m_.specular_weight * fm.r), clamp01(m_.specular_weight * fm.g), clamp01(m_.specular_weight * fm.b)};
+  }
+  const float x = clamp01(cos_d) * float(kFresnelNodes - 1);
+  const int i = std::min(int(x), kFresnelNodes - 2);
+  return lerp(film_metal_[size_t(i)], film_metal_[size_t(i) + 1], x - float(i));
+}
+
 Rgb OpenPbrBrdf::base_eval(Vec3 wo, Vec3 wi, float cos_d) const {
   const HalfVector hv = half_vector(wo, wi);
   const float shape = D_gtr2_aniso(hv.h, base_alpha_.x, base_alpha_.y) * V_correlated(wo, wi, base_alpha_.x, base_alpha_.y);
@@ -562,18 +678,14 @@ Rgb OpenPbrBrdf::base_eval(Vec3 wo, Vec3 wi, float cos_d) const {
   const float M = m_.base_metalness;
   Rgb f;
   if (M < 1) {
-    const float spec = shape * F_dielectric(cos_d, eta_base_) + ms_spec_ * comp;
-    const float e_spec = base_e_.at(wo, 1) + ms_spec_ * (1.0f - e1o);
+    const Rgb spec = fresnel_dielectric(cos_d) * shape + ms_spec_ * comp;
     Rgb below = eon_brdf(wo, wi, diffuse_rho_, sigma_) * m_.base_weight;
     if (m_.subsurface_weight > 0) below = lerp(below, eon_brdf(wo, wi, sss_rho_, sigma_), m_.subsurface_weight);
-    f = (m_.specular_color * spec + std::max(0.0f, 1.0f - e_spec) * below) * (1.0f - M);
+    Rgb through;
+    for (int c = 0; c < 3; ++c) through[c] = std::max(0.0f, 1.0f - base_e_.at(wo, 1 + c) - ms_spec_[c] * (1.0f - e1o));
+    f = (m_.specular_color * spec + through * below) * (1.0f - M);
   }
-  if (M > 0) {
-    const Rgb fm = openpbr_f82(metal_f0_, metal_tint_, cos_d);
-    Rgb metal;
-    for (int c = 0; c < 3; ++c) metal[c] = shape * clamp01(m_.specular_weight * fm[c]) + ms_metal_[c] * comp;
-    f += metal * M;
-  }
+  if (M > 0) f += (fresnel_metal(cos_d) * shape + ms_metal_ * comp) * M;
   return f;
 }
 
@@ -607,8 +719,10 @@ OpenPbrBrdf::Layers OpenPbrBrdf::layers(Vec3 wo) const {
   Layers l;
   l.fuzz_albedo = fuzz_albedo(wo.z, fuzz_rough_);
   const float e1 = base_e_.at(wo, 0);
-  l.spec_albedo = base_e_.at(wo, 1) + ms_spec_ * (1.0f - e1);
-  for (int c = 0; c < 3; ++c) l.metal_albedo[c] = base_e_.at(wo, 2 + c) + ms_metal_[c] * (1.0f - e1);
+  for (int c = 0; c < 3; ++c) {
+    l.spec_albedo[c] = base_e_.at(wo, 1 + c) + ms_spec_[c] * (1.0f - e1);
+    l.metal_albedo[c] = base_e_.at(wo, 4 + c) + ms_metal_[c] * (1.0f - e1);
+  }
   if (m_.coat_weight > 0) {
     l.coat_albedo = coat_e_.at(wo, 1) + ms_coat_ * (1.0f - coat_e_.at(wo, 0));
     l.darkening = darkening(wo);
@@ -629,10 +743,12 @@ OpenPbrBrdf::Probabilities OpenPbrBrdf::probabilities(Vec3 wo) const {
   const float base = below_fuzz * max_component(l.coat_transmit);
   const float e1 = base_e_.at(wo, 0);
   // The compensation lobes are cosine-like: they are sampled with the diffuse lobe.
-  const float spec_ss = base_e_.at(wo, 1) * max_component(m_.specular_color), metal_ss = max_component(l.metal_albedo) - min_component(ms_metal_) * (1.0f - e1);
+  const float spec_ss = max_component(l.spec_albedo - ms_spec_ * (1.0f - e1)) * max_component(m_.specular_color);
+  const float metal_ss = max_component(l.metal_albedo - ms_metal_ * (1.0f - e1));
   p.spec = base * ((1.0f - M) * spec_ss + M * std::max(0.0f, metal_ss));
   const Rgb rho = lerp(diffuse_rho_ * m_.base_weight, sss_rho_, m_.subsurface_weight);
-  p.diffuse = base * ((1.0f - M) * ((1.0f - l.spec_albedo) * max_component(rho) + ms_spec_ * (1.0f - e1)) + M * max_component(ms_metal_) * (1.0f - e1)) +
+  p.diffuse = base * ((1.0f - M) * (max_component((1.0f - l.spec_albedo) * rho) + max_component(ms_spec_) * (1.0f - e1)) +
+                      M * max_component(ms_metal_) * (1.0f - e1)) +
               below_fuzz * C * ms_coat_ * (1.0f - coat_e_.at(wo, 0));
   // Every lobe with energy keeps a share, so that its directions stay reachable.
   p.diffuse = std::max(p.diffuse, 0.02f * (p.fuzz + p.coat + p.spec) + 1e-4f);

@@ -35,9 +35,13 @@
 // reciprocal, nor is the view-dependent darkening Δ; every single lobe is. openpbr therefore
 // claims energy conservation and positivity, not reciprocity (`facet verify` reports it).
 //
+// Thin film: its reflectance (thin_film_reflectance, per channel, tabulated per material on 256
+// nodes in cos θd) replaces the dielectric's and the metal's Fresnel factors by the fraction
+// thin_film_weight, under the coat, whose index is then the medium above the film.
+//
 // Not expressed by this BRDF yet (refused by validate_openpbr with a one-line error rather than
-// rendered wrongly): transmission_weight > 0, thin_film_weight > 0, geometry_opacity < 1,
-// thin-walled subsurface. Emission is parsed; the renderer's emitters are its lights.
+// rendered wrongly): transmission_weight > 0, geometry_opacity < 1, thin-walled subsurface.
+// Emission is parsed; the renderer's emitters are its lights.
 #pragma once
 
 #include <array>
@@ -152,6 +156,18 @@ std::optional<Vec3> sample_fuzz_lobe(Vec3 wo, float roughness, Vec2 u);
 // "Coat / Darkening": K_r's hemispherical Fresnel mean E_F(η) = 2∫F(μ, η) μ dμ, by quadrature.
 float fresnel_average(float eta);
 
+// "Thin-film iridescence": Belcour & Barla 2017. The reflectance of a film of index n2 and
+// thickness `thickness_nm` between a medium of index n1 (above) and a base of complex index
+// n3 + i k3 (below), at cos θ1 in the medium above, for natural light (the mean of s and p): the
+// Airy series' constant term plus its first three harmonics, each integrated against the CIE
+// 1931 observer in closed form (the paper's Gaussian fits of the colour-matching functions in the
+// Fourier domain, for an equal-energy illuminant), in linear Rec. 709 scaled so that a spectrally
+// flat reflectance is grey. Total internal reflection into the film reflects everything.
+Rgb thin_film_reflectance(float cos1, float n1, float n2, float thickness_nm, float n3, float k3);
+// Gulbrandsen 2014: the complex index n + i k whose Fresnel reflectance is r at normal incidence,
+// with edge tint g (the metal's map onto a film's base; the specification's suggestion).
+void gulbrandsen_index(float r, float g, float* n, float* k);
+
 // The directional albedo of one GGX lobe (height-correlated Smith) under several Fresnel
 // weightings, integrated at construction on nodes in √μ (and φ ∈ [0, π/2] when anisotropic),
 // linear between nodes; average(c) is (1/π)∫E cos dω of that interpolant, exactly.
@@ -205,7 +221,7 @@ class OpenPbrBrdf {
     float fuzz_albedo = 0;   // E_fuzz(μo) (white)
     Rgb coat_transmit{1.0f}; // lerp(1, T_coat(1 − E_coat), C)·lerp(1, Δ, Cδ) with ωi = ωo
     float coat_albedo = 0;   // E_coat(ωo) with its compensation
-    float spec_albedo = 0;   // E_spec(ωo) with its compensation (untinted)
+    Rgb spec_albedo;         // E_spec(ωo) with its compensation (untinted; coloured by a film)
     Rgb metal_albedo;        // E_conductor(ωo) with its compensation
     Rgb darkening{1.0f};     // Δ
   };
@@ -232,12 +248,19 @@ class OpenPbrBrdf {
   float sigma_ = 0;
   float fuzz_rough_ = 0.5f;
   Rgb metal_f0_, metal_tint_;
-  // The base lobe: channels 0 F = 1, 1 the dielectric's F(η′) (untinted), 2–4 the metal's F.
+  // The base lobe: channels 0 F = 1, 1–3 the dielectric's F(η′) (untinted; per channel for the
+  // film's colours), 4–6 the metal's F.
   LobeAlbedo base_e_;
+  // The dielectric's and the metal's Fresnel factors as functions of cos θd, with the film mixed
+  // in: tabulated on kFresnelNodes nodes when thin_film_weight > 0 (else computed directly).
+  static constexpr int kFresnelNodes = 256;
+  std::vector<Rgb> film_diel_, film_metal_;
+  Rgb fresnel_dielectric(float cos_d) const;
+  Rgb fresnel_metal(float cos_d) const;
   // The coat lobe: channels 0 F = 1, 1 F(η_c).
   LobeAlbedo coat_e_;
   Rgb ms_metal_;       // Kulla–Conty colour of the metal: F_avg² E_avg / (1 − F_avg (1 − E_avg))
-  float ms_spec_ = 0;  // and of the dielectric
+  Rgb ms_spec_;        // and of the dielectric
   float ms_coat_ = 0;
   float ms_base_scale_ = 0, ms_coat_scale_ = 0;  // 1 / (π (1 − E_avg)) of each lobe at F = 1
   Rgb diffuse_rho_, sss_rho_;
