@@ -178,12 +178,69 @@ void BM_eval_pdf(benchmark::State& state) {
                  (together ? ", eval_pdf" : ", eval + pdf"));
 }
 
+// OpenPBR (bsdf/openpbr.h): the default material, and one with every lobe the BRDF expresses
+// (metal 0.3, anisotropic 0.6, subsurface, coat, fuzz, a thin film). eval, sample, pdf per call;
+// and the construction, which integrates the material's albedo curves (ms per material).
+OpenPbrMaterial openpbr_material(int kind) {
+  OpenPbrMaterial m;
+  if (kind >= 1) {
+    m.base_metalness = 0.3f, m.specular_roughness = 0.35f, m.subsurface_weight = 0.5f;
+    m.coat_weight = 1.0f, m.coat_roughness = 0.2f, m.fuzz_weight = 0.8f, m.base_diffuse_roughness = 0.5f;
+  }
+  if (kind >= 2) m.specular_roughness_anisotropy = 0.6f, m.thin_film_weight = 1.0f, m.thin_film_thickness = 0.4f;
+  return m;
+}
+const char* openpbr_label(int kind) { return kind == 0 ? "openpbr defaults" : kind == 1 ? "openpbr all lobes, isotropic" : "openpbr all lobes, anisotropic, thin film"; }
+
+void BM_openpbr_eval(benchmark::State& state) {
+  const OpenPbrBrdf brdf(openpbr_material(int(state.range(0))));
+  const Inputs& in = inputs();
+  int i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(brdf.eval(in.wo[i], in.wi[i]));
+    i = (i + 1) & (kInputs - 1);
+  }
+  state.SetLabel(openpbr_label(int(state.range(0))));
+}
+
+void BM_openpbr_sample(benchmark::State& state) {
+  const OpenPbrBrdf brdf(openpbr_material(int(state.range(0))));
+  const Inputs& in = inputs();
+  int i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(brdf.sample(in.wo[i], in.u[i], in.ul[i]));
+    i = (i + 1) & (kInputs - 1);
+  }
+  state.SetLabel(openpbr_label(int(state.range(0))));
+}
+
+void BM_openpbr_pdf(benchmark::State& state) {
+  const OpenPbrBrdf brdf(openpbr_material(int(state.range(0))));
+  const Inputs& in = inputs();
+  int i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(brdf.pdf(in.wo[i], in.wi[i]));
+    i = (i + 1) & (kInputs - 1);
+  }
+  state.SetLabel(openpbr_label(int(state.range(0))));
+}
+
+void BM_openpbr_construct(benchmark::State& state) {
+  const OpenPbrMaterial m = openpbr_material(int(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(OpenPbrBrdf(m));
+  state.SetLabel(openpbr_label(int(state.range(0))));
+}
+
 BENCHMARK(BM_eval)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_eval_pdf)->ArgsProduct({{0, 1}, {0, 1}, {0, 1}});
 BENCHMARK(BM_textured_hit)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_sample)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_pdf)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_merl_eval)->Arg(0)->Arg(1);
+BENCHMARK(BM_openpbr_eval)->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_openpbr_sample)->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_openpbr_pdf)->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_openpbr_construct)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_merl_sample);
 BENCHMARK(BM_merl_pdf);
 // Args: {bins, threads (0: all cores)}

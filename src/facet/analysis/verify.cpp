@@ -645,8 +645,38 @@ VerifyReport run_verify_openpbr(const VerifyConfig& cfg) {
     const size_t i = chosen[k];
     const OpenPbrBrdf brdf(materials[i].material), white(openpbr_white(materials[i].material));
     const AnyBrdf b(&brdf), w(&white);
-    MaterialVerdict v = verify_functions({materials[i].name, DisneyMaterial{}}, functions_of(b), functions_of(w), true, cfg,
-                                         mix_seed(cfg.seed, 3000 + i), report.chi2_tests);
+    const BrdfFunctions fn = functions_of(b);
+    // χ² in half-vector cells (dense about the specular peak); where those cells do not resolve
+    // the pdf — their quadrature and the sampler's total disagree by more than the normalisation
+    // check's tolerance (2e-3 + 4 s.e.): the fuzz lobe of a low
+    // fuzz_roughness seen near grazing lies along the horizon, where log-θ cells are coarsest —
+    // in cells uniform in cos θi instead, which resolve the horizon. A failure is re-tested
+    // independently with 4x the samples, which decides (as for the Disney sweep).
+    const Chi2Runner chi2 = [&](Vec3 wo, int64_t n, uint64_t seed, const Chi2Config& cc) {
+      auto once = [&](int64_t count, uint64_t s) {
+        Chi2Result r = chi2_brdf(fn, wo, count, s, cc);
+        const double tol = 2e-3 + 4.0 * std::sqrt(std::max(r.failed_fraction, 1.0 / double(count)) / double(count));
+        if (r.passed || std::abs(r.pdf_integral + r.failed_fraction - 1.0) <= tol) return r;
+        const double missed = r.pdf_integral;
+        const auto sampler = [&](Pcg32& rng) -> std::optional<Vec3> {
+          const BrdfSample x = fn.sample(wo, {rng.next_float(), rng.next_float()}, rng.next_float());
+          if (!x.valid()) return std::nullopt;
+          return x.wi;
+        };
+        r = chi2_test({Chi2Param::cos_theta_hemisphere, std::nullopt}, sampler, [&](Vec3 wi) { return double(fn.pdf(wo, wi)); }, count, s, cc);
+        r.message += fmt::format(" (cells uniform in cos theta_i: the half-vector cells integrated the pdf to {:.3f})", missed);
+        return r;
+      };
+      Chi2Result r = once(n, seed);
+      if (!r.passed) {
+        const double first = r.p_value;
+        r = once(4 * n, seed ^ 0x9e3779b97f4a7c15ULL);
+        r.message += fmt::format(" (re-test with 4x the samples; the first gave p = {:.3g})", first);
+      }
+      return r;
+    };
+    MaterialVerdict v = verify_functions({materials[i].name, DisneyMaterial{}}, fn, functions_of(w), true, cfg,
+                                         mix_seed(cfg.seed, 3000 + i), report.chi2_tests, chi2);
     // Reciprocity is reported, not claimed (openpbr.h): the verdict is the other criteria.
     v.passed = holds_positivity(v) && v.albedo_finite && !v.energy_gain && !v.energy_loss && v.sampling_ok;
     report.rows[k] = v;
