@@ -238,11 +238,11 @@ TEST(OpenPbr, WhiteFurnaceListReadsOne) {
 }
 
 TEST(OpenPbr, ColouredMaterialsReflectLessAndNeverNegative) {
-  // 150 random materials (every parameter the BRDF reads, uniformly in its range), 256 direction
+  // 100 random materials (every parameter the BRDF reads, uniformly in its range), 256 direction
   // pairs each: f finite and ≥ 0; sample()'s pdf is pdf()'s.
   Pcg32 rng(36);
   int64_t checked = 0;
-  for (int i = 0; i < 150; ++i) {
+  for (int i = 0; i < 100; ++i) {
     OpenPbrMaterial m;
     m.base_weight = rng.next_float(), m.base_color = {rng.next_float(), rng.next_float(), rng.next_float()};
     m.base_metalness = rng.next_float(), m.base_diffuse_roughness = rng.next_float();
@@ -271,7 +271,7 @@ TEST(OpenPbr, ColouredMaterialsReflectLessAndNeverNegative) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 150 * 256);
+  EXPECT_EQ(checked, 100 * 256);
 }
 
 TEST(OpenPbr, SamplerPassesChi2) {

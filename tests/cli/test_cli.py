@@ -222,6 +222,15 @@ check("verify disney2012 (reduced) passes and reports the gain",
       r.returncode == 0 and "result: PASS" in r.stdout and "known property" in r.stdout, r.stdout[-2000:] + r.stderr)
 check("verify --only runs only the rows it names", "baseColor=" not in r.stdout and "roughness=1" in r.stdout
       and "metal roughness" not in r.stdout, r.stdout[-3000:])
+r = run("verify", "--model", "openpbr", "--samples", "5000", "--random", "1", "--pairs", "500",
+        "--only", "default,gold,velvet,soap,random#,white metal r 0.5,white diffuse under a dielectric with", "--furnace-samples", "20000", "-q")
+check("verify --model openpbr (reduced) passes, reports reciprocity without claiming it, and runs the furnace list",
+      r.returncode == 0 and "result: PASS" in r.stdout and "reported, not claimed" in r.stdout and "OpenPBR specification's list" in r.stdout
+      and "white metal r 0.5" in r.stdout and "thin film" in r.stdout, r.stdout[-2500:] + r.stderr)
+r = run("verify", "--model", "openpbr", "--only", "nosuchrow")
+check("verify --model openpbr --only that matches nothing is a one-line error", r.returncode != 0 and one_line_error(r), r.stderr)
+r = run("verify", "--model", "openpbr", "--g-remap")
+check("verify --model openpbr --g-remap is refused", r.returncode != 0 and one_line_error(r) and "G remap" in r.stderr, r.stderr)
 r = run("verify", "--only", "nosuchrow")
 check("verify --only that matches nothing is a one-line error", r.returncode != 0 and one_line_error(r)
       and "nosuchrow" in r.stderr, r.stderr)

@@ -167,8 +167,12 @@ def main():
     out(os.path.join(root, "csv"), "eval.csv", "\x00wo_x,wo_y,wo_z,wi_x,wi_y,wi_z,roughness,metallic\n0.3,0,0.95,-0.3,0.1,0.9,0.5,1\n0,0,1,0,0,1,0.1,0\n")
     out(os.path.join(root, "csv"), "sample.csv", "\x01wo_x,wo_y,wo_z,u1,u2,u3,anisotropic,clearcoat\n0.3,0,0.95,0.2,0.7,0.5,0.8,1\n")
     out(os.path.join(root, "csv"), "pdf.csv", "\x06wo_x,wo_y,wo_z,wi_x,wi_y,wi_z,baseColor_r,sheen\n0.3,0,0.95,-0.3,0.1,0.9,0.2,1\n")
+    out(os.path.join(root, "csv"), "openpbr.csv", "\x08wo_x,wo_y,wo_z,wi_x,wi_y,wi_z,base_color_r,coat_weight,thin_film_weight\n0.3,0,0.95,-0.3,0.1,0.9,0.2,1,0.5\n")
     out(os.path.join(root, "material"), "inline.txt", "metallic=1,roughness=0.3,anisotropic=0.5")
     out(os.path.join(root, "material"), "material.json", json.dumps({"model": "principled", "baseColor": [0.9, 0.6, 0.2], "sheen": 1, "clearcoatGloss": 0.3}))
+    out(os.path.join(root, "material"), "openpbr.json", json.dumps({"model": "openpbr", "base_color": [0.9, 0.6, 0.2], "coat_weight": 0.5,
+                                                                    "fuzz_weight": 0.3, "thin_film_weight": 1, "geometry_thin_walled": False}))
+    out(os.path.join(root, "material"), "openpbr_inline.txt", "model=openpbr,base_metalness=1,specular_color=0.9/0.8/0.7,thin_film_weight=0.5")
     out(os.path.join(root, "merl"), "header.bin", struct.pack("<3iI", 90, 90, 180, 1000) + struct.pack("<4d", 0.5, -1, 1e300, 2))
     out(os.path.join(root, "merl"), "overlay.bin", struct.pack("<3i", 90, 90, 180) + b"M\x10\0\0" + struct.pack("<3d", 0.5, -1, 3))
     out(os.path.join(root, "rgl"), "small_rgb.bsdf", rgl_tensor())

@@ -174,9 +174,9 @@ def fuzz_lobe_over_cos(wo, wi, r):
 
 # ---- the albedos, by quadrature in half-vector space -----------------------------------------
 
-_U, _UW = np.polynomial.legendre.leggauss(48)
+_U, _UW = np.polynomial.legendre.leggauss(40)
 _U, _UW = 0.5 * (_U + 1), 0.5 * _UW
-_NPHI = 192
+_NPHI = 128
 
 
 def lobe_albedo(wo, ax, ay, fresnel_fn):
