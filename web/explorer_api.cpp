@@ -243,7 +243,8 @@ EMSCRIPTEN_KEEPALIVE const char* fx_batch_slot(const char* query, const char* mo
     const BrdfQuery bq = q == "eval" ? BrdfQuery::eval : q == "pdf" ? BrdfQuery::pdf : q == "sample" ? BrdfQuery::sample : BrdfQuery::albedo;
     if (q != "eval" && q != "pdf" && q != "sample" && q != "albedo") throw InputError("unknown query '" + q + "'");
     BrdfOptions o;
-    const auto m = parse_model(model);
+    const bool openpbr = std::string(model) == "openpbr";
+    const auto m = openpbr ? std::optional<Model>(Model::principled) : parse_model(model);
     if (!m) throw InputError("unknown model '" + std::string(model) + "'");
     o.model = *m;
     const FileBrdf* file = nullptr;
@@ -253,8 +254,27 @@ EMSCRIPTEN_KEEPALIVE const char* fx_batch_slot(const char* query, const char* mo
     }
     std::istringstream in(csv);
     std::ostringstream out;
-    run_brdf_batch(bq, o, in, "<page>", out, nullptr, {}, file);
+    run_brdf_batch(bq, o, in, "<page>", out, nullptr, {}, file, openpbr);
     g_text = out.str();
+  });
+}
+
+// The openpbr model's panel: the parameters OpenPbrBrdf reads, from the library's own table
+// (openpbr_params), as JSON [{"name", "color", "min", "max", "default": [..]}], the slider range
+// the specification's "Norm" range; returned by fx_text().
+EMSCRIPTEN_KEEPALIVE const char* fx_openpbr_params() {
+  return guarded([&] {
+    nlohmann::json list = nlohmann::json::array();
+    const OpenPbrMaterial d;
+    for (const OpenPbrParam& p : openpbr_params()) {
+      if (!p.read) continue;
+      const bool colour = p.kind == OpenPbrKind::color;
+      nlohmann::json def = nlohmann::json::array();
+      for (int c = 0; c < (colour ? 3 : 1); ++c) def.push_back(get_openpbr_param(d, p.name, c));
+      list.push_back({{"name", std::string(p.name)}, {"color", colour}, {"min", p.lo_open ? std::max(p.soft_lo, p.lo) : p.soft_lo},
+                      {"max", p.soft_hi}, {"default", def}});
+    }
+    g_text = list.dump();
   });
 }
 

@@ -246,6 +246,13 @@ def main():
                                         capture_output=True, text=True, check=True).stdout
                 worst = compare_csv(native, result[f"eval_{model}"], model)
                 print(f"brdf eval, {model}: WebAssembly = native (worst relative difference {worst:.1e})")
+            assert result.get("openpbr_panel") and result.get("openpbr_slider_changed") and result.get("openpbr_back"), \
+                "the openpbr panel: " + str({k: result.get(k) for k in ("openpbr_panel", "openpbr_slider_changed", "openpbr_back")})
+            native = subprocess.run([args.facet, "brdf", "eval", "--model", "openpbr"], input=result["eval_openpbr_input"],
+                                    capture_output=True, text=True, check=True).stdout
+            worst = compare_csv(native, result["eval_openpbr"], "openpbr")
+            print(f"brdf eval, openpbr: WebAssembly = native (worst relative difference {worst:.1e}); its panel is the library's "
+                  f"parameter table, a coat_weight slider moves the views")
             worst, pixels, off = compare_sphere(args.facet, site, result)
             print(f"lit sphere, 64x64, 4 passes of 16 samples under env/studio.hdr, {result['sphere']['workers']} workers: "
                   f"WebAssembly = native `facet plot sphere --passes 4` on {pixels} pixels "

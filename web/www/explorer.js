@@ -16,6 +16,12 @@ const PARAMS = [
   ['clearcoatGloss', 'clearcoatGloss', 0, 1, 0.01], ['specTrans', 'specTrans', 0, 1, 0.01],
   ['ior', 'ior', 1, 3, 0.01],
 ];
+// The openpbr model's sliders, from the library's own parameter table (fx_openpbr_params) at
+// start: [key, label, min, max, step], a colour as three channels key_r, key_g, key_b.
+let OPENPBR_PARAMS = [];
+let openpbrDefaults = {};
+function paramsOf(m) { return m.model === 'openpbr' ? OPENPBR_PARAMS : PARAMS; }
+function defaultsOf(model) { return model === 'openpbr' ? openpbrDefaults : defaults; }
 const COLOURS = ['#6cb6ff', '#ff9e64', '#9ece6a', '#f7768e', '#bb9af7', '#e0af68', '#7dcfff', '#c0caf5'];
 const MAX_MATERIALS = 8;
 
@@ -147,6 +153,7 @@ function wrap() {
     materialJson: s('fx_material_json', ['number']),
     transmissive: M.cwrap('fx_transmissive', 'number', ['number']),
     batch: s('fx_batch', ['string', 'string', 'string']),
+    openpbrParams: s('fx_openpbr_params', []),
     text: s('fx_text', []),
     polar: s('fx_polar', ['number', 'number', 'number', 'number']),
     sliceRgba: s('fx_slice_rgba', ['number', 'number', 'number', 'number', 'number', 'number']),
@@ -171,6 +178,17 @@ function check(err) { if (err) throw new Error(err); }
 // The inline text of a Disney material: the CLI's own syntax, parsed by the library.
 function inlineOf(m) {
   const p = m.params;
+  if (m.model === 'openpbr') {  // OpenPBR's names; a colour as r/g/b
+    const parts = ['model=openpbr'];
+    for (const [key] of OPENPBR_PARAMS) {
+      if (/_[gb]$/.test(key) && `${key.slice(0, -2)}_r` in p) continue;
+      if (key.endsWith('_r') && `${key.slice(0, -2)}_g` in p) {
+        const base = key.slice(0, -2);
+        parts.push(`${base}=${p[base + '_r']}/${p[base + '_g']}/${p[base + '_b']}`);
+      } else parts.push(`${key}=${p[key]}`);
+    }
+    return parts.join(',');
+  }
   const parts = [`model=${m.model}`, `baseColor=${p.baseColor_r}/${p.baseColor_g}/${p.baseColor_b}`];
   for (const [key] of PARAMS) if (!key.startsWith('baseColor')) parts.push(`${key}=${p[key]}`);
   return parts.join(',');
@@ -463,6 +481,14 @@ function drawAlbedo() {
 function drawTerms() {
   const ctx = $('terms').getContext('2d');
   clear(ctx);
+  const sel = state.materials[state.selected];
+  if (sel && !sel.kind && sel.model === 'openpbr') {  // the seed's terms are the Disney model's
+    ctx.fillStyle = '#c0caf5';
+    ctx.fillText('The terms view shows the seed\'s Disney terms (D, F, G, Fd);', 16, 28);
+    ctx.fillText('select a principled or disney2012 material to see them.', 16, 44);
+    lastData.terms = null;
+    return;
+  }
   check(api.terms(state.selected, 45));
   const rows = table();
   const W = ctx.canvas.width, H = ctx.canvas.height;
@@ -633,10 +659,11 @@ function redraw() {
 
 // ---- controls --------------------------------------------------------------------------------
 
-function newMaterial(name) {
+function newMaterial(name, model = 'principled') {
   const p = {};
-  for (const [key] of PARAMS) p[key] = defaults[key];
-  return { name, model: 'principled', params: p };
+  const d = defaultsOf(model);
+  for (const [key] of model === 'openpbr' ? OPENPBR_PARAMS : PARAMS) p[key] = d[key];
+  return { name, model, params: p };
 }
 
 function renderList() {
@@ -667,7 +694,7 @@ function renderParams() {
     return;
   }
   $('model').value = m.model;
-  for (const [key, label, min, max, step] of PARAMS) {
+  for (const [key, label, min, max, step] of paramsOf(m)) {
     const row = document.createElement('div');
     row.className = 'param';
     const id = `p-${key}`;
@@ -765,8 +792,16 @@ function saveState() {
 function fromInline(name, text) {
   check(api.setInline(0, text));
   const j = JSON.parse(api.materialJson(0));
-  const m = newMaterial(name);
+  const m = newMaterial(name, j.model === 'openpbr' ? 'openpbr' : 'principled');
   m.model = j.model || 'principled';
+  if (m.model === 'openpbr') {
+    for (const [key] of OPENPBR_PARAMS) {
+      const base = key.slice(0, -2);
+      if (Array.isArray(j[base])) m.params[key] = j[base]['rgb'.indexOf(key.slice(-1))];
+      else if (key in j) m.params[key] = Number(j[key]);
+    }
+    return m;
+  }
   for (const [key] of PARAMS) {
     if (key.startsWith('baseColor_')) m.params[key] = j.baseColor['rgb'.indexOf(key.slice(-1))];
     else if (key in j) m.params[key] = j[key];
@@ -862,6 +897,14 @@ const SELFTEST_CSV = [
   '0.9,0.6,0.2,1,0.5,0.7,0,0,0,0.3,0.2,0.932738,-0.5,0.1,0.860233',
   '0.5,0.5,0.5,0,0.8,0,1,0.5,0.3,0.8,0,0.6,0.1,0.1,0.989949',
   '0.2,0.7,0.3,0.3,0.05,0,0.5,0,0,0.05,0.1,0.993730,-0.05,-0.1,0.993730',
+].join('\n') + '\n';
+
+const OPENPBR_CSV = [
+  'base_color_r,base_color_g,base_color_b,base_metalness,specular_roughness,coat_weight,fuzz_weight,thin_film_weight,wo_x,wo_y,wo_z,wi_x,wi_y,wi_z',
+  '0.8,0.2,0.1,0,0.3,0,0,0,0,0.6,0.8,0,-0.6,0.8',
+  '0.9,0.6,0.2,1,0.5,0.7,0,0,0.3,0.2,0.932738,-0.5,0.1,0.860233',
+  '0.5,0.5,0.5,0,0.8,1,0.5,0,0.8,0,0.6,0.1,0.1,0.989949',
+  '0.2,0.7,0.3,0.3,0.15,0.5,0,1,0.05,0.1,0.993730,-0.05,-0.1,0.993730',
 ].join('\n') + '\n';
 
 const BRDF_CSV = [
@@ -1040,6 +1083,30 @@ async function selftest() {
       if (!out.rgl_sphere) fail('the RGL file did not appear on the sphere');
     }
   } catch (e) { fail(`RGL: ${e.message}`); }
+  // OpenPBR: the model select gives the library's own parameter table as sliders; a slider moves
+  // the views; its batch eval is the CLI's `facet brdf eval --model openpbr`.
+  try {
+    check(api.batch('eval', 'openpbr', OPENPBR_CSV));
+    out.eval_openpbr = api.text();
+    out.eval_openpbr_input = OPENPBR_CSV;
+    state.selected = 0; renderList(); renderParams(); redraw();
+    $('model').value = 'openpbr';
+    $('model').dispatchEvent(new Event('change'));
+    flushLobe();
+    const slider = $('p-coat_weight');
+    out.openpbr_panel = !!slider && !!$('p-fuzz_color_g') && !!$('p-thin_film_thickness') && !$('p-clearcoat');
+    if (!out.openpbr_panel) fail('the openpbr model did not give its own sliders');
+    const polarBefore = canvasHash('polar');
+    slider.value = '1';
+    slider.dispatchEvent(new Event('input'));
+    flushLobe();
+    out.openpbr_slider_changed = canvasHash('polar') !== polarBefore && !$('error').textContent;
+    if (!out.openpbr_slider_changed) fail(`the openpbr coat_weight slider did not change the polar view ${$('error').textContent}`);
+    $('model').value = 'principled';
+    $('model').dispatchEvent(new Event('change'));
+    out.openpbr_back = !!$('p-clearcoat');
+    if (!out.openpbr_back) fail('switching back to principled did not give the Disney sliders');
+  } catch (e) { fail(`openpbr: ${e.message}`); }
   $('error').textContent && fail(`page error: ${$('error').textContent}`);
   const pre = document.createElement('pre');
   pre.id = 'selftest';
@@ -1059,6 +1126,18 @@ async function main() {
   check(api.setInline(0, 'specTrans=1'));
   const glass = JSON.parse(api.materialJson(0));
   for (const [key] of PARAMS) if (!key.startsWith('baseColor')) defaults[key] = key in j ? j[key] : key === 'specTrans' ? 0 : glass[key];
+  check(api.openpbrParams());
+  for (const q of JSON.parse(api.text())) {
+    const step = q.max - q.min > 10 ? 1 : 0.01;
+    if (q.color) ['r', 'g', 'b'].forEach((ch, c) => {
+      OPENPBR_PARAMS.push([`${q.name}_${ch}`, `${q.name} ${ch}`, q.min, q.max, step]);
+      openpbrDefaults[`${q.name}_${ch}`] = q.default[c];
+    });
+    else {
+      OPENPBR_PARAMS.push([q.name, q.name, q.min, q.max, step]);
+      openpbrDefaults[q.name] = q.default[0];
+    }
+  }
   let restored = false;
   try { restored = loadState(location.hash); } catch (e) { showError(`link: ${e.message}`); }
   if (!restored) state.materials = [newMaterial('material 1')];
@@ -1095,9 +1174,13 @@ async function main() {
     .catch(() => {});
   $('model').addEventListener('change', () => {
     const m = state.materials[state.selected];
-    m.model = $('model').value;
+    const to = $('model').value;
+    // openpbr and the Disney models have different parameters: a switch between them starts from
+    // the new model's defaults; between the two Disney models the sliders stay.
+    if ((to === 'openpbr') !== (m.model === 'openpbr')) m.params = newMaterial(m.name, to).params;
+    m.model = to;
     const err = upload(state.selected);
-    showError(err); redraw(); saveState();
+    renderParams(); showError(err); redraw(); saveState();
   });
   $('add').addEventListener('click', () => {
     if (state.materials.length >= MAX_MATERIALS) return showError(`at most ${MAX_MATERIALS} materials`);

@@ -116,6 +116,8 @@ struct OpenPbrParam {
   OpenPbrKind kind;
   float lo, hi;  // hi may be +∞; lo_open: the range excludes lo (the IORs' (0, ∞))
   bool lo_open;
+  float soft_lo, soft_hi;  // the specification's "Norm" range (a slider's), else the range
+  bool read;               // whether OpenPbrBrdf reads it (a panel shows those)
 };
 std::span<const OpenPbrParam> openpbr_params();
 const OpenPbrParam* find_openpbr_param(std::string_view name);
