@@ -501,7 +501,9 @@ py::dict material_row(const MaterialVerdict& v) {
 py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t pairs, int random_materials,
                 uint64_t seed, int64_t furnace_samples, const py::object& measured, int threads) {
   VerifyConfig cfg;
-  cfg.options = options_of(model, g_remap);
+  const bool openpbr = model == "openpbr";
+  if (openpbr && g_remap) throw py::value_error("g_remap is a Disney option; model='openpbr' has none");
+  cfg.options = openpbr ? BrdfOptions{} : options_of(model, g_remap);
   if (samples < 1000) throw py::value_error(fmt::format("samples = {} must be at least 1000", samples));
   if (pairs < 1) throw py::value_error(fmt::format("pairs = {} must be positive", pairs));
   if (random_materials < 0) throw py::value_error(fmt::format("random_materials = {} must be >= 0", random_materials));
@@ -515,12 +517,15 @@ py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t
     const PyMeasured& m = measured.cast<const PyMeasured&>();
     py::gil_scoped_release release;
     report = m.rgl ? run_verify_rgl(*m.rgl, m.name, cfg) : run_verify_measured(*m.merl, m.name, cfg);
+  } else if (openpbr) {
+    py::gil_scoped_release release;
+    report = run_verify_openpbr(cfg);
   } else {
     py::gil_scoped_release release;
     report = run_verify(cfg);
   }
   py::dict out;
-  out["model"] = report.measured.empty() ? std::string(model_name(cfg.options.model)) : "measured";
+  out["model"] = openpbr ? std::string("openpbr") : report.measured.empty() ? std::string(model_name(cfg.options.model)) : "measured";
   out["passed"] = report.passed;
   out["energy_conserving_model"] = report.energy_conserving_model;
   out["chi2_tests"] = report.chi2_tests, out["chi2_threshold"] = report.chi2_threshold;
@@ -529,6 +534,10 @@ py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t
   for (const MaterialVerdict& v : report.rows) {
     py::dict d = material_row(v);
     MaterialSpec spec{v.material.name, v.material.material, cfg.options, nullptr, nullptr, nullptr, nullptr};
+    if (openpbr) {  // the sweep's own OpenPBR material of that name
+      for (const OpenPbrNamed& n : openpbr_verify_materials(random_materials, seed))
+        if (n.name == v.material.name) spec.openpbr = std::make_shared<const OpenPbrBrdf>(n.material);
+    }
     d["material"] = report.measured.empty() ? py::cast(PyMaterial(spec)) : py::none();
     rows.append(d);
   }

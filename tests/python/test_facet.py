@@ -385,6 +385,10 @@ def test_openpbr_material_matches_the_cli_and_reads_one_when_white():
     white = facet.Material(model="openpbr", base_color=1, coat_weight=1, coat_roughness=0.3, fuzz_weight=0.5)
     a, se = facet.albedo(white, np.array([1.0, 0.5, 0.1]), 200000)
     assert np.all(a >= 0.99 - 3 * se) and np.all(a <= 1.001 + 3 * se), (a, se)
+    report = facet.verify(model="openpbr", samples=2000, pairs=200, random_materials=0, furnace_samples=0)
+    assert report["model"] == "openpbr" and report["passed"] and len(report["materials"]) >= 15
+    velvet = [r for r in report["materials"] if r["name"] == "velvet fuzz"][0]
+    assert velvet["material"].model == "openpbr" and velvet["material"].to_json()["fuzz_weight"] == 1
     with pytest.raises(ValueError, match="coat_wieght"):
         facet.Material(model="openpbr", coat_wieght=1)
     with pytest.raises(ValueError, match="specular_ior = 0 is out of range"):
