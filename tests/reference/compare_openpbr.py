@@ -4,8 +4,10 @@ specification (openpbr_reference.py), on seeded random materials and directions.
 
 The two differ by construction only in how they integrate the albedos the layering reads (facet:
 tables of 32 nodes in √μ, integrated in the VNDF's square; the reference: half-vector quadrature
-at the exact direction), which is ≤ 1.5e-3 in an albedo (tests/bsdf/openpbr_test.cpp). The
-relative tolerance below covers that; a formula written differently on either side (a Fresnel,
+at the exact direction), which is ≤ 1.5e-3 in an albedo (tests/bsdf/openpbr_test.cpp), and in
+how they read a thin film's reflectance (facet: a table of 256 nodes in the film's inner cosine;
+the reference: the closed form on 8193 nodes in cos θd). The relative tolerance below covers that (the
+reference's own quadrature error at 70–80° is a third of it); a formula written differently on either side (a Fresnel,
 a layer's weight, the darkening, the fuzz lobe) differs by far more. Directions stay within 80°
 of the normal and roughnesses ≥ 0.12, where the reference's quadrature resolves every lobe.
 
@@ -13,18 +15,23 @@ usage: compare_openpbr.py FACET_BINARY [--materials N] [--pairs K] [--seed S]
 """
 import argparse
 import math
+import os
 import random
 import subprocess
 import sys
 
-import numpy as np
+# Small matrices: BLAS's threads cost more than they give (and contend with ctest's other jobs).
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
 import openpbr_reference as ref  # noqa: E402
 
 SCALARS = ["base_weight", "base_metalness", "base_diffuse_roughness", "specular_weight", "specular_roughness",
            "specular_roughness_anisotropy", "specular_ior", "subsurface_weight", "coat_weight", "coat_roughness",
-           "coat_roughness_anisotropy", "coat_ior", "coat_darkening", "fuzz_weight", "fuzz_roughness"]
+           "coat_roughness_anisotropy", "coat_ior", "coat_darkening", "fuzz_weight", "fuzz_roughness",
+           "thin_film_weight", "thin_film_thickness", "thin_film_ior"]
 COLOURS = ["base_color", "specular_color", "subsurface_color", "coat_color", "fuzz_color"]
 # Relative tolerance on each channel of f, with an absolute floor for the near-zero values.
 REL_TOL, ABS_TOL = 5e-3, 5e-5
@@ -41,6 +48,8 @@ def random_material(rng):
     m["specular_weight"] = f32(1.5 * rng.random())
     m["specular_ior"] = f32(1 + 2 * rng.random())
     m["coat_ior"] = f32(1 + 2 * rng.random())
+    m["thin_film_weight"] = f32(rng.random()) if rng.random() < 0.3 else 0.0
+    m["thin_film_ior"] = f32(1 + 2 * rng.random())
     m["specular_roughness"] = f32(0.12 + 0.88 * rng.random())
     m["coat_roughness"] = f32(0.12 + 0.88 * rng.random())
     m["specular_roughness_anisotropy"] = f32(0.9 * rng.random()) if rng.random() < 0.5 else 0.0
@@ -60,8 +69,8 @@ def random_direction(rng):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("facet")
-    ap.add_argument("--materials", type=int, default=16)
-    ap.add_argument("--pairs", type=int, default=6)
+    ap.add_argument("--materials", type=int, default=12)
+    ap.add_argument("--pairs", type=int, default=8)
     ap.add_argument("--seed", type=int, default=36)
     args = ap.parse_args()
     rng = random.Random(args.seed)
@@ -91,7 +100,8 @@ def main():
         if err > worst:
             worst, worst_row = err, (i, got[i], want)
     errors = np.array(errors)
-    print(f"compare_openpbr: {len(rows)} rows ({args.materials} materials x {args.pairs} pairs, seed {args.seed}); "
+    films = len({id(m) for m, _, _ in rows if m["thin_film_weight"] > 0})
+    print(f"compare_openpbr: {len(rows)} rows ({args.materials} materials, {films} with a thin film, x {args.pairs} pairs, seed {args.seed}); "
           f"relative error median {np.median(errors):.2e}, 90th percentile {np.percentile(errors, 90):.2e}, max {errors.max():.2e}; "
           f"worst in units of the tolerance ({REL_TOL:g} relative + {ABS_TOL:g}) {worst:.2f}")
     if worst > 1:

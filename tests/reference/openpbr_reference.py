@@ -21,6 +21,7 @@ DEFAULTS = {
     "coat_weight": 0.0, "coat_color": (1.0, 1.0, 1.0), "coat_roughness": 0.0, "coat_roughness_anisotropy": 0.0,
     "coat_ior": 1.6, "coat_darkening": 1.0,
     "fuzz_weight": 0.0, "fuzz_color": (1.0, 1.0, 1.0), "fuzz_roughness": 0.5,
+    "thin_film_weight": 0.0, "thin_film_thickness": 0.5, "thin_film_ior": 1.5,
 }
 ALPHA_MIN = 0.001
 
@@ -172,11 +173,73 @@ def fuzz_lobe_over_cos(wo, wi, r):
     return (a / np.dot(o, o)) ** 2 / PI
 
 
+# ---- thin film (Belcour & Barla 2017) ----------------------------------------------------------
+
+_XYZ_TO_709 = np.array([[3.2404542, -1.5371385, -0.4985314], [-0.9692660, 1.8760108, 0.0415560], [0.0556434, -0.2040259, 1.0572252]])
+
+
+def _amplitudes(c1, n1, n2):
+    # Fresnel amplitudes (s, p) from real n1 into complex n2 at cos θ1 (arrays), and cos θ2.
+    eta = complex(n2) / n1
+    c2 = np.sqrt(1 - (1 - c1 * c1) / (eta * eta) + 0j)
+    return (c1 - eta * c2) / (c1 + eta * c2), (eta * c1 - c2) / (eta * c1 + c2), c2
+
+
+def _sensitivity(opd, shift, channel=None):
+    # The CIE 1931 colour-matching functions' Fourier transform at optical path differences opd
+    # (nm, an array) and phases `shift`, the paper's Gaussian fits, normalised to 1 at 0; then
+    # Rec. 709 relative to the flat spectrum: (3, n).
+    phase = 2 * PI * opd * 1e-9
+    val = np.array([5.4856e-13, 4.4201e-13, 5.2481e-13])[:, None]
+    pos = np.array([1.6810e6, 1.7953e6, 2.2084e6])[:, None]
+    var = np.array([4.3278e9, 9.3046e9, 6.6121e9])[:, None]
+    xyz = val * np.sqrt(2 * PI * var) * np.cos(pos * phase + shift) * np.exp(-var * phase * phase)
+    xyz[0] += 9.7470e-14 * math.sqrt(2 * PI * 4.5282e9) * np.cos(2.2399e6 * phase + shift) * np.exp(-4.5282e9 * phase * phase)
+    xyz /= 1.0685e-7
+    if channel is not None:  # one Rec. 709 channel only
+        return (_XYZ_TO_709[channel] @ xyz) / (_XYZ_TO_709[channel] @ np.ones(3))
+    return (_XYZ_TO_709 @ xyz) / (_XYZ_TO_709 @ np.ones(3))[:, None]
+
+
+def film_reflectance(c1, n1, n2, d_nm, n3, channel=None):
+    """The film's RGB reflectance for natural light at the cosines c1 (array): (3, n). Per
+    polarisation R12 + Rs + Σ_{m≤3} 2 C_m S_m, C_m = (Rs − T121) √(R12 R23)^m."""
+    c1 = np.clip(np.atleast_1d(np.asarray(c1, float)), 0, 1)
+    tir = (n1 / n2) ** 2 * (1 - c1 * c1) >= 1
+    rs12, rp12, c2 = _amplitudes(c1, n1, n2)
+    rs23, rp23, _ = _amplitudes(np.where(tir, 1.0, c2.real), n2, n3)
+    opd = 2 * n2 * d_nm * c2.real
+    shape = (len(c1),) if channel is not None else (3, len(c1))
+    out = np.zeros(shape)
+    for r12, r23 in ((rs12, rs23), (rp12, rp23)):
+        R12, R23 = np.abs(r12) ** 2, np.abs(r23) ** 2
+        phi = np.angle(-r12) + np.angle(r23)
+        T121 = 1 - R12
+        R123 = np.clip(R12 * R23, 1e-12, 0.9999)
+        Rs = T121 ** 2 * R23 / (1 - R123)
+        I = np.broadcast_to(R12 + Rs, shape).copy()
+        cm = Rs - T121
+        for m in (1, 2, 3):
+            cm = cm * np.sqrt(R123)
+            I += 2 * cm * _sensitivity(m * opd, m * phi, channel)
+        out += 0.5 * I
+    return np.where(tir, 1.0, np.clip(out, 0, 1))
+
+
+def gulbrandsen(r, g):
+    # Gulbrandsen 2014: the complex index with normal reflectance r and edge tint g.
+    r = min(max(r, 0.0), 0.9999)
+    sr = math.sqrt(r)
+    n = g * (1 - r) / (1 + r) + (1 - g) * (1 + sr) / (1 - sr)
+    k = math.sqrt(max(0.0, (r * (n + 1) ** 2 - (n - 1) ** 2) / (1 - r)))
+    return complex(n, k)
+
+
 # ---- the albedos, by quadrature in half-vector space -----------------------------------------
 
-_U, _UW = np.polynomial.legendre.leggauss(40)
+_U, _UW = np.polynomial.legendre.leggauss(48)
 _U, _UW = 0.5 * (_U + 1), 0.5 * _UW
-_NPHI = 128
+_NPHI = 192
 
 
 def lobe_albedo(wo, ax, ay, fresnel_fn):
@@ -207,6 +270,8 @@ def direction(mu, phi):
 
 _MU, _MUW = np.polynomial.legendre.leggauss(14)
 _MU, _MUW = 0.5 * (_MU + 1), 0.5 * _MUW
+_MUF, _MUFW = np.polynomial.legendre.leggauss(48)  # the mean Fresnel's nodes
+_MUF, _MUFW = 0.5 * (_MUF + 1), 0.5 * _MUFW
 
 
 def lobe_average(ax, ay, fresnel_fn):
@@ -243,14 +308,39 @@ class OpenPbr:
         xi = p["specular_weight"]
         self.f0 = np.asarray(p["base_color"], float) * p["base_weight"]
         tint = p["specular_color"]
-        self.metal_f = lambda c: np.clip(xi * f82(self.f0, tint, c), 0, 1)
-        self.base_fresnel = lambda c: np.vstack([np.ones_like(c), fresnel(c, self.eta_b), self.metal_f(c)])
+        plain_metal = lambda c: np.clip(xi * f82(self.f0, tint, c), 0, 1)
+        plain_diel = lambda c: np.vstack([fresnel(c, self.eta_b)] * 3)
+        film_w = p["thin_film_weight"]
+        if film_w > 0:
+            # "Thin-film iridescence", under the coat (the medium above has index lerp(1, n_c, C)),
+            # over the dielectric (index η′ relative to that medium) or the metal (Gulbrandsen).
+            n1, n2, d = lerp(1.0, nc, C), p["thin_film_ior"], p["thin_film_thickness"] * 1000.0
+            n_metal = [gulbrandsen(self.f0[c], tint[c]) for c in range(3)]
+
+            # The closed form on 8193 nodes uniform in cos θd, read linearly: a finer grid in another
+            # variable than facet's 256 nodes in the film's inner cosine.
+            grid = np.linspace(0.0, 1.0, 8193)
+            tab_d = film_reflectance(grid, n1, n2, d, self.eta_b * n1)
+            tab_m = np.vstack([film_reflectance(grid, n1, n2, d, n_metal[ch], ch) for ch in range(3)])
+
+            def film_diel(c):
+                c = np.clip(np.atleast_1d(c), 0, 1)
+                return np.vstack([np.interp(c, grid, tab_d[ch]) for ch in range(3)])
+
+            def film_metal(c):
+                c = np.clip(np.atleast_1d(c), 0, 1)
+                return np.vstack([np.interp(c, grid, tab_m[ch]) for ch in range(3)])
+
+            self.diel_f = lambda c: lerp(plain_diel(c), film_diel(c), film_w)
+            self.metal_f = lambda c: lerp(plain_metal(c), film_metal(c) * min(1.0, xi), film_w)
+        else:
+            self.diel_f, self.metal_f = plain_diel, plain_metal
+        self.base_fresnel = lambda c: np.vstack([np.ones_like(c), self.diel_f(c), self.metal_f(c)])
         avg = lobe_average(*self.ab, self.base_fresnel)
         self.e1_avg = avg[0]
-        mu, w = _MU, _MUW
-        self.ms_spec = kc(fresnel_average(self.eta_b), self.e1_avg)
-        metal_avg = np.sum(w * 2 * mu * self.metal_f(mu), axis=1)
-        self.ms_metal = kc(metal_avg, self.e1_avg)
+        mu, w = _MUF, _MUFW
+        self.ms_spec = kc(np.sum(w * 2 * mu * self.diel_f(mu), axis=1), self.e1_avg)
+        self.ms_metal = kc(np.sum(w * 2 * mu * self.metal_f(mu), axis=1), self.e1_avg)
         if C > 0:
             self.coat_fresnel = lambda c: np.vstack([np.ones_like(c), fresnel(c, self.eta_c)])
             self.ec1_avg = lobe_average(*self.ac, self.coat_fresnel)[0]
@@ -260,17 +350,17 @@ class OpenPbr:
         fs = ((1 - nb) / (1 + nb)) ** 2
         self.r_b = lerp(lerp(1.0, rb, min(1.0, xi * fs)), rb, p["base_metalness"])
         e0 = lobe_albedo(np.array([0.0, 0.0, 1.0]), *self.ab, self.base_fresnel)
-        e_spec0 = e0[1] + self.ms_spec * (1 - e0[0])
+        e_spec0 = e0[1:4] + self.ms_spec * (1 - e0[0])
         sigma = p["base_diffuse_roughness"]
         e_t = lerp(eon_directional(p["base_color"], sigma, 1.0) * p["base_weight"], eon_directional(p["subsurface_color"], sigma, 1.0),
                    p["subsurface_weight"])
         e_diel = np.asarray(p["specular_color"]) * e_spec0 + (1 - e_spec0) * e_t
-        e_metal = e0[2:] + self.ms_metal * (1 - e0[0])
+        e_metal = e0[4:] + self.ms_metal * (1 - e0[0])
         self.e_b = lerp(e_diel, e_metal, p["base_metalness"])
 
     def layers(self, wo):
         eb = lobe_albedo(wo, *self.ab, self.base_fresnel)
-        out = {"e1": eb[0], "spec": eb[1] + self.ms_spec * (1 - eb[0]), "metal": eb[2:] + self.ms_metal * (1 - eb[0])}
+        out = {"e1": eb[0], "spec": eb[1:4] + self.ms_spec * (1 - eb[0]), "metal": eb[4:] + self.ms_metal * (1 - eb[0])}
         if self.p["coat_weight"] > 0:
             ec = lobe_albedo(wo, *self.ac, self.coat_fresnel)
             out["c1"] = ec[0]
@@ -287,8 +377,8 @@ class OpenPbr:
         comp = (1 - lo["e1"]) * (1 - li["e1"]) / (PI * (1 - self.e1_avg))
         sigma = p["base_diffuse_roughness"]
         below = lerp(eon(wo, wi, p["base_color"], sigma) * p["base_weight"], eon(wo, wi, p["subsurface_color"], sigma), p["subsurface_weight"])
-        spec = shape * fresnel(cos_d, self.eta_b) + self.ms_spec * comp
-        diel = np.asarray(p["specular_color"]) * spec + max(0.0, 1 - lo["spec"]) * below
+        spec = shape * self.diel_f(np.array([cos_d]))[:, 0] + self.ms_spec * comp
+        diel = np.asarray(p["specular_color"]) * spec + np.maximum(0.0, 1 - lo["spec"]) * below
         metal = shape * self.metal_f(np.array([cos_d]))[:, 0] + self.ms_metal * comp
         f = lerp(diel, metal, p["base_metalness"])
         C = p["coat_weight"]

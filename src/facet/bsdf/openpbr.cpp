@@ -576,19 +576,24 @@ OpenPbrBrdf::OpenPbrBrdf(const OpenPbrMaterial& material, OpenPbrOptions options
     const float n1 = lerp(1.0f, m_.coat_ior, C), n2 = m_.thin_film_ior, d = m_.thin_film_thickness * 1000.0f, w = m_.thin_film_weight;
     Rgb metal_n, metal_k;
     for (int c = 0; c < 3; ++c) gulbrandsen_index(metal_f0_[c], metal_tint_[c], &metal_n[c], &metal_k[c]);
+    // The film's reflectances alone, on nodes uniform in cos θ2, the cosine inside the film: its
+    // optical path 2 n2 d cos θ2 is linear there, so its fringes are evenly resolved, even where
+    // cos θ2 → 0 at the film's critical angle (a coat denser than the film), which nodes uniform
+    // in cos θ1 alias. Beyond that angle the film reflects totally (film_at).
+    film_n1_ = n1, film_n2_ = n2;
+    film_t0_ = n1 < n2 ? std::sqrt(1.0f - sqr(n1 / n2)) : 0.0f;
     film_diel_.resize(kFresnelNodes);
     film_metal_.resize(kFresnelNodes);
     for (int i = 0; i < kFresnelNodes; ++i) {
-      const float mu = float(i) / float(kFresnelNodes - 1);
-      const Rgb film_d = thin_film_reflectance(mu, n1, n2, d, eta_base_ * n1, 0.0f);
-      film_diel_[size_t(i)] = lerp(Rgb(F_dielectric(mu, eta_base_)), film_d, w);
+      const float t = film_t0_ + (1.0f - film_t0_) * float(i) / float(kFresnelNodes - 1);
+      // cos θ1 of that cos θ2: (n2/n1)² sin²θ2 = sin²θ1.
+      const float mu = std::sqrt(std::max(0.0f, 1.0f - sqr(n2 / n1) * (1.0f - t * t)));
+      film_diel_[size_t(i)] = thin_film_reflectance(mu, n1, n2, d, eta_base_ * n1, 0.0f);
       Rgb film_m;
       for (int c = 0; c < 3; ++c) film_m[c] = thin_film_reflectance(mu, n1, n2, d, metal_n[c], metal_k[c])[c];
-      const Rgb fm = openpbr_f82(metal_f0_, metal_tint_, mu);
-      Rgb plain;
-      for (int c = 0; c < 3; ++c) plain[c] = clamp01(xi * fm[c]);
-      film_metal_[size_t(i)] = lerp(plain, film_m * std::min(1.0f, xi), w);
+      film_metal_[size_t(i)] = film_m * std::min(1.0f, xi);
     }
+    film_weight_ = w;
   }
   base_e_ = LobeAlbedo(base_alpha_, 7, [&](float cos_d, float* out) {
     out[0] = 1.0f;
@@ -653,21 +658,27 @@ Rgb OpenPbrBrdf::coat_tint(Vec3 wo, Vec3 wi) const {
   return {std::exp(coat_t_log_.r * path), std::exp(coat_t_log_.g * path), std::exp(coat_t_log_.b * path)};
 }
 
-Rgb OpenPbrBrdf::fresnel_dielectric(float cos_d) const {
-  if (film_diel_.empty()) return Rgb(F_dielectric(cos_d, eta_base_));
-  const float x = clamp01(cos_d) * float(kFresnelNodes - 1);
+Rgb OpenPbrBrdf::film_at(const std::vector<Rgb>& table, float cos_d) const {
+  const float sin2_2 = sqr(film_n1_ / film_n2_) * (1.0f - sqr(clamp01(cos_d)));
+  if (sin2_2 >= 1.0f) return Rgb(1.0f);  // total internal reflection at the film's top
+  const float t = std::sqrt(1.0f - sin2_2);
+  const float x = std::clamp((t - film_t0_) / (1.0f - film_t0_), 0.0f, 1.0f) * float(kFresnelNodes - 1);
   const int i = std::min(int(x), kFresnelNodes - 2);
-  return lerp(film_diel_[size_t(i)], film_diel_[size_t(i) + 1], x - float(i));
+  return lerp(table[size_t(i)], table[size_t(i) + 1], x - float(i));
+}
+
+Rgb OpenPbrBrdf::fresnel_dielectric(float cos_d) const {
+  const Rgb plain(F_dielectric(cos_d, eta_base_));
+  return film_diel_.empty() ? plain : lerp(plain, film_at(film_diel_, cos_d), film_weight_);
 }
 
 Rgb OpenPbrBrdf::fresnel_metal(float cos_d) const {
-  if (film_metal_.empty()) {
-    const Rgb fm = openpbr_f82(metal_f0_, metal_tint_, cos_d);
-    return {clamp01(m_.specular_weight * fm.r), clamp01(m_.specular_weight * fm.g), clamp01(m_.specular_weight * fm.b)};
-  }
-  const float x = clamp01(cos_d) * float(kFresnelNodes - 1);
-  const int i = std::min(int(x), kFresnelNodes - 2);
-  return lerp(film_metal_[size_t(i)], film_metal_[size_t(i) + 1], x - float(i));
+  const Rgb fm = openpbr_f82(metal_f0_, metal_tint_, cos_d);
+  const Rgb plain{clamp01(m_.specular_weight * fm.r), clamp01(m_.specular_weight * fm.g), clamp01(m_.specular_weight * fm.b)};
+  if (film_metal_.empty()) return plain;
+  Rgb film = film_at(film_metal_, cos_d);
+  if (film.r == 1.0f && film.g == 1.0f && film.b == 1.0f) film = Rgb(std::min(1.0f, m_.specular_weight));
+  return lerp(plain, film, film_weight_);
 }
 
 Rgb OpenPbrBrdf::base_eval(Vec3 wo, Vec3 wi, float cos_d) const {

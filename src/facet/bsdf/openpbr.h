@@ -36,7 +36,7 @@
 // claims energy conservation and positivity, not reciprocity (`facet verify` reports it).
 //
 // Thin film: its reflectance (thin_film_reflectance, per channel, tabulated per material on 256
-// nodes in cos θd) replaces the dielectric's and the metal's Fresnel factors by the fraction
+// nodes uniform in the cosine inside the film) replaces the dielectric's and the metal's Fresnel factors by the fraction
 // thin_film_weight, under the coat, whose index is then the medium above the film.
 //
 // Not expressed by this BRDF yet (refused by validate_openpbr with a one-line error rather than
@@ -256,7 +256,9 @@ class OpenPbrBrdf {
   // The dielectric's and the metal's Fresnel factors as functions of cos θd, with the film mixed
   // in: tabulated on kFresnelNodes nodes when thin_film_weight > 0 (else computed directly).
   static constexpr int kFresnelNodes = 256;
-  std::vector<Rgb> film_diel_, film_metal_;
+  std::vector<Rgb> film_diel_, film_metal_;  // the film alone, on nodes uniform in cos θ2 (film_at)
+  float film_n1_ = 1, film_n2_ = 1.5f, film_t0_ = 0, film_weight_ = 0;
+  Rgb film_at(const std::vector<Rgb>& table, float cos_d) const;
   Rgb fresnel_dielectric(float cos_d) const;
   Rgb fresnel_metal(float cos_d) const;
   // The coat lobe: channels 0 F = 1, 1 F(η_c).
