@@ -86,14 +86,7 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
       if (!a->measured.empty()) throw InputError("facet verify: --model openpbr checks the model; --measured checks data (give one)");
       if (a->g_remap) throw InputError("facet verify: --g-remap is a Disney option; openpbr has no G remap");
       if (launched_by_mpi()) throw InputError("facet verify: --model openpbr runs in one process (its sweep is not spread over mpirun's ranks yet)");
-      if (!a->only.empty()) {
-        const auto only = a->only;
-        const auto matches = [only](const std::string& name) {
-          return std::any_of(only.begin(), only.end(), [&](const std::string& p) { return name.rfind(p, 0) == 0; });
-        };
-        cfg.select = [matches](const std::string& name, const DisneyMaterial&) { return matches(name); };
-        cfg.select_furnace = matches;
-      }
+      if (!a->only.empty()) filter_rows_by_prefix(cfg, a->only);
       std::atomic<int64_t> done{0};
       std::unique_ptr<ProgressMeter> meter;
       if (!a->quiet) {

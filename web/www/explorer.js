@@ -19,6 +19,7 @@ const PARAMS = [
 // The openpbr model's sliders, from the library's own parameter table (fx_openpbr_params) at
 // start: [key, label, min, max, step], a colour as three channels key_r, key_g, key_b.
 let OPENPBR_PARAMS = [];
+let OPENPBR_LIST = [];  // fx_openpbr_params as it came: [{name, color, min, max, default}]
 let openpbrDefaults = {};
 function paramsOf(m) { return m.model === 'openpbr' ? OPENPBR_PARAMS : PARAMS; }
 function defaultsOf(model) { return model === 'openpbr' ? openpbrDefaults : defaults; }
@@ -178,17 +179,9 @@ function check(err) { if (err) throw new Error(err); }
 // The inline text of a Disney material: the CLI's own syntax, parsed by the library.
 function inlineOf(m) {
   const p = m.params;
-  if (m.model === 'openpbr') {  // OpenPBR's names; a colour as r/g/b
-    const parts = ['model=openpbr'];
-    for (const [key] of OPENPBR_PARAMS) {
-      if (/_[gb]$/.test(key) && `${key.slice(0, -2)}_r` in p) continue;
-      if (key.endsWith('_r') && `${key.slice(0, -2)}_g` in p) {
-        const base = key.slice(0, -2);
-        parts.push(`${base}=${p[base + '_r']}/${p[base + '_g']}/${p[base + '_b']}`);
-      } else parts.push(`${key}=${p[key]}`);
-    }
-    return parts.join(',');
-  }
+  if (m.model === 'openpbr')  // OpenPBR's names; a colour as r/g/b
+    return ['model=openpbr'].concat(OPENPBR_LIST.map(q => q.color ? `${q.name}=${p[q.name + '_r']}/${p[q.name + '_g']}/${p[q.name + '_b']}`
+                                                                    : `${q.name}=${p[q.name]}`)).join(',');
   const parts = [`model=${m.model}`, `baseColor=${p.baseColor_r}/${p.baseColor_g}/${p.baseColor_b}`];
   for (const [key] of PARAMS) if (!key.startsWith('baseColor')) parts.push(`${key}=${p[key]}`);
   return parts.join(',');
@@ -795,11 +788,9 @@ function fromInline(name, text) {
   const m = newMaterial(name, j.model === 'openpbr' ? 'openpbr' : 'principled');
   m.model = j.model || 'principled';
   if (m.model === 'openpbr') {
-    for (const [key] of OPENPBR_PARAMS) {
-      const base = key.slice(0, -2);
-      if (Array.isArray(j[base])) m.params[key] = j[base]['rgb'.indexOf(key.slice(-1))];
-      else if (key in j) m.params[key] = Number(j[key]);
-    }
+    for (const q of OPENPBR_LIST)
+      if (q.color) ['r', 'g', 'b'].forEach((ch, c) => { m.params[`${q.name}_${ch}`] = j[q.name][c]; });
+      else m.params[q.name] = Number(j[q.name]);
     return m;
   }
   for (const [key] of PARAMS) {
@@ -1127,7 +1118,8 @@ async function main() {
   const glass = JSON.parse(api.materialJson(0));
   for (const [key] of PARAMS) if (!key.startsWith('baseColor')) defaults[key] = key in j ? j[key] : key === 'specTrans' ? 0 : glass[key];
   check(api.openpbrParams());
-  for (const q of JSON.parse(api.text())) {
+  OPENPBR_LIST = JSON.parse(api.text());
+  for (const q of OPENPBR_LIST) {
     const step = q.max - q.min > 10 ? 1 : 0.01;
     if (q.color) ['r', 'g', 'b'].forEach((ch, c) => {
       OPENPBR_PARAMS.push([`${q.name}_${ch}`, `${q.name} ${ch}`, q.min, q.max, step]);

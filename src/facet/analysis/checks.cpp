@@ -232,6 +232,16 @@ AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t sa
   return sums.estimate(samples, failed);
 }
 
+Chi2Result chi2_brdf_wi(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed, const Chi2Config& config) {
+  return chi2_test(
+      Chi2Domain(Chi2Param::cos_theta_hemisphere, std::nullopt),
+      [&](Pcg32& rng) -> std::optional<Vec3> {
+        const BrdfSample s = brdf.sample(wo, {rng.next_float(), rng.next_float()}, rng.next_float());
+        return s.valid() ? std::optional<Vec3>(s.wi) : std::nullopt;
+      },
+      [&](Vec3 wi) { return double(brdf.pdf(wo, wi)); }, samples, seed, config);
+}
+
 Chi2Result chi2_brdf(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed,
                      const Chi2Config& config) {
   auto pdf = [&](Vec3 wi) { return double(brdf.pdf(wo, wi)); };

@@ -13,7 +13,7 @@
 //                                with its standard error
 //   chi2_brdf(...)               χ² of sample() against pdf() for one wo, in the half-vector
 //                                domain (chi2.h), for a BSDF over the sphere; also yields
-//                                ∫pdf + P(failed sample)
+//                                ∫pdf + P(failed sample); chi2_brdf_wi in cells uniform in cos θi
 #pragma once
 
 #include <cstdint>
@@ -73,5 +73,9 @@ AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t sa
 
 Chi2Result chi2_brdf(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed,
                      const Chi2Config& config);
+// The same for a BRDF in cells uniform in cos θi and φi (not in the half vector): they resolve a
+// lobe along the horizon, and one whose pdf has kinks at a table's nodes, that half-vector cells
+// do not.
+Chi2Result chi2_brdf_wi(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed, const Chi2Config& config);
 
 }  // namespace facet

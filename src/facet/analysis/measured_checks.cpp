@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "facet/analysis/checks.h"
 #include "facet/math/numeric.h"
 
 namespace facet {
@@ -95,13 +96,8 @@ Chi2Result chi2_measured(const MerlBrdf& m, Vec3 wo, int64_t samples, uint64_t s
 Chi2Result chi2_rgl(const RglBrdf& b, Vec3 wo, int64_t samples, uint64_t seed, const Chi2Config& config) {
   Chi2Config c = config;
   c.u_cells = 24, c.v_cells = 48;
-  return chi2_test(
-      Chi2Domain(Chi2Param::cos_theta_hemisphere, std::nullopt),
-      [&](Pcg32& rng) -> std::optional<Vec3> {
-        const BrdfSample s = b.sample(wo, {rng.next_float(), rng.next_float()}, rng.next_float());
-        return s.valid() ? std::optional<Vec3>(s.wi) : std::nullopt;
-      },
-      [&](Vec3 wi) { return double(b.pdf(wo, wi)); }, samples, seed, c);
+  const AnyBrdf any(&b);
+  return chi2_brdf_wi(functions_of(any), wo, samples, seed, c);
 }
 
 }  // namespace facet

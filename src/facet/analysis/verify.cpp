@@ -405,12 +405,17 @@ int64_t verify_work(const VerifyConfig& cfg) {
   return work;
 }
 
-void select_rows_by_prefix(VerifyConfig& cfg, const std::vector<std::string>& prefixes) {
+void filter_rows_by_prefix(VerifyConfig& cfg, const std::vector<std::string>& prefixes) {
   const auto matches = [prefixes](const std::string& name) {
     return std::any_of(prefixes.begin(), prefixes.end(), [&](const std::string& p) { return name.rfind(p, 0) == 0; });
   };
   cfg.select = [matches](const std::string& name, const DisneyMaterial&) { return matches(name); };
   cfg.select_furnace = matches;
+}
+
+void select_rows_by_prefix(VerifyConfig& cfg, const std::vector<std::string>& prefixes) {
+  filter_rows_by_prefix(cfg, prefixes);
+  const auto matches = cfg.select_furnace;
   const auto materials = verify_materials(cfg.random_materials, cfg.seed, cfg.options.model == Model::principled);
   const bool any_row = std::any_of(materials.begin(), materials.end(), [&](const NamedMaterial& m) { return matches(m.name); });
   const auto furnace = cfg.furnace_samples > 0 ? furnace_rows(cfg) : std::vector<FurnaceRow>{};
@@ -421,6 +426,27 @@ void select_rows_by_prefix(VerifyConfig& cfg, const std::vector<std::string>& pr
                                  fmt::join(prefixes, ","), materials.front().name, materials[14].name,
                                  materials.back().name));
 }
+
+namespace {
+
+// A furnace row's albedo at each furnace_cos (seeds first, first + 1, …) and its verdict: every
+// channel within [floor, 1 + margin] ± 3 s.e. for a model that conserves energy. The green
+// channel is what the table shows (a white material's channels agree but for a film's colours).
+void measure_furnace_row(FurnaceRow& row, const BrdfFunctions& fn, uint64_t first, const VerifyConfig& cfg, bool energy_conserving) {
+  row.albedo.clear(), row.std_error.clear(), row.passed = true;
+  for (size_t k = 0; k < cfg.furnace_cos.size(); ++k) {
+    const AlbedoEstimate e = directional_albedo(fn, direction_cos_phi(cfg.furnace_cos[k], row.phi_deg), cfg.furnace_samples,
+                                                mix_seed(cfg.seed, first + k));
+    row.albedo.push_back(e.mean.g);
+    row.std_error.push_back(e.std_error.g);
+    for (int ch = 0; ch < 3; ++ch)
+      if (energy_conserving && (e.mean[ch] < cfg.energy_floor - 3.0 * e.std_error[ch] ||
+                                e.mean[ch] > 1.0 + cfg.energy_margin + 3.0 * e.std_error[ch]))
+        row.passed = false;
+  }
+}
+
+}  // namespace
 
 void estimate_furnace_row(FurnaceRow& row, size_t index, const VerifyConfig& cfg, bool energy_conserving) {
   const DisneyBrdf brdf(row.material, cfg.options);
@@ -434,17 +460,7 @@ void estimate_furnace_row(FurnaceRow& row, size_t index, const VerifyConfig& cfg
   } else {
     fn = cfg.functions ? cfg.functions(brdf) : functions_of(brdf);
   }
-  row.albedo.clear(), row.std_error.clear(), row.passed = true;
-  for (size_t k = 0; k < cfg.furnace_cos.size(); ++k) {
-    const float c = cfg.furnace_cos[k];
-    const AlbedoEstimate e = directional_albedo(fn, direction_cos_phi(c, row.phi_deg), cfg.furnace_samples,
-                                                mix_seed(cfg.seed, 50000 + 100 * index + k));
-    row.albedo.push_back(e.mean.g);
-    row.std_error.push_back(e.std_error.g);
-    if (energy_conserving &&
-        (e.mean.g < cfg.energy_floor - 3.0 * e.std_error.g || e.mean.g > 1.0 + cfg.energy_margin + 3.0 * e.std_error.g))
-      row.passed = false;
-  }
+  measure_furnace_row(row, fn, 50000 + 100 * index, cfg, energy_conserving);
 }
 
 VerifyReport run_verify(const VerifyConfig& cfg) { return run_verify_shard(cfg, 0, 1); }
@@ -658,12 +674,7 @@ VerifyReport run_verify_openpbr(const VerifyConfig& cfg) {
         const double tol = 2e-3 + 4.0 * std::sqrt(std::max(r.failed_fraction, 1.0 / double(count)) / double(count));
         if (r.passed || std::abs(r.pdf_integral + r.failed_fraction - 1.0) <= tol) return r;
         const double missed = r.pdf_integral;
-        const auto sampler = [&](Pcg32& rng) -> std::optional<Vec3> {
-          const BrdfSample x = fn.sample(wo, {rng.next_float(), rng.next_float()}, rng.next_float());
-          if (!x.valid()) return std::nullopt;
-          return x.wi;
-        };
-        r = chi2_test({Chi2Param::cos_theta_hemisphere, std::nullopt}, sampler, [&](Vec3 wi) { return double(fn.pdf(wo, wi)); }, count, s, cc);
+        r = chi2_brdf_wi(fn, wo, count, s, cc);
         r.message += fmt::format(" (cells uniform in cos theta_i: the half-vector cells integrated the pdf to {:.3f})", missed);
         return r;
       };
@@ -692,16 +703,8 @@ VerifyReport run_verify_openpbr(const VerifyConfig& cfg) {
       const AnyBrdf b(&brdf);
       const BrdfFunctions fn = functions_of(b);
       FurnaceRow& row = report.furnace[k];
-      row.name = furnace[k].name;
-      for (size_t j = 0; j < cfg.furnace_cos.size(); ++j) {
-        const AlbedoEstimate e = directional_albedo(fn, direction_cos_phi(cfg.furnace_cos[j], 30.0f), cfg.furnace_samples,
-                                                    mix_seed(cfg.seed, 70000 + 100 * k + j));
-        for (int ch = 0; ch < 3; ++ch)
-          if (e.mean[ch] < cfg.energy_floor - 3.0 * e.std_error[ch] || e.mean[ch] > 1.0 + cfg.energy_margin + 3.0 * e.std_error[ch])
-            row.passed = false;
-        row.albedo.push_back(e.mean.g);
-        row.std_error.push_back(e.std_error.g);
-      }
+      row.name = furnace[k].name, row.phi_deg = 30.0f;
+      measure_furnace_row(row, fn, 70000 + 100 * k, cfg, true);
       if (cfg.progress) ++*cfg.progress;
     });
   }

@@ -73,6 +73,8 @@ struct VerifyConfig {
 // Selects (VerifyConfig::select, select_furnace) the sweep's rows and furnace rows whose names
 // start with one of `prefixes`. Throws InputError naming the prefixes when no row matches.
 void select_rows_by_prefix(VerifyConfig& config, const std::vector<std::string>& prefixes);
+// The same selection without the check (the openpbr sweep checks its own rows: run_verify_openpbr).
+void filter_rows_by_prefix(VerifyConfig& config, const std::vector<std::string>& prefixes);
 
 // The work run_verify does, in the units it advances `progress` by: one per material view (a
 // transmissive material has four: two sides, two χ² halves) and one per furnace row.

@@ -25,77 +25,57 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+// An entry of the table; its kind is its member's type.
+constexpr OpenPbrParam param(std::string_view n, float OpenPbrMaterial::*m, float lo, float hi, bool open, float slo, float shi, bool read) {
+  return {n, OpenPbrKind::scalar, lo, hi, open, slo, shi, read, m, nullptr, nullptr};
+}
+constexpr OpenPbrParam param(std::string_view n, Rgb OpenPbrMaterial::*m, float lo, float hi, bool open, float slo, float shi, bool read) {
+  return {n, OpenPbrKind::color, lo, hi, open, slo, shi, read, nullptr, m, nullptr};
+}
+constexpr OpenPbrParam param(std::string_view n, bool OpenPbrMaterial::*m, float lo, float hi, bool open, float slo, float shi, bool read) {
+  return {n, OpenPbrKind::flag, lo, hi, open, slo, shi, read, nullptr, nullptr, m};
+}
+
 // The table of the specification's "Parameter reference", in its order.
 constexpr OpenPbrParam kParams[] = {
-    {"base_weight", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"base_color", OpenPbrKind::color, 0, 1, false, 0, 1, true},
-    {"base_metalness", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"base_diffuse_roughness", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"specular_weight", OpenPbrKind::scalar, 0, kInf, false, 0, 1, true},
-    {"specular_color", OpenPbrKind::color, 0, 1, false, 0, 1, true},
-    {"specular_roughness", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"specular_roughness_anisotropy", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"specular_ior", OpenPbrKind::scalar, 0, kInf, true, 1, 3, true},
-    {"transmission_weight", OpenPbrKind::scalar, 0, 1, false, 0, 1, false},
-    {"transmission_color", OpenPbrKind::color, 0, 1, false, 0, 1, false},
-    {"transmission_depth", OpenPbrKind::scalar, 0, kInf, false, 0, 1, false},
-    {"transmission_scatter", OpenPbrKind::color, 0, 1, false, 0, 1, false},
-    {"transmission_scatter_anisotropy", OpenPbrKind::scalar, -1, 1, false, -1, 1, false},
-    {"transmission_dispersion_scale", OpenPbrKind::scalar, 0, 1, false, 0, 1, false},
-    {"transmission_dispersion_abbe_number", OpenPbrKind::scalar, 0, kInf, false, 9, 91, false},
-    {"subsurface_weight", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"subsurface_color", OpenPbrKind::color, 0, 1, false, 0, 1, true},
-    {"subsurface_radius", OpenPbrKind::scalar, 0, kInf, false, 0, 1, false},
-    {"subsurface_radius_scale", OpenPbrKind::color, 0, 1, false, 0, 1, false},
-    {"subsurface_scatter_anisotropy", OpenPbrKind::scalar, -1, 1, false, -1, 1, false},
-    {"coat_weight", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"coat_color", OpenPbrKind::color, 0, 1, false, 0, 1, true},
-    {"coat_roughness", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"coat_roughness_anisotropy", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"coat_ior", OpenPbrKind::scalar, 0, kInf, true, 1, 3, true},
-    {"coat_darkening", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"fuzz_weight", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"fuzz_color", OpenPbrKind::color, 0, 1, false, 0, 1, true},
-    {"fuzz_roughness", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"thin_film_weight", OpenPbrKind::scalar, 0, 1, false, 0, 1, true},
-    {"thin_film_thickness", OpenPbrKind::scalar, 0, kInf, false, 0, 1, true},
-    {"thin_film_ior", OpenPbrKind::scalar, 0, kInf, true, 1, 3, true},
-    {"emission_luminance", OpenPbrKind::scalar, 0, kInf, false, 0, 1000, false},
-    {"emission_color", OpenPbrKind::color, 0, 1, false, 0, 1, false},
-    {"geometry_opacity", OpenPbrKind::scalar, 0, 1, false, 0, 1, false},
-    {"geometry_thin_walled", OpenPbrKind::flag, 0, 1, false, 0, 1, false},
+    param("base_weight", &OpenPbrMaterial::base_weight, 0, 1, false, 0, 1, true),
+    param("base_color", &OpenPbrMaterial::base_color, 0, 1, false, 0, 1, true),
+    param("base_metalness", &OpenPbrMaterial::base_metalness, 0, 1, false, 0, 1, true),
+    param("base_diffuse_roughness", &OpenPbrMaterial::base_diffuse_roughness, 0, 1, false, 0, 1, true),
+    param("specular_weight", &OpenPbrMaterial::specular_weight, 0, kInf, false, 0, 1, true),
+    param("specular_color", &OpenPbrMaterial::specular_color, 0, 1, false, 0, 1, true),
+    param("specular_roughness", &OpenPbrMaterial::specular_roughness, 0, 1, false, 0, 1, true),
+    param("specular_roughness_anisotropy", &OpenPbrMaterial::specular_roughness_anisotropy, 0, 1, false, 0, 1, true),
+    param("specular_ior", &OpenPbrMaterial::specular_ior, 0, kInf, true, 1, 3, true),
+    param("transmission_weight", &OpenPbrMaterial::transmission_weight, 0, 1, false, 0, 1, false),
+    param("transmission_color", &OpenPbrMaterial::transmission_color, 0, 1, false, 0, 1, false),
+    param("transmission_depth", &OpenPbrMaterial::transmission_depth, 0, kInf, false, 0, 1, false),
+    param("transmission_scatter", &OpenPbrMaterial::transmission_scatter, 0, 1, false, 0, 1, false),
+    param("transmission_scatter_anisotropy", &OpenPbrMaterial::transmission_scatter_anisotropy, -1, 1, false, -1, 1, false),
+    param("transmission_dispersion_scale", &OpenPbrMaterial::transmission_dispersion_scale, 0, 1, false, 0, 1, false),
+    param("transmission_dispersion_abbe_number", &OpenPbrMaterial::transmission_dispersion_abbe_number, 0, kInf, false, 9, 91, false),
+    param("subsurface_weight", &OpenPbrMaterial::subsurface_weight, 0, 1, false, 0, 1, true),
+    param("subsurface_color", &OpenPbrMaterial::subsurface_color, 0, 1, false, 0, 1, true),
+    param("subsurface_radius", &OpenPbrMaterial::subsurface_radius, 0, kInf, false, 0, 1, false),
+    param("subsurface_radius_scale", &OpenPbrMaterial::subsurface_radius_scale, 0, 1, false, 0, 1, false),
+    param("subsurface_scatter_anisotropy", &OpenPbrMaterial::subsurface_scatter_anisotropy, -1, 1, false, -1, 1, false),
+    param("coat_weight", &OpenPbrMaterial::coat_weight, 0, 1, false, 0, 1, true),
+    param("coat_color", &OpenPbrMaterial::coat_color, 0, 1, false, 0, 1, true),
+    param("coat_roughness", &OpenPbrMaterial::coat_roughness, 0, 1, false, 0, 1, true),
+    param("coat_roughness_anisotropy", &OpenPbrMaterial::coat_roughness_anisotropy, 0, 1, false, 0, 1, true),
+    param("coat_ior", &OpenPbrMaterial::coat_ior, 0, kInf, true, 1, 3, true),
+    param("coat_darkening", &OpenPbrMaterial::coat_darkening, 0, 1, false, 0, 1, true),
+    param("fuzz_weight", &OpenPbrMaterial::fuzz_weight, 0, 1, false, 0, 1, true),
+    param("fuzz_color", &OpenPbrMaterial::fuzz_color, 0, 1, false, 0, 1, true),
+    param("fuzz_roughness", &OpenPbrMaterial::fuzz_roughness, 0, 1, false, 0, 1, true),
+    param("thin_film_weight", &OpenPbrMaterial::thin_film_weight, 0, 1, false, 0, 1, true),
+    param("thin_film_thickness", &OpenPbrMaterial::thin_film_thickness, 0, kInf, false, 0, 1, true),
+    param("thin_film_ior", &OpenPbrMaterial::thin_film_ior, 0, kInf, true, 1, 3, true),
+    param("emission_luminance", &OpenPbrMaterial::emission_luminance, 0, kInf, false, 0, 1000, false),
+    param("emission_color", &OpenPbrMaterial::emission_color, 0, 1, false, 0, 1, false),
+    param("geometry_opacity", &OpenPbrMaterial::geometry_opacity, 0, 1, false, 0, 1, false),
+    param("geometry_thin_walled", &OpenPbrMaterial::geometry_thin_walled, 0, 1, false, 0, 1, false),
 };
-
-// The member a name refers to: a float, or a colour, or the flag.
-struct Member {
-  float* f = nullptr;
-  Rgb* c = nullptr;
-  bool* b = nullptr;
-};
-
-Member member(OpenPbrMaterial& m, std::string_view n) {
-#define FACET_OPENPBR_F(x) \
-  if (n == #x) return {&m.x, nullptr, nullptr};
-#define FACET_OPENPBR_C(x) \
-  if (n == #x) return {nullptr, &m.x, nullptr};
-  FACET_OPENPBR_F(base_weight) FACET_OPENPBR_C(base_color) FACET_OPENPBR_F(base_metalness)
-  FACET_OPENPBR_F(base_diffuse_roughness) FACET_OPENPBR_F(specular_weight) FACET_OPENPBR_C(specular_color)
-  FACET_OPENPBR_F(specular_roughness) FACET_OPENPBR_F(specular_roughness_anisotropy) FACET_OPENPBR_F(specular_ior)
-  FACET_OPENPBR_F(transmission_weight) FACET_OPENPBR_C(transmission_color) FACET_OPENPBR_F(transmission_depth)
-  FACET_OPENPBR_C(transmission_scatter) FACET_OPENPBR_F(transmission_scatter_anisotropy)
-  FACET_OPENPBR_F(transmission_dispersion_scale) FACET_OPENPBR_F(transmission_dispersion_abbe_number)
-  FACET_OPENPBR_F(subsurface_weight) FACET_OPENPBR_C(subsurface_color) FACET_OPENPBR_F(subsurface_radius)
-  FACET_OPENPBR_C(subsurface_radius_scale) FACET_OPENPBR_F(subsurface_scatter_anisotropy)
-  FACET_OPENPBR_F(coat_weight) FACET_OPENPBR_C(coat_color) FACET_OPENPBR_F(coat_roughness)
-  FACET_OPENPBR_F(coat_roughness_anisotropy) FACET_OPENPBR_F(coat_ior) FACET_OPENPBR_F(coat_darkening)
-  FACET_OPENPBR_F(fuzz_weight) FACET_OPENPBR_C(fuzz_color) FACET_OPENPBR_F(fuzz_roughness)
-  FACET_OPENPBR_F(thin_film_weight) FACET_OPENPBR_F(thin_film_thickness) FACET_OPENPBR_F(thin_film_ior)
-  FACET_OPENPBR_F(emission_luminance) FACET_OPENPBR_C(emission_color) FACET_OPENPBR_F(geometry_opacity)
-#undef FACET_OPENPBR_F
-#undef FACET_OPENPBR_C
-  if (n == "geometry_thin_walled") return {nullptr, nullptr, &m.geometry_thin_walled};
-  return {};
-}
 
 std::string range_text(const OpenPbrParam& p) {
   const char open = p.lo_open ? '(' : '[';
@@ -131,26 +111,32 @@ std::string set_openpbr_param(OpenPbrMaterial& m, std::string_view name, float v
   const OpenPbrParam* p = find_openpbr_param(name);
   if (!p) return fmt::format("'{}' is not an OpenPBR parameter", name);
   if (std::string e = check_value(*p, value); !e.empty()) return e;
-  const Member x = member(m, name);
-  if (x.f) *x.f = value;
-  if (x.c) (*x.c)[std::clamp(channel, 0, 2)] = value;
-  if (x.b) *x.b = value != 0;
+  if (p->scalar) m.*(p->scalar) = value;
+  if (p->colour) (m.*(p->colour))[std::clamp(channel, 0, 2)] = value;
+  if (p->flag) m.*(p->flag) = value != 0;
   return {};
 }
 
+namespace {
+
+float value_of(const OpenPbrParam& p, const OpenPbrMaterial& m, int channel) {
+  if (p.scalar) return m.*(p.scalar);
+  if (p.colour) return (m.*(p.colour))[std::clamp(channel, 0, 2)];
+  return m.*(p.flag) ? 1.0f : 0.0f;
+}
+
+}  // namespace
+
 float get_openpbr_param(const OpenPbrMaterial& m, std::string_view name, int channel) {
-  const Member x = member(const_cast<OpenPbrMaterial&>(m), name);
-  if (x.f) return *x.f;
-  if (x.c) return (*x.c)[std::clamp(channel, 0, 2)];
-  if (x.b) return *x.b ? 1.0f : 0.0f;
-  return 0.0f;
+  const OpenPbrParam* p = find_openpbr_param(name);
+  return p ? value_of(*p, m, channel) : 0.0f;
 }
 
 std::string validate_openpbr(const OpenPbrMaterial& m) {
   for (const OpenPbrParam& p : kParams) {
     const int channels = p.kind == OpenPbrKind::color ? 3 : 1;
     for (int c = 0; c < channels; ++c)
-      if (std::string e = check_value(p, get_openpbr_param(m, p.name, c)); !e.empty()) return e;
+      if (std::string e = check_value(p, value_of(p, m, c)); !e.empty()) return e;
   }
   if (m.transmission_weight > 0)
     return "transmission_weight > 0: OpenPBR's translucent base is not in facet's openpbr BRDF yet (use model principled's specTrans)";
@@ -624,8 +610,7 @@ OpenPbrBrdf::OpenPbrBrdf(const OpenPbrMaterial& material, OpenPbrOptions options
   const float r_d = lerp(1.0f, rb, std::min(1.0f, xi * fs));
   r_b_ = lerp(r_d, rb, m_.base_metalness);
   const Vec3 up{0, 0, 1};
-  Rgb e_spec0;
-  for (int c = 0; c < 3; ++c) e_spec0[c] = base_e_.at(up, 1 + c) + ms_spec_[c] * (1.0f - base_e_.at(up, 0));
+  const Rgb e_spec0 = spec_albedo(up);
   auto eon_albedo_rgb = [&](Rgb rho) {
     if (sigma_ <= 0) return rho;
     const float ehat = eon_albedo(1.0f, sigma_), avg = eon_average_albedo(sigma_);
@@ -635,9 +620,7 @@ OpenPbrBrdf::OpenPbrBrdf(const OpenPbrMaterial& material, OpenPbrOptions options
   };
   const Rgb e_t = lerp(eon_albedo_rgb(diffuse_rho_) * m_.base_weight, eon_albedo_rgb(sss_rho_), m_.subsurface_weight);
   const Rgb e_diel = m_.specular_color * e_spec0 + (1.0f - e_spec0) * e_t;
-  Rgb e_metal;
-  for (int c = 0; c < 3; ++c) e_metal[c] = base_e_.at(up, 4 + c) + ms_metal_[c] * (1.0f - base_e_.at(up, 0));
-  base_e0_ = lerp(e_diel, e_metal, m_.base_metalness);
+  base_e0_ = lerp(e_diel, metal_albedo(up), m_.base_metalness);
   for (int c = 0; c < 3; ++c) coat_t_log_[c] = 0.5f * std::log(std::max(m_.coat_color[c], 1e-30f));
 }
 
@@ -658,9 +641,32 @@ Rgb OpenPbrBrdf::coat_tint(Vec3 wo, Vec3 wi) const {
   return {std::exp(coat_t_log_.r * path), std::exp(coat_t_log_.g * path), std::exp(coat_t_log_.b * path)};
 }
 
-Rgb OpenPbrBrdf::film_at(const std::vector<Rgb>& table, float cos_d) const {
+Rgb OpenPbrBrdf::spec_albedo(Vec3 w) const {
+  const float e1 = base_e_.at(w, 0);
+  Rgb e;
+  for (int c = 0; c < 3; ++c) e[c] = base_e_.at(w, 1 + c) + ms_spec_[c] * (1.0f - e1);
+  return e;
+}
+
+Rgb OpenPbrBrdf::metal_albedo(Vec3 w) const {
+  const float e1 = base_e_.at(w, 0);
+  Rgb e;
+  for (int c = 0; c < 3; ++c) e[c] = base_e_.at(w, 4 + c) + ms_metal_[c] * (1.0f - e1);
+  return e;
+}
+
+float OpenPbrBrdf::coat_albedo(Vec3 w) const { return coat_e_.at(w, 1) + ms_coat_ * (1.0f - coat_e_.at(w, 0)); }
+
+Rgb OpenPbrBrdf::coat_scale(Vec3 wo, Vec3 wi) const {
+  const float C = m_.coat_weight;
+  Rgb scale = lerp(Rgb(1.0f), coat_tint(wo, wi) * std::max(0.0f, 1.0f - coat_albedo(wo)), C);
+  if (options_.coat_darkening) scale = scale * lerp(Rgb(1.0f), darkening(wo), C * m_.coat_darkening);
+  return scale;
+}
+
+Rgb OpenPbrBrdf::film_at(const std::vector<Rgb>& table, float cos_d, Rgb total) const {
   const float sin2_2 = sqr(film_n1_ / film_n2_) * (1.0f - sqr(clamp01(cos_d)));
-  if (sin2_2 >= 1.0f) return Rgb(1.0f);  // total internal reflection at the film's top
+  if (sin2_2 >= 1.0f) return total;  // total internal reflection at the film's top
   const float t = std::sqrt(1.0f - sin2_2);
   const float x = std::clamp((t - film_t0_) / (1.0f - film_t0_), 0.0f, 1.0f) * float(kFresnelNodes - 1);
   const int i = std::min(int(x), kFresnelNodes - 2);
@@ -669,20 +675,18 @@ Rgb OpenPbrBrdf::film_at(const std::vector<Rgb>& table, float cos_d) const {
 
 Rgb OpenPbrBrdf::fresnel_dielectric(float cos_d) const {
   const Rgb plain(F_dielectric(cos_d, eta_base_));
-  return film_diel_.empty() ? plain : lerp(plain, film_at(film_diel_, cos_d), film_weight_);
+  return film_diel_.empty() ? plain : lerp(plain, film_at(film_diel_, cos_d, Rgb(1.0f)), film_weight_);
 }
 
 Rgb OpenPbrBrdf::fresnel_metal(float cos_d) const {
   const Rgb fm = openpbr_f82(metal_f0_, metal_tint_, cos_d);
   const Rgb plain{clamp01(m_.specular_weight * fm.r), clamp01(m_.specular_weight * fm.g), clamp01(m_.specular_weight * fm.b)};
   if (film_metal_.empty()) return plain;
-  Rgb film = film_at(film_metal_, cos_d);
-  if (film.r == 1.0f && film.g == 1.0f && film.b == 1.0f) film = Rgb(std::min(1.0f, m_.specular_weight));
-  return lerp(plain, film, film_weight_);
+  return lerp(plain, film_at(film_metal_, cos_d, Rgb(std::min(1.0f, m_.specular_weight))), film_weight_);
 }
 
-Rgb OpenPbrBrdf::base_eval(Vec3 wo, Vec3 wi, float cos_d) const {
-  const HalfVector hv = half_vector(wo, wi);
+Rgb OpenPbrBrdf::base_eval(Vec3 wo, Vec3 wi, const HalfVector& hv) const {
+  const float cos_d = hv.cos_d;
   const float shape = D_gtr2_aniso(hv.h, base_alpha_.x, base_alpha_.y) * V_correlated(wo, wi, base_alpha_.x, base_alpha_.y);
   const float e1o = base_e_.at(wo, 0), e1i = base_e_.at(wi, 0);
   const float comp = std::max(0.0f, 1.0f - e1o) * std::max(0.0f, 1.0f - e1i) * ms_base_scale_;
@@ -692,8 +696,8 @@ Rgb OpenPbrBrdf::base_eval(Vec3 wo, Vec3 wi, float cos_d) const {
     const Rgb spec = fresnel_dielectric(cos_d) * shape + ms_spec_ * comp;
     Rgb below = eon_brdf(wo, wi, diffuse_rho_, sigma_) * m_.base_weight;
     if (m_.subsurface_weight > 0) below = lerp(below, eon_brdf(wo, wi, sss_rho_, sigma_), m_.subsurface_weight);
-    Rgb through;
-    for (int c = 0; c < 3; ++c) through[c] = std::max(0.0f, 1.0f - base_e_.at(wo, 1 + c) - ms_spec_[c] * (1.0f - e1o));
+    const Rgb e_spec = spec_albedo(wo);
+    const Rgb through{std::max(0.0f, 1.0f - e_spec.r), std::max(0.0f, 1.0f - e_spec.g), std::max(0.0f, 1.0f - e_spec.b)};
     f = (m_.specular_color * spec + through * below) * (1.0f - M);
   }
   if (M > 0) f += (fresnel_metal(cos_d) * shape + ms_metal_ * comp) * M;
@@ -702,21 +706,15 @@ Rgb OpenPbrBrdf::base_eval(Vec3 wo, Vec3 wi, float cos_d) const {
 
 Rgb OpenPbrBrdf::eval(Vec3 wo, Vec3 wi) const {
   if (!(wo.z > 0) || !(wi.z > 0)) return {};
-  const float cos_d = 0.5f * length(wo + wi);
-  Rgb f = base_eval(wo, wi, cos_d);
+  const HalfVector hv = half_vector(wo, wi);
+  Rgb f = base_eval(wo, wi, hv);
   const float C = m_.coat_weight;
   if (C > 0) {
-    const HalfVector hv = half_vector(wo, wi);
-    const float e1o = coat_e_.at(wo, 0), e1i = coat_e_.at(wi, 0);
-    const float comp = std::max(0.0f, 1.0f - e1o) * std::max(0.0f, 1.0f - e1i) * ms_coat_scale_;
+    const float comp = std::max(0.0f, 1.0f - coat_e_.at(wo, 0)) * std::max(0.0f, 1.0f - coat_e_.at(wi, 0)) * ms_coat_scale_;
     const float coat = D_gtr2_aniso(hv.h, coat_alpha_.x, coat_alpha_.y) * V_correlated(wo, wi, coat_alpha_.x, coat_alpha_.y) *
-                           F_dielectric(cos_d, eta_coat_) +
+                           F_dielectric(hv.cos_d, eta_coat_) +
                        ms_coat_ * comp;
-    const float e_coat = coat_e_.at(wo, 1) + ms_coat_ * (1.0f - e1o);
-    const Rgb through = coat_tint(wo, wi) * std::max(0.0f, 1.0f - e_coat);
-    Rgb scale = lerp(Rgb(1.0f), through, C);
-    if (options_.coat_darkening) scale = scale * lerp(Rgb(1.0f), darkening(wo), C * m_.coat_darkening);
-    f = Rgb(C * coat) + scale * f;
+    f = Rgb(C * coat) + coat_scale(wo, wi) * f;
   }
   const float F = m_.fuzz_weight;
   if (F > 0) {
@@ -729,17 +727,12 @@ Rgb OpenPbrBrdf::eval(Vec3 wo, Vec3 wi) const {
 OpenPbrBrdf::Layers OpenPbrBrdf::layers(Vec3 wo) const {
   Layers l;
   l.fuzz_albedo = fuzz_albedo(wo.z, fuzz_rough_);
-  const float e1 = base_e_.at(wo, 0);
-  for (int c = 0; c < 3; ++c) {
-    l.spec_albedo[c] = base_e_.at(wo, 1 + c) + ms_spec_[c] * (1.0f - e1);
-    l.metal_albedo[c] = base_e_.at(wo, 4 + c) + ms_metal_[c] * (1.0f - e1);
-  }
+  l.spec_albedo = spec_albedo(wo);
+  l.metal_albedo = metal_albedo(wo);
   if (m_.coat_weight > 0) {
-    l.coat_albedo = coat_e_.at(wo, 1) + ms_coat_ * (1.0f - coat_e_.at(wo, 0));
+    l.coat_albedo = coat_albedo(wo);
     l.darkening = darkening(wo);
-    Rgb scale = lerp(Rgb(1.0f), coat_tint(wo, wo) * (1.0f - l.coat_albedo), m_.coat_weight);
-    if (options_.coat_darkening) scale = scale * lerp(Rgb(1.0f), l.darkening, m_.coat_weight * m_.coat_darkening);
-    l.coat_transmit = scale;
+    l.coat_transmit = coat_scale(wo, wo);
   }
   return l;
 }

@@ -118,6 +118,10 @@ struct OpenPbrParam {
   bool lo_open;
   float soft_lo, soft_hi;  // the specification's "Norm" range (a slider's), else the range
   bool read;               // whether OpenPbrBrdf reads it (a panel shows those)
+  // The member it names: one of the three, by its kind.
+  float OpenPbrMaterial::*scalar = nullptr;
+  Rgb OpenPbrMaterial::*colour = nullptr;
+  bool OpenPbrMaterial::*flag = nullptr;
 };
 std::span<const OpenPbrParam> openpbr_params();
 const OpenPbrParam* find_openpbr_param(std::string_view name);
@@ -238,9 +242,15 @@ class OpenPbrBrdf {
     float fuzz = 0, coat = 0, spec = 0, diffuse = 0;
   };
   Probabilities probabilities(Vec3 wo) const;
-  Rgb base_eval(Vec3 wo, Vec3 wi, float mu_d) const;
+  Rgb base_eval(Vec3 wo, Vec3 wi, const HalfVector& hv) const;
   Rgb coat_tint(Vec3 wo, Vec3 wi) const;
   Rgb darkening(Vec3 wo) const;
+  // The lobes' albedos at w with their compensation: what the layer below receives (1 − E).
+  Rgb spec_albedo(Vec3 w) const;   // the dielectric's, untinted
+  Rgb metal_albedo(Vec3 w) const;
+  float coat_albedo(Vec3 w) const;
+  // What of the base reaches ωo through the coat: lerp(1, T_coat(1 − E_coat(ωo)), C)·lerp(1, Δ, Cδ).
+  Rgb coat_scale(Vec3 wo, Vec3 wi) const;
   float pdf_with(Vec3 wo, Vec3 wi, const Probabilities& p) const;
 
   OpenPbrMaterial m_;
@@ -258,7 +268,9 @@ class OpenPbrBrdf {
   static constexpr int kFresnelNodes = 256;
   std::vector<Rgb> film_diel_, film_metal_;  // the film alone, on nodes uniform in cos θ2 (film_at)
   float film_n1_ = 1, film_n2_ = 1.5f, film_t0_ = 0, film_weight_ = 0;
-  Rgb film_at(const std::vector<Rgb>& table, float cos_d) const;
+  // A film table at cos θd; `total` past the film's critical angle (it reflects everything, times
+  // what the table's values are scaled by).
+  Rgb film_at(const std::vector<Rgb>& table, float cos_d, Rgb total) const;
   Rgb fresnel_dielectric(float cos_d) const;
   Rgb fresnel_metal(float cos_d) const;
   // The coat lobe: channels 0 F = 1, 1 F(η_c).
