@@ -132,6 +132,7 @@ add_library(facet
   src/facet/plot/terms.cpp
   src/facet/plot/sphere.cpp
   src/facet/plot/sphere_trace.cpp
+  src/facet/plot/picture.cpp
   src/facet/image/decode.cpp
   src/facet/image/image.cpp
   src/facet/image/tone.cpp

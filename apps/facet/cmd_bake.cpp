@@ -72,7 +72,7 @@ void add_bake_command(CLI::App& root, std::vector<Command>& commands) {
                          row.split_sum, row.rel_error, row.plain, row.rel_error_plain, row.rel_rmse, row.noise);
     }
     write_file_atomic(job.out_dir + "/check.csv", csv);
-    write_png(job.out_dir + "/check.png", r.picture);
+    write_check_picture(job.out_dir + "/check.png", r, a->check_job);
     if (!a->quiet) fmt::print(stderr, "facet bake: {0}/check.csv, {0}/check.png\n", job.out_dir);
     return 0;
   }});

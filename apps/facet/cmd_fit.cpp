@@ -114,7 +114,7 @@ int fit_file_command(const FitArgs& a, const std::function<std::vector<FitBin>(i
     MaterialSpec spec;
     spec.name = j["name"].get<std::string>();
     spec.brdf_file = FileBrdf::load(a.brdf, fitted);
-    write_png(a.compare, render_measured_vs_fit(measured, spec));
+    write_measured_vs_fit(a.compare, measured, std::filesystem::path(a.file).filename().string(), spec);
   }
   return 0;
 }
@@ -257,7 +257,7 @@ int fit_one(const std::shared_ptr<FitArgs>& a) {
     if (!a->compare.empty()) {
       const auto t = std::chrono::steady_clock::now();
       if (!a->quiet) fmt::print(std::cerr, "facet fit: rendering the comparison {} ...\n", a->compare);
-      write_png(a->compare, render_measured_vs_fit(measured, spec));
+      write_measured_vs_fit(a->compare, measured, std::filesystem::path(a->file).filename().string(), spec);
       if (!a->quiet)
         fmt::print(std::cerr, "facet fit: comparison {} in {:.2f} s\n", a->compare, std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count());
     }

@@ -235,8 +235,9 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
         meter = std::make_unique<ProgressMeter>(stderr, done, 1000 * int64_t(mats.size()), "facet plot sphere");
       }
       plot::Output out = output_of(*a);
-      if (out.width == 0) out.width = static_cast<int>(std::min<size_t>(mats.size(), 4) * 260);
-      if (out.height == 0) out.height = static_cast<int>(((mats.size() + 3) / 4) * 290 + 30);
+      const auto [w, h] = plot::sphere_default_size(mats.size());
+      if (out.width == 0) out.width = w;
+      if (out.height == 0) out.height = h;
       plot::plot_sphere(mats, *o, out);
       if (meter) meter->stop();
       return 0;

@@ -12,6 +12,7 @@
 #include "facet/image/texture.h"
 #include "facet/plot/axes.h"
 #include "facet/plot/common.h"
+#include "facet/plot/picture.h"
 #include "facet/plot/views.h"
 #include "support/files.h"
 
@@ -445,8 +446,12 @@ TEST(Plot, SpherePassesAreIndependentSampleSetsAveraged) {
   EXPECT_NEAR(mean16, 0.5, 0.005);  // no bias: the furnace
 }
 
-// The title is not cut for one material on the default 260-pixel-wide picture.
+// The default picture of one material is a material ball to look at (the sphere ≥ 400 pixels
+// across), and its title is not cut, nor on a narrow 260-pixel one.
 TEST(Plot, SphereTitleFitsOneMaterial) {
+  const auto [w1, h1] = sphere_default_size(1);
+  EXPECT_GE(std::min(w1, h1 - 56), 440);
+  EXPECT_EQ(sphere_default_size(5).first, 4 * 327);
   const std::string path = testing::TempDir() + "facet_sphere_one.png";
   SphereOptions o;
   o.resolution = 16, o.ambient_samples = 1;
@@ -459,6 +464,76 @@ TEST(Plot, SphereTitleFitsOneMaterial) {
   ASSERT_GE(x1, 0);  // there is a title
   EXPECT_GT(x0, 1);
   EXPECT_LT(x1, t.width - 2);
+  std::remove(path.c_str());
+}
+
+// The legend goes where it hides no curve: with lines along the top and the bottom of the frame
+// (the albedo plot's E = 1 and a glass's reflectance), into the free middle; with the top free,
+// to the top right.
+TEST(Plot, LegendHidesNoCurve) {
+  Canvas c(testing::TempDir() + "facet_legend.png", 400, 300);
+  const std::vector<LegendEntry> entries{{"a curve", palette(0)}, {"another", palette(1), Dash::dotted}};
+  const std::vector<double> xs{0, 0.5, 1};
+  {
+    XYPlot p(c, 0, 0, 400, 300, {0, 1, false, "x"}, {0, 1, false, "y"}, "t");
+    p.draw_frame();
+    p.hline(0.95, kMuted, true);
+    p.series(xs, {0.05, 0.1, 0.05}, palette(0));
+    const Point at = p.legend(entries), top_left = p.to_px(0, 1), bottom_right = p.to_px(1, 0);
+    EXPECT_GT(at.y, p.to_px(0, 0.95).y);  // below the reference line
+    EXPECT_LT(at.y + 2 * 17 + 8, p.to_px(0, 0.1).y);  // above the curve
+    EXPECT_GT(at.y - top_left.y, 20);
+    EXPECT_LT(at.x, bottom_right.x);
+  }
+  {
+    XYPlot p(c, 0, 0, 400, 300, {0, 1, false, "x"}, {0, 1, false, "y"}, "t");
+    p.series(xs, {0.05, 0.1, 0.05}, palette(0));
+    const Point at = p.legend(entries);
+    EXPECT_NEAR(at.y, p.to_px(0, 1).y + 8, 1e-9);  // the first corner: top right
+    EXPECT_GT(at.x, p.to_px(0.5, 0).x);
+  }
+}
+
+// A labelled picture (bake --check, fit --compare) is the picture pixel for pixel, with its
+// texts in the margins: light pixels left of the picture (row names), above it (title, column
+// names) and below (caption), none where there is no label.
+TEST(Plot, LabelledPictureKeepsThePixelsAndDrawsItsLabels) {
+  Image img(60, 40);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 60; ++x) img.at(x, y) = Rgb(x < 30 ? 0.0f : 0.18f);
+  const std::string path = testing::TempDir() + "facet_labelled.png";
+  auto bright_in = [](const Texture& t, int x0, int y0, int x1, int y1) {
+    int n = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) n += t.texel(x, y)[0] > 0.5f;
+    return n;
+  };
+  write_labelled_picture(path, img, {"", "", {}, {}, ""});
+  const Texture bare = read_image(path, false);
+  ASSERT_EQ(bare.width, 64);
+  write_labelled_picture(path, img, {"A title", "roughness", {"0", "1"}, {"row one", "row two"}, "a caption"});
+  const Texture t = read_image(path, false);
+  ASSERT_GT(t.width, 100);
+  // Find the picture by its right half's colour, as write_png encodes it.
+  const float grey = float(to_byte(srgb_from_linear(tone_map(Rgb(0.18f), ToneMap::neutral)[0]))) / 255.0f;
+  int px = -1, py = -1;
+  auto grey_run = [&](int x, int y) {  // 30 pixels of it: not a text's antialiased edge
+    for (int k = 0; k < 30; ++k)
+      if (x + k >= t.width || std::abs(t.texel(x + k, y)[0] - grey) > 1e-3f) return false;
+    return true;
+  };
+  for (int y = 0; y < t.height && px < 0; ++y)
+    for (int x = 0; x < t.width; ++x)
+      if (grey_run(x, y)) {
+        px = x - 30, py = y;
+        break;
+      }
+  ASSERT_GE(px, 0);
+  EXPECT_NEAR(t.texel(px + 10, py + 20)[0], 0.0f, 1e-6f);  // the left half, unchanged
+  EXPECT_GT(bright_in(t, 0, py, px - 2, py + 40), 10);     // row names
+  EXPECT_GT(bright_in(t, px, 0, px + 60, py - 2), 10);     // title, heading, column names
+  EXPECT_GT(bright_in(t, 0, py + 42, t.width, t.height), 5);  // caption
+  EXPECT_EQ(bright_in(t, px + 62, py, t.width, py + 40), 0);  // nothing right of the picture
   std::remove(path.c_str());
 }
 

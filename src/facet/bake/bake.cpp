@@ -16,6 +16,7 @@
 #include "facet/file.h"
 #include "facet/image/texture.h"
 #include "facet/render/integrator.h"
+#include "facet/plot/picture.h"
 
 namespace facet {
 
@@ -284,6 +285,17 @@ CheckResult check_split_sum(const IblAssets& assets, const Environment& env, con
         }
     }
   return res;
+}
+
+void write_check_picture(const std::string& path, const CheckResult& result, const CheckJob& job) {
+  plot::PictureLabels labels;
+  labels.title = "facet bake --check: the baked split sum against the path tracer";
+  labels.column_heading = "roughness";
+  for (float r : job.roughness) labels.columns.push_back(fmt::format("{:g}", r));
+  for (float m : job.metallic)
+    for (const char* what : {"path-traced", "split sum", "|difference| × 4"}) labels.rows.push_back(fmt::format("metallic {:g}: {}", m, what));
+  labels.caption = fmt::format("the same environment; references at {} spp", job.spp);
+  plot::write_labelled_picture(path, result.picture, labels);
 }
 
 }  // namespace facet

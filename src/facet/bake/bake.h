@@ -71,5 +71,8 @@ struct CheckResult {
 };
 
 CheckResult check_split_sum(const IblAssets& assets, const Environment& env, const CheckJob& job);
+// The check's picture with its labels (roughness over the columns, metallic and what each row
+// is beside the rows), PNG, SVG or PDF by the extension.
+void write_check_picture(const std::string& path, const CheckResult& result, const CheckJob& job);
 
 }  // namespace facet

@@ -36,13 +36,15 @@ void plot_albedo(const std::vector<MaterialSpec>& materials, const AlbedoOptions
         ys[0].push_back(row[7]);
       }
     }
-    if (const AnyBrdf b = brdf_of(materials[mi]); b.transmissive()) {
+    const bool transmissive = brdf_of(materials[mi]).transmissive();
+    if (transmissive) {
       // Reflectance (dashed) and transmittance (dotted) beside their sum.
       std::vector<double> r, tr;
       for (size_t k = 0; k < per; ++k) r.push_back(t.rows[mi * per + k][8]), tr.push_back(t.rows[mi * per + k][9]);
-      p.series(xs, r, palette(mi), 1.4, true);
-      p.series(xs, tr, palette(mi), 1.0, true);
-      legend.push_back({materials[mi].name + ": reflected (dashed, thick), transmitted (dashed, thin)", palette(mi), true});
+      p.series(xs, r, palette(mi), 1.6, Dash::dashed);
+      p.series(xs, tr, palette(mi), 2.2, Dash::dotted);
+      legend.push_back({materials[mi].name + ": reflected", palette(mi), Dash::dashed});
+      legend.push_back({materials[mi].name + ": transmitted", palette(mi), Dash::dotted});
     }
     if (o.channels == Channels::rgb) {
       const Color ch_col[] = {{0.85, 0.15, 0.15}, {0.15, 0.65, 0.2}, {0.15, 0.3, 0.9}};
@@ -64,10 +66,10 @@ void plot_albedo(const std::vector<MaterialSpec>& materials, const AlbedoOptions
       fill.a = 0.25;
       c.polygon(band, fill);
       p.series(xs, ys[0], palette(mi));
-      legend.push_back({materials[mi].name, palette(mi)});
+      legend.push_back({materials[mi].name + (transmissive ? ": sum" : ""), palette(mi)});
     }
   }
-  p.legend(legend, false, false);
+  p.legend(legend);
   c.text({out.width - 10.0, out.height - 8.0}, "bands: ±2 standard errors", 10, kMuted, Align::right);
   finish(c, t, out);
 }

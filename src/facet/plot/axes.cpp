@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <fmt/format.h>
 
@@ -107,7 +108,22 @@ void XYPlot::draw_frame() {
   if (!title_.empty()) canvas_.text({px_ + pw_ / 2, py_ - 12}, title_, 14, kInk, Align::center, 0, true);
 }
 
-void XYPlot::series(const std::vector<double>& xs, const std::vector<double>& ys, Color c, double width, bool dashed) {
+namespace {
+
+// Points every few pixels along the segment a → b, for the legend's placement.
+void sample_segment(std::vector<Point>& out, Point a, Point b) {
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  const int n = std::clamp(static_cast<int>(len / 3.0), 1, 4096);
+  for (int i = 0; i < n; ++i) {
+    const double t = double(i) / n;
+    out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+  }
+  out.push_back(b);
+}
+
+}  // namespace
+
+void XYPlot::series(const std::vector<double>& xs, const std::vector<double>& ys, Color c, double width, Dash dashed) {
   canvas_.clip(px_, py_, pw_, ph_);
   std::vector<Point> run;
   for (size_t i = 0; i < xs.size() && i < ys.size(); ++i) {
@@ -120,34 +136,71 @@ void XYPlot::series(const std::vector<double>& xs, const std::vector<double>& ys
     // Keep far-out points finite on screen (log of huge values, lines through the frame).
     Point p = to_px(xs[i], ys[i]);
     p.y = std::clamp(p.y, py_ - 4 * ph_, py_ + 5 * ph_);
+    if (!run.empty()) sample_segment(drawn_, run.back(), p);
     run.push_back(p);
   }
   canvas_.polyline(run, c, width, dashed);
   canvas_.unclip();
 }
 
-void XYPlot::hline(double y, Color c, bool dashed, const std::string& label) {
+void XYPlot::hline(double y, Color c, Dash dashed, const std::string& label) {
   const Point p = to_px(x_.min, y);
   if (p.y < py_ || p.y > py_ + ph_) return;
   canvas_.line({px_, p.y}, {px_ + pw_, p.y}, c, 1.2, dashed);
+  sample_segment(drawn_, {px_, p.y}, {px_ + pw_, p.y});
   // At the right end, clear of the line: the curves a reference line marks run through its left.
   if (!label.empty()) canvas_.text({px_ + pw_ - 6, p.y - 7}, label, 11, c, Align::right);
 }
 
+namespace {
+constexpr double kLegendFont = 11.5, kLegendLine = 17;
+}
+
+Point XYPlot::legend_size(const std::vector<LegendEntry>& entries) {
+  double w = 0;
+  for (const auto& e : entries) w = std::max(w, canvas_.text_width(e.label, kLegendFont));
+  return {w + 40, kLegendLine * entries.size() + 8};
+}
+
 void XYPlot::legend(const std::vector<LegendEntry>& entries, bool right, bool top) {
   if (entries.empty()) return;
-  const double fs = 11.5, line_h = 17;
-  double w = 0;
-  for (const auto& e : entries) w = std::max(w, canvas_.text_width(e.label, fs));
-  w += 40;
-  const double h = line_h * entries.size() + 8;
-  const double x = right ? px_ + pw_ - w - 8 : px_ + 8, y = top ? py_ + 8 : py_ + ph_ - h - 8;
+  const auto [w, h] = legend_size(entries);
+  draw_legend(entries, right ? px_ + pw_ - w - 8 : px_ + 8, top ? py_ + 8 : py_ + ph_ - h - 8);
+}
+
+void XYPlot::draw_legend(const std::vector<LegendEntry>& entries, double x, double y) {
+  const auto [w, h] = legend_size(entries);
+  const double fs = kLegendFont, line_h = kLegendLine;
   canvas_.rect(x, y, w, h, {1, 1, 1, 0.88});
   for (size_t i = 0; i < entries.size(); ++i) {
     const double ly = y + 4 + line_h * (i + 0.5);
     canvas_.line({x + 6, ly}, {x + 28, ly}, entries[i].color, 2.2, entries[i].dashed);
     canvas_.text({x + 34, ly + 4}, entries[i].label, fs);
   }
+}
+
+Point XYPlot::legend(const std::vector<LegendEntry>& entries) {
+  if (entries.empty()) return {px_, py_};
+  const auto [w, h] = legend_size(entries);
+  // Candidates: the four corners first (ties keep the earlier: top right, top left, bottom right,
+  // bottom left), then the edges' middles and quarter heights.
+  std::vector<Point> at;
+  const double x0 = px_ + 8, x2 = px_ + pw_ - w - 8, y0 = py_ + 8, y4 = py_ + ph_ - h - 8;
+  for (double y : {y0, y4})
+    for (double x : {x2, x0}) at.push_back({x, y});
+  for (double fy : {0.25, 0.5, 0.75})
+    for (double x : {x2, x0, (x0 + x2) / 2}) at.push_back({x, y0 + fy * (y4 - y0)});
+  at.push_back({(x0 + x2) / 2, y0});
+  at.push_back({(x0 + x2) / 2, y4});
+  size_t best = 0, best_hidden = SIZE_MAX;
+  for (size_t k = 0; k < at.size(); ++k) {
+    size_t hidden = 0;
+    for (const Point& p : drawn_)
+      hidden += p.x >= at[k].x - 3 && p.x <= at[k].x + w + 3 && p.y >= at[k].y - 3 && p.y <= at[k].y + h + 3;
+    if (hidden < best_hidden) best_hidden = hidden, best = k;
+  }
+  draw_legend(entries, at[best].x, at[best].y);
+  return at[best];
 }
 
 double log_axis_top(double vmax) {

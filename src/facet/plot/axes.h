@@ -34,7 +34,7 @@ std::string decade_label(int e);
 struct LegendEntry {
   std::string label;
   Color color;
-  bool dashed = false;
+  Dash dashed = false;
 };
 
 class XYPlot {
@@ -47,17 +47,24 @@ class XYPlot {
   void draw_frame();
   // Draws (xs[i], ys[i]) as a line, broken where y is not finite (or ≤ 0 on a log axis).
   void series(const std::vector<double>& xs, const std::vector<double>& ys, Color c, double width = 1.8,
-              bool dashed = false);
-  void hline(double y, Color c, bool dashed, const std::string& label = "");
-  void legend(const std::vector<LegendEntry>& entries, bool right = true, bool top = true);
+              Dash dashed = false);
+  void hline(double y, Color c, Dash dashed, const std::string& label = "");
+  void legend(const std::vector<LegendEntry>& entries, bool right, bool top);
+  // The legend where it hides least (corners first, then the edges' middles and quarters): the fewest points of the series
+  // (sampled along their segments) and reference lines drawn so far under its box.
+  // Returns the box's top-left corner.
+  Point legend(const std::vector<LegendEntry>& entries);
 
  private:
   double map(const Axis& a, double v, double p0, double p1) const;
+  Point legend_size(const std::vector<LegendEntry>& entries);  // width, height
+  void draw_legend(const std::vector<LegendEntry>& entries, double x, double y);
 
   Canvas& canvas_;
   double px_, py_, pw_, ph_;  // the data area
   Axis x_, y_;
   std::string title_;
+  std::vector<Point> drawn_;  // points along what series() and hline() drew, in pixels
 };
 
 }  // namespace facet::plot

@@ -24,9 +24,12 @@ std::string extension(const std::string& path) {  // without the dot
 
 void set_color(cairo_t* cr, Color c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
 
-void set_dash(cairo_t* cr, bool dashed, double width) {
-  if (dashed) {
+void set_dash(cairo_t* cr, Dash dash, double width) {
+  if (dash.kind == Dash::dashed) {
     const double d[] = {4.0 * width, 3.0 * width};
+    cairo_set_dash(cr, d, 2, 0);
+  } else if (dash.kind == Dash::dotted) {
+    const double d[] = {0.0, 2.5 * width};  // zero-length dashes with round caps: dots
     cairo_set_dash(cr, d, 2, 0);
   } else {
     cairo_set_dash(cr, nullptr, 0, 0);
@@ -83,11 +86,11 @@ void Canvas::check(const char* what) {
     throw InputError(fmt::format("{}: drawing failed ({}): {}", path_, what, cairo_status_to_string(cairo_status(cr_))));
 }
 
-void Canvas::line(Point a, Point b, Color c, double width, bool dashed) {
+void Canvas::line(Point a, Point b, Color c, double width, Dash dashed) {
   polyline({a, b}, c, width, dashed);
 }
 
-void Canvas::polyline(const std::vector<Point>& pts, Color c, double width, bool dashed) {
+void Canvas::polyline(const std::vector<Point>& pts, Color c, double width, Dash dashed) {
   if (pts.size() < 2) return;
   cairo_new_path(cr_);
   cairo_move_to(cr_, pts[0].x, pts[0].y);
@@ -116,7 +119,7 @@ void Canvas::polygon(const std::vector<Point>& pts, Color fill, Color stroke, do
   }
 }
 
-void Canvas::circle(Point center, double radius, Color stroke, double width, bool dashed) {
+void Canvas::circle(Point center, double radius, Color stroke, double width, Dash dashed) {
   cairo_new_path(cr_);
   cairo_arc(cr_, center.x, center.y, radius, 0, 2 * M_PI);
   set_color(cr_, stroke);

@@ -39,6 +39,15 @@ inline Point operator+(Point a, Point b) { return {a.x + b.x, a.y + b.y}; }
 
 enum class Align { left, center, right };
 
+// A line's pattern: solid, dashed (4:3 of the width) or dotted (round dots 2.5 widths apart), so
+// that three lines of one colour read apart. Built from a bool for the common solid/dashed case.
+struct Dash {
+  enum Kind { solid, dashed, dotted };
+  Kind kind = solid;
+  Dash(bool d = false) : kind(d ? dashed : solid) {}  // NOLINT: implicit, as a flag
+  Dash(Kind k) : kind(k) {}                           // NOLINT
+};
+
 class Canvas {
  public:
   static constexpr int kMaxSide = 16384;
@@ -51,10 +60,10 @@ class Canvas {
   int width() const { return width_; }
   int height() const { return height_; }
 
-  void line(Point a, Point b, Color c, double width = 1.0, bool dashed = false);
-  void polyline(const std::vector<Point>& pts, Color c, double width = 1.5, bool dashed = false);
+  void line(Point a, Point b, Color c, double width = 1.0, Dash dashed = false);
+  void polyline(const std::vector<Point>& pts, Color c, double width = 1.5, Dash dashed = false);
   void polygon(const std::vector<Point>& pts, Color fill, Color stroke = {0, 0, 0, 0}, double width = 0.5);
-  void circle(Point center, double radius, Color stroke, double width = 1.0, bool dashed = false);
+  void circle(Point center, double radius, Color stroke, double width = 1.0, Dash dashed = false);
   void disk(Point center, double radius, Color fill);
   void rect(double x, double y, double w, double h, Color fill);
   // (x, y) is the baseline anchor; `angle` in radians, counter-clockwise on screen.

@@ -14,7 +14,7 @@ namespace facet::plot {
 
 namespace {
 
-constexpr Color kBackground{0.16, 0.16, 0.16};
+constexpr Color kBackground{41 / 255.0, 41 / 255.0, 41 / 255.0};  // a byte exactly: the spheres' pictures match it
 
 }  // namespace
 
@@ -72,6 +72,13 @@ void plot_sphere(const std::vector<MaterialSpec>& materials, const SphereOptions
       c.text({W / 2, lines.size() == 1 ? 20.0 : 12.0 + 13.0 * double(i)}, lines[i], size, text, Align::center, 0, true);
   }
   finish(c, all, out);
+}
+
+std::pair<int, int> sphere_default_size(size_t materials) {
+  const size_t n = std::max<size_t>(1, materials);
+  // The layout above draws a sphere 0.92 of its cell, the cell 26 pixels taller for the name.
+  const int side = n == 1 ? 440 : n == 2 ? 380 : 300, cell = static_cast<int>(std::ceil(side / 0.92));
+  return {static_cast<int>(std::min<size_t>(n, 4)) * cell, static_cast<int>((n + 3) / 4) * (cell + 26) + 30};
 }
 
 }  // namespace facet::plot

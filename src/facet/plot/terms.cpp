@@ -44,8 +44,7 @@ void plot_terms(const TermsOptions& o, const Output& out) {
     p.draw_frame();
     p.series(x, column(3), palette(0));
     p.series(x, column(4), palette(1), 1.6, true);
-    p.legend({{"Schlick (eq. 4)", palette(0)}, {fmt::format("exact dielectric, η = {:.3g}", ior_from_f0(o.f0)), palette(1), true}},
-             false, true);
+    p.legend({{"Schlick (eq. 4)", palette(0)}, {fmt::format("exact dielectric, η = {:.3g}", ior_from_f0(o.f0)), palette(1), true}});
   }
   {  // G, eqs. (5)-(6): at the chosen roughness and at roughness 1, where the two forms part
     XYPlot p(c, 0, 30 + hh, hw, hh, {0, 90, false, "θi (degrees), wi opposite wo"}, {0, 1.02, false, "G"},
@@ -60,7 +59,7 @@ void plot_terms(const TermsOptions& o, const Output& out) {
               {fmt::format("G1·G1, eq. (5), α = {:.3g}", alpha), palette(1)},
               {fmt::format("height-correlated, α = {:.3g}", alpha), palette(1), true},
               {"G1·G1, α = 1 (roughness 1)", palette(2)},
-              {"height-correlated, α = 1", palette(2), true}}, false, false);
+              {"height-correlated, α = 1", palette(2), true}});
   }
   {  // Fd, eqs. (8)-(9)
     double ymax = 1.05;
@@ -68,13 +67,14 @@ void plot_terms(const TermsOptions& o, const Output& out) {
     XYPlot p(c, hw, 30 + hh, hw, hh, {0, 90, false, "θi = θv (degrees), wi = wo"}, {0, ymax, false, "Fd · π / baseColor"},
              "Fd, eqs. (8)–(9): retro-reflection, wi = wo");
     p.draw_frame();
-    p.hline(1.0, kMuted, true, "Lambert (roughness 0.25)");
+    p.hline(1.0, kMuted, true);
     p.series(x, column(10), palette(3), 1.4, true);
     p.series(x, column(11), palette(1), 1.4, true);
     p.series(x, column(9), palette(0), 2.2);
     p.legend({{fmt::format("roughness {:g}", o.roughness), palette(0)},
               {"roughness 0: darkening at grazing", palette(3), true},
-              {"roughness 1: retro-reflection", palette(1), true}}, false, true);
+              {"roughness 1: retro-reflection", palette(1), true},
+              {"Lambert: roughness 0.25 here (FD90 = 1 at wi = wo)", kMuted, true}});
   }
   c.text({W / 2, 20}, fmt::format("The microfacet BRDF's terms (docs/brdf.md), roughness {:g}", o.roughness), 14,
          kInk, Align::center, 0, true);

@@ -18,6 +18,7 @@
 #include <atomic>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "facet/render/environment_sampler.h"
@@ -146,5 +147,9 @@ class SphereTracer {
   EnvironmentSampler env_sampler_;
 };
 void plot_sphere(const std::vector<MaterialSpec>& materials, const SphereOptions& o, const Output& out);
+// The picture's size when none is asked for: up to four spheres a row, each drawn 440 pixels
+// across for one material, 380 for two, 300 for more (a material ball to look at, not a thumbnail),
+// under the title and above its name.
+std::pair<int, int> sphere_default_size(size_t materials);
 
 }  // namespace facet::plot

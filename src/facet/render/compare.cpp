@@ -1,6 +1,9 @@
 // facet/render/compare.cpp — see compare.h.
 #include "facet/render/compare.h"
 
+#include <fmt/format.h>
+
+#include "facet/plot/picture.h"
 #include "facet/render/integrator.h"
 
 namespace facet {
@@ -23,6 +26,17 @@ Image render_measured_vs_fit(const std::shared_ptr<const MerlBrdf>& measured, co
   RenderSettings st;
   st.width = width, st.height = height, st.spp = spp;
   return render(s, st);
+}
+
+void write_measured_vs_fit(const std::string& path, const std::shared_ptr<const MerlBrdf>& measured,
+                           const std::string& measured_name, const MaterialSpec& fit) {
+  constexpr int kSpp = 64;
+  const Image img = render_measured_vs_fit(measured, fit, 512, 256, kSpp);
+  const std::string model = fit.brdf_file ? std::string("its .brdf file") : std::string(model_name(fit.options.model));
+  plot::write_labelled_picture(path, img, {"facet fit: the measurement beside the fit", "",
+                                           {fmt::format("measured: {}", measured_name), fmt::format("fit: {} ({})", fit.name, model)},
+                                           {},
+                                           fmt::format("path-traced, {} spp: procedural sky and a directional light", kSpp)});
 }
 
 }  // namespace facet

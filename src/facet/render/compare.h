@@ -14,4 +14,9 @@ namespace facet {
 Image render_measured_vs_fit(const std::shared_ptr<const MerlBrdf>& measured, const MaterialSpec& fit, int width = 512,
                              int height = 256, int spp = 64);
 
+// The picture written (PNG, SVG or PDF) with its labels: which sphere is the measurement
+// (`measured_name`, its file) and which the fit (its model), the light and the sample count.
+void write_measured_vs_fit(const std::string& path, const std::shared_ptr<const MerlBrdf>& measured,
+                           const std::string& measured_name, const MaterialSpec& fit);
+
 }  // namespace facet
