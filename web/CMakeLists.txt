@@ -74,7 +74,7 @@ target_include_directories(facet_explorer PRIVATE ${FACET_ROOT}/src ${header_dir
 target_compile_definitions(facet_explorer PRIVATE FMT_HEADER_ONLY FACET_VERSION="${FACET_VERSION}")
 target_compile_options(facet_explorer PRIVATE -Wall -Wextra -fwasm-exceptions -msimd128)
 set(exports _fx_version _fx_set_inline _fx_set_json _fx_set_merl _fx_set_brdf _fx_brdf_params _fx_brdf_table
-    _fx_material_json _fx_transmissive _fx_batch _fx_batch_slot _fx_openpbr_params _fx_text _fx_polar _fx_albedo _fx_lobe _fx_terms _fx_data _fx_rows _fx_cols _fx_slice_rgba _fx_bytes _fx_bench_eval
+    _fx_material_json _fx_transmissive _fx_batch _fx_batch_slot _fx_openpbr_params _fx_disney_params _fx_text _fx_polar _fx_albedo _fx_lobe _fx_terms _fx_data _fx_rows _fx_cols _fx_slice_rgba _fx_bytes _fx_bench_eval
     _fx_sphere_env _fx_sphere_begin _fx_sphere_pass _fx_sphere_buffer _fx_sphere_rgba
     _malloc _free)
 list(JOIN exports "," exports_list)

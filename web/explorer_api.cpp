@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "facet/math/shortest.h"
 #include "facet/analysis/brdf_batch.h"
 #include "facet/bsdf/brdf_file.h"
 #include "facet/bsdf/bsdf.h"
@@ -270,9 +271,37 @@ EMSCRIPTEN_KEEPALIVE const char* fx_openpbr_params() {
       if (!p.read) continue;
       const bool colour = p.kind == OpenPbrKind::color;
       nlohmann::json def = nlohmann::json::array();
-      for (int c = 0; c < (colour ? 3 : 1); ++c) def.push_back(get_openpbr_param(d, p.name, c));
-      list.push_back({{"name", std::string(p.name)}, {"color", colour}, {"min", p.lo_open ? std::max(p.soft_lo, p.lo) : p.soft_lo},
-                      {"max", p.soft_hi}, {"default", def}});
+      for (int c = 0; c < (colour ? 3 : 1); ++c) def.push_back(shortest(get_openpbr_param(d, p.name, c)));
+      list.push_back({{"name", std::string(p.name)}, {"color", colour}, {"flag", p.kind == OpenPbrKind::flag},
+                      {"min", p.lo_open ? std::max(p.soft_lo, p.lo) : p.soft_lo}, {"max", p.soft_hi}, {"default", def}});
+    }
+    g_text = list.dump();
+  });
+}
+
+// The principled and disney2012 models' fields, as fx_openpbr_params lists OpenPBR's: the thirteen
+// Disney parameters (baseColor a colour) and every field the batch doors take besides them
+// (extra_material_fields: transmission, thin, glTF's sheen layer), with their ranges and defaults.
+EMSCRIPTEN_KEEPALIVE const char* fx_disney_params() {
+  return guarded([&] {
+    nlohmann::json list = nlohmann::json::array();
+    const DisneyMaterial d;
+    list.push_back({{"name", "baseColor"}, {"color", true}, {"flag", false}, {"min", 0}, {"max", 1},
+                    {"default", {shortest(d.base_color.r), shortest(d.base_color.g), shortest(d.base_color.b)}}});
+    for (MaterialParam p : all_params()) {
+      const std::string_view name = param_name(p);
+      if (name.starts_with("baseColor")) continue;
+      list.push_back({{"name", std::string(name)}, {"color", false}, {"flag", false}, {"min", 0}, {"max", 1}, {"default", {shortest(get_param(d, p))}}});
+    }
+    for (std::string_view name : extra_material_fields()) {
+      const bool channel = name.ends_with("_r") || name.ends_with("_g") || name.ends_with("_b");
+      if (channel && !name.ends_with("_r")) continue;
+      const std::string base(channel ? name.substr(0, name.size() - 2) : name);
+      const FieldRange r = extra_material_field_range(name);
+      nlohmann::json def = nlohmann::json::array();
+      for (const char* ch : channel ? std::vector<const char*>{"_r", "_g", "_b"} : std::vector<const char*>{""})
+        def.push_back(shortest(float(get_extra_material_field(d, base + ch))));
+      list.push_back({{"name", base}, {"color", channel}, {"flag", r.flag}, {"min", r.lo}, {"max", r.hi}, {"default", def}});
     }
     g_text = list.dump();
   });

@@ -253,6 +253,32 @@ def main():
             worst = compare_csv(native, result["eval_openpbr"], "openpbr")
             print(f"brdf eval, openpbr: WebAssembly = native (worst relative difference {worst:.1e}); its panel is the library's "
                   f"parameter table, a coat_weight slider moves the views")
+            # The Disney panel's every field (fx_disney_params): set through its controls, the page's
+            # material is the CLI's from the same inline text.
+            controls = result.get("extra_controls", {})
+            assert controls.get("p-thin") == "checkbox" and controls.get("c-khrSheenColor") == "color" and \
+                all(controls.get(k) == "range" for k in ("p-specTrans", "p-diffTrans", "p-ior", "p-khrSheenRoughness")), controls
+            j = result["extra_json"]
+            lin = lambda v: v / 12.92 if v <= 0.04045 else ((v + 0.055) / 1.055) ** 2.4
+            want = [lin(c / 255) for c in (0x33, 0x66, 0x99)]
+            assert j.get("thin") is True and abs(j.get("diffTrans", -1) - 0.4) < 1e-6 and abs(j.get("khrSheenRoughness", -1) - 0.5) < 1e-6 \
+                and all(abs(a - b) < 1e-6 for a, b in zip(j.get("khrSheenColor", []), want)), j
+            assert abs(result["extra_picker_channel"] - want[2]) < 1e-4, result["extra_picker_channel"]
+            with tempfile.TemporaryDirectory() as t2:
+                csv_path = os.path.join(t2, "p.csv")
+                subprocess.run([args.facet, "plot", "polar", result["extra_inline"], "--theta-i", "45", "-o", os.path.join(t2, "p.png"),
+                                "--csv", csv_path], check=True, capture_output=True)
+                native = {}
+                for row in list(csv_module.reader(open(csv_path)))[1:]:
+                    native[round(float(row[1]), 3)] = [float(x) for x in row[8:11]]
+            worst = 0.0
+            for row in result["extra_polar"]:
+                ref = native[round(row[0], 3)]
+                for a, b in zip(row[7:10], ref):
+                    worst = max(worst, abs(a - b) / max(abs(b), 1e-30))
+            assert len(result["extra_polar"]) > 100 and worst < 1e-5, f"the page's material differs from the CLI's: {worst}"
+            print(f"the Disney panel: specTrans, diffTrans, ior, thin (a checkbox), khrSheenColor (a colour picker), khrSheenRoughness "
+                  f"set through the controls; polar numbers = `facet plot polar {result['extra_inline'][:40]}...` (worst {worst:.1e})")
             worst, pixels, off = compare_sphere(args.facet, site, result)
             print(f"lit sphere, 64x64, 4 passes of 16 samples under env/studio.hdr, {result['sphere']['workers']} workers: "
                   f"WebAssembly = native `facet plot sphere --passes 4` on {pixels} pixels "

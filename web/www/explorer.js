@@ -5,30 +5,43 @@
 // GLSL, as the module hands it over, in WebGL2 (brdfGlsl).
 'use strict';
 
-const PARAMS = [
-  // key, label, min, max, step
-  ['baseColor_r', 'baseColor r', 0, 1, 0.01], ['baseColor_g', 'baseColor g', 0, 1, 0.01],
-  ['baseColor_b', 'baseColor b', 0, 1, 0.01], ['metallic', 'metallic', 0, 1, 0.01],
-  ['subsurface', 'subsurface', 0, 1, 0.01], ['specular', 'specular', 0, 1, 0.01],
-  ['roughness', 'roughness', 0, 1, 0.01], ['specularTint', 'specularTint', 0, 1, 0.01],
-  ['anisotropic', 'anisotropic', 0, 1, 0.01], ['sheen', 'sheen', 0, 1, 0.01],
-  ['sheenTint', 'sheenTint', 0, 1, 0.01], ['clearcoat', 'clearcoat', 0, 1, 0.01],
-  ['clearcoatGloss', 'clearcoatGloss', 0, 1, 0.01], ['specTrans', 'specTrans', 0, 1, 0.01],
-  ['ior', 'ior', 1, 3, 0.01],
-];
-// The openpbr model's sliders, from the library's own parameter table (fx_openpbr_params) at
-// start: [key, label, min, max, step], a colour as three channels key_r, key_g, key_b.
-let OPENPBR_PARAMS = [];
-let OPENPBR_LIST = [];  // fx_openpbr_params as it came: [{name, color, min, max, default}]
+// Each model's controls come from the library's own field lists — fx_disney_params (the Disney
+// parameters and every field the batch doors take besides them: transmission, thin, glTF's sheen
+// layer) and fx_openpbr_params — read at start: [{name, color, flag, min, max, default}]. A row of
+// PARAMS is [key, label, min, max, step, kind]: kind 'flag' (a checkbox), 'channel' (key_r, _g, _b
+// of a colour, under a colour picker) or 'scalar'.
+let PARAMS = [], OPENPBR_PARAMS = [];
+let DISNEY_LIST = [], OPENPBR_LIST = [];
 let openpbrDefaults = {};
 function paramsOf(m) { return m.model === 'openpbr' ? OPENPBR_PARAMS : PARAMS; }
+function listOf(m) { return m.model === 'openpbr' ? OPENPBR_LIST : DISNEY_LIST; }
 function defaultsOf(model) { return model === 'openpbr' ? openpbrDefaults : defaults; }
+// A field list as control rows and their defaults.
+function controlsOf(list) {
+  const rows = [], dflt = {};
+  for (const q of list) {
+    const step = q.max - q.min > 10 ? 1 : 0.01;
+    if (q.color) ['r', 'g', 'b'].forEach((ch, c) => {
+      rows.push([`${q.name}_${ch}`, `${q.name} ${ch}`, q.min, q.max, step, 'channel']);
+      dflt[`${q.name}_${ch}`] = q.default[c];
+    });
+    else {
+      rows.push([q.name, q.name, q.min, q.max, q.flag ? 1 : step, q.flag ? 'flag' : 'scalar']);
+      dflt[q.name] = Number(q.default[0]);
+    }
+  }
+  return [rows, dflt];
+}
+// Display sRGB for the colour picker (the sliders hold linear values, as the library does).
+const srgbOf = x => { x = Math.min(1, Math.max(0, x)); return x <= 0.0031308 ? 12.92 * x : 1.055 * Math.pow(x, 1 / 2.4) - 0.055; };
+const linearOf = v => (v <= 0.04045 ? v / 12.92 : Math.pow((v + 0.055) / 1.055, 2.4));
+function hexOf(r, g, b) { return '#' + [r, g, b].map(x => Math.round(srgbOf(x) * 255).toString(16).padStart(2, '0')).join(''); }
 const COLOURS = ['#6cb6ff', '#ff9e64', '#9ece6a', '#f7768e', '#bb9af7', '#e0af68', '#7dcfff', '#c0caf5'];
 const MAX_MATERIALS = 8;
 
 let M = null;           // the WebAssembly module
 let api = null;         // its wrapped functions
-let defaults = null;    // the library's default material (material_to_json of an empty spec)
+let defaults = null;    // the library's default Disney material (fx_disney_params' defaults)
 const state = {
   materials: [],        // {name, model, params} or {name, kind: 'merl' | 'json' | 'brdf', ...}
   selected: 0,
@@ -155,6 +168,7 @@ function wrap() {
     transmissive: M.cwrap('fx_transmissive', 'number', ['number']),
     batch: s('fx_batch', ['string', 'string', 'string']),
     openpbrParams: s('fx_openpbr_params', []),
+    disneyParams: s('fx_disney_params', []),
     text: s('fx_text', []),
     polar: s('fx_polar', ['number', 'number', 'number', 'number']),
     sliceRgba: s('fx_slice_rgba', ['number', 'number', 'number', 'number', 'number', 'number']),
@@ -176,15 +190,11 @@ function table() {
 
 function check(err) { if (err) throw new Error(err); }
 
-// The inline text of a Disney material: the CLI's own syntax, parsed by the library.
+// The inline text of a material: the CLI's own syntax, parsed by the library; a colour as r/g/b.
 function inlineOf(m) {
   const p = m.params;
-  if (m.model === 'openpbr')  // OpenPBR's names; a colour as r/g/b
-    return ['model=openpbr'].concat(OPENPBR_LIST.map(q => q.color ? `${q.name}=${p[q.name + '_r']}/${p[q.name + '_g']}/${p[q.name + '_b']}`
-                                                                    : `${q.name}=${p[q.name]}`)).join(',');
-  const parts = [`model=${m.model}`, `baseColor=${p.baseColor_r}/${p.baseColor_g}/${p.baseColor_b}`];
-  for (const [key] of PARAMS) if (!key.startsWith('baseColor')) parts.push(`${key}=${p[key]}`);
-  return parts.join(',');
+  return [`model=${m.model}`].concat(listOf(m).map(q => q.color ? `${q.name}=${p[q.name + '_r']}/${p[q.name + '_g']}/${p[q.name + '_b']}`
+                                                                 : `${q.name}=${p[q.name]}`)).join(',');
 }
 
 // Puts material i into module slot i; returns an error message or ''.
@@ -687,10 +697,45 @@ function renderParams() {
     return;
   }
   $('model').value = m.model;
-  for (const [key, label, min, max, step] of paramsOf(m)) {
+  const commit = () => {
+    const err = upload(state.selected);
+    if (err) { showError(err); return false; }
+    redraw(); saveState();
+    return true;
+  };
+  const pickers = {};
+  for (const [key, label, min, max, step, kind] of paramsOf(m)) {
     const row = document.createElement('div');
     row.className = 'param';
     const id = `p-${key}`;
+    if (kind === 'flag') {
+      row.innerHTML = `<label for="${id}">${label}</label><input id="${id}" type="checkbox">`;
+      const box1 = row.querySelector('input');
+      box1.checked = m.params[key] !== 0;
+      box1.addEventListener('change', () => { m.params[key] = box1.checked ? 1 : 0; commit(); });
+      box.appendChild(row);
+      continue;
+    }
+    if (kind === 'channel' && key.endsWith('_r')) {  // the colour's picker, over its three channels
+      const name = key.slice(0, -2), pick = document.createElement('div');
+      pick.className = 'param colour';
+      pick.innerHTML = `<label for="c-${name}">${name}</label><input id="c-${name}" type="color">`;
+      const input = pick.querySelector('input');
+      const sync = () => { input.value = hexOf(m.params[`${name}_r`], m.params[`${name}_g`], m.params[`${name}_b`]); };
+      sync();
+      pickers[name] = sync;
+      input.addEventListener('input', () => {
+        const hex = input.value;
+        ['r', 'g', 'b'].forEach((ch, c) => {
+          const v = Math.min(max, Math.max(min, linearOf(parseInt(hex.slice(1 + 2 * c, 3 + 2 * c), 16) / 255)));
+          m.params[`${name}_${ch}`] = v;
+          const r = $(`p-${name}_${ch}`);
+          if (r) { r.value = v; r.nextElementSibling.value = Number(v.toFixed(4)); }
+        });
+        commit();
+      });
+      box.appendChild(pick);
+    }
     row.innerHTML = `<label for="${id}">${label}</label><input id="${id}" type="range" min="${min}" max="${max}" step="${step}">` +
                     `<input type="number" aria-label="${label}" min="${min}" max="${max}" step="${step}">`;
     const [range, num] = row.querySelectorAll('input');
@@ -700,9 +745,8 @@ function renderParams() {
       const x = Math.min(max, Math.max(min, Number(val)));
       if (!isFinite(x)) return;
       m.params[key] = x; range.value = x; num.value = Number(x.toFixed(4));
-      const err = upload(state.selected);
-      if (err) { showError(err); return; }
-      redraw(); saveState();
+      if (kind === 'channel') pickers[key.slice(0, -2)]();
+      commit();
     };
     range.addEventListener('input', () => set(range.value));
     num.addEventListener('change', () => set(num.value));
@@ -787,16 +831,10 @@ function fromInline(name, text) {
   const j = JSON.parse(api.materialJson(0));
   const m = newMaterial(name, j.model === 'openpbr' ? 'openpbr' : 'principled');
   m.model = j.model || 'principled';
-  if (m.model === 'openpbr') {
-    for (const q of OPENPBR_LIST)
-      if (q.color) ['r', 'g', 'b'].forEach((ch, c) => { m.params[`${q.name}_${ch}`] = j[q.name][c]; });
-      else m.params[q.name] = Number(j[q.name]);
-    return m;
-  }
-  for (const [key] of PARAMS) {
-    if (key.startsWith('baseColor_')) m.params[key] = j.baseColor['rgb'.indexOf(key.slice(-1))];
-    else if (key in j) m.params[key] = j[key];
-  }
+  const d = defaultsOf(m.model);
+  for (const q of listOf(m))  // a key the JSON leaves out (an opaque material's ior) keeps its default
+    if (q.color) ['r', 'g', 'b'].forEach((ch, c) => { m.params[`${q.name}_${ch}`] = q.name in j ? j[q.name][c] : d[`${q.name}_${ch}`]; });
+    else m.params[q.name] = q.name in j ? Number(j[q.name]) : d[q.name];
   return m;
 }
 
@@ -1098,6 +1136,28 @@ async function selftest() {
     out.openpbr_back = !!$('p-clearcoat');
     if (!out.openpbr_back) fail('switching back to principled did not give the Disney sliders');
   } catch (e) { fail(`openpbr: ${e.message}`); }
+  // Every field of the batch doors has its control (the library's list, fx_disney_params):
+  // transmission, thin (a checkbox), glTF's sheen colour (a picker over its channels); set through
+  // them, the material is the one the CLI parses from the page's inline text (the test compares
+  // the polar numbers with `facet plot polar INLINE --csv`).
+  try {
+    state.selected = 0; renderList(); renderParams();
+    const ids = ['p-specTrans', 'p-diffTrans', 'p-ior', 'p-thin', 'c-khrSheenColor', 'p-khrSheenColor_g', 'p-khrSheenRoughness', 'c-baseColor'];
+    out.extra_controls = Object.fromEntries(ids.map(id => [id, $(id) ? $(id).type : null]));
+    if (ids.some(id => !$(id))) fail(`missing controls: ${ids.filter(id => !$(id)).join(', ')}`);
+    const slide = (id, v) => { $(id).value = String(v); $(id).dispatchEvent(new Event('input')); };
+    slide('p-diffTrans', 0.4);
+    slide('p-khrSheenRoughness', 0.5);
+    $('p-thin').checked = true; $('p-thin').dispatchEvent(new Event('change'));
+    $('c-khrSheenColor').value = '#336699'; $('c-khrSheenColor').dispatchEvent(new Event('input'));
+    const m = state.materials[0];
+    out.extra_inline = inlineOf(m);
+    out.extra_json = JSON.parse(api.materialJson(0));
+    out.extra_picker_channel = Number($('p-khrSheenColor_b').nextElementSibling.value);  // the number box (the range rounds to its step)
+    check(api.polar(0, 45, 0.5, 0));
+    out.extra_polar = table().map(r => Array.from(r.slice(0, 11)));
+    if ($('error').textContent) fail(`the extra fields: ${$('error').textContent}`);
+  } catch (e) { fail(`extra fields: ${e.message}`); }
   $('error').textContent && fail(`page error: ${$('error').textContent}`);
   const pre = document.createElement('pre');
   pre.id = 'selftest';
@@ -1110,26 +1170,12 @@ async function selftest() {
 async function main() {
   M = await createFacet({ facetGlsl: brdfGlsl });
   api = wrap();
-  check(api.setInline(0, 'name=default'));
-  const j = JSON.parse(api.materialJson(0));
-  defaults = { baseColor_r: j.baseColor[0], baseColor_g: j.baseColor[1], baseColor_b: j.baseColor[2] };
-  // An opaque material's JSON leaves the transmission keys out; a glass one has the default ior.
-  check(api.setInline(0, 'specTrans=1'));
-  const glass = JSON.parse(api.materialJson(0));
-  for (const [key] of PARAMS) if (!key.startsWith('baseColor')) defaults[key] = key in j ? j[key] : key === 'specTrans' ? 0 : glass[key];
+  check(api.disneyParams());
+  DISNEY_LIST = JSON.parse(api.text());
+  [PARAMS, defaults] = controlsOf(DISNEY_LIST);
   check(api.openpbrParams());
   OPENPBR_LIST = JSON.parse(api.text());
-  for (const q of OPENPBR_LIST) {
-    const step = q.max - q.min > 10 ? 1 : 0.01;
-    if (q.color) ['r', 'g', 'b'].forEach((ch, c) => {
-      OPENPBR_PARAMS.push([`${q.name}_${ch}`, `${q.name} ${ch}`, q.min, q.max, step]);
-      openpbrDefaults[`${q.name}_${ch}`] = q.default[c];
-    });
-    else {
-      OPENPBR_PARAMS.push([q.name, q.name, q.min, q.max, step]);
-      openpbrDefaults[q.name] = q.default[0];
-    }
-  }
+  [OPENPBR_PARAMS, openpbrDefaults] = controlsOf(OPENPBR_LIST);
   let restored = false;
   try { restored = loadState(location.hash); } catch (e) { showError(`link: ${e.message}`); }
   if (!restored) state.materials = [newMaterial('material 1')];

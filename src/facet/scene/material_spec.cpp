@@ -3,10 +3,12 @@
 
 #include "facet/math/shortest.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include <fmt/format.h>
@@ -326,27 +328,40 @@ std::span<const std::string_view> extra_material_fields() {
   return kNames;
 }
 
+FieldRange extra_material_field_range(std::string_view name) {
+  if (name == "ior") return {1, 3, false};
+  if (name == "thin") return {0, 1, true};
+  return {0, 1, false};
+}
+
 std::string set_extra_material_field(DisneyMaterial& m, std::string_view name, double v) {
-  if (name == "ior") {
-    if (!(v >= 1.0 && v <= 3.0)) return fmt::format("ior = {} is out of range [1, 3]", v);
-    m.ior = float(v);
-    return "";
-  }
-  if (name == "thin") {
-    if (v != 0.0 && v != 1.0) return fmt::format("thin = {} must be 0 or 1", v);
-    m.thin = v == 1.0;
-    return "";
-  }
-  if (!(v >= 0.0 && v <= 1.0)) return fmt::format("{} = {} is out of range [0, 1]", name, v);
+  const auto known = extra_material_fields();
+  if (std::find(known.begin(), known.end(), name) == known.end()) return fmt::format("'{}' is not a material field", name);
+  const FieldRange r = extra_material_field_range(name);
+  if (r.flag && v != r.lo && v != r.hi) return fmt::format("{} = {} must be {} or {}", name, v, r.lo, r.hi);
+  if (!(v >= r.lo && v <= r.hi)) return fmt::format("{} = {} is out of range [{}, {}]", name, v, r.lo, r.hi);
   const float f = float(v);
-  if (name == "specTrans") m.spec_trans = f;
+  if (name == "ior") m.ior = f;
+  else if (name == "thin") m.thin = v == r.hi;
+  else if (name == "specTrans") m.spec_trans = f;
   else if (name == "diffTrans") m.diff_trans = f;
   else if (name == "khrSheenColor_r") m.khr_sheen_color.r = f;
   else if (name == "khrSheenColor_g") m.khr_sheen_color.g = f;
   else if (name == "khrSheenColor_b") m.khr_sheen_color.b = f;
-  else if (name == "khrSheenRoughness") m.khr_sheen_roughness = f;
-  else return fmt::format("'{}' is not a material field", name);
+  else m.khr_sheen_roughness = f;  // khrSheenRoughness, the last of the list
   return "";
+}
+
+double get_extra_material_field(const DisneyMaterial& m, std::string_view name) {
+  if (name == "ior") return m.ior;
+  if (name == "thin") return m.thin ? 1 : 0;
+  if (name == "specTrans") return m.spec_trans;
+  if (name == "diffTrans") return m.diff_trans;
+  if (name == "khrSheenColor_r") return m.khr_sheen_color.r;
+  if (name == "khrSheenColor_g") return m.khr_sheen_color.g;
+  if (name == "khrSheenColor_b") return m.khr_sheen_color.b;
+  if (name == "khrSheenRoughness") return m.khr_sheen_roughness;
+  throw std::invalid_argument(fmt::format("'{}' is not a material field", name));
 }
 
 AnyBrdf brdf_of(const MaterialSpec& spec) {

@@ -42,6 +42,14 @@ struct MaterialSpec {
 // once set, else what is wrong ("ior = 5 is out of range [1, 3]").
 std::span<const std::string_view> extra_material_fields();
 std::string set_extra_material_field(DisneyMaterial& m, std::string_view name, double v);
+// An extra field's value (thin as 0 or 1) and its range ([lo, hi]; `flag`: only lo or hi), the
+// one place set_extra_material_field checks against, and what the explorer's controls span.
+double get_extra_material_field(const DisneyMaterial& m, std::string_view name);
+struct FieldRange {
+  double lo = 0, hi = 1;
+  bool flag = false;
+};
+FieldRange extra_material_field_range(std::string_view name);
 
 // Whether the spec is measured data (MERL or RGL): no Disney parameters, no material columns.
 inline bool is_measured(const MaterialSpec& spec) { return spec.measured || spec.rgl; }
