@@ -123,6 +123,7 @@ add_library(facet
   src/facet/scene/material_spec.cpp
   src/facet/plot/canvas.cpp
   src/facet/plot/axes.cpp
+  src/facet/plot/ticks.cpp
   src/facet/plot/table.cpp
   src/facet/plot/data.cpp
   src/facet/plot/polar.cpp

@@ -63,6 +63,7 @@ add_executable(facet_explorer
   ${FACET_ROOT}/src/facet/scene/material_spec.cpp
   ${FACET_ROOT}/src/facet/plot/table.cpp
   ${FACET_ROOT}/src/facet/plot/data.cpp
+  ${FACET_ROOT}/src/facet/plot/ticks.cpp
   ${FACET_ROOT}/src/facet/plot/sphere_trace.cpp
   ${FACET_ROOT}/src/facet/render/environment_sampler.cpp
   ${FACET_ROOT}/src/facet/scene/environment.cpp

@@ -32,6 +32,7 @@
 #include "facet/error.h"
 #include "facet/image/image.h"
 #include "facet/image/texture.h"
+#include "facet/plot/axes.h"
 #include "facet/plot/common.h"
 #include "facet/plot/views.h"
 #include "facet/sampling/pcg32.h"
@@ -373,6 +374,14 @@ EMSCRIPTEN_KEEPALIVE const char* fx_slice_rgba(int slot, double phi_d, int resol
         px[0] = plot::to_byte(c.r), px[1] = plot::to_byte(c.g), px[2] = plot::to_byte(c.b);
       }
     g_rows = resolution, g_cols = resolution;
+    // The colour bar, as plot_slice draws it: the map's colours bottom to top and the labels.
+    nlohmann::json bar = nlohmann::json::array(), ticks = nlohmann::json::array();
+    for (int k = 0; k < 64; ++k) {
+      const plot::Color c = plot::colormap((k + 0.5) / 64);
+      bar.push_back({plot::to_byte(c.r), plot::to_byte(c.g), plot::to_byte(c.b)});
+    }
+    for (const auto& [v, t] : plot::slice_colorbar_ticks(o, top, 0.09)) ticks.push_back({t, plot::tick_label(v)});
+    g_text = nlohmann::json{{"bar", bar}, {"ticks", ticks}}.dump();
   });
 }
 EMSCRIPTEN_KEEPALIVE const unsigned char* fx_bytes() { return g_bytes.data(); }

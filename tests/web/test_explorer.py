@@ -279,6 +279,15 @@ def main():
             assert len(result["extra_polar"]) > 100 and worst < 1e-5, f"the page's material differs from the CLI's: {worst}"
             print(f"the Disney panel: specTrans, diffTrans, ior, thin (a checkbox), khrSheenColor (a colour picker), khrSheenRoughness "
                   f"set through the controls; polar numbers = `facet plot polar {result['extra_inline'][:40]}...` (worst {worst:.1e})")
+            print("text on screen per view (px): " + ", ".join(f"{k} {v:.1f}" for k, v in result["text_px"].items())
+                  + "; the slice's colour bar: " + ", ".join(label for _, label in result["slice_bar"]))
+            # The sphere is on the first screen at 1280 × 1000.
+            cdp.call("Emulation.setDeviceMetricsOverride", width=1280, height=1000, deviceScaleFactor=1, mobile=False)
+            time.sleep(0.3)
+            rect = cdp.evaluate("JSON.stringify(document.getElementById('sphere').getBoundingClientRect())")
+            rect = json.loads(rect)
+            assert rect["top"] >= 0 and rect["bottom"] <= 1000 and rect["width"] >= 200, f"the sphere at 1280 x 1000: {rect}"
+            print(f"the sphere at 1280 x 1000: visible without scrolling (y {rect['top']:.0f} to {rect['bottom']:.0f})")
             worst, pixels, off = compare_sphere(args.facet, site, result)
             print(f"lit sphere, 64x64, 4 passes of 16 samples under env/studio.hdr, {result['sphere']['workers']} workers: "
                   f"WebAssembly = native `facet plot sphere --passes 4` on {pixels} pixels "

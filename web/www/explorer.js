@@ -22,7 +22,7 @@ function controlsOf(list) {
   for (const q of list) {
     const step = q.max - q.min > 10 ? 1 : 0.01;
     if (q.color) ['r', 'g', 'b'].forEach((ch, c) => {
-      rows.push([`${q.name}_${ch}`, `${q.name} ${ch}`, q.min, q.max, step, 'channel']);
+      rows.push([`${q.name}_${ch}`, ch, q.min, q.max, step, 'channel']);
       dflt[`${q.name}_${ch}`] = q.default[c];
     });
     else {
@@ -208,11 +208,27 @@ function upload(i) {
 
 // ---- drawing ---------------------------------------------------------------------------------
 
+// The views' canvases hold as many pixels as they are shown with (CSS pixels, keeping the aspect
+// of their HTML size), so that their 11-pixel text is 11 pixels on the screen at any window width
+// (a 560-pixel canvas shown 290 wide drew it at 5.7).
+const FONT_PX = 11;
+const VIEW_IDS = ['polar', 'slice', 'lobe', 'albedo', 'terms'];
+function fitCanvases() {
+  for (const id of VIEW_IDS) {
+    const c = $(id);
+    if (!c.dataset.aspect) c.dataset.aspect = String(c.height / c.width);
+    const w = Math.round(c.clientWidth);
+    if (!w) continue;
+    const h = Math.round(w * Number(c.dataset.aspect));
+    if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
+  }
+}
+
 function clear(ctx) {
   ctx.setTransform(1, 0, 0, 1, 0, 0);
   ctx.fillStyle = '#111';
   ctx.fillRect(0, 0, ctx.canvas.width, ctx.canvas.height);
-  ctx.font = '11px system-ui, sans-serif';
+  ctx.font = `${FONT_PX}px system-ui, sans-serif`;
 }
 
 // Axes for a line chart over [x0, x1] × [y0, y1] in the box b; returns the mapping.
@@ -292,12 +308,27 @@ function drawSlice() {
   const tmp = document.createElement('canvas');
   tmp.width = tmp.height = n;
   tmp.getContext('2d').putImageData(img, 0, 0);
+  const bar = JSON.parse(api.text());  // the colour bar plot_slice draws: its colours and labels
   clear(ctx);
+  const BW = 52, side = Math.min(canvas.width - 20 - BW, canvas.height - 20);
   ctx.imageSmoothingEnabled = false;
-  ctx.drawImage(tmp, 20, 0, canvas.width - 20, canvas.height - 20);
+  ctx.drawImage(tmp, 20, 0, side, side);
   ctx.fillStyle = '#999';
-  ctx.fillText('θh →', canvas.width - 40, canvas.height - 6);
+  ctx.fillText('θh →', 20 + side - 34, side + 14);
   ctx.save(); ctx.translate(12, 40); ctx.rotate(-Math.PI / 2); ctx.fillText('θd →', -20, 0); ctx.restore();
+  const bx = 20 + side + 8, bh = side;
+  bar.bar.forEach((c, k) => {
+    ctx.fillStyle = `rgb(${c[0]},${c[1]},${c[2]})`;
+    ctx.fillRect(bx, bh * (1 - (k + 1) / bar.bar.length), 10, bh / bar.bar.length + 0.5);
+  });
+  ctx.strokeStyle = '#666'; ctx.strokeRect(bx, 0, 10, bh);
+  ctx.fillStyle = '#bbb';
+  for (const [t, label] of bar.ticks) {
+    const y = bh * (1 - t);
+    ctx.fillRect(bx + 10, y - 0.5, 4, 1);
+    ctx.fillText(label, bx + 16, Math.min(bh - 2, Math.max(FONT_PX, y + 4)));
+  }
+  ctx.fillText('f (1/sr)', bx - 4, bh + 14);
 }
 
 // The lobes of every material: lobe_data's surface f·wo over the sphere of wo (the upper half for a
@@ -645,6 +676,7 @@ function sphereReached(passes, ms = 60000) {
 const viewMs = {};     // the last redraw's time per view
 function redraw() {
   const t0 = performance.now();
+  fitCanvases();
   try {
     for (const [name, draw] of [['polar', drawPolar], ['slice', drawSlice], ['albedo', drawAlbedo], ['terms', drawTerms]]) {
       const t = performance.now();
@@ -706,7 +738,7 @@ function renderParams() {
   const pickers = {};
   for (const [key, label, min, max, step, kind] of paramsOf(m)) {
     const row = document.createElement('div');
-    row.className = 'param';
+    row.className = kind === 'channel' ? 'param channel' : 'param';
     const id = `p-${key}`;
     if (kind === 'flag') {
       row.innerHTML = `<label for="${id}">${label}</label><input id="${id}" type="checkbox">`;
@@ -737,7 +769,7 @@ function renderParams() {
       box.appendChild(pick);
     }
     row.innerHTML = `<label for="${id}">${label}</label><input id="${id}" type="range" min="${min}" max="${max}" step="${step}">` +
-                    `<input type="number" aria-label="${label}" min="${min}" max="${max}" step="${step}">`;
+                    `<input type="number" aria-label="${kind === 'channel' ? key : label}" min="${min}" max="${max}" step="${step}">`;
     const [range, num] = row.querySelectorAll('input');
     range.value = m.params[key];
     num.value = Number(m.params[key].toFixed(4));
@@ -1136,6 +1168,14 @@ async function selftest() {
     out.openpbr_back = !!$('p-clearcoat');
     if (!out.openpbr_back) fail('switching back to principled did not give the Disney sliders');
   } catch (e) { fail(`openpbr: ${e.message}`); }
+  // Legible text: each view's canvas is drawn at the size it is shown, so its FONT_PX text is
+  // FONT_PX on screen; the slice has its colour bar's labels.
+  fitCanvases();
+  out.text_px = Object.fromEntries(VIEW_IDS.map(id => [id, FONT_PX * $(id).clientWidth / $(id).width]));
+  for (const [id, px] of Object.entries(out.text_px)) if (!(px >= 11)) fail(`the ${id} view's text is ${px.toFixed(1)} px on screen`);
+  check(api.sliceRgba(0, 90, 8, 0, 2.2, 0));
+  out.slice_bar = JSON.parse(api.text()).ticks;
+  if (!(out.slice_bar.length >= 3)) fail(`the slice's colour bar has ${out.slice_bar.length} labels`);
   // Every field of the batch doors has its control (the library's list, fx_disney_params):
   // transmission, thin (a checkbox), glTF's sheen colour (a picker over its channels); set through
   // them, the material is the one the CLI parses from the page's inline text (the test compares
@@ -1210,6 +1250,8 @@ async function main() {
   });
   fetch('env/hall.hdr', { method: 'HEAD' }).then(r => { if (!r.ok) document.querySelector('#sphere-env option[value=hall]').remove(); })
     .catch(() => {});
+  let resizing = 0;  // the views follow the window's width, once it rests
+  window.addEventListener('resize', () => { clearTimeout(resizing); resizing = setTimeout(redraw, 100); });
   $('model').addEventListener('change', () => {
     const m = state.materials[state.selected];
     const to = $('model').value;

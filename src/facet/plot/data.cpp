@@ -93,6 +93,35 @@ double slice_display(double v, const SliceOptions& o, double log_top) {
   return std::clamp(std::log10(v / log_top) / kLogDecades + 1.0, 0.0, 1.0);
 }
 
+std::vector<std::pair<double, double>> slice_colorbar_ticks(const SliceOptions& o, double log_top, double min_gap) {
+  std::vector<double> ticks;
+  if (o.log) {
+    const double vmin = log_top * std::pow(10.0, -kLogDecades);
+    for (int e = static_cast<int>(std::ceil(std::log10(vmin) - 1e-9)); e <= std::floor(std::log10(log_top) + 1e-9); ++e)
+      ticks.push_back(std::pow(10.0, e));
+    ticks.push_back(log_top);
+  } else {
+    // Round values of f, as many as fit without crowding (the scale is a power law, dense at 0).
+    const double vsat = 1.0 / std::pow(2.0, double(o.exposure));  // the top of the linear scale
+    ticks.push_back(0);
+    double last = 0;
+    for (int e = -4; e <= 8; ++e)
+      for (double m : {1.0, 2.0, 5.0}) {
+        const double v = m * std::pow(10.0, e);
+        if (v > vsat * (1 + 1e-9)) continue;
+        const double t = slice_display(v, o, log_top);
+        if (t - last < min_gap) continue;
+        ticks.push_back(v), last = t;
+      }
+  }
+  std::vector<std::pair<double, double>> out;
+  for (double v : ticks) {
+    const double t = v > 0 ? slice_display(v, o, log_top) : 0.0;
+    if (t >= -1e-9 && t <= 1 + 1e-9) out.push_back({v, t});
+  }
+  return out;
+}
+
 double slice_log_top(std::vector<double> values) {
   values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !(std::isfinite(v) && v > 0); }), values.end());
   if (values.empty()) return 1;

@@ -18,6 +18,7 @@ std::string slice_title(const SliceOptions& o, bool grey, double log_top) {
   return fmt::format("f(θh, θd) at φd = {:g}°, φh = {:g}° — {}, {}{}", o.phi_d, o.phi_h, what, scale, grey ? "; grey: below the horizon" : "");
 }
 
+
 void plot_slice(const std::vector<MaterialSpec>& materials, const SliceOptions& o, const Output& out) {
   Table all;
   std::vector<Table> tables;
@@ -36,8 +37,6 @@ void plot_slice(const std::vector<MaterialSpec>& materials, const SliceOptions& 
   // The log scale's top: the 99th percentile, not the largest value — the grazing row reaches
   // 10⁴ and would push everything else below the scale's four decades. Above it: saturated.
   const double vmax = slice_log_top(std::move(values));
-  const double vmin = vmax * std::pow(10.0, -kLogDecades);
-  const double vsat = 1.0 / std::pow(2.0, double(o.exposure));  // the top of the linear scale
   auto normalised = [&](double v) { return slice_display(v, o, vmax); };
 
   const double bar_w = 120, top = 56, bottom = 52, left = 58, gap = 26;
@@ -89,27 +88,8 @@ void plot_slice(const std::vector<MaterialSpec>& materials, const SliceOptions& 
   }
   c.image(bar, 1, steps, bx, top, 16, bh);
   c.polyline({{bx, top}, {bx + 16, top}, {bx + 16, top + bh}, {bx, top + bh}, {bx, top}}, kInk, 0.8);
-  std::vector<double> ticks;
-  if (o.log) {
-    for (int e = static_cast<int>(std::ceil(std::log10(vmin) - 1e-9)); e <= std::floor(std::log10(vmax) + 1e-9); ++e)
-      ticks.push_back(std::pow(10.0, e));
-    ticks.push_back(vmax);
-  } else {
-    // Round values of f, as many as fit without crowding (the scale is a power law, dense at 0).
-    ticks.push_back(0);
-    double last_y = top + bh;
-    for (int e = -4; e <= 8; ++e)
-      for (double m : {1.0, 2.0, 5.0}) {
-        const double v = m * std::pow(10.0, e);
-        if (v > vsat * (1 + 1e-9)) continue;
-        const double y = top + bh * (1 - normalised(v));
-        if (last_y - y < 16) continue;
-        ticks.push_back(v), last_y = y;
-      }
-  }
-  for (double v : ticks) {
-    const double y = top + bh * (1 - normalised(v));
-    if (y < top - 0.5 || y > top + bh + 0.5) continue;
+  for (const auto& [v, t] : slice_colorbar_ticks(o, vmax, 16.0 / bh)) {
+    const double y = top + bh * (1 - t);
     c.line({bx + 16, y}, {bx + 21, y}, kInk);
     c.text({bx + 24, y + 4}, tick_label(v), 10.5, kInk);
   }

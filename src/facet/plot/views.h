@@ -67,6 +67,10 @@ Table slice_data(const MaterialSpec& material, const SliceOptions& o);
 double slice_display(double v, const SliceOptions& o, double log_top);
 // The slice's title; "grey: below the horizon" only when a pixel is (`grey`).
 std::string slice_title(const SliceOptions& o, bool grey, double log_top);
+// The colour bar's labels: (f, its place t ∈ [0, 1] on the bar) — on a log scale every decade and
+// the top; on the linear one 0 and the round values 1, 2, 5 × 10^k below saturation at least
+// `min_gap` of the bar apart. Used by plot_slice and the explorer's bar.
+std::vector<std::pair<double, double>> slice_colorbar_ticks(const SliceOptions& o, double log_top, double min_gap);
 // The log scale's top: the 99th percentile of the positive finite values (1 when there are none).
 double slice_log_top(std::vector<double> values);
 void plot_slice(const std::vector<MaterialSpec>& materials, const SliceOptions& o, const Output& out);
