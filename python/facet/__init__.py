@@ -39,7 +39,7 @@ from ._facet import (  # noqa: F401  (the public names)
     alpha_from_roughness,
     alpha_g_remap,
     clearcoat_alpha,
-    eval,
+    eval as _eval,
     f0_from_ior,
     f0_from_specular,
     fit,
@@ -47,8 +47,8 @@ from ._facet import (  # noqa: F401  (the public names)
     gtr_normalization,
     ior_from_f0,
     lambda_ggx,
-    pdf,
-    sample,
+    pdf as _pdf,
+    sample as _sample,
     specular_from_ior,
     verify,
 )
@@ -64,6 +64,43 @@ PARAMETERS = tuple(_DEFAULTS)
 #: (specTrans, diffTrans in [0, 1], ior in [1, 3], thin 0 or 1; a transmissive row is the BSDF) and
 #: glTF's sheen layer (khrSheenColor_r/_g/_b, khrSheenRoughness; or khrSheenColor as a triple).
 EXTRA_PARAMETERS = ("specTrans", "diffTrans", "ior", "thin", "khrSheenColor_r", "khrSheenColor_g", "khrSheenColor_b", "khrSheenRoughness")
+
+
+def _leading_shape(name, a):
+    """The shape of an (..., 3) array of directions or u triples without its last axis."""
+    if a.ndim == 0 or a.shape[-1] != 3:
+        raise ValueError(f"{name}: expected shape (..., 3), got {a.shape}")
+    return a.shape[:-1]
+
+
+def _any_shape(fn, second):
+    """fn (eval, pdf or sample) over arrays of any shape (..., 3): an image of directions (H, W, 3)
+    gives (H, W, 3) values (pdf: (H, W)). The leading shapes broadcast as numpy's do, a material
+    array's included; the rows go to the library flattened, the results come back in that shape.
+    (N, 3) and (3,) arrays go through as they are."""
+
+    def wrapper(material, wo, other, **kw):
+        a, b = _np.asarray(wo), _np.asarray(other)
+        m = material if isinstance(material, _np.ndarray) else None
+        if a.ndim <= 2 and b.ndim <= 2 and (m is None or m.ndim <= 1):
+            return fn(material, a, b, **kw)
+        shape = _np.broadcast_shapes(_leading_shape("wo", a), _leading_shape(second, b), () if m is None else m.shape)
+        flat = lambda x: _np.ascontiguousarray(_np.broadcast_to(x, shape + (3,))).reshape(-1, 3)
+        if m is not None:
+            material = _np.ascontiguousarray(_np.broadcast_to(m, shape)).reshape(-1)
+        out = fn(material, flat(a), flat(b), **kw)
+        back = lambda r: r.reshape(shape + r.shape[1:])
+        return tuple(back(r) for r in out) if isinstance(out, tuple) else back(out)
+
+    wrapper.__name__, wrapper.__qualname__ = fn.__name__, fn.__name__
+    wrapper.__doc__ = (fn.__doc__ or "") + "\n\nwo and " + second + " may have any shape (..., 3) (an image of directions): " \
+        "the leading shapes broadcast as numpy's, and the results have that shape (with 3 for RGB or wi).\n"
+    return wrapper
+
+
+eval = _any_shape(_eval, "wi")
+pdf = _any_shape(_pdf, "wi")
+sample = _any_shape(_sample, "u")
 
 
 def G2(cos_theta_o, cos_theta_i, alpha, correlated=True):

@@ -19,9 +19,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <limits>
 #include <memory>
 #include <optional>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,6 +42,7 @@
 #include "facet/bsdf/gtr.h"
 #include "facet/bsdf/smith.h"
 #include "facet/error.h"
+#include "facet/progress.h"
 #include "facet/math/shortest.h"
 #include "facet/render/job.h"
 #include "facet/scene/material_spec.h"
@@ -243,24 +246,85 @@ void check_threads(int threads) {
   if (threads < 0) throw py::value_error(fmt::format("threads = {} must be >= 0 (0: all cores)", threads));
 }
 
-// fn(begin, end) over chunks of the rows, GIL released, over oneTBB on `threads` threads (0: all).
+// Runs work(cancel) with the GIL released on a thread of its own, while this thread runs Python's
+// signal handlers every 20 ms (taking the GIL for each): Ctrl-C sets `cancel`, the work throws
+// Cancelled where it polls it (progress.h), and the KeyboardInterrupt is raised here. Work that
+// ends before the first poll costs a thread's start and a notification, no wait.
 template <typename Fn>
-void for_ranges(py::ssize_t n, int threads, const Fn& fn) {
+void interruptible(const Fn& work) {
+  std::atomic<bool> cancel{false};
+  std::exception_ptr failure;
+  bool interrupted = false;
+  {
+    py::gil_scoped_release release;
+    std::mutex mutex;
+    std::condition_variable finished;
+    bool done = false;
+    std::thread worker([&] {
+      try {
+        work(cancel);
+      } catch (const Cancelled&) {
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      done = true;
+      finished.notify_one();
+    });
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!finished.wait_for(lock, std::chrono::milliseconds(20), [&] { return done; })) {
+      if (interrupted) continue;
+      lock.unlock();
+      {
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) interrupted = true, cancel = true;
+      }
+      lock.lock();
+    }
+    lock.unlock();
+    worker.join();
+  }
+  if (interrupted) throw py::error_already_set();  // the KeyboardInterrupt PyErr_CheckSignals set
+  if (failure) std::rethrow_exception(failure);
+}
+
+// Batches this long (rows × cost per row, in evaluations) run interruptible; shorter ones on the
+// calling thread (a thread's start, ~30 µs, would be most of a small call).
+constexpr double kInterruptibleWork = 1e6;
+
+// fn(begin, end) over chunks of the rows, GIL released, over oneTBB on `threads` threads (0: all);
+// `row_cost`: evaluations per row (an albedo row's samples), for the interruptible threshold.
+// `cancel_out`, when given, receives the flag the rows' own long loops poll.
+template <typename Fn>
+void for_ranges(py::ssize_t n, int threads, const Fn& fn, double row_cost = 1, const std::atomic<bool>** cancel_out = nullptr) {
   check_threads(threads);
-  py::gil_scoped_release release;
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<py::ssize_t>(0, n, 1024),
-                      [&](const tbb::blocked_range<py::ssize_t>& r) { fn(r.begin(), r.end()); });
-  });
+  auto run = [&](const std::atomic<bool>* cancel) {
+    if (cancel_out) *cancel_out = cancel;
+    tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<py::ssize_t>(0, n, 1024), [&](const tbb::blocked_range<py::ssize_t>& r) {
+        throw_if_cancelled(cancel);
+        fn(r.begin(), r.end());
+      });
+    });
+  };
+  if (double(n) * row_cost < kInterruptibleWork) {
+    py::gil_scoped_release release;
+    run(nullptr);
+  } else {
+    interruptible([&](const std::atomic<bool>& cancel) { run(&cancel); });
+  }
 }
 
 // fn(i) for every row, as for_ranges.
 template <typename Fn>
-void for_rows(py::ssize_t n, int threads, const Fn& fn) {
-  for_ranges(n, threads, [&](py::ssize_t begin, py::ssize_t end) {
-    for (py::ssize_t i = begin; i != end; ++i) fn(i);
-  });
+void for_rows(py::ssize_t n, int threads, const Fn& fn, double row_cost = 1, const std::atomic<bool>** cancel_out = nullptr) {
+  for_ranges(
+      n, threads,
+      [&](py::ssize_t begin, py::ssize_t end) {
+        for (py::ssize_t i = begin; i != end; ++i) fn(i);
+      },
+      row_cost, cancel_out);
 }
 
 // The first bad row of a batch, whichever thread found it.
@@ -460,7 +524,7 @@ py::tuple albedo(const py::object& material, const py::object& wo_in, int64_t sa
     }
   auto mean_out = new_array(n, 3), se_out = new_array(n, 3);
   float *m = mean_out.mutable_data(), *s = se_out.mutable_data();
-  const AlbedoBatch settings{samples, seed};
+  AlbedoBatch settings{samples, seed};
   FirstBad bad;
   for_rows(n, threads, [&](py::ssize_t i) {
     std::optional<Vec3> wo;
@@ -473,7 +537,7 @@ py::tuple albedo(const py::object& material, const py::object& wo_in, int64_t sa
     const AlbedoEstimate e = contract_albedo(b.at(i), *wo, settings, i);
     m[3 * i] = e.mean.r, m[3 * i + 1] = e.mean.g, m[3 * i + 2] = e.mean.b;
     s[3 * i] = e.std_error.r, s[3 * i + 1] = e.std_error.g, s[3 * i + 2] = e.std_error.b;
-  });
+  }, double(samples), &settings.cancel);
   if (wo_rows) raise_first_bad(bad, {&*wo_rows});
   return py::make_tuple(mean_out, se_out);
 }
@@ -515,14 +579,15 @@ py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t
   if (!measured.is_none()) {
     if (!py::isinstance<PyMeasured>(measured)) throw py::type_error("measured: expected a facet.Measured");
     const PyMeasured& m = measured.cast<const PyMeasured&>();
-    py::gil_scoped_release release;
-    report = m.rgl ? run_verify_rgl(*m.rgl, m.name, cfg) : run_verify_measured(*m.merl, m.name, cfg);
-  } else if (openpbr) {
-    py::gil_scoped_release release;
-    report = run_verify_openpbr(cfg);
+    interruptible([&](const std::atomic<bool>& cancel) {
+      cfg.cancel = &cancel;
+      report = m.rgl ? run_verify_rgl(*m.rgl, m.name, cfg) : run_verify_measured(*m.merl, m.name, cfg);
+    });
   } else {
-    py::gil_scoped_release release;
-    report = run_verify(cfg);
+    interruptible([&](const std::atomic<bool>& cancel) {
+      cfg.cancel = &cancel;
+      report = openpbr ? run_verify_openpbr(cfg) : run_verify(cfg);
+    });
   }
   py::dict out;
   out["model"] = openpbr ? std::string("openpbr") : report.measured.empty() ? std::string(model_name(cfg.options.model)) : "measured";
@@ -609,12 +674,16 @@ py::tuple fit(const py::object& target, const std::string& model, const py::obje
   FitResult r;
   if (py::isinstance<PyMeasured>(target) && target.cast<const PyMeasured&>().merl) {
     const PyMeasured& measured = target.cast<const PyMeasured&>();
-    py::gil_scoped_release release;
-    r = fit_measured(*measured.merl, o);
+    interruptible([&](const std::atomic<bool>& cancel) {
+      o.cancel = &cancel;
+      r = fit_measured(*measured.merl, o);
+    });
   } else {
     const std::vector<FitBin> data = target_bins(target, bins, seed, false);
-    py::gil_scoped_release release;
-    r = fit_disney(data, o);
+    interruptible([&](const std::atomic<bool>& cancel) {
+      o.cancel = &cancel;
+      r = fit_disney(data, o);
+    });
   }
   MaterialSpec spec{"fit of " + target_name(target), r.material, o.options, nullptr, nullptr, nullptr, nullptr};
   return py::make_tuple(PyMaterial(spec), r.rms_log_error);
@@ -630,15 +699,15 @@ py::tuple fit_brdf(const py::object& target, const PyBrdfFile& model, const std:
   const std::vector<FitBin> data = target_bins(target, bins, seed, true);
   FileFitResult r;
   std::shared_ptr<const FileBrdf> fitted;
-  {
-    py::gil_scoped_release release;
+  interruptible([&](const std::atomic<bool>& cancel) {
+    o.cancel = &cancel;
     GlslBrdf glsl(model.file->file());
     r = fit_brdf_file(glsl, data, o);
     FileBrdf::Params ps;
     for (const BrdfParam& q : r.params)
       ps.emplace_back(q.name, param_value_text(q));
     fitted = FileBrdf::load(model.file->file().path, ps);
-  }
+  });
   return py::make_tuple(PyBrdfFile(std::move(fitted)), r.rms_log_error);
 }
 
@@ -677,41 +746,13 @@ py::array_t<float> render_scene(const py::object& scene, const std::string& scen
       throw as_python(e);
     }
   }();
-  std::atomic<bool> cancel{false};
-  p.settings.cancel = &cancel;
   Image img;
   RenderStats stats;
-  std::exception_ptr failure;
-  {
-    // The render runs on its own thread; this one polls Python's signal handlers, so that
-    // Ctrl-C (KeyboardInterrupt) stops it at the end of the pass in progress.
-    py::gil_scoped_release release;
-    std::atomic<bool> done{false};
-    std::thread worker([&] {
-      try {
-        img = facet::render(p.scene, p.settings, &stats);
-      } catch (...) {
-        failure = std::current_exception();
-      }
-      done = true;
-    });
-    bool interrupted = false;
-    while (!done) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      if (interrupted) continue;
-      py::gil_scoped_acquire gil;
-      if (PyErr_CheckSignals() != 0) {
-        interrupted = true;
-        cancel = true;
-      }
-    }
-    worker.join();
-    if (interrupted) {
-      py::gil_scoped_acquire gil;
-      throw py::error_already_set();
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
+  // Ctrl-C (KeyboardInterrupt) stops the render at the end of the pass in progress.
+  interruptible([&](const std::atomic<bool>& cancel) {
+    p.settings.cancel = &cancel;
+    img = facet::render(p.scene, p.settings, &stats);
+  });
   py::array_t<float> out(std::vector<py::ssize_t>{img.height, img.width, 3});
   float* o = out.mutable_data();
   for (size_t i = 0; i < img.pixels.size(); ++i) o[3 * i] = img.pixels[i].r, o[3 * i + 1] = img.pixels[i].g, o[3 * i + 2] = img.pixels[i].b;

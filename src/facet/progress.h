@@ -12,6 +12,13 @@
 
 namespace facet {
 
+// Long work stopped from outside (Python's Ctrl-C): the work polls a flag where it advances its
+// progress and throws Cancelled when the flag is set; the caller that set it catches it.
+struct Cancelled {};
+inline void throw_if_cancelled(const std::atomic<bool>* cancel) {
+  if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled{};
+}
+
 class ProgressMeter {
  public:
   // Starts a thread that reads `done` (of `total`) and prints to `out` until stop().

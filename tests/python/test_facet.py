@@ -234,6 +234,36 @@ def test_broadcasting_rules():
     np.testing.assert_array_equal(facet.eval(mats, wo, wi)[3], facet.eval(facet.Material(roughness=0.75, metallic=1), wo[3], wi[3])[0])
 
 
+def test_any_shape_of_directions_gives_that_shape():
+    """An image of directions (H, W, 3) gives an image of f (H, W, 3), of pdf (H, W), of samples;
+    the values are the flat (N, 3) call's, and leading shapes broadcast as numpy's do."""
+    m = facet.Material(roughness=0.4, metallic=0.5)
+    rng = np.random.default_rng(8)
+    wo, wi = unit(rng, 20).reshape(4, 5, 3), unit(rng, 20).reshape(4, 5, 3)
+    f = facet.eval(m, wo, wi)
+    assert f.shape == (4, 5, 3)
+    np.testing.assert_array_equal(f.reshape(-1, 3), facet.eval(m, wo.reshape(-1, 3), wi.reshape(-1, 3)))
+    p = facet.pdf(m, wo, wi)
+    assert p.shape == (4, 5)
+    np.testing.assert_array_equal(p.reshape(-1), facet.pdf(m, wo.reshape(-1, 3), wi.reshape(-1, 3)))
+    # One view direction against an image of light directions; a material per row of the image.
+    np.testing.assert_array_equal(facet.eval(m, wo[1, 2], wi)[3, 4], facet.eval(m, wo[1, 2], wi[3, 4])[0])
+    mats = facet.material_array(roughness=np.linspace(0.1, 0.9, 4)).reshape(4, 1)
+    g = facet.eval(mats, wo, wi)
+    assert g.shape == (4, 5, 3)
+    np.testing.assert_array_equal(g[2, 3], facet.eval(facet.Material(roughness=float(mats[2, 0]["roughness"])), wo[2, 3], wi[2, 3])[0])
+    u = rng.random((4, 5, 3))
+    s_wi, s_pdf, s_w = facet.sample(m, wo, u)
+    assert s_wi.shape == (4, 5, 3) and s_pdf.shape == (4, 5) and s_w.shape == (4, 5, 3)
+    flat = facet.sample(m, wo.reshape(-1, 3), u.reshape(-1, 3))
+    np.testing.assert_array_equal(s_wi.reshape(-1, 3), flat[0])
+    with pytest.raises(ValueError, match=r"wi: expected shape \(\.\.\., 3\)"):
+        facet.eval(m, wo, np.zeros((4, 5, 2)))
+    with pytest.raises(ValueError):
+        facet.eval(m, wo, wi[:3])  # (3, 5) against (4, 5): no broadcast
+    assert "any shape" in facet.eval.__doc__
+
+
 def test_results_do_not_depend_on_the_thread_count():
     rng = np.random.default_rng(5)
     n = 100000
@@ -467,22 +497,38 @@ def test_render_matches_the_cli(tmp_path):
     assert 0.05 < img[13:18, 18:23, 0].mean() < 0.5
 
 
-def test_keyboard_interrupt_stops_a_render():
-    code = ("import facet, sys, time\n"
-            "print('started', flush=True)\n"
-            "t = time.time()\n"
-            "try:\n"
-            "    facet.render(builtin='default', spp=100000, width=200, height=120, threads=2)\n"
-            "except KeyboardInterrupt:\n"
-            "    print('interrupted after %.1f s' % (time.time() - t), flush=True)\n"
-            "    sys.exit(3)\n")
-    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert p.stdout.readline().strip() == "started"
-    time.sleep(2.0)
-    p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=60)
-    assert p.returncode == 3, (out, err)
-    assert "interrupted after" in out
+def test_keyboard_interrupt_stops_every_long_call():
+    """Ctrl-C (SIGINT) stops a long call within a second and raises KeyboardInterrupt: a render,
+    an albedo of 10^11 samples, a verify sweep, a fit (every batch goes through the same interruptible loop as albedo's rows).
+    The calls run at once,
+    each in its own interpreter, interrupted after 1.5 s (each would run for minutes)."""
+    calls = {
+        "render": "facet.render(builtin='default', spp=100000, width=200, height=120, threads=2)",
+        "albedo": "facet.albedo(facet.Material(roughness=0.5), [0.5], n=10**11)",
+        "verify": "facet.verify(samples=10**7, random_materials=200)",
+        "fit": "facet.fit(facet.Material(roughness=0.3, metallic=1), bins=100000, starts=200)",
+    }
+    procs = {}
+    for name, call in calls.items():
+        code = ("import facet, sys, time\nimport numpy as np\n"
+                "print('started', flush=True)\n"
+                "t = time.time()\n"
+                "try:\n"
+                f"    {call}\n"
+                "except KeyboardInterrupt:\n"
+                "    print('interrupted after %.2f s' % (time.time() - t), flush=True)\n"
+                "    sys.exit(3)\n")
+        procs[name] = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    for p in procs.values():
+        assert p.stdout.readline().strip() == "started"
+    time.sleep(1.5)
+    for p in procs.values():
+        p.send_signal(signal.SIGINT)
+    for name, p in procs.items():
+        out, err = p.communicate(timeout=60)
+        assert p.returncode == 3, (name, out, err[-2000:])
+        took = float(out.split("interrupted after ")[1].split(" s")[0])
+        assert took < 6.0, (name, took)
 
 
 def test_help_is_useful():

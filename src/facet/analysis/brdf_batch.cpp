@@ -257,7 +257,7 @@ uint64_t albedo_row_seed(uint64_t seed, int64_t row) {
 }
 
 AlbedoEstimate contract_albedo(const AnyBrdf& brdf, Vec3 wo, const AlbedoBatch& settings, int64_t row) {
-  return directional_albedo(functions_of(brdf), wo, settings.samples, albedo_row_seed(settings.seed, row));
+  return directional_albedo(functions_of(brdf), wo, settings.samples, albedo_row_seed(settings.seed, row), settings.cancel);
 }
 
 int64_t run_brdf_batch(BrdfQuery query, const BrdfOptions& options, std::istream& in,

@@ -22,6 +22,8 @@
 // "<source>:<line>:<column>: ..." and the column's name. Blank lines are skipped.
 #pragma once
 
+#include <atomic>
+
 #include <iosfwd>
 #include <string>
 
@@ -37,6 +39,7 @@ enum class BrdfQuery { eval, sample, pdf, albedo };
 struct AlbedoBatch {
   int64_t samples = 100000;  // per row
   uint64_t seed = 1;
+  const std::atomic<bool>* cancel = nullptr;  // polled by the estimate (Cancelled, progress.h)
 };
 
 // A direction of the contract: accepted when its length is within 1e-3 of 1 (NaN never is), and

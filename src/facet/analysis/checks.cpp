@@ -1,6 +1,8 @@
 // facet/analysis/checks.cpp — see checks.h.
 #include "facet/analysis/checks.h"
 
+#include "facet/progress.h"
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -160,7 +162,8 @@ struct AlbedoSums {
 
 // directional_albedo with f from eval_batch: the same samples (the same random numbers in the same
 // order), the same mixture weights, f evaluated for all of them at once.
-AlbedoEstimate directional_albedo_batched(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed) {
+AlbedoEstimate directional_albedo_batched(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed,
+                                          const std::atomic<bool>* cancel) {
   Pcg32 rng(seed, 0x3c6ef372fe94f82bULL);
   const bool sphere = brdf.sphere();
   std::vector<Vec3> wis;
@@ -168,6 +171,7 @@ AlbedoEstimate directional_albedo_batched(const BrdfFunctions& brdf, Vec3 wo, in
   wis.reserve(size_t(samples)), scale.reserve(size_t(samples));
   int64_t failed = 0;
   for (int64_t i = 0; i < samples; ++i) {
+    if ((i & 4095) == 0) throw_if_cancelled(cancel);
     const Vec2 u{rng.next_float(), rng.next_float()};
     const float u_lobe = rng.next_float();
     Vec3 wi;
@@ -198,8 +202,8 @@ AlbedoEstimate directional_albedo_batched(const BrdfFunctions& brdf, Vec3 wo, in
 
 }  // namespace
 
-AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed) {
-  if (brdf.eval_batch) return directional_albedo_batched(brdf, wo, samples, seed);
+AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed, const std::atomic<bool>* cancel) {
+  if (brdf.eval_batch) return directional_albedo_batched(brdf, wo, samples, seed, cancel);
   Pcg32 rng(seed, 0x3c6ef372fe94f82bULL);
   // A BSDF's defensive half is cosine-weighted on a side chosen with probability ½ each, and its
   // albedo is of flux: f |cos θi| (η_i/η_o)².
@@ -207,6 +211,7 @@ AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t sa
   AlbedoSums sums;
   int64_t failed = 0;
   for (int64_t i = 0; i < samples; ++i) {
+    if ((i & 4095) == 0) throw_if_cancelled(cancel);
     const Vec2 u{rng.next_float(), rng.next_float()};
     const float u_lobe = rng.next_float();
     Rgb weight;

@@ -16,6 +16,8 @@
 //                                ∫pdf + P(failed sample); chi2_brdf_wi in cells uniform in cos θi
 #pragma once
 
+#include <atomic>
+
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -69,7 +71,9 @@ struct AlbedoEstimate {
   bool finite = true;      // every sample weight was finite
 };
 
-AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed);
+// `cancel`: polled every 4096 samples (Cancelled, progress.h).
+AlbedoEstimate directional_albedo(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed,
+                                  const std::atomic<bool>* cancel = nullptr);
 
 Chi2Result chi2_brdf(const BrdfFunctions& brdf, Vec3 wo, int64_t samples, uint64_t seed,
                      const Chi2Config& config);

@@ -1,6 +1,8 @@
 // facet/analysis/fit.cpp — see fit.h.
 #include "facet/analysis/fit.h"
 
+#include "facet/progress.h"
+
 #include "facet/bsdf/bsdf.h"
 #include "facet/bsdf/glsl_brdf.h"
 #include "facet/error.h"
@@ -241,6 +243,7 @@ FitResult fit_disney(const std::vector<FitBin>& bins, const FitOptions& opt) {
   parallel_indices(starts.size(), opt.threads, [&](size_t k) {
     ranked[k] = {solve(starts[k], survey_bins, opt.options, mapping, opt.survey_iterations, nullptr), k};
     if (opt.progress) ++*opt.progress;
+    throw_if_cancelled(opt.cancel);
   });
   std::sort(ranked.begin(), ranked.end());
 
@@ -258,6 +261,7 @@ FitResult fit_disney(const std::vector<FitBin>& bins, const FitOptions& opt) {
     solve(refined[j], bins, opt.options, mapping, opt.max_iterations, &iterations[j]);
     costs[j] = solve(refined[j], bins, opt.options, bounded, opt.max_iterations, &iterations[j]);
     if (opt.progress) *opt.progress += 4;
+    throw_if_cancelled(opt.cancel);
   });
   for (size_t j = 0; j < n_refine; ++j) {
     if (costs[j] < best_cost) {
@@ -466,6 +470,7 @@ FileFitResult fit_brdf_file(GlslBrdf& model, const std::vector<FitBin>& bins, co
   for (size_t k = 0; k < starts.size(); ++k) {
     ranked.push_back({solve_file(starts[k], problem, mapping, survey_bins, opt.survey_iterations, nullptr), k});
     if (opt.progress) ++*opt.progress;
+    throw_if_cancelled(opt.cancel);
   }
   std::sort(ranked.begin(), ranked.end());
   FileMapping bounded = mapping;
@@ -479,6 +484,7 @@ FileFitResult fit_brdf_file(GlslBrdf& model, const std::vector<FitBin>& bins, co
     const double cost = solve_file(p, problem, bounded, bins, opt.max_iterations, &iterations);
     if (cost < best_cost) best_cost = cost, best = p, result.iterations = iterations;
     if (opt.progress) *opt.progress += 4;
+    throw_if_cancelled(opt.cancel);
   }
   const double cost = file_cost(best, problem, mapping, bins, &result.non_finite);  // leaves the model at the fit
   result.rms_log_error = std::sqrt(2 * cost / (3.0 * double(bins.size())));

@@ -60,6 +60,7 @@ struct FitOptions {
   int threads = 0;                                     // 0: all hardware threads
   std::atomic<int64_t>* progress = nullptr;            // advanced per start surveyed and per
                                                        // start refined: to fit_work(options)
+  const std::atomic<bool>* cancel = nullptr;           // polled there: Cancelled (progress.h)
 };
 
 // The work fit_measured does in `progress` units: the starts, then the refined ones counted 4
@@ -112,6 +113,7 @@ struct FileFitOptions {
   int refine = 2;
   uint64_t seed = 1;
   std::atomic<int64_t>* progress = nullptr;  // per start surveyed, 4 per start refined
+  const std::atomic<bool>* cancel = nullptr; // polled there: Cancelled (progress.h)
 };
 
 int64_t fit_work(const FileFitOptions& options);

@@ -1,6 +1,8 @@
 // facet/analysis/verify.cpp — see verify.h.
 #include "facet/analysis/verify.h"
 
+#include "facet/progress.h"
+
 #include "facet/bsdf/rgl.h"
 
 #include <functional>
@@ -62,7 +64,7 @@ MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& f
   int index = 0;
   for (float phi : cfg.albedo_phi_deg)
     for (float c : cfg.albedo_cos) {
-      const AlbedoEstimate e = directional_albedo(white_fn, direction_cos_phi(c, phi), cfg.samples, mix_seed(seed, 10 + index++));
+      const AlbedoEstimate e = directional_albedo(white_fn, direction_cos_phi(c, phi), cfg.samples, mix_seed(seed, 10 + index++), cfg.cancel);
       v.albedo_finite = v.albedo_finite && e.finite;
       for (int ch = 0; ch < 3; ++ch) {
         // The worst is the one furthest outside its bound, in standard errors.
@@ -81,7 +83,7 @@ MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& f
   // chance (and a heavy-tailed estimate understates its own error): the direction is measured
   // again, independently, with ten times the samples, and that estimate decides.
   const auto confirm = [&](float c, float phi, bool maximum, double* value, double* se) {
-    const AlbedoEstimate e = directional_albedo(white_fn, direction_cos_phi(c, phi), 10 * cfg.samples, mix_seed(seed, 90 + maximum));
+    const AlbedoEstimate e = directional_albedo(white_fn, direction_cos_phi(c, phi), 10 * cfg.samples, mix_seed(seed, 90 + maximum), cfg.cancel);
     v.albedo_finite = v.albedo_finite && e.finite;
     *value = maximum ? -1e30 : 1e30;
     for (int ch = 0; ch < 3; ++ch)
@@ -100,7 +102,7 @@ MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& f
   if (check_coloured) {
     v.coloured_max = -1;
     for (float c : cfg.coloured_cos) {
-      const AlbedoEstimate e = directional_albedo(fn, direction_cos_phi(c, 45.0f), cfg.samples, mix_seed(seed, 60 + index++));
+      const AlbedoEstimate e = directional_albedo(fn, direction_cos_phi(c, 45.0f), cfg.samples, mix_seed(seed, 60 + index++), cfg.cancel);
       v.albedo_finite = v.albedo_finite && e.finite;
       for (int ch = 0; ch < 3; ++ch)
         if (e.mean[ch] - k * e.std_error[ch] > v.coloured_max - k * v.coloured_max_se)
@@ -115,6 +117,7 @@ MaterialVerdict verify_functions(const NamedMaterial& nm, const BrdfFunctions& f
   cc.num_tests = chi2_tests;
   bool chi2_ok = true, norm_ok = true;
   for (size_t i = 0; i < cfg.chi2_theta_deg.size(); ++i) {
+    throw_if_cancelled(cfg.cancel);
     const Vec3 wo = direction_deg(cfg.chi2_theta_deg[i], 0.7f);
     Chi2Result r = chi2 ? chi2(wo, cfg.samples, mix_seed(seed, 100 + i), cc) : chi2_brdf(fn, wo, cfg.samples, mix_seed(seed, 100 + i), cc);
     // A failed test of facet's own sampler is run again, independently, with 4x the samples, and
@@ -303,6 +306,7 @@ VerifyReport run_verify_files(const std::vector<const FileBrdf*>& files, const V
     v.passed = ok;
     report.rows[i] = std::move(v);
     if (cfg.progress) cfg.progress->fetch_add(1);
+    throw_if_cancelled(cfg.cancel);
   });
   report.passed = std::all_of(report.rows.begin(), report.rows.end(), [](const MaterialVerdict& r) { return r.passed; });
   report.gains = static_cast<int>(std::count_if(report.rows.begin(), report.rows.end(), [](const MaterialVerdict& r) { return r.energy_gain; }));
@@ -581,6 +585,7 @@ VerifyReport run_verify_shard(const VerifyConfig& cfg, int shard, int shards) {
     const size_t k = mine[m], i = chosen[k];
     report.rows[k] = verify_one(materials[i], cfg, mix_seed(cfg.seed, 1000 + i), report.chi2_tests);
     if (cfg.progress) *cfg.progress += work_units(materials[i]);
+    throw_if_cancelled(cfg.cancel);
   });
 
   // The white furnace, one row per case, in parallel too.
@@ -595,6 +600,7 @@ VerifyReport run_verify_shard(const VerifyConfig& cfg, int shard, int shards) {
       const size_t k = mine_f[m];
       estimate_furnace_row(report.furnace[k], furnace_index[k], cfg, report.energy_conserving_model);
       if (cfg.progress) ++*cfg.progress;
+      throw_if_cancelled(cfg.cancel);
     });
   }
   finish_report(report);
@@ -692,6 +698,7 @@ VerifyReport run_verify_openpbr(const VerifyConfig& cfg) {
     v.passed = holds_positivity(v) && v.albedo_finite && !v.energy_gain && !v.energy_loss && v.sampling_ok;
     report.rows[k] = v;
     if (cfg.progress) ++*cfg.progress;
+    throw_if_cancelled(cfg.cancel);
   });
   std::vector<OpenPbrNamed> furnace;
   for (const OpenPbrNamed& f : openpbr_furnace_list())
@@ -706,6 +713,7 @@ VerifyReport run_verify_openpbr(const VerifyConfig& cfg) {
       row.name = furnace[k].name, row.phi_deg = 30.0f;
       measure_furnace_row(row, fn, 70000 + 100 * k, cfg, true);
       if (cfg.progress) ++*cfg.progress;
+      throw_if_cancelled(cfg.cancel);
     });
   }
   if (report.rows.empty() && report.furnace.empty())

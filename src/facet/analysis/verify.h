@@ -68,6 +68,8 @@ struct VerifyConfig {
   std::function<bool(const std::string& furnace_row)> select_furnace;
   // Advanced as the work is done, to verify_work(config) in all (a ProgressMeter reads it).
   std::atomic<int64_t>* progress = nullptr;
+  // Polled where the progress advances: set, the sweep throws Cancelled (progress.h).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 // Selects (VerifyConfig::select, select_furnace) the sweep's rows and furnace rows whose names
