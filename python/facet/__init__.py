@@ -160,16 +160,23 @@ def material_array(n=None, **params):
 
 
 def render(scene=None, *, builtin="default", spp=None, width=None, height=None, max_depth=None, seed=1,
-           threads=0, model=None, env=None, env_strength=None):
+           threads=0, model=None, env=None, env_strength=None, env_rotation=None, time=None, aov=None, out=None,
+           exposure=0.0, quiet=False):
     """Path-traces a scene and returns its linear radiance as a float32 array (height, width, 3).
 
     scene: a file (facet JSON, glTF .gltf/.glb, OBJ), a dict in facet's JSON scene form
     (docs/scene-format.md; relative paths from the working directory), or None for the built-in
     scene `builtin` ("default", "grid" or "furnace"). spp, width, height, max_depth: None keeps the scene's
     own (else 64 spp, 800 x 450, depth 16). model overrides every Disney material's model; env
-    replaces the environment with a map (.hdr, .exr). The image is bit-identical for any thread
-    count, and the same as `facet render` writes to its EXR. Ctrl-C (KeyboardInterrupt) stops
-    the render at the end of the pass in progress.
+    replaces the environment with a map (.hdr, .exr), env_strength scales it and env_rotation turns
+    it about the up axis in degrees (as `facet render --env-rotation`, docs/scene-format.md).
+    time: a budget in seconds — passes until it is spent (spp, if given, caps them), as
+    `facet render --time`. aov: "albedo", "normal", "depth" or a list of them: the call then returns
+    (image, {name: array}) — albedo and normal (H, W, 3), depth (H, W). out: also write the files
+    `facet render --out` writes (a .png with its .exr beside it, an .exr with the AOV layers, or a
+    .pfm), atomically, and say so on stderr unless quiet; exposure applies to the PNG.
+    The image is bit-identical for any thread count, and the same as `facet render` writes to its
+    EXR. Ctrl-C (KeyboardInterrupt) stops the render at the end of the pass in progress.
     """
     text = ""
     path = None
@@ -177,8 +184,10 @@ def render(scene=None, *, builtin="default", spp=None, width=None, height=None, 
         text = _json.dumps(scene, allow_nan=False)
     elif scene is not None:
         path = _os.fspath(scene)
+    aovs = [aov] if isinstance(aov, str) else list(aov or [])
     return _facet._render(path, text, builtin, spp, width, height, max_depth, seed, threads, model or "",
-                          "" if env is None else _os.fspath(env), env_strength)
+                          "" if env is None else _os.fspath(env), env_strength, env_rotation, time, aovs,
+                          "" if out is None else _os.fspath(out), float(exposure), bool(quiet))
 
 
 __all__ = [

@@ -42,6 +42,7 @@
 #include "facet/bsdf/gtr.h"
 #include "facet/bsdf/smith.h"
 #include "facet/error.h"
+#include "facet/file.h"
 #include "facet/progress.h"
 #include "facet/math/shortest.h"
 #include "facet/render/job.h"
@@ -711,16 +712,37 @@ py::tuple fit_brdf(const py::object& target, const PyBrdfFile& model, const std:
   return py::make_tuple(PyBrdfFile(std::move(fitted)), r.rms_log_error);
 }
 
-py::array_t<float> render_scene(const py::object& scene, const std::string& scene_text, const std::string& builtin,
-                          std::optional<int> spp, std::optional<int> width, std::optional<int> height,
-                          std::optional<int> max_depth, uint64_t seed, int threads, const std::string& model,
-                          const std::string& env, std::optional<float> env_strength) {
+py::array_t<float> image_array(const Image& img) {
+  py::array_t<float> out(std::vector<py::ssize_t>{img.height, img.width, 3});
+  float* o = out.mutable_data();
+  for (size_t i = 0; i < img.pixels.size(); ++i) o[3 * i] = img.pixels[i].r, o[3 * i + 1] = img.pixels[i].g, o[3 * i + 2] = img.pixels[i].b;
+  return out;
+}
+
+// `facet render` as a call: the image (H, W, 3); with `aovs` also a dict of the layers; with
+// `out` the files the CLI writes (the same run_render_job), the image returned as well.
+py::object render_scene(const py::object& scene, const std::string& scene_text, const std::string& builtin,
+                        std::optional<int> spp, std::optional<int> width, std::optional<int> height,
+                        std::optional<int> max_depth, uint64_t seed, int threads, const std::string& model,
+                        const std::string& env, std::optional<float> env_strength, std::optional<float> env_rotation,
+                        std::optional<double> time, const std::vector<std::string>& aovs, const std::string& out_path,
+                        float exposure, bool quiet) {
   RenderJob job;
   if (!scene.is_none()) job.scene_path = py::str(scene);
   job.scene_text = scene_text;
   job.builtin = builtin;
-  job.out = "facet-python.exr";  // never written: the image is returned
+  job.write = !out_path.empty();
+  job.out = job.write ? out_path : "facet-python.exr";  // not written without `out`: the image is returned
   job.spp = spp, job.width = width, job.height = height, job.max_depth = max_depth;
+  job.env_rotation = env_rotation;
+  job.aovs = aovs;
+  job.exposure = exposure;
+  if (time) {
+    if (!(*time > 0) || !std::isfinite(*time)) throw py::value_error(fmt::format("time = {} is not a positive number of seconds", *time));
+    job.settings.time_limit_s = *time;
+    if (!spp) job.spp = 1 << 24;  // the budget decides, as `facet render --time`
+  }
+  if (job.write) check_writable_destination(job.out);
   job.settings.seed = seed;
   check_threads(threads);
   job.settings.threads = threads;
@@ -746,17 +768,31 @@ py::array_t<float> render_scene(const py::object& scene, const std::string& scen
       throw as_python(e);
     }
   }();
-  Image img;
-  RenderStats stats;
-  // Ctrl-C (KeyboardInterrupt) stops the render at the end of the pass in progress.
+  RenderJobResult r;
+  // Ctrl-C (KeyboardInterrupt) stops the render at the end of the pass in progress (nothing written).
   interruptible([&](const std::atomic<bool>& cancel) {
     p.settings.cancel = &cancel;
-    img = facet::render(p.scene, p.settings, &stats);
+    r = run_render_job(job, p);
   });
-  py::array_t<float> out(std::vector<py::ssize_t>{img.height, img.width, 3});
-  float* o = out.mutable_data();
-  for (size_t i = 0; i < img.pixels.size(); ++i) o[3 * i] = img.pixels[i].r, o[3 * i + 1] = img.pixels[i].g, o[3 * i + 2] = img.pixels[i].b;
-  return out;
+  if (job.write && !quiet) {
+    std::string files;
+    for (const std::string& w : r.written) files += (files.empty() ? "" : ", ") + w;
+    py::print(fmt::format("facet.render: wrote {} ({} spp{}, {:.2f} s)", files, r.stats.spp,
+                          r.stats.time_limited ? fmt::format(", stopped by time = {:g} s", *time) : "", r.stats.seconds),
+              py::arg("file") = py::module_::import("sys").attr("stderr"));
+  }
+  py::array_t<float> image = image_array(r.image);
+  if (aovs.empty()) return image;
+  py::dict layers;
+  const auto wants = [&](const char* name) { return std::find(aovs.begin(), aovs.end(), name) != aovs.end(); };
+  if (wants("albedo")) layers["albedo"] = image_array(r.aovs.albedo);
+  if (wants("normal")) layers["normal"] = image_array(r.aovs.normal);
+  if (wants("depth")) {
+    py::array_t<float> d(std::vector<py::ssize_t>{r.image.height, r.image.width});
+    std::copy(r.aovs.depth.begin(), r.aovs.depth.end(), d.mutable_data());
+    layers["depth"] = d;
+  }
+  return py::make_tuple(image, layers);
 }
 
 }  // namespace
@@ -983,7 +1019,8 @@ fix: {"parameter": value} held fixed. Returns (Material, rms_log_error).
 )doc");
   m.def("_render", &render_scene, py::arg("scene"), py::arg("scene_text"), py::arg("builtin"), py::arg("spp"), py::arg("width"),
         py::arg("height"), py::arg("max_depth"), py::arg("seed"), py::arg("threads"), py::arg("model"), py::arg("env"),
-        py::arg("env_strength"));
+        py::arg("env_strength"), py::arg("env_rotation"), py::arg("time"), py::arg("aovs"), py::arg("out"), py::arg("exposure"),
+        py::arg("quiet"));
 
   // The seed's terms, vectorised over numpy arrays (broadcasting): each a scalar function of
   // angles' cosines, built from the library's own functions.

@@ -497,6 +497,37 @@ def test_render_matches_the_cli(tmp_path):
     assert 0.05 < img[13:18, 18:23, 0].mean() < 0.5
 
 
+HALL = os.path.join(ROOT, "..", "shared", "data", "env", "hall_1024x512.hdr")
+
+
+def test_render_takes_the_clis_options_and_writes_its_files(tmp_path, capfd):
+    """env_rotation, time, aov and out are `facet render`'s --env-rotation, --time, --aov and --out:
+    the same image as the CLI's file, the AOV layers returned, the files written."""
+    small = dict(builtin="default", spp=2, width=48, height=27)
+    img, layers = facet.render(**small, aov=["albedo", "depth"], out=tmp_path / "r.png")
+    assert img.shape == (27, 48, 3) and set(layers) == {"albedo", "depth"}
+    assert layers["albedo"].shape == (27, 48, 3) and layers["depth"].shape == (27, 48)
+    assert np.isfinite(layers["depth"]).any() and layers["albedo"].max() > 0
+    assert (tmp_path / "r.png").exists() and (tmp_path / "r.exr").exists()
+    assert "facet.render: wrote" in capfd.readouterr().err
+    np.testing.assert_array_equal(img, facet.render(**small))  # writing changes nothing
+    args = ["--spp", "2", "--width", "48", "--height", "27", "--quiet"]
+    if os.path.exists(HALL):
+        rotated = facet.render(**small, env=HALL, env_rotation=90, out=tmp_path / "p.pfm", quiet=True)
+        run_cli(["render", "--env", HALL, "--env-rotation", "90", *args, "--out", str(tmp_path / "c.pfm")])
+        np.testing.assert_array_equal(rotated, read_pfm(tmp_path / "c.pfm"))
+        np.testing.assert_array_equal(rotated, read_pfm(tmp_path / "p.pfm"))
+        assert not np.array_equal(rotated, facet.render(**small, env=HALL))
+    budget = facet.render(builtin="default", width=32, height=18, time=0.3)
+    assert budget.shape == (18, 32, 3) and np.isfinite(budget).all()
+    with pytest.raises(ValueError, match="time = 0 is not a positive number of seconds"):
+        facet.render(**small, time=0)
+    with pytest.raises(facet.InputError, match="aov: 'colour' is not albedo, normal or depth"):
+        facet.render(**small, aov="colour")
+    with pytest.raises(facet.InputError, match="cannot write"):
+        facet.render(**small, out="/nonexistent/x.png")
+
+
 def test_keyboard_interrupt_stops_every_long_call():
     """Ctrl-C (SIGINT) stops a long call within a second and raises KeyboardInterrupt: a render,
     an albedo of 10^11 samples, a verify sweep, a fit (every batch goes through the same interruptible loop as albedo's rows).

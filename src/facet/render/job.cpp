@@ -152,9 +152,11 @@ RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
   r.stats.spp = film.spp;
   r.stats.cancelled = film.spp < st.spp && !r.stats.time_limited;
   if (r.stats.spp == 0) return r;  // cancelled before the first pass: nothing to write
-  RenderAovs aovs;
+  RenderAovs& aovs = r.aovs;
   if (with_aovs) film.fill_aovs(&aovs);
-  const Image img = film.image();
+  r.image = film.image();
+  const Image& img = r.image;
+  if (!job.write) return r;
   // One id for the files of one run: the PNG, written last, carries the id of the EXR beside it,
   // so a reader can tell a matched pair from one a killed run left half-replaced.
   const std::string run_id = fmt::format("{}-{}", static_cast<long long>(std::time(nullptr)), static_cast<long>(getpid()));

@@ -32,6 +32,7 @@ struct RenderJob {
                                      // working directory
   std::string builtin = "default";   // default | grid
   std::string out = "facet.png";     // .png (with a .exr beside it), .exr or .pfm
+  bool write = true;                 // false: nothing written, the image kept in the result (Python)
   std::optional<int> width, height, spp, max_depth;
   std::optional<PixelFilter> filter;
   RenderSettings settings;           // seed, threads, model, strategy, environment sampling
@@ -72,6 +73,8 @@ struct RenderJobResult {
   int checkpoints = 0;       // written
   double checkpoint_seconds = 0;
   size_t checkpoint_bytes = 0;
+  Image image;      // the mean of the passes (also when written)
+  RenderAovs aovs;  // the AOV layers the job asked for
 };
 
 PreparedRender prepare(const RenderJob& job);
