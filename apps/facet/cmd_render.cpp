@@ -45,7 +45,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     int checkpoint_passes = 0;
     int width = 800, height = 450, spp = 64, max_depth = 16, threads = 0;
     uint64_t seed = 1;
-    float exposure = 0, env_strength = 1, env_rotation = 0;
+    float exposure = 0, env_strength = 1, env_rotation = 0, aperture_radius = 0, focus_distance = 1;
     double film_limit_gb = 4, time_limit = 0;
     bool quiet = false, force = false, info = false, stats = false, glass_walk = false;
   };
@@ -69,6 +69,12 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
   sub->add_option("--env", a->env, "replace the environment with this equirectangular map (.hdr, .exr, .pfm)");
   CLI::Option* o_envs = sub->add_option("--env-strength", a->env_strength, "environment radiance scale");
   CLI::Option* o_envr = sub->add_option("--env-rotation", a->env_rotation, "environment rotation about +y, degrees");
+  CLI::Option* o_aperture = sub->add_option("--aperture-radius", a->aperture_radius,
+                                            "a thin-lens camera: the lens's radius in scene units (0: a pinhole, the default); "
+                                            "replaces the scene's camera.apertureRadius");
+  CLI::Option* o_focus = sub->add_option("--focus-distance", a->focus_distance,
+                                         "the thin lens's plane in focus, its distance along the view direction "
+                                         "(default: the scene's camera.focusDistance, else the distance to lookAt)");
   sub->add_option("--exposure", a->exposure, "PNG exposure in stops")->capture_default_str()->check(CLI::Range(-20.0, 20.0));
   sub->add_option("--tonemap", a->tonemap, "PNG tone mapping: none, clamp or neutral (Khronos PBR Neutral)")->capture_default_str();
   sub->add_option("--film-limit-gb", a->film_limit_gb, "refuse films needing more memory than this (GiB)")->capture_default_str()->check(CLI::Range(0.0, 1e6));
@@ -141,6 +147,8 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     job.env_path = a->env;
     if (o_envs->count()) job.env_strength = a->env_strength;
     if (o_envr->count()) job.env_rotation = a->env_rotation;
+    if (o_aperture->count()) job.aperture_radius = a->aperture_radius;
+    if (o_focus->count()) job.focus_distance = a->focus_distance;
     job.exposure = a->exposure;
     if (a->tonemap == "none") job.tonemap = ToneMap::none;
     else if (a->tonemap == "clamp") job.tonemap = ToneMap::clamp;

@@ -161,7 +161,7 @@ def material_array(n=None, **params):
 
 def render(scene=None, *, builtin="default", spp=None, width=None, height=None, max_depth=None, seed=1,
            threads=0, model=None, env=None, env_strength=None, env_rotation=None, time=None, aov=None, out=None,
-           exposure=0.0, quiet=False):
+           exposure=0.0, quiet=False, aperture_radius=None, focus_distance=None):
     """Path-traces a scene and returns its linear radiance as a float32 array (height, width, 3).
 
     scene: a file (facet JSON, glTF .gltf/.glb, OBJ), a dict in facet's JSON scene form
@@ -175,6 +175,9 @@ def render(scene=None, *, builtin="default", spp=None, width=None, height=None, 
     (image, {name: array}) — albedo and normal (H, W, 3), depth (H, W). out: also write the files
     `facet render --out` writes (a .png with its .exr beside it, an .exr with the AOV layers, or a
     .pfm), atomically, and say so on stderr unless quiet; exposure applies to the PNG.
+    aperture_radius, focus_distance: a thin-lens camera (`--aperture-radius`, `--focus-distance`):
+    the lens's radius in scene units (0: a pinhole) and the distance to the plane in focus (None:
+    the scene's camera's, else the distance to its lookAt).
     The image is bit-identical for any thread count, and the same as `facet render` writes to its
     EXR. Ctrl-C (KeyboardInterrupt) stops the render at the end of the pass in progress.
     """
@@ -187,7 +190,7 @@ def render(scene=None, *, builtin="default", spp=None, width=None, height=None, 
     aovs = [aov] if isinstance(aov, str) else list(aov or [])
     return _facet._render(path, text, builtin, spp, width, height, max_depth, seed, threads, model or "",
                           "" if env is None else _os.fspath(env), env_strength, env_rotation, time, aovs,
-                          "" if out is None else _os.fspath(out), float(exposure), bool(quiet))
+                          "" if out is None else _os.fspath(out), float(exposure), bool(quiet), aperture_radius, focus_distance)
 
 
 __all__ = [

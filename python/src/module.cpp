@@ -726,7 +726,7 @@ py::object render_scene(const py::object& scene, const std::string& scene_text, 
                         std::optional<int> max_depth, uint64_t seed, int threads, const std::string& model,
                         const std::string& env, std::optional<float> env_strength, std::optional<float> env_rotation,
                         std::optional<double> time, const std::vector<std::string>& aovs, const std::string& out_path,
-                        float exposure, bool quiet) {
+                        float exposure, bool quiet, std::optional<float> aperture_radius, std::optional<float> focus_distance) {
   RenderJob job;
   if (!scene.is_none()) job.scene_path = py::str(scene);
   job.scene_text = scene_text;
@@ -735,6 +735,7 @@ py::object render_scene(const py::object& scene, const std::string& scene_text, 
   job.out = job.write ? out_path : "facet-python.exr";  // not written without `out`: the image is returned
   job.spp = spp, job.width = width, job.height = height, job.max_depth = max_depth;
   job.env_rotation = env_rotation;
+  job.aperture_radius = aperture_radius, job.focus_distance = focus_distance;
   job.aovs = aovs;
   job.exposure = exposure;
   if (time) {
@@ -1020,7 +1021,7 @@ fix: {"parameter": value} held fixed. Returns (Material, rms_log_error).
   m.def("_render", &render_scene, py::arg("scene"), py::arg("scene_text"), py::arg("builtin"), py::arg("spp"), py::arg("width"),
         py::arg("height"), py::arg("max_depth"), py::arg("seed"), py::arg("threads"), py::arg("model"), py::arg("env"),
         py::arg("env_strength"), py::arg("env_rotation"), py::arg("time"), py::arg("aovs"), py::arg("out"), py::arg("exposure"),
-        py::arg("quiet"));
+        py::arg("quiet"), py::arg("aperture_radius"), py::arg("focus_distance"));
 
   // The seed's terms, vectorised over numpy arrays (broadcasting): each a scalar function of
   // angles' cosines, built from the library's own functions.

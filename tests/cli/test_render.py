@@ -93,6 +93,25 @@ check("PFM output is bit-identical for 1 and 2 threads", a.returncode == 0 and b
       and open(out("t1.pfm"), "rb").read() == open(out("t2.pfm"), "rb").read())
 w, h, px = read_pfm(out("t1.pfm"))
 check("PFM has the asked size and finite values", w == 40 and h == 24 and all(v == v and abs(v) < 1e30 for v in px))
+# A thin lens: the scene's camera.apertureRadius/focusDistance and --aperture-radius/--focus-distance
+# are one camera (bit-identical); a lens blurs what a pinhole draws sharp; bad values are one line.
+import json as _json
+cornell = _json.load(open(os.path.join(SOURCE, "scenes", "cornell.json")))
+cornell["camera"].update({"apertureRadius": 0.12, "focusDistance": 2.9})
+open(out("lens.json"), "w").write(_json.dumps(cornell))
+small = ["--width", "40", "--height", "40", "--spp", "4", "-q"]
+a = run("render", out("lens.json"), *small, "--out", out("lens.pfm"))
+b = run("render", os.path.join(SOURCE, "scenes", "cornell.json"), *small, "--aperture-radius", "0.12", "--focus-distance", "2.9", "--out", out("lens-cli.pfm"))
+c = run("render", os.path.join(SOURCE, "scenes", "cornell.json"), *small, "--out", out("pinhole.pfm"))
+check("thin lens: the scene's apertureRadius/focusDistance = --aperture-radius/--focus-distance, bit for bit; a pinhole differs",
+      a.returncode == 0 and b.returncode == 0 and c.returncode == 0
+      and open(out("lens.pfm"), "rb").read() == open(out("lens-cli.pfm"), "rb").read()
+      and open(out("lens.pfm"), "rb").read() != open(out("pinhole.pfm"), "rb").read(), a.stderr + b.stderr)
+r = run("render", "--aperture-radius", "-1", "--out", out("bad.png"))
+check("--aperture-radius -1 is one line, exit 2", r.returncode == 2 and one_line_error(r) and "--aperture-radius" in r.stderr
+      and not os.path.exists(out("bad.png")), r.stderr)
+r = run("render", "--focus-distance", "0", "--out", out("bad.png"))
+check("--focus-distance 0 is one line, exit 2", r.returncode == 2 and "--focus-distance" in r.stderr, r.stderr)
 r = run("render", "--width", "16", "--height", "16", "--spp", "1", "--filter", "gaussian", "--out", out("g.exr"))
 check("--filter gaussian and .exr output", r.returncode == 0 and exr_attributes(out("g.exr")).get("facet:filter") == "gaussian", r.stderr)
 for strategy in ("mis", "light", "brdf"):

@@ -518,6 +518,12 @@ def test_render_takes_the_clis_options_and_writes_its_files(tmp_path, capfd):
         np.testing.assert_array_equal(rotated, read_pfm(tmp_path / "c.pfm"))
         np.testing.assert_array_equal(rotated, read_pfm(tmp_path / "p.pfm"))
         assert not np.array_equal(rotated, facet.render(**small, env=HALL))
+    cornell = os.path.join(ROOT, "scenes", "cornell.json")
+    lens = facet.render(cornell, spp=2, width=32, height=32, aperture_radius=0.12, focus_distance=2.9)
+    run_cli(["render", cornell, "--spp", "2", "--width", "32", "--height", "32", "--aperture-radius", "0.12", "--focus-distance", "2.9",
+             "--quiet", "--out", str(tmp_path / "lens.pfm")])
+    np.testing.assert_array_equal(lens, read_pfm(tmp_path / "lens.pfm"))
+    assert not np.array_equal(lens, facet.render(cornell, spp=2, width=32, height=32))
     budget = facet.render(builtin="default", width=32, height=18, time=0.3)
     assert budget.shape == (18, 32, 3) and np.isfinite(budget).all()
     with pytest.raises(ValueError, match="time = 0 is not a positive number of seconds"):

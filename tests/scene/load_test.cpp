@@ -156,6 +156,50 @@ TEST(JsonScene, LoadsEveryKindOfShapeLightEnvironmentAndTexture) {
   EXPECT_GT(sum, 0);
 }
 
+// The thin lens: every ray of one film position passes through the pinhole ray's point on the
+// plane in focus; the origins fill the lens's disk; a point off that plane is blurred over a
+// circle of confusion R·|1 − z/F| wide on its own plane (similar triangles), the closed form.
+TEST(Camera, ThinLensRaysMeetOnThePlaneInFocus) {
+  Camera c;
+  c.position = {0.3f, 1.0f, 5.0f}, c.look_at = {0, 0.5f, 0}, c.fov_deg = 35;
+  c.aperture_radius = 0.2f, c.focus_distance = 4.0f;
+  const Camera::Basis b = c.basis(1.5f);
+  ASSERT_TRUE(b.thin_lens());
+  Camera pin = c;
+  pin.aperture_radius = 0;
+  const Camera::Basis pb = pin.basis(1.5f);
+  EXPECT_FALSE(pb.thin_lens());
+  double worst_meet = 0, max_r = 0, worst_plane = 0;
+  for (float fx : {0.1f, 0.5f, 0.93f})
+    for (float fy : {0.2f, 0.5f, 0.8f}) {
+      const Ray p = Camera::generate(pb, fx, fy);
+      const Vec3 focus = p.origin + p.dir * (4.0f / dot(p.dir, b.forward));
+      for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j) {
+          const Ray r = Camera::generate(b, fx, fy, {(i + 0.5f) / 8, (j + 0.5f) / 8});
+          const Vec3 to = focus - r.origin;
+          worst_meet = std::max(worst_meet, double(length(to - r.dir * dot(to, r.dir))));
+          max_r = std::max(max_r, double(length(r.origin - c.position)));
+          worst_plane = std::max(worst_plane, std::abs(double(dot(r.origin - c.position, b.forward))));
+        }
+    }
+  EXPECT_LT(worst_meet, 2e-5);
+  EXPECT_LT(worst_plane, 1e-6);
+  EXPECT_GT(max_r, 0.85 * 0.2);  // the grid's outer cells: 7/8 of the radius
+  EXPECT_LE(max_r, 0.2 + 1e-6);
+  // The lens's edge (concentric map: (1, ½) is the disk's point (1, 0)) through the film's centre:
+  // on the plane at depth z the ray is R·|1 − z/F| off the axis.
+  const Ray edge = Camera::generate(b, 0.5f, 0.5f, {1.0f, 0.5f});
+  for (float z : {1.0f, 2.0f, 8.0f, 20.0f}) {
+    const float t = z / dot(edge.dir, b.forward);
+    const Vec3 at = edge.origin + edge.dir * t - (c.position + b.forward * z);
+    EXPECT_NEAR(length(at), 0.2 * std::abs(1.0 - z / 4.0), 2e-5 * z) << z;
+  }
+  // Without focusDistance the plane in focus passes through lookAt.
+  c.focus_distance = 0;
+  EXPECT_NEAR(c.basis(1.5f).focus, length(c.look_at - c.position), 1e-5);
+}
+
 TEST(JsonScene, WithoutACameraTheViewIsFramedOnTheBounds) {
   const std::string d = fixture_dir();
   const LoadedScene ls = load_scene(write_text(d + "nocam.json", R"({"shapes": [{"type": "sphere", "center": [10, 0, 0], "radius": 2}]})"));
@@ -234,6 +278,9 @@ TEST(JsonScene, BadInputGivesOneLineErrorsNamingFileAndPlace) {
       {"missing texture", R"({"materials": {"m": {"baseColorTexture": "nope.png"}}})", "/materials/m/baseColorTexture: "},
       {"missing env", R"({"environment": {"type": "map", "file": "nope.hdr"}})", "/environment/file: "},
       {"bad fov", R"({"camera": {"fov": 200}})", "/camera/fov"},
+      {"negative aperture", R"({"camera": {"apertureRadius": -1}})", "/camera/apertureRadius"},
+      {"orthographic lens", R"({"camera": {"type": "orthographic", "apertureRadius": 0.1}})", "/camera/apertureRadius: a thin lens needs a perspective camera"},
+      {"zero focus", R"({"camera": {"focusDistance": 0}})", "/camera/focusDistance"},
       {"degenerate camera", R"({"camera": {"position": [0, 0, 0], "lookAt": [0, 0, 0]}})", "/camera"},
       {"huge film", R"({"render": {"width": 1000000}})", "/render/width"},
       {"bad index", R"({"shapes": [{"type": "mesh", "positions": [[0,0,0],[1,0,0],[0,1,0]], "indices": [0, 1, 7]}]})", "/shapes/0/indices/2"},

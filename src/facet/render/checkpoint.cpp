@@ -44,6 +44,8 @@ std::string render_identity(const RenderIdentityInputs& in) {
   line("env", in.env_path.empty() ? "the scene's" : in.env_path + " " + file_fingerprint(in.env_path, "environment map"));
   line("env-strength", in.env_strength < 0 ? "the scene's" : fmt::format("{}", in.env_strength));
   line("env-rotation", fmt::format("{}", in.env_rotation));
+  if (in.aperture_radius >= 0) line("aperture-radius", fmt::format("{}", in.aperture_radius));
+  if (in.focus_distance >= 0) line("focus-distance", fmt::format("{}", in.focus_distance));
   line("size", fmt::format("{}x{}", s.width, s.height));
   line("spp", fmt::format("{}", s.spp));
   line("max-depth", fmt::format("{}", s.max_depth));

@@ -29,6 +29,7 @@ struct RenderIdentityInputs {
   std::string builtin;     // default | grid, when scene_path is empty
   std::string env_path;    // a replacement environment map, or empty
   float env_strength = -1, env_rotation = 0;  // the replacement's (−1: the scene's)
+  float aperture_radius = -1, focus_distance = -1;  // the camera's replacements (−1: the scene's)
   RenderSettings settings;
   bool aovs = false;
 };

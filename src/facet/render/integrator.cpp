@@ -408,7 +408,10 @@ int64_t Renderer::render(const RenderUnit& u, float* beauty, float* aov, const s
           }
           const float fx = (float(x) + off.x) / float(st.width), fy = (float(y) + off.y) / float(st.height);
           FirstHit fh;
-          Rgb v = radiance(*m.ctx, Camera::generate(m.camera, fx, fy), rng, &rays, aov ? &fh : nullptr);
+          // A thin lens takes the sample's next two dimensions (a pinhole none: its renders are
+          // the same as before lenses existed).
+          const Ray ray = m.camera.thin_lens() ? Camera::generate(m.camera, fx, fy, rng.next_2d()) : Camera::generate(m.camera, fx, fy);
+          Rgb v = radiance(*m.ctx, ray, rng, &rays, aov ? &fh : nullptr);
           if (!is_finite(v)) v = Rgb();  // never let one bad sample poison a pixel
           sum += v;
           if (aov && fh.hit) {

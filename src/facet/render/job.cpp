@@ -61,6 +61,19 @@ PreparedRender prepare(const RenderJob& job) {
     if (!std::isfinite(*job.env_rotation)) throw InputError("--env-rotation: must be finite");
     env.rotation_deg = *job.env_rotation;
   }
+  Camera& cam = p.scene.camera;
+  if (job.aperture_radius) {
+    if (!(*job.aperture_radius >= 0 && *job.aperture_radius <= 1e9f))
+      throw InputError(fmt::format("--aperture-radius: {} is not a radius in [0, 1e9] scene units", *job.aperture_radius));
+    if (cam.kind == Camera::Kind::orthographic && *job.aperture_radius > 0)
+      throw InputError("--aperture-radius: the scene's camera is orthographic; a thin lens needs a perspective one");
+    cam.aperture_radius = *job.aperture_radius;
+  }
+  if (job.focus_distance) {
+    if (!(*job.focus_distance > 0 && *job.focus_distance <= 1e9f))
+      throw InputError(fmt::format("--focus-distance: {} is not a distance in (0, 1e9] scene units", *job.focus_distance));
+    cam.focus_distance = *job.focus_distance;
+  }
 
   if (!(std::abs(job.exposure) <= 20)) throw InputError(fmt::format("--exposure: {} is not a finite number in [-20, 20]", job.exposure));
   if (!(job.film_limit_bytes >= 0)) throw InputError("--film-limit-gb: must be a number ≥ 0");
@@ -101,6 +114,7 @@ RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
     RenderIdentityInputs in;
     in.scene_path = job.scene_path, in.builtin = job.builtin, in.env_path = job.env_path;
     in.env_strength = job.env_strength.value_or(-1.0f), in.env_rotation = job.env_rotation.value_or(0.0f);
+    in.aperture_radius = job.aperture_radius.value_or(-1.0f), in.focus_distance = job.focus_distance.value_or(-1.0f);
     in.settings = st, in.aovs = with_aovs;
     identity = render_identity(in);
     if (!job.checkpoint.empty()) check_writable_destination(job.checkpoint);

@@ -38,6 +38,9 @@ struct RenderJob {
   RenderSettings settings;           // seed, threads, model, strategy, environment sampling
   std::string env_path;              // replaces the scene's environment with this map
   std::optional<float> env_strength, env_rotation;
+  // The camera's thin lens (scene.h), replacing the scene's: radius in scene units (0: a pinhole),
+  // distance to the plane in focus.
+  std::optional<float> aperture_radius, focus_distance;
   float exposure = 0;
   ToneMap tonemap = ToneMap::neutral;
   double film_limit_bytes = 4.0 * 1024 * 1024 * 1024;

@@ -441,7 +441,7 @@ struct Loader {
   }
 
   void camera(const Node& n) {
-    n.object({"type", "position", "lookAt", "up", "fov", "height"});
+    n.object({"type", "position", "lookAt", "up", "fov", "height", "apertureRadius", "focusDistance"});
     Camera& c = scene.camera;
     const std::string type = n.has("type") ? n.at("type").string() : "perspective";
     if (type == "perspective") c.kind = Camera::Kind::perspective;
@@ -452,6 +452,9 @@ struct Loader {
     if (n.has("up")) c.up = n.at("up").vec3();
     if (n.has("fov")) c.fov_deg = n.at("fov").number(1e-3f, 179.0f);
     if (n.has("height")) c.ortho_height = n.at("height").number(1e-6f, 1e9f);
+    if (n.has("apertureRadius")) c.aperture_radius = n.at("apertureRadius").number(0, 1e9f);
+    if (n.has("focusDistance")) c.focus_distance = n.at("focusDistance").number(1e-6f, 1e9f);
+    if (c.kind == Camera::Kind::orthographic && c.aperture_radius > 0) n.at("apertureRadius").fail("a thin lens needs a perspective camera");
     if (!(length_squared(c.look_at - c.position) > 0)) n.fail("position and lookAt coincide");
     if (!(length_squared(cross(c.look_at - c.position, c.up)) > 0)) n.fail("up is along the view direction");
   }

@@ -62,7 +62,10 @@ std::string scene_info(const std::string& name, const LoadedScene& ls) {
   // Full precision: scripts (bench/compare_gltf.py) read the camera from here.
   out += fmt::format("camera: {} ({}), position {} {} {}, lookAt {} {} {}, up {} {} {}\n",
                      c.kind == Camera::Kind::orthographic ? fmt::format("orthographic, height {}", c.ortho_height)
-                                                          : fmt::format("perspective, fov {}", c.fov_deg),
+                                                          : c.aperture_radius > 0
+                                                                ? fmt::format("perspective, fov {}, thin lens radius {} focused at {}", c.fov_deg,
+                                                                              c.aperture_radius, c.focus_distance > 0 ? fmt::format("{}", c.focus_distance) : std::string("lookAt"))
+                                                                : fmt::format("perspective, fov {}", c.fov_deg),
                      ls.has_camera ? "the file's" : "framed on the bounds", c.position.x, c.position.y, c.position.z, c.look_at.x,
                      c.look_at.y, c.look_at.z, c.up.x, c.up.y, c.up.z);
   out += fmt::format("geometry: {} meshes, {} instances, {} triangles, {} spheres\n", s.meshes.size(), s.instances.size(), triangles,

@@ -1,6 +1,8 @@
 // facet/scene/scene.cpp — see scene.h.
 #include "facet/scene/scene.h"
 
+#include "facet/sampling/warp.h"
+
 #include "facet/bsdf/conversions.h"
 
 #include <cmath>
@@ -19,13 +21,23 @@ Camera::Basis Camera::basis(float image_aspect) const {
   const Vec3 right = normalize(cross(forward, up));
   const Vec3 true_up = cross(right, forward);
   const float h = kind == Kind::orthographic ? 0.5f * ortho_height : std::tan(0.5f * fov_deg * kPi / 180.0f);
-  return {kind, position, forward, right * (h * a), true_up * h};
+  Basis b{kind, position, forward, right * (h * a), true_up * h, {}, {}, 0};
+  if (kind == Kind::perspective && aperture_radius > 0) {
+    b.lens_u = right * aperture_radius, b.lens_v = true_up * aperture_radius;
+    b.focus = focus_distance > 0 ? focus_distance : dot(look_at - position, forward);
+  }
+  return b;
 }
 
-Ray Camera::generate(const Basis& b, float fx, float fy) {
+Ray Camera::generate(const Basis& b, float fx, float fy, Vec2 lens) {
   const float sx = 2.0f * fx - 1.0f, sy = 1.0f - 2.0f * fy;
   if (b.kind == Kind::orthographic) return {b.position + b.right * sx + b.up * sy, b.forward};
-  return {b.position, normalize(b.forward + b.right * sx + b.up * sy)};
+  const Vec3 d = b.forward + b.right * sx + b.up * sy;  // d · forward = 1
+  if (!b.thin_lens()) return {b.position, normalize(d)};
+  // The pinhole ray's point on the plane in focus, seen from a point of the lens.
+  const Vec2 p = square_to_disk_concentric(lens);
+  const Vec3 origin = b.position + b.lens_u * p.x + b.lens_v * p.y;
+  return {origin, normalize(b.position + d * b.focus - origin)};
 }
 
 // MikkTSpace's construction (Mikkelsen 2008, the tangent space glTF 2.0 prescribes when a mesh has

@@ -38,14 +38,23 @@ struct Camera {
   float fov_deg = 40;        // vertical, perspective
   float ortho_height = 2;    // film height in world units, orthographic
   float aspect = 0;          // width / height; 0: the image's
+  // A thin lens (perspective only): the lens's radius in scene units (0: a pinhole, everything
+  // sharp) and the distance along the view direction to the plane in focus (0: to look_at).
+  float aperture_radius = 0;
+  float focus_distance = 0;
 
   // The per-image constants of generate(): computed once per render.
   struct Basis {
     Kind kind;
     Vec3 position, forward, right, up;  // right and up scaled to the film's half extent
+    Vec3 lens_u, lens_v;                // the lens's axes scaled to its radius; zero: a pinhole
+    float focus = 0;                    // the plane in focus, along forward
+    bool thin_lens() const { return lens_u.x != 0 || lens_u.y != 0 || lens_u.z != 0; }
   };
   Basis basis(float image_aspect) const;
-  static Ray generate(const Basis& b, float fx, float fy);
+  // `lens` ∈ [0, 1)², mapped to the lens's disk (concentric): every ray of one film position
+  // passes through the same point of the plane in focus. Unused by a pinhole.
+  static Ray generate(const Basis& b, float fx, float fy, Vec2 lens = {0.5f, 0.5f});
   // A ray through film position (fx, fy) ∈ [0, 1]², (0, 0) the top-left corner.
   Ray generate(float fx, float fy, float image_aspect) const { return generate(basis(image_aspect), fx, fy); }
 };
