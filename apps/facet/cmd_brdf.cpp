@@ -95,6 +95,16 @@ int run_brdf(BrdfQuery query, const BrdfArgs& a) {
 void add_brdf_commands(CLI::App& root, std::vector<Command>& commands) {
   CLI::App* brdf = root.add_subcommand("brdf", "Evaluate, sample, get the pdf or the albedo of the BRDF for rows of a CSV file");
   brdf->require_subcommand(1);
+  brdf->footer(  // its own examples, not the top level's
+      "Examples:\n"
+      "  printf 'roughness,wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\\n0.3,0,0.6,0.8,0,-0.6,0.8\\n' | facet brdf eval\n"
+      "  facet brdf eval --model disney2012 --in queries.csv --out f.csv\n"
+      "  facet brdf sample --in wo_u.csv --out samples.csv         (columns wo_x,wo_y,wo_z,u1,u2,u3)\n"
+      "  facet brdf albedo --model openpbr --in rows.csv -n 1000000  (OpenPBR's own column names)\n"
+      "  facet brdf eval --measured gold.binary --in queries.csv   (a MERL or RGL file, no material columns)\n"
+      "  facet brdf eval --brdf ward.brdf --param alpha_x=0.2 --in queries.csv\n"
+      "  facet brdf tabulate roughness=0.3,metallic=1 --out copper.binary\n"
+      "Run 'facet brdf QUERY --help' for a query's columns.");
   const struct {
     const char* name;
     BrdfQuery query;

@@ -21,7 +21,16 @@ struct PlotArgs {
   std::string out, csv, measured, model = "principled";
   std::vector<std::string> brdf_files, params;
   int width = 0, height = 0;
+  bool quiet = false;
 };
+
+// What was written, as render and bake say theirs: "facet plot polar: 2 materials -> polar.png".
+int report(const PlotArgs& a, const char* view, size_t materials) {
+  if (a.quiet) return 0;
+  const std::string what = materials == 0 ? "" : fmt::format("{} material{} ", materials, materials == 1 ? "" : "s");
+  fmt::print(stderr, "facet plot {}: {}-> {}{}\n", view, what, a.out, a.csv.empty() ? "" : ", " + a.csv);
+  return 0;
+}
 
 // `materials`: whether the view draws materials (all but terms, which takes its parameters as
 // options): their positional arguments, --measured and --model.
@@ -41,6 +50,7 @@ void add_common(CLI::App* sub, PlotArgs& a, const std::string& view, int w, int 
   if (w > 0) ow->capture_default_str();
   if (h > 0) oh->capture_default_str();
   sub->add_option("--csv", a.csv, "also write the numbers behind the plot as CSV");
+  add_quiet_flag(sub, a.quiet);
   if (!materials) return;
   sub->add_option("--measured", a.measured, "a measured BRDF file (MERL .binary or RGL .bsdf), drawn beside the materials");
   sub->add_option("--brdf", a.brdf_files, "BRDF Explorer .brdf files, drawn beside the materials (a positional FILE.brdf too)");
@@ -111,8 +121,9 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
     s->add_option("--channels", *ch, "lum (one curve per material) or rgb")->capture_default_str();
     commands.push_back({s, [a, o, ch] {
       o->channels = channels_of(*ch);
-      plot::plot_polar(materials_of(*a), *o, output_of(*a));
-      return 0;
+      const std::vector<MaterialSpec> mats = materials_of(*a);
+      plot::plot_polar(mats, *o, output_of(*a));
+      return report(*a, "polar", mats.size());
     }});
   }
   {
@@ -134,8 +145,9 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
       else if (*ch == "g") o->channel = 1;
       else if (*ch == "b") o->channel = 2;
       else throw InputError(fmt::format("--channel: '{}' is not lum, r, g or b", *ch));
-      plot::plot_slice(materials_of(*a), *o, output_of(*a));
-      return 0;
+      const std::vector<MaterialSpec> mats = materials_of(*a);
+      plot::plot_slice(mats, *o, output_of(*a));
+      return report(*a, "slice", mats.size());
     }});
   }
   {
@@ -153,8 +165,9 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
                 "scale each material's panel to its own largest value (default: one scale for all, so that sizes compare)");
     s->add_option("--resolution", o->resolution, "theta steps (phi uses twice as many)")->capture_default_str()->check(CLI::Range(4, 256));
     commands.push_back({s, [a, o] {
-      plot::plot_lobe(materials_of(*a), *o, output_of(*a));
-      return 0;
+      const std::vector<MaterialSpec> mats = materials_of(*a);
+      plot::plot_lobe(mats, *o, output_of(*a));
+      return report(*a, "lobe", mats.size());
     }});
   }
   {
@@ -169,8 +182,9 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
     add_seed_option(s, o->seed);
     commands.push_back({s, [a, o, ch] {
       o->channels = channels_of(*ch);
-      plot::plot_albedo(materials_of(*a), *o, output_of(*a));
-      return 0;
+      const std::vector<MaterialSpec> mats = materials_of(*a);
+      plot::plot_albedo(mats, *o, output_of(*a));
+      return report(*a, "albedo", mats.size());
     }});
   }
   {
@@ -184,7 +198,7 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
     s->add_option("--clearcoat-gloss", o->clearcoat_gloss, "clearcoat gloss of the gamma = 1 curve")->capture_default_str()->check(CLI::Range(0.0, 1.0));
     commands.push_back({s, [a, o] {
       plot::plot_terms(*o, output_of(*a));
-      return 0;
+      return report(*a, "terms", 0);
     }});
   }
   {
@@ -213,9 +227,8 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
     s->add_option("--resolution", o->resolution, "rendered pixels across each sphere (default: twice the drawn size)")
         ->check(CLI::Range(8, 8192));
     add_threads_option(s, o->threads, "threads (0: all cores); the image does not depend on it");
-    auto quiet = std::make_shared<bool>(false);
-    add_quiet_flag(s, *quiet);
-    commands.push_back({s, [a, o, quiet, env, env_rotation, env_strength, o_light, o_samples] {
+    commands.push_back({s, [a, o, env, env_rotation, env_strength, o_light, o_samples] {
+      const bool* quiet = &a->quiet;
       const std::vector<MaterialSpec> mats = materials_of(*a);
       Environment map;
       if (!env->empty()) {
@@ -240,7 +253,7 @@ void add_plot_command(CLI::App& root, std::vector<Command>& commands) {
       if (out.height == 0) out.height = h;
       plot::plot_sphere(mats, *o, out);
       if (meter) meter->stop();
-      return 0;
+      return report(*a, "sphere", mats.size());
     }});
   }
 }

@@ -32,6 +32,8 @@ check("unknown option exits 2", run("verify", "--bogus").returncode == 2)
 out = os.path.join(tmp, "out.csv")
 r = run("brdf", "eval", "--in", good, "--out", out, "--model", "disney2012")
 check("eval with files (--in, --out: the vocabulary of every subcommand)", r.returncode == 0 and os.path.exists(out), r.stderr)
+h = run("brdf", "--help").stdout
+check("brdf --help lists its own examples", "facet brdf sample" in h and "facet brdf tabulate" in h and "facet render" not in h, h)
 # The old spellings --input/--output stay as hidden aliases (used below), out of --help.
 h = run("brdf", "eval", "--help").stdout
 check("brdf eval --help shows --in and --out, not the aliases", "--in" in h and "--out" in h and "--input" not in h and "--output" not in h, h)
@@ -91,6 +93,9 @@ for view in ("polar", "slice", "lobe", "albedo", "terms", "sphere"):
     check("plot %s --help" % view, r.returncode == 0 and "--out" in r.stdout, r.stderr)
 r = subprocess.run([FACET, "plot", "polar", "roughness=0.3"], cwd=tmp, capture_output=True, text=True)
 check("plot polar with no options writes polar.png", r.returncode == 0 and os.path.exists(os.path.join(tmp, "polar.png")), r.stderr)
+check("plot names what it wrote, as render and bake do", r.stderr.strip() == "facet plot polar: 1 material -> polar.png", r.stderr)
+r2 = subprocess.run([FACET, "plot", "terms", "-q", "-o", "t.png"], cwd=tmp, capture_output=True, text=True)
+check("plot -q says nothing", r2.returncode == 0 and r2.stderr == "" and os.path.exists(os.path.join(tmp, "t.png")), r2.stderr)
 png = open(os.path.join(tmp, "polar.png"), "rb").read()
 check("polar.png is a 900x560 PNG", png[:8] == b"\x89PNG\r\n\x1a\n" and int.from_bytes(png[16:20], "big") == 900
       and int.from_bytes(png[20:24], "big") == 560)
