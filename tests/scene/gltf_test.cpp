@@ -178,6 +178,91 @@ TEST(Gltf, OrthographicCameraDefaultMaterialAndNoIndices) {
   EXPECT_FLOAT_EQ(dm.roughness, 1.0f);
 }
 
+// A second buffer: sparse indices (uint16 1, 3), their values (two float3), a morph target's
+// position deltas (0, 0, 1) for the quad's four vertices.
+json with_sparse_and_morph_buffer(json g) {
+  std::string b(76, '\0');
+  const uint16_t idx[2] = {1, 3};
+  const float values[6] = {2, -1, 0.5f, -1, 2, 0.5f};
+  const float delta[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+  std::memcpy(b.data(), idx, 4);
+  std::memcpy(b.data() + 4, values, 24);
+  std::memcpy(b.data() + 28, delta, 48);
+  g["buffers"].push_back({{"byteLength", 76}, {"uri", "data:application/octet-stream;base64," + test::base64(b)}});
+  g["bufferViews"].push_back({{"buffer", 1}, {"byteOffset", 0}, {"byteLength", 4}});   // 2: sparse indices
+  g["bufferViews"].push_back({{"buffer", 1}, {"byteOffset", 4}, {"byteLength", 24}});  // 3: sparse values
+  g["bufferViews"].push_back({{"buffer", 1}, {"byteOffset", 28}, {"byteLength", 48}}); // 4: morph deltas
+  return g;
+}
+
+// Sparse accessors (glTF 2.0 §3.6.2.3): the substitutions over the base view, or over zeros without
+// one; bad sparse indices are one-line errors naming the accessor.
+TEST(Gltf, SparseAccessorsSubstituteTheirValues) {
+  const std::string d = test::temp_dir("gltf-sparse");
+  json g = with_sparse_and_morph_buffer(feature_gltf());
+  const json sparse = {{"count", 2}, {"indices", {{"bufferView", 2}, {"componentType", 5123}}}, {"values", {{"bufferView", 3}}}};
+  g["accessors"][0]["sparse"] = sparse;
+  LoadedScene ls = load_scene(write_gltf(d, g));
+  const std::vector<Vec3>& p = ls.scene.meshes[0].positions;
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_EQ(p[0].x, -1.0f);  // the base
+  EXPECT_EQ(p[1].x, 2.0f);
+  EXPECT_EQ(p[1].y, -1.0f);
+  EXPECT_EQ(p[1].z, 0.5f);  // substituted
+  EXPECT_EQ(p[2].x, 1.0f);
+  EXPECT_EQ(p[2].y, 1.0f);
+  EXPECT_EQ(p[3].x, -1.0f);
+  EXPECT_EQ(p[3].y, 2.0f);
+  EXPECT_EQ(p[3].z, 0.5f);
+  // Without a buffer view the base is zeros.
+  g["accessors"][0].erase("bufferView");
+  ls = load_scene(write_gltf(d, g));
+  EXPECT_EQ(ls.scene.meshes[0].positions[0].x, 0.0f);
+  EXPECT_EQ(ls.scene.meshes[0].positions[3].y, 2.0f);
+  for (const auto& [edit, expect] : std::vector<std::pair<std::function<void(json&)>, std::string>>{
+           {[](json& a) { a["sparse"]["count"] = 9; }, "sparse count 9 is not in [1, 4]"},
+           {[](json& a) { a["sparse"]["indices"]["componentType"] = 5126; }, "sparse indices must be unsigned"},
+           {[](json& a) { a["sparse"]["indices"]["byteOffset"] = 2; }, "sparse indices: reads past the end of its buffer view"},
+           {[](json& a) { a["sparse"]["values"]["bufferView"] = 9; }, "buffer view 9 does not exist"},
+       }) {
+    json bad = with_sparse_and_morph_buffer(feature_gltf());
+    bad["accessors"][0]["sparse"] = sparse;
+    edit(bad["accessors"][0]);
+    const std::string path = write_gltf(d, bad);
+    try {
+      load_scene(path);
+      ADD_FAILURE() << expect;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("accessor 0"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  }
+}
+
+// Morph targets at their weights (§3.7.2.2): the mesh's default weights, a node's own weights
+// over them; a weight of 0 is the base shape.
+TEST(Gltf, MorphTargetsAreAppliedAtTheirDefaultWeights) {
+  const std::string d = test::temp_dir("gltf-morph");
+  json g = with_sparse_and_morph_buffer(feature_gltf());
+  g["accessors"].push_back({{"bufferView", 4}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}});
+  const int target = int(g["accessors"].size()) - 1;
+  g["meshes"][0]["primitives"][0]["targets"] = json::array({{{"POSITION", target}}});
+  g["meshes"][0]["weights"] = {0.25};
+  LoadedScene ls = load_scene(write_gltf(d, g));
+  for (const Vec3& p : ls.scene.meshes[0].positions) EXPECT_FLOAT_EQ(p.z, 0.25f);
+  bool said = false;
+  for (const std::string& n : ls.notes) said = said || n.find("morph targets at their weights") != std::string::npos;
+  EXPECT_TRUE(said);
+  for (auto& n : g["nodes"])
+    if (n.contains("mesh")) n["weights"] = {1.0};
+  ls = load_scene(write_gltf(d, g));
+  for (const Vec3& p : ls.scene.meshes[0].positions) EXPECT_FLOAT_EQ(p.z, 1.0f);
+  g["meshes"][0]["weights"] = {0.0};
+  for (auto& n : g["nodes"]) n.erase("weights");
+  ls = load_scene(write_gltf(d, g));
+  for (const Vec3& p : ls.scene.meshes[0].positions) EXPECT_FLOAT_EQ(p.z, 0.0f);
+}
+
 // Strips and fans become triangles in the spec's order: a strip's odd triangles swap their first
 // two vertices (winding kept), a fan turns about vertex 0; degenerate triangles are dropped.
 TEST(Gltf, TriangleStripsAndFansBecomeTriangles) {

@@ -35,7 +35,7 @@ struct GltfLoader {
   Scene& scene;
   int material_base = 0;
   std::map<std::tuple<int, bool>, int> textures;       // (glTF texture, sRGB) → Scene::textures
-  std::map<std::pair<int, int>, int> primitive_meshes;  // (mesh, primitive) → Scene::meshes
+  std::map<std::tuple<int, int, std::vector<double>>, int> primitive_meshes;  // (mesh, primitive, morph weights) → Scene::meshes
   bool camera_found = false;
   bool take_camera_and_lights = false;
   std::vector<std::string>* notes = nullptr;
@@ -54,47 +54,107 @@ struct GltfLoader {
     throw InputError(fmt::format("{}: {}: {}", path, where, what));
   }
 
-  // An accessor's elements as floats (components 1–4), normalised integers converted as glTF says.
+  // One component of an element as a float, normalised integers converted as glTF says.
+  float component(const unsigned char* p, int type, int c, const std::string& at) const {
+    switch (type) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float v;
+        std::memcpy(&v, p + 4 * c, 4);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return float(p[c]) / 255.0f;
+      case TINYGLTF_COMPONENT_TYPE_BYTE: return std::max(float(int8_t(p[c])) / 127.0f, -1.0f);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t s;
+        std::memcpy(&s, p + 2 * c, 2);
+        return float(s) / 65535.0f;
+      }
+      case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        int16_t s;
+        std::memcpy(&s, p + 2 * c, 2);
+        return std::max(float(s) / 32767.0f, -1.0f);
+      }
+      default: fail(at, fmt::format("component type {} is not a float or normalised integer", type));
+    }
+  }
+
+  // `count` tightly packed elements of `elem` bytes at `byte_offset` in buffer view `index` (a
+  // sparse accessor's indices or values), every byte checked against the view and its buffer.
+  const unsigned char* packed(int index, size_t byte_offset, size_t count, size_t elem, const std::string& at) const {
+    if (index < 0 || index >= int(model.bufferViews.size())) fail(at, fmt::format("buffer view {} does not exist", index));
+    const tinygltf::BufferView& bv = model.bufferViews[size_t(index)];
+    if (bv.buffer < 0 || bv.buffer >= int(model.buffers.size())) fail(at, "buffer does not exist");
+    const tinygltf::Buffer& buf = model.buffers[size_t(bv.buffer)];
+    const size_t bytes = count * elem;
+    if (bv.byteOffset + bv.byteLength > buf.data.size() || byte_offset > bv.byteLength || bytes > bv.byteLength - byte_offset)
+      fail(at, fmt::format("reads past the end of its buffer view ({} bytes)", bv.byteLength));
+    return buf.data.data() + bv.byteOffset + byte_offset;
+  }
+
+  // A sparse accessor's substitutions (glTF 2.0 §3.6.2.3): `count` element indices, strictly
+  // increasing and below the accessor's count, each with its value at values + k · element size.
+  struct Sparse {
+    std::vector<uint32_t> indices;
+    const unsigned char* values = nullptr;
+  };
+  Sparse sparse(const tinygltf::Accessor& a, size_t elem, const std::string& at) const {
+    Sparse sp;
+    if (!a.sparse.isSparse) return sp;
+    if (a.sparse.count < 1 || size_t(a.sparse.count) > a.count)
+      fail(at, fmt::format("sparse count {} is not in [1, {}]", a.sparse.count, a.count));
+    const size_t n = size_t(a.sparse.count);
+    const int it = a.sparse.indices.componentType;
+    const size_t isize = it == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : it == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                       : it == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
+    if (isize == 0) fail(at, "sparse indices must be unsigned byte, short or int");
+    const unsigned char* ip = packed(a.sparse.indices.bufferView, size_t(a.sparse.indices.byteOffset), n, isize, at + ": sparse indices");
+    sp.indices.resize(n);
+    for (size_t k = 0; k < n; ++k) {
+      uint32_t v = 0;
+      if (isize == 1) v = ip[k];
+      else if (isize == 2) {
+        uint16_t s;
+        std::memcpy(&s, ip + 2 * k, 2);
+        v = s;
+      } else {
+        std::memcpy(&v, ip + 4 * k, 4);
+      }
+      if (v >= a.count) fail(at, fmt::format("sparse index {} is past the {} elements", v, a.count));
+      if (k > 0 && v <= sp.indices[k - 1]) fail(at, fmt::format("sparse indices must increase strictly ({} after {})", v, sp.indices[k - 1]));
+      sp.indices[k] = v;
+    }
+    sp.values = packed(a.sparse.values.bufferView, size_t(a.sparse.values.byteOffset), n, elem, at + ": sparse values");
+    return sp;
+  }
+
+  // An accessor's elements as floats (components 1–4), normalised integers converted as glTF
+  // says; a sparse accessor's substitutions applied over its base (zeros without a buffer view).
   std::vector<std::array<float, 4>> read_floats(int index, int components, const std::string& where) const {
     if (index < 0 || index >= int(model.accessors.size())) fail(where, fmt::format("accessor {} does not exist", index));
     const tinygltf::Accessor& a = model.accessors[size_t(index)];
     const std::string at = fmt::format("{} (accessor {})", where, index);
-    if (a.sparse.isSparse) fail(at, "sparse accessors are not supported");
     const int n = tinygltf::GetNumComponentsInType(uint32_t(a.type));
     if (n != components) fail(at, fmt::format("expected {} components, found {}", components, n));
     // Checked before allocating: an accessor without a buffer view holds only its count.
     if (a.count > kMaxAccessorCount) fail(at, fmt::format("{} elements, more than the {} facet reads", a.count, kMaxAccessorCount));
     if ((elements_read += a.count) > kMaxElementsRead)
       fail(at, fmt::format("the file's accessors hold more than {} elements together", kMaxElementsRead));
+    const int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+    if (csize <= 0) fail(at, fmt::format("component type {} is not a float or normalised integer", a.componentType));
     std::vector<std::array<float, 4>> out(a.count, std::array<float, 4>{0, 0, 0, 0});
-    if (a.bufferView < 0) return out;  // all zeros, as the spec says
-    const auto [base, stride] = view(a, at);
-    for (size_t i = 0; i < a.count; ++i) {
-      const unsigned char* p = base + i * stride;
+    const auto put = [&](size_t i, const unsigned char* p) {
       for (int c = 0; c < n; ++c) {
-        float v = 0;
-        switch (a.componentType) {
-          case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p + 4 * c, 4); break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = float(p[c]) / 255.0f; break;
-          case TINYGLTF_COMPONENT_TYPE_BYTE: v = std::max(float(int8_t(p[c])) / 127.0f, -1.0f); break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-            uint16_t s;
-            std::memcpy(&s, p + 2 * c, 2);
-            v = float(s) / 65535.0f;
-            break;
-          }
-          case TINYGLTF_COMPONENT_TYPE_SHORT: {
-            int16_t s;
-            std::memcpy(&s, p + 2 * c, 2);
-            v = std::max(float(s) / 32767.0f, -1.0f);
-            break;
-          }
-          default: fail(at, fmt::format("component type {} is not a float or normalised integer", a.componentType));
-        }
+        const float v = component(p, a.componentType, c, at);
         if (!std::isfinite(v)) fail(at, fmt::format("element {} is NaN or infinite", i));
         out[i][size_t(c)] = v;
       }
+    };
+    if (a.bufferView >= 0) {  // else all zeros, as the spec says
+      const auto [base, stride] = view(a, at);
+      for (size_t i = 0; i < a.count; ++i) put(i, base + i * stride);
     }
+    const Sparse sp = sparse(a, size_t(csize) * size_t(n), at);
+    for (size_t k = 0; k < sp.indices.size(); ++k) put(sp.indices[k], sp.values + k * size_t(csize) * size_t(n));
     return out;
   }
 
@@ -121,27 +181,34 @@ struct GltfLoader {
   std::vector<uint32_t> read_indices(int index, size_t vertex_count, const std::string& where) const {
     const tinygltf::Accessor& a = model.accessors.at(size_t(index));
     const std::string at = fmt::format("{} (accessor {})", where, index);
-    if (a.sparse.isSparse) fail(at, "sparse accessors are not supported");
-    if (a.type != TINYGLTF_TYPE_SCALAR || a.bufferView < 0) fail(at, "indices must be a scalar accessor with a buffer view");
-    const auto [base, stride] = view(a, at);
-    std::vector<uint32_t> out(a.count);
-    for (size_t i = 0; i < a.count; ++i) {
-      const unsigned char* p = base + i * stride;
+    if (a.type != TINYGLTF_TYPE_SCALAR) fail(at, "indices must be a scalar accessor");
+    if (a.count > kMaxAccessorCount) fail(at, fmt::format("{} elements, more than the {} facet reads", a.count, kMaxAccessorCount));
+    const size_t size = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                      : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
+    if (size == 0) fail(at, "indices must be unsigned byte, short or int");
+    const auto index_at = [&](const unsigned char* p) {
       uint32_t v = 0;
-      switch (a.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = p[0]; break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-          uint16_t s;
-          std::memcpy(&s, p, 2);
-          v = s;
-          break;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&v, p, 4); break;
-        default: fail(at, "indices must be unsigned byte, short or int");
+      if (size == 1) v = p[0];
+      else if (size == 2) {
+        uint16_t s;
+        std::memcpy(&s, p, 2);
+        v = s;
+      } else {
+        std::memcpy(&v, p, 4);
       }
-      if (v >= vertex_count) fail(at, fmt::format("index {} is past the {} vertices", v, vertex_count));
-      out[i] = v;
+      return v;
+    };
+    std::vector<uint32_t> out(a.count, 0);  // without a buffer view: zeros, then the sparse values
+    if (a.bufferView >= 0) {
+      const auto [base, stride] = view(a, at);
+      for (size_t i = 0; i < a.count; ++i) out[i] = index_at(base + i * stride);
+    } else if (!a.sparse.isSparse) {
+      fail(at, "indices must have a buffer view or sparse values");
     }
+    const Sparse sp = sparse(a, size, at);
+    for (size_t k = 0; k < sp.indices.size(); ++k) out[sp.indices[k]] = index_at(sp.values + k * size);
+    for (uint32_t v : out)
+      if (v >= vertex_count) fail(at, fmt::format("index {} is past the {} vertices", v, vertex_count));
     return out;
   }
 
@@ -385,8 +452,10 @@ struct GltfLoader {
     if (g.occlusionTexture.index >= 0) note(fmt::format("ignored: {}: occlusionTexture (a path tracer computes occlusion)", at));
   }
 
-  int primitive_mesh(int mesh_index, int prim_index) {
-    const auto key = std::make_pair(mesh_index, prim_index);
+  // `weights`: the morph targets' weights (the node's, else the mesh's defaults; glTF 2.0 §3.7.2.2):
+  // the shape drawn is the base plus Σ weight · target for POSITION, NORMAL and TANGENT.
+  int primitive_mesh(int mesh_index, int prim_index, const std::vector<double>& weights) {
+    const auto key = std::make_tuple(mesh_index, prim_index, weights);
     if (const auto it = primitive_meshes.find(key); it != primitive_meshes.end()) return it->second;
     const tinygltf::Primitive& p = model.meshes[size_t(mesh_index)].primitives[size_t(prim_index)];
     const std::string at = fmt::format("meshes[{}].primitives[{}]", mesh_index, prim_index);
@@ -395,7 +464,6 @@ struct GltfLoader {
       note(fmt::format("skipped: {}: mode {} (points or lines)", at, p.mode));
       return primitive_meshes[key] = -1;
     }
-    if (!p.targets.empty()) note(fmt::format("ignored: {}: {} morph targets (the base shape is rendered)", at, p.targets.size()));
     const auto attr = [&](const char* name) {
       const auto it = p.attributes.find(name);
       return it == p.attributes.end() ? -1 : it->second;
@@ -432,6 +500,34 @@ struct GltfLoader {
     if (attr("TANGENT") >= 0 && !m.normals.empty()) {
       m.tangents = read_floats(attr("TANGENT"), 4, at + ".TANGENT");
       same_count(m.tangents.size(), "TANGENT");
+    }
+    if (!p.targets.empty()) {
+      if (weights.size() > p.targets.size())
+        fail(at, fmt::format("{} morph weights for {} targets", weights.size(), p.targets.size()));
+      bool moved = false;
+      for (size_t t = 0; t < p.targets.size(); ++t) {
+        const float w = t < weights.size() ? float(weights[t]) : 0.0f;  // missing weights are 0
+        if (!std::isfinite(w)) fail(at, fmt::format("morph weight {} is not finite", t));
+        if (w == 0) continue;
+        moved = true;
+        const std::string tat = fmt::format("{}.targets[{}]", at, t);
+        const auto delta = [&](const char* name, auto apply) {
+          const auto it = p.targets[t].find(name);
+          if (it == p.targets[t].end()) return;
+          const auto d = read_floats(it->second, 3, tat + "." + name);
+          same_count(d.size(), (tat + "." + name).c_str());
+          for (size_t i = 0; i < d.size(); ++i) apply(i, Vec3{d[i][0], d[i][1], d[i][2]} * w);
+        };
+        delta("POSITION", [&](size_t i, Vec3 d) { m.positions[i] = m.positions[i] + d; });
+        if (!m.normals.empty()) delta("NORMAL", [&](size_t i, Vec3 d) { m.normals[i] = m.normals[i] + d; });
+        if (!m.tangents.empty())
+          delta("TANGENT", [&](size_t i, Vec3 d) { m.tangents[i][0] += d.x, m.tangents[i][1] += d.y, m.tangents[i][2] += d.z; });
+      }
+      if (moved) {
+        for (Vec3& n : m.normals) n = length_squared(n) > 0 ? normalize(n) : Vec3{0, 0, 1};
+        note(fmt::format("approximated: {}: {} morph targets at their weights ({}; no animation)", at, p.targets.size(),
+                         weights.empty() ? "all 0" : "the node's or the mesh's defaults"));
+      }
     }
     if (p.indices >= 0) {
       m.indices = read_indices(p.indices, m.positions.size(), at + ".indices");
@@ -523,8 +619,10 @@ struct GltfLoader {
     if (n.mesh >= 0) {
       if (n.mesh >= int(model.meshes.size())) fail(fmt::format("nodes[{}]", index), fmt::format("mesh {} does not exist", n.mesh));
       const std::vector<Affine> placements = gpu_instances(n, index, world);
-      for (size_t p = 0; p < model.meshes[size_t(n.mesh)].primitives.size(); ++p) {
-        const int m = primitive_mesh(n.mesh, int(p));
+      const tinygltf::Mesh& mesh = model.meshes[size_t(n.mesh)];
+      const std::vector<double>& weights = n.weights.empty() ? mesh.weights : n.weights;
+      for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+        const int m = primitive_mesh(n.mesh, int(p), weights);
         if (m >= 0)
           for (const Affine& a : placements) scene.instances.push_back({m, a});
       }
