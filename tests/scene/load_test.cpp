@@ -9,6 +9,7 @@
 #include "facet/image/image.h"
 #include "facet/math/numeric.h"
 #include "facet/render/integrator.h"
+#include "facet/sampling/pcg32.h"
 #include "facet/scene/load.h"
 #include "support/files.h"
 
@@ -198,6 +199,31 @@ TEST(Camera, ThinLensRaysMeetOnThePlaneInFocus) {
   // Without focusDistance the plane in focus passes through lookAt.
   c.focus_distance = 0;
   EXPECT_NEAR(c.basis(1.5f).focus, length(c.look_at - c.position), 1e-5);
+}
+
+// What docs/scene-format.md (and docs/images/env-orientation.png) say of a map's orientation: its
+// centre u = 0.5 faces −z, ahead of the default camera; −x is u = 0.25, +x 0.75, +z the seam;
+// rotation 90 brings −x ahead; and rotation 90 is Blender's default: Cycles looks up
+// u = 0.5 − atan2(y, x)/2π in its z-up frame, facet (x, y, z) being Blender's (x, −z, y).
+TEST(Environment, OrientationIsAsDocumented) {
+  Environment e;
+  EXPECT_NEAR(e.to_uv({0, 0, -1}).x, 0.5f, 1e-6f);
+  EXPECT_NEAR(e.to_uv({-1, 0, 0}).x, 0.25f, 1e-6f);
+  EXPECT_NEAR(e.to_uv({1, 0, 0}).x, 0.75f, 1e-6f);
+  EXPECT_NEAR(e.to_uv({0, 1, 0}).y, 0.0f, 1e-6f);
+  e.rotation_deg = 90;
+  EXPECT_NEAR(e.to_uv({0, 0, -1}).x, 0.25f, 1e-6f);
+  Pcg32 rng(5, 1);
+  double worst = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 d = normalize(Vec3{rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f});
+    const double bx = d.x, by = -d.z;  // Blender's x and y
+    double ub = 0.5 - std::atan2(by, bx) / (2 * M_PI);
+    ub -= std::floor(ub);
+    double du = std::abs(double(e.to_uv(d).x) - ub);
+    worst = std::max(worst, std::min(du, 1 - du));
+  }
+  EXPECT_LT(worst, 1e-5);
 }
 
 TEST(JsonScene, WithoutACameraTheViewIsFramedOnTheBounds) {
