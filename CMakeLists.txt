@@ -89,6 +89,14 @@ else()
     COMMENT "Generating the energy tables (quadrature)")
 endif()
 
+# The real-time shader `facet bake` copies into every bake folder, embedded as text (a change to
+# shaders/facet_ibl.glsl re-runs the configure step, which regenerates it).
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/shaders/facet_ibl.glsl FACET_IBL_GLSL)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/facet_ibl.glsl)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/facet_ibl_glsl.h.in
+     "// Generated from shaders/facet_ibl.glsl by CMakeLists.txt: do not edit.\n#pragma once\nnamespace facet {\ninline constexpr const char* kFacetIblGlsl = R\"facet_glsl(@FACET_IBL_GLSL@)facet_glsl\";\n}\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/facet_ibl_glsl.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/facet_ibl_glsl.h @ONLY)
+
 # ---- the library -------------------------------------------------------------------------------
 add_library(facet
   ${FACET_ENERGY_TABLES}
@@ -136,6 +144,7 @@ add_library(facet
   src/facet/plot/picture.cpp
   src/facet/image/decode.cpp
   src/facet/image/image.cpp
+  src/facet/image/ktx2.cpp
   src/facet/image/tone.cpp
   src/facet/image/stb_image_write.cpp
   src/facet/image/texture.cpp
@@ -158,7 +167,7 @@ add_library(facet
   src/facet/bake/ibl.cpp
   src/facet/bake/bake.cpp
 )
-target_include_directories(facet PUBLIC src)
+target_include_directories(facet PUBLIC src PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # Drawing code turns pixel and item counts into coordinates everywhere; -Wconversion there would
 # only ask for casts. It stays on for the numeric code.
 file(GLOB FACET_PLOT_SOURCES CONFIGURE_DEPENDS src/facet/plot/*.cpp)

@@ -20,13 +20,15 @@ void add_bake_command(CLI::App& root, std::vector<Command>& commands) {
     CheckJob check_job;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* sub = root.add_subcommand("bake", "Bake an environment map for real-time engines: prefiltered GGX cube levels, irradiance (map and SH), the DFG table");
+  CLI::App* sub = root.add_subcommand("bake", "Bake an environment map for real-time engines: prefiltered GGX cube levels (KTX2 and EXR), irradiance SH, the DFG table, the shader");
   sub->add_option("env", a->job.env_path, "equirectangular environment map, 2:1 (.hdr, .exr, .pfm)")->required();
   add_out_option(sub, a->job.out_dir, "output folder (written whole or not at all; an existing bake there is replaced)")->required();
   sub->add_option("--size", a->job.size, "face size of level 0 in texels (each level halves it)")->capture_default_str()->check(CLI::Range(1, 4096));
   sub->add_option("--levels", a->job.levels, "prefiltered levels; level l has roughness l/(levels - 1)")->capture_default_str()->check(CLI::Range(1, 16));
   sub->add_option("--samples", a->job.samples, "GGX samples per texel")->capture_default_str()->check(CLI::Range(1, 1 << 16));
-  sub->add_option("--irradiance-size", a->job.irradiance_size, "face size of the irradiance cube")->capture_default_str()->check(CLI::Range(1, 512));
+  sub->add_flag("--irradiance-cube", a->job.irradiance_cube,
+                "also bake an irradiance cube (irradiance_<face>.exr, irradiance.ktx2); the shader's diffuse is the SH, always baked");
+  sub->add_option("--irradiance-size", a->job.irradiance_size, "face size of the irradiance cube (with --irradiance-cube)")->capture_default_str()->check(CLI::Range(1, 512));
   sub->add_option("--lut-size", a->job.lut_size, "resolution of the DFG table (cos theta_v x roughness)")->capture_default_str()->check(CLI::Range(2, 1024));
   sub->add_option("--env-rotation", a->job.env_rotation, "environment rotation about +y, degrees (as render's)")->capture_default_str();
   sub->add_option("--env-strength", a->job.env_strength, "environment radiance scale")->capture_default_str()->check(CLI::Range(0.0f, 1e30f));
@@ -36,9 +38,10 @@ void add_bake_command(CLI::App& root, std::vector<Command>& commands) {
                                      "a table of errors, DIR/check.csv and DIR/check.png (reference, split sum, |difference| x 4)");
   sub->add_option("--check-spp", a->check_job.spp, "path-traced samples per pixel for --check")->capture_default_str()->check(CLI::Range(4, 1 << 20));
   sub->add_option("--check-tile", a->check_job.tile, "pixels per sphere for --check")->capture_default_str()->check(CLI::Range(8, 1024));
-  sub->footer("Files (docs/bake.md): specular_l<level>_<face>.exr, irradiance_<face>.exr (faces px nx py ny pz nz, OpenGL's\n"
-              "orientation), dfg.exr / dfg.png (A, B, E_avg; Burley albedo in the EXR's A), manifest.json (layout, roughness per\n"
-              "level, SH coefficients). shaders/facet_ibl.glsl shades the principled model from them.\n"
+  sub->footer("Files (docs/bake.md): specular.ktx2 (the cube with level l as mip l, half float), specular_l<level>_<face>.exr\n"
+              "(faces px nx py ny pz nz, OpenGL's orientation), dfg.ktx2 / dfg.exr / dfg.png (A, B, E_avg; Burley albedo in A),\n"
+              "manifest.json (layout, roughness per level, SH coefficients), facet_ibl.glsl (the shader that shades the principled\n"
+              "model from them); with --irradiance-cube irradiance.ktx2 and irradiance_<face>.exr.\n"
               "Example:\n  facet bake museum.exr --out museum-ibl --check");
   commands.push_back({sub, [a] {
     BakeJob& job = a->job;

@@ -9,7 +9,9 @@
 #include "facet/bsdf/disney.h"
 #include "facet/bsdf/energy.h"
 #include "facet/error.h"
+#include "facet/image/ktx2.h"
 #include "facet/image/texture.h"
+#include "support/files.h"
 #include "facet/sampling/pcg32.h"
 
 namespace facet {
@@ -186,6 +188,39 @@ TEST(Bake, SplitSumWhiteFurnaceReadsOne) {
           EXPECT_LT(shade_split_sum(a, m, n, v, {false, true}).g, 0.7f);
         }
       }
+}
+
+// The KTX2 files hold the assets: every texel of every mip and face of specular.ktx2 is the
+// level's (half float: relative 2^-11), dfg.ktx2 the table's four channels; half conversion
+// rounds to nearest, and a file cut short or of another format is refused naming it.
+TEST(Bake, Ktx2FilesHoldTheLevelsAsMips) {
+  const Environment env = map_env(64, [](Vec3 d) { return Rgb(0.5f + 0.5f * d.x, 0.3f + 0.2f * d.y, 2.0f + d.z); });
+  BakeJob job;
+  job.size = 16, job.levels = 4, job.samples = 32, job.lut_size = 8, job.threads = 2;
+  job.out_dir = test::temp_dir("bake-ktx2") + "ibl";
+  const IblAssets a = bake_assets(job, env);
+  write_bake(job, a);
+  const Ktx2Image k = read_ktx2(job.out_dir + "/specular.ktx2");
+  ASSERT_EQ(k.faces, 6);
+  ASSERT_EQ(k.levels.size(), 4u);
+  double worst = 0;
+  for (size_t l = 0; l < 4; ++l)
+    for (int f = 0; f < 6; ++f) {
+      ASSERT_EQ(k.levels[l][size_t(f)].size(), a.specular[l].faces[size_t(f)].size() * 4);
+      for (size_t i = 0; i < a.specular[l].faces[size_t(f)].size(); ++i) {
+        const Rgb p = a.specular[l].faces[size_t(f)][i];
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(k.levels[l][size_t(f)][4 * i + size_t(c)]) / p[c] - 1));
+        EXPECT_EQ(k.levels[l][size_t(f)][4 * i + 3], 1.0f);
+      }
+    }
+  EXPECT_LT(worst, 1.0 / 2048);
+  const Ktx2Image d = read_ktx2(job.out_dir + "/dfg.ktx2");
+  ASSERT_EQ(d.faces, 1);
+  for (size_t i = 0; i < a.dfg.rgba.size(); ++i) EXPECT_NEAR(d.levels[0][0][i], a.dfg.rgba[i], 1e-3 * std::abs(a.dfg.rgba[i]) + 1e-7);
+  EXPECT_EQ(float_from_half(half_from_float(1.0f + 1.0f / 4096)), 1.0f);  // a tie rounds to even
+  EXPECT_EQ(float_from_half(half_from_float(65504.0f)), 65504.0f);
+  const std::string cut = test::write_text(job.out_dir + "/../cut.ktx2", std::string(60, 'x'));
+  EXPECT_THROW(read_ktx2(cut), InputError);
 }
 
 TEST(Bake, RefusesBadJobs) {

@@ -30,6 +30,37 @@ def write_pfm(path, w, h, fn):
             f.write(struct.pack("<fff", r, g, b))
 
 
+def parse_ktx2(path):
+    """The KTX 2.0 file's header, DFD and levels, read by the specification (not by facet's
+    reader): asserts its structure and returns (header dict, level data as bytes, smallest first)."""
+    data = open(path, "rb").read()
+    assert data[:12] == bytes([0xAB, 0x4B, 0x54, 0x58, 0x20, 0x32, 0x30, 0xBB, 0x0D, 0x0A, 0x1A, 0x0A]), "identifier"
+    fmt_, type_size, w, h, depth, layers, faces, levels, scheme = struct.unpack_from("<9I", data, 12)
+    dfd_off, dfd_len, kvd_off, kvd_len = struct.unpack_from("<4I", data, 48)
+    sgd_off, sgd_len = struct.unpack_from("<2Q", data, 64)
+    index = [struct.unpack_from("<3Q", data, 80 + 24 * l) for l in range(levels)]
+    assert fmt_ == 97 and type_size == 2 and depth == 0 and layers == 0 and scheme == 0 and sgd_len == 0
+    total, = struct.unpack_from("<I", data, dfd_off)
+    assert total == dfd_len == 4 + 24 + 16 * 4
+    vendor_type, version_size, model_word, dims, planes0, planes1 = struct.unpack_from("<6I", data, dfd_off + 4)
+    assert vendor_type == 0 and version_size & 0xFFFF == 2 and version_size >> 16 == 24 + 64
+    assert model_word & 0xFF == 1 and (model_word >> 8) & 0xFF == 1 and (model_word >> 16) & 0xFF == 1  # RGBSDA, BT709, linear
+    assert dims == 0 and planes0 == 8 and planes1 == 0
+    for c, channel in enumerate((0, 1, 2, 15)):
+        word, pos, lower, upper = struct.unpack_from("<4I", data, dfd_off + 28 + 16 * c)
+        assert word & 0xFFFF == 16 * c and (word >> 16) & 0xFF == 15 and word >> 24 == (channel | 0xC0) and lower == 0xBF800000 and upper == 0x3F800000
+    key_len, = struct.unpack_from("<I", data, kvd_off)
+    assert data[kvd_off + 4:kvd_off + 4 + key_len].split(b"\0")[0] == b"KTXwriter"
+    previous_end = kvd_off + kvd_len
+    for l in reversed(range(levels)):  # the smallest level first in the file
+        off, length, unc = index[l]
+        side_w, side_h = max(1, w >> l), max(1, h >> l)
+        assert off % 8 == 0 and off >= previous_end and length == unc == side_w * side_h * 8 * faces, (l, index[l])
+        previous_end = off + length
+    assert previous_end == len(data)
+    return {"width": w, "height": h, "faces": faces, "levels": levels}, [data[o:o + n] for o, n, _ in index]
+
+
 def main():
     tmp = tempfile.mkdtemp(prefix="facet-bake-test-")
     env = os.path.join(tmp, "env.pfm")
@@ -40,14 +71,31 @@ def main():
     r = run("bake", env, "--out", out, *small)
     check("bake exits 0", r.returncode == 0, r.stderr)
     files = sorted(os.listdir(out)) if os.path.isdir(out) else []
-    check("bake writes 27 files", len(files) == 27, str(files))
+    check("bake writes 24 files (no irradiance cube: the shader reads the SH)", len(files) == 24 and "irradiance.ktx2" not in files, str(files))
     with open(os.path.join(out, "manifest.json")) as f:
         m = json.load(f)
     levels = m["specular"]["levels"]
     check("manifest: three levels, roughness 0, 0.5, 1", [l["roughness"] for l in levels] == [0, 0.5, 1], str(levels))
     check("manifest: level sizes halve", [l["size"] for l in levels] == [16, 8, 4], str(levels))
     check("manifest: every named face exists",
-          all(os.path.isfile(os.path.join(out, n)) for l in levels for n in l["faces"]) and len(m["irradiance"]["faces"]) == 6)
+          all(os.path.isfile(os.path.join(out, n)) for l in levels for n in l["faces"]) and "not baked" in m["irradiance"])
+    # KTX2: the cube with its mips and the DFG table, half float, as the specification lays them out.
+    try:
+        spec, spec_levels = parse_ktx2(os.path.join(out, m["ktx2"]["specular"]))
+        dfg, _ = parse_ktx2(os.path.join(out, m["ktx2"]["dfg"]))
+        ok = spec == {"width": 16, "height": 16, "faces": 6, "levels": 3} and dfg == {"width": 16, "height": 16, "faces": 1, "levels": 1}
+        halves = struct.unpack("<%de" % (len(spec_levels[2]) // 2), spec_levels[2])
+        ok = ok and all(v == v and v >= 0 for v in halves) and all(halves[k] == 1.0 for k in range(3, len(halves), 4))
+        check("KTX2: specular.ktx2 a 16-px cube with 3 mips, dfg.ktx2 16 x 16, by the KTX 2.0 layout", ok, f"{spec} {dfg}")
+    except AssertionError as e:
+        check("KTX2: specular.ktx2 and dfg.ktx2 by the KTX 2.0 layout", False, repr(e))
+    shader = open(os.path.join(out, m["shader"])).read()
+    check("the shader is in the bake folder, as the repository's", shader == open(os.path.join(SOURCE, "shaders", "facet_ibl.glsl")).read())
+    r = run("bake", env, "--out", out + "-irr", *small, "--irradiance-cube")
+    with open(os.path.join(out + "-irr", "manifest.json")) as f:
+        mi = json.load(f)
+    check("--irradiance-cube bakes the cube (EXR faces and KTX2)", r.returncode == 0 and len(mi["irradiance"]["faces"]) == 6
+          and parse_ktx2(os.path.join(out + "-irr", "irradiance.ktx2"))[0]["faces"] == 6, r.stderr)
     check("manifest: nine SH coefficients", len(m["sh"]["coefficients"]) == 9 and all(len(c) == 3 for c in m["sh"]["coefficients"]))
     with open(os.path.join(out, "dfg.png"), "rb") as f:
         png = f.read(32)

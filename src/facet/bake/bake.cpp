@@ -14,7 +14,9 @@
 
 #include "facet/error.h"
 #include "facet/file.h"
+#include "facet/image/ktx2.h"
 #include "facet/image/texture.h"
+#include "facet_ibl_glsl.h"
 #include "facet/render/integrator.h"
 #include "facet/plot/picture.h"
 
@@ -86,7 +88,7 @@ IblAssets bake_assets(const BakeJob& job, const Environment& env, double* second
     a.specular.push_back(prefilter_ggx(src, level_size(job, l), r, job.samples, job.threads, job.progress));
     a.level_roughness.push_back(r);
   }
-  a.irradiance = irradiance_cubemap(env, job.irradiance_size, job.threads);
+  if (job.irradiance_cube) a.irradiance = irradiance_cubemap(env, job.irradiance_size, job.threads);
   a.sh = env.map ? project_sh(env, env.map->width, env.map->height) : project_sh(env, 512, 256);
   a.dfg = DfgTable::compute(job.lut_size, job.threads);
   if (seconds) *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -116,11 +118,33 @@ std::vector<std::string> write_bake(const BakeJob& job, const IblAssets& a) {
       }
       levels.push_back({{"level", l}, {"roughness", a.level_roughness[l]}, {"size", a.specular[l].size}, {"faces", names}});
     }
-    nlohmann::json irr = nlohmann::json::array();
-    for (int f = 0; f < 6; ++f) {
-      const std::string name = fmt::format("irradiance_{}.exr", kFaceNames[f]);
-      write_exr(put(name), face_image(a.irradiance, f));
-      irr.push_back(name);
+    // The same levels as one KTX2 cube map with its mips, half float (engines' loaders read it
+    // as it is): level l is mip l, as the shader samples it.
+    const auto cube_levels = [](const std::vector<const Cubemap*>& cubes) {
+      Ktx2Image k;
+      k.width = k.height = cubes[0]->size, k.faces = 6;
+      for (const Cubemap* c : cubes) {
+        std::vector<std::vector<float>> faces(6);
+        for (int f = 0; f < 6; ++f)
+          for (const Rgb& p : c->faces[size_t(f)]) faces[size_t(f)].insert(faces[size_t(f)].end(), {p.r, p.g, p.b, 1.0f});
+        k.levels.push_back(std::move(faces));
+      }
+      return k;
+    };
+    std::vector<const Cubemap*> spec_levels;
+    for (const Cubemap& c : a.specular) spec_levels.push_back(&c);
+    write_ktx2(put("specular.ktx2"), cube_levels(spec_levels));
+    nlohmann::json irr_entry = "not baked: the shader's diffuse is the SH below (facet bake --irradiance-cube bakes a cube for engines that want one)";
+    if (job.irradiance_cube) {
+      nlohmann::json irr = nlohmann::json::array();
+      for (int f = 0; f < 6; ++f) {
+        const std::string name = fmt::format("irradiance_{}.exr", kFaceNames[f]);
+        write_exr(put(name), face_image(a.irradiance, f));
+        irr.push_back(name);
+      }
+      write_ktx2(put("irradiance.ktx2"), cube_levels({&a.irradiance}));
+      irr_entry = {{"size", a.irradiance.size}, {"faces", irr}, {"ktx2", "irradiance.ktx2"},
+                   {"unit", "irradiance E(n) (W/m^2 per unit radiance); divide by pi for diffuse"}};
     }
     const int n = a.dfg.size;
     Image dfg(n, n);
@@ -134,6 +158,13 @@ std::vector<std::string> write_bake(const BakeJob& job, const IblAssets& a) {
     }
     write_exr(put("dfg.exr"), dfg, {}, {{"A", burley.data(), 1}});
     write_png16(put("dfg.png"), n, n, 3, png);
+    {
+      Ktx2Image k;
+      k.width = k.height = n;
+      k.levels = {{std::vector<float>(a.dfg.rgba.begin(), a.dfg.rgba.end())}};
+      write_ktx2(put("dfg.ktx2"), k);
+    }
+    write_file_atomic(put("facet_ibl.glsl"), kFacetIblGlsl);
     nlohmann::json sh = nlohmann::json::array();
     for (const Rgb& c : a.sh.coeffs) sh.push_back({shortest(c.r), shortest(c.g), shortest(c.b)});
     const nlohmann::json manifest = {
@@ -150,13 +181,18 @@ std::vector<std::string> write_bake(const BakeJob& job, const IblAssets& a) {
                       {"distribution", "GGX, alpha = roughness^2, prefiltered with n = v = r (split sum), weighted by n.l"},
                       {"samplesPerTexel", job.samples},
                       {"glTextureMaxLevel", int(a.specular.size()) - 1}}},
-        {"irradiance", {{"size", a.irradiance.size}, {"faces", irr}, {"unit", "irradiance E(n) (W/m^2 per unit radiance); divide by pi for diffuse"}}},
+        {"irradiance", irr_entry},
+        {"ktx2", {{"specular", "specular.ktx2"},
+                  {"dfg", "dfg.ktx2"},
+                  {"format", "KTX 2.0, VK_FORMAT_R16G16B16A16_SFLOAT (linear, alpha 1; dfg: R G B as dfg.exr, A its Burley albedo), "
+                             "uncompressed; the cube's mip l is specular level l, faces +x -x +y -y +z -z, rows as glTexImage2D takes them"}}},
         {"sh", {{"coefficients", sh},
                 {"order", "(l,m) = (0,0) (1,-1) (1,0) (1,1) (2,-2) (2,-1) (2,0) (2,1) (2,2), real basis, x y z world"},
                 {"bands", {shortest(ShIrradiance::kBand[0]), shortest(ShIrradiance::kBand[1]), shortest(ShIrradiance::kBand[2])}},
                 {"irradiance", "E(n) = sum_lm band_l L_lm Y_lm(n)"}}},
         {"dfg", {{"size", n},
                  {"exr", "dfg.exr"},
+                 {"ktx2", "dfg.ktx2"},
                  {"png", "dfg.png"},
                  {"u", "cos(theta_v) = (i + 0.5) / size"},
                  {"v", "roughness = (j + 0.5) / size (row j)"},
@@ -165,7 +201,7 @@ std::vector<std::string> write_bake(const BakeJob& job, const IblAssets& a) {
                                {"B", "E_avg(roughness): the hemispherical mean of E, for the Kulla-Conty colour"},
                                {"A", "disney2012's Burley diffuse albedo with baseColor 1 (EXR only)"}}},
                  {"pngFormat", "16-bit linear RGB (R, G, B above), gAMA 1.0"}}},
-        {"shader", "shaders/facet_ibl.glsl"},
+        {"shader", "facet_ibl.glsl"},
     };
     write_file_atomic(put("manifest.json"), manifest.dump(2) + "\n");
     // Into place: the old folder (if any) moves aside first, so the destination is whole either way.

@@ -29,6 +29,7 @@ struct BakeJob {
   int levels = 6;             // prefiltered levels, roughness l/(levels − 1); face size halves per level
   int samples = 512;          // GGX samples per texel
   int irradiance_size = 32;   // the irradiance cube's face size
+  bool irradiance_cube = false;  // bake it (the shader reads the SH; engines that want a cube ask)
   int lut_size = 128;         // the DFG table's resolution
   float env_rotation = 0, env_strength = 1;
   int threads = 0;
