@@ -37,6 +37,10 @@ cp build/web/cmake/facet_explorer.js build/web/cmake/facet_explorer.wasm "$site.
 # map where ../shared/data is present (not part of facet; not copied into the repository).
 /usr/bin/python3 web/make_environments.py "$site.tmp/env"
 if [ -f ../shared/data/env/hall_1024x512.hdr ]; then cp ../shared/data/env/hall_1024x512.hdr "$site.tmp/env/hall.hdr"; fi
+# The bake viewer's assets (bake.html): studio.hdr baked by the native facet (64-px faces, 3 s).
+if [ -x build/release/facet ]; then
+  build/release/facet bake "$site.tmp/env/studio.hdr" --out "$site.tmp/bake" --size 64 --levels 6 --samples 256 -q
+fi
 rm -rf "$site"
 mv "$site.tmp" "$site"
 echo "facet web: $site"

@@ -300,6 +300,43 @@ def main():
                   + ", ".join(f"{k} {v:.1f} ms" for k, v in result["view_ms"].items()))
             print("WebAssembly DisneyBrdf::eval, ns per call (bench_brdf's BM_eval inputs): "
                   + ", ".join(f"{k} {v:.1f}" for k, v in result["eval_ns"].items()))
+            # The bake viewer (bake.html): a folder baked here, its own shader compiled by WebGL2, the
+            # KTX2 cube with its mips and the DFG table uploaded; a broken shader is named.
+            bake_dir = os.path.join(site, "bake-test")
+            subprocess.run([args.facet, "bake", os.path.join(site, "env", "studio.hdr"), "--out", bake_dir, "--size", "32", "--levels", "4",
+                            "--samples", "64", "-q"], check=True)
+            broken = os.path.join(site, "bake-broken")
+            shutil.copytree(bake_dir, broken)
+            with open(os.path.join(broken, "facet_ibl.glsl"), "a") as f:
+                f.write("\nvoid broken( {\n")
+            views = {}
+            for name in ("bake-test", "bake-broken"):
+                cdp.call("Page.navigate", url=f"http://127.0.0.1:{httpd.server_address[1]}/bake.html?selftest=1&dir={name}")
+                views[name] = None
+                for _ in range(300):
+                    text = cdp.evaluate("(document.getElementById('selftest') || {}).textContent || null")
+                    if text:
+                        views[name] = json.loads(text)
+                        break
+                    time.sleep(0.1)
+            v = views["bake-test"]
+            assert v and v.get("ok"), f"the bake viewer: {v}"
+            assert v["levels"] == 4 and v["size"] == 32 and v["faces"] == 6 and v["dfg"] == 128 and v["error"] == 0, v
+            assert v["colours"] >= 50, f"the bake viewer's picture is nearly blank ({v['colours']} colours)"
+            lin = {(c["metallic"], c["roughness"]): c["linear"] for c in v["centres"]}
+            assert all(all(x == x and 0 < x < 100 for x in c) for c in lin.values()), lin
+            assert lin[(1, 0)] != lin[(1, 1)] and lin[(0, 0.5)] != lin[(1, 0.5)], lin
+            if args.screenshots:
+                cdp.call("Page.navigate", url=f"http://127.0.0.1:{httpd.server_address[1]}/bake.html?dir=bake-test")
+                time.sleep(2.0)
+                shot = cdp.call("Page.captureScreenshot", format="png")
+                os.makedirs(args.screenshots, exist_ok=True)
+                with open(os.path.join(args.screenshots, "bake-viewer.png"), "wb") as f:
+                    f.write(base64.b64decode(shot["data"]))
+            b = views["bake-broken"]
+            assert b and not b.get("ok") and "bake-broken/facet_ibl.glsl" in b.get("error", ""), f"a broken bake shader: {b}"
+            print(f"bake viewer: bake-test/ (32-px cube, 4 mips, KTX2) shaded by its own facet_ibl.glsl in WebGL2, {v['colours']} colours; "
+                  f"metal centres roughness 0 / 1: {lin[(1, 0)][1]:.3f} / {lin[(1, 1)][1]:.3f}; a broken shader: {b['error'][:60]}...")
             if args.screenshots:
                 os.makedirs(args.screenshots, exist_ok=True)
                 # Two materials overlaid, the furnace on: principled keeps E = 1 on rough metal, disney2012 loses.
