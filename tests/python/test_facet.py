@@ -538,7 +538,7 @@ def test_keyboard_interrupt_stops_every_long_call():
     """Ctrl-C (SIGINT) stops a long call within a second and raises KeyboardInterrupt: a render,
     an albedo of 10^11 samples, a verify sweep, a fit (every batch goes through the same interruptible loop as albedo's rows).
     The calls run at once,
-    each in its own interpreter, interrupted after 1.5 s (each would run for minutes)."""
+    each in its own interpreter, interrupted after 1 s (each would run for minutes)."""
     calls = {
         "render": "facet.render(builtin='default', spp=100000, width=200, height=120, threads=2)",
         "albedo": "facet.albedo(facet.Material(roughness=0.5), [0.5], n=10**11)",
@@ -556,16 +556,21 @@ def test_keyboard_interrupt_stops_every_long_call():
                 "    print('interrupted after %.2f s' % (time.time() - t), flush=True)\n"
                 "    sys.exit(3)\n")
         procs[name] = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    for p in procs.values():
-        assert p.stdout.readline().strip() == "started"
-    time.sleep(1.5)
-    for p in procs.values():
-        p.send_signal(signal.SIGINT)
-    for name, p in procs.items():
-        out, err = p.communicate(timeout=60)
-        assert p.returncode == 3, (name, out, err[-2000:])
-        took = float(out.split("interrupted after ")[1].split(" s")[0])
-        assert took < 6.0, (name, took)
+    try:
+        for p in procs.values():
+            assert p.stdout.readline().strip() == "started"
+        time.sleep(1.0)
+        for p in procs.values():
+            p.send_signal(signal.SIGINT)
+        for name, p in procs.items():
+            out, err = p.communicate(timeout=60)
+            assert p.returncode == 3, (name, out, err[-2000:])
+            took = float(out.split("interrupted after ")[1].split(" s")[0])
+            assert took < 6.0, (name, took)
+    finally:  # a call that ignored the signal must not run on after the test
+        for p in procs.values():
+            if p.poll() is None:
+                p.kill()
 
 
 def test_help_is_useful():
