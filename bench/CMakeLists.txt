@@ -19,3 +19,6 @@ target_link_libraries(bench_glsl PRIVATE facet benchmark::benchmark)
 target_compile_definitions(bench_glsl PRIVATE FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(bench_film bench_film.cpp)
 target_link_libraries(bench_film PRIVATE facet benchmark::benchmark)
+# The environment's importance sampling: the guide table's CDF inversion against a binary search.
+add_executable(bench_env bench_env.cpp)
+target_link_libraries(bench_env PRIVATE facet benchmark::benchmark)

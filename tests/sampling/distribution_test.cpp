@@ -2,6 +2,7 @@
 // statistic, fixed seed), densities integrate to one, zero-weight bins are never drawn.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "facet/sampling/distribution.h"
@@ -36,6 +37,37 @@ TEST(Distribution1D, FrequenciesMatchProbabilities) {
     ++dof;
   }
   EXPECT_LT(chi2, 22.5) << "dof " << dof;  // 5 dof: p ≈ 4e-4
+}
+
+// The guide table changes the search, not the inversion: every u gives the bin a binary search of
+// the CDF gives (an independent CDF here, std::upper_bound), on spiky, sparse and tiny
+// distributions, at random u, at the CDF's own values and at the ends of [0, 1).
+TEST(Distribution1D, GuidedSearchIsTheBinarySearch) {
+  Pcg32 rng(11);
+  for (int trial = 0; trial < 40; ++trial) {
+    const size_t n = trial < 3 ? size_t(trial + 1) : size_t(1 + rng.next_u32() % (trial % 2 ? 5000u : 64u));
+    std::vector<float> w(n);
+    for (float& x : w) {
+      const float r = rng.next_float();
+      x = r < 0.3f ? 0.0f : r < 0.35f ? 1e4f * r : r;  // zeros, spikes (a sun), the rest
+    }
+    if (std::all_of(w.begin(), w.end(), [](float x) { return x == 0; })) w[0] = 1;
+    const Distribution1D d(w);
+    std::vector<double> cdf(n + 1, 0.0);
+    for (size_t i = 0; i < n; ++i) cdf[i + 1] = cdf[i] + double(w[i]);
+    for (double& c : cdf) c /= cdf.back();
+    auto reference = [&](float u) {
+      size_t i = size_t(std::upper_bound(cdf.begin(), cdf.end(), double(u)) - cdf.begin());
+      i = std::clamp<size_t>(i, 1, n) - 1;
+      while (i + 1 < n && !(w[i] > 0)) ++i;
+      while (i > 0 && !(w[i] > 0)) --i;
+      return i;
+    };
+    std::vector<float> us = {0.0f, 0x1.fffffep-1f, 0.5f};
+    for (int k = 0; k < 2000; ++k) us.push_back(rng.next_float());
+    for (double c : cdf) us.push_back(std::min(float(c), 0x1.fffffep-1f)), us.push_back(std::nextafter(std::min(float(c), 0x1.fffffep-1f), 0.0f));
+    for (float u : us) ASSERT_EQ(d.sample_discrete(u), reference(u)) << "n " << n << " u " << u;
+  }
 }
 
 TEST(Distribution1D, ContinuousDensityMatchesBinProbability) {

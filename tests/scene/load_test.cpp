@@ -177,7 +177,7 @@ TEST(Camera, ThinLensRaysMeetOnThePlaneInFocus) {
       const Vec3 focus = p.origin + p.dir * (4.0f / dot(p.dir, b.forward));
       for (int i = 0; i < 8; ++i)
         for (int j = 0; j < 8; ++j) {
-          const Ray r = Camera::generate(b, fx, fy, {(i + 0.5f) / 8, (j + 0.5f) / 8});
+          const Ray r = Camera::generate(b, fx, fy, {(float(i) + 0.5f) / 8, (float(j) + 0.5f) / 8});
           const Vec3 to = focus - r.origin;
           worst_meet = std::max(worst_meet, double(length(to - r.dir * dot(to, r.dir))));
           max_r = std::max(max_r, double(length(r.origin - c.position)));

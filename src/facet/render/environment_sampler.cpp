@@ -52,15 +52,19 @@ EnvironmentSampler::EnvironmentSampler(const Environment& env, bool importance) 
 
 // For a map, the distribution's cells are the map's texels, in the map's (u, v) — the rotation is
 // applied by to_uv / from_uv.
-Vec3 EnvironmentSampler::sample(Vec2 u, Vec3 n, float* pdf) const {
+Vec3 EnvironmentSampler::sample(Vec2 u, Vec3 n, float* pdf, Rgb* radiance) const {
   if (cosine_) {
     const Vec3 local = square_to_cosine_hemisphere(u);
     *pdf = local.z * kInvPi;
-    return Frame::from_normal(n).to_world(local);
+    const Vec3 d = Frame::from_normal(n).to_world(local);
+    if (radiance) *radiance = env_->eval(d);
+    return d;
   }
   if (uniform_) {
     *pdf = 0.25f * kInvPi;
-    return square_to_uniform_sphere(u);
+    const Vec3 d = square_to_uniform_sphere(u);
+    if (radiance) *radiance = env_->eval(d);
+    return d;
   }
   float p_uv = 0;
   const Vec2 uv = dist_.sample(u, &p_uv);
@@ -71,6 +75,7 @@ Vec3 EnvironmentSampler::sample(Vec2 u, Vec3 n, float* pdf) const {
     return {0, 1, 0};
   }
   *pdf = p_uv / (2.0f * kPi * kPi * s);
+  if (radiance) *radiance = env_->eval_uv(uv);
   return env_->from_uv(uv);
 }
 
@@ -78,6 +83,18 @@ float EnvironmentSampler::pdf(Vec3 dir, Vec3 n) const {
   if (cosine_) return std::max(0.0f, dot(dir, n)) * kInvPi;
   if (uniform_) return 0.25f * kInvPi;
   const Vec2 uv = env_->to_uv(dir);
+  const float s = std::sqrt(std::max(0.0f, 1.0f - dir.y * dir.y));
+  if (!(s > 0)) return 0;
+  return dist_.density(uv) / (2.0f * kPi * kPi * s);
+}
+
+float EnvironmentSampler::pdf_and_radiance(Vec3 dir, Vec3 n, Rgb* radiance) const {
+  if (cosine_ || uniform_ || env_->kind != Environment::Kind::map) {
+    *radiance = env_->eval(dir);
+    return pdf(dir, n);
+  }
+  const Vec2 uv = env_->to_uv(dir);
+  *radiance = env_->eval_uv(uv);
   const float s = std::sqrt(std::max(0.0f, 1.0f - dir.y * dir.y));
   if (!(s > 0)) return 0;
   return dist_.density(uv) / (2.0f * kPi * kPi * s);

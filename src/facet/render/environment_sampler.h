@@ -21,8 +21,12 @@ class EnvironmentSampler {
   // `importance` false: uniform directions (for tests and comparisons).
   EnvironmentSampler(const Environment& env, bool importance);
   // n: the shading normal, used by the cosine sampling of a uniform-colour environment.
-  Vec3 sample(Vec2 u, Vec3 n, float* pdf) const;
+  // `radiance`, when given, receives the environment's radiance from the sampled direction, read
+  // at the sampled (u, v) (one map lookup, no atan2/acos round trip).
+  Vec3 sample(Vec2 u, Vec3 n, float* pdf, Rgb* radiance = nullptr) const;
   float pdf(Vec3 dir, Vec3 n) const;
+  // pdf(dir, n) and the radiance from dir with one (u, v) computed for both (a BSDF ray's miss).
+  float pdf_and_radiance(Vec3 dir, Vec3 n, Rgb* radiance) const;
   bool uniform() const { return uniform_; }
   bool cosine() const { return cosine_; }
 

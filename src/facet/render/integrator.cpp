@@ -209,10 +209,15 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
     if (hit.valid() && max_component(medium) > 0) beta = beta * beer_lambert(medium, hit.t);
     if (!hit.valid()) {
       float w = 1;
+      Rgb Le;
       if (brdf_pdf > 0 && use_lights && env_nee) {
-        w = strategy == LightStrategy::light ? 0.0f : power_heuristic(brdf_pdf, c.lights.pdf_environment(ray.dir, prev_n));
+        // The light's pdf and the radiance from one (u, v) of the map.
+        const float p_light = c.lights.pdf_environment(ray.dir, prev_n, &Le);
+        w = strategy == LightStrategy::light ? 0.0f : power_heuristic(brdf_pdf, p_light);
+      } else {
+        Le = c.scene.environment.eval(ray.dir);
       }
-      if (w > 0) L += beta * c.scene.environment.eval(ray.dir) * w;
+      if (w > 0) L += beta * Le * w;
       break;
     }
     const Material& mat = c.scene.materials[size_t(hit.material)];

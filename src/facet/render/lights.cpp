@@ -100,11 +100,10 @@ bool LightSampler::sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* o
   out->selection = sel;
   if (k == env_slot_) {
     float pdf = 0;
-    out->wi = env_.sample(u, n, &pdf);
+    out->wi = env_.sample(u, n, &pdf, &out->L);  // the radiance read at the sampled (u, v)
     if (!(pdf > 0)) return false;
     out->pdf = pdf * sel;
     out->distance = std::numeric_limits<float>::infinity();
-    out->L = scene_.environment.eval(out->wi);
     out->environment = true;
     return true;
   }
@@ -155,6 +154,14 @@ bool LightSampler::sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* o
 float LightSampler::pdf_environment(Vec3 dir, Vec3 n) const {
   if (!has_env_) return 0;
   return select_.probability(size_t(env_slot_)) * env_.pdf(dir, n);
+}
+
+float LightSampler::pdf_environment(Vec3 dir, Vec3 n, Rgb* radiance) const {
+  if (!has_env_) {
+    *radiance = scene_.environment.eval(dir);
+    return 0;
+  }
+  return select_.probability(size_t(env_slot_)) * env_.pdf_and_radiance(dir, n, radiance);
 }
 
 float LightSampler::pdf_triangle(int k, Vec3 p, Vec3 q, Vec3 n_q) const {

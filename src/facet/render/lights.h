@@ -49,6 +49,8 @@ class LightSampler {
   // Point p sees the light; u in [0, 1)³ (select, then two for the point). False: no sample.
   bool sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* out) const;
   float pdf_environment(Vec3 dir, Vec3 n) const;
+  // The same, and the environment's radiance from dir, with one (u, v) for both.
+  float pdf_environment(Vec3 dir, Vec3 n, Rgb* radiance) const;
   float pdf_triangle(int k, Vec3 p, Vec3 q, Vec3 n_q) const;
   // The area-light index of a mesh triangle, or −1 if it is not sampled as a light.
   int triangle_light(int instance, int prim) const {

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "facet/math/vec.h"
@@ -25,6 +26,18 @@ class Distribution1D {
     total_ = cdf_.back();
     for (size_t i = 0; i < pdf_.size(); ++i) pdf_[i] = total_ > 0 ? float(double(std::max(0.0f, pdf_[i])) / total_) : 0.0f;
     for (double& c : cdf_) c = total_ > 0 ? c / total_ : 0.0;
+    // The guide table (Chen & Asau 1974, the "cutpoint" method): guide_[k] is the first CDF entry
+    // past k/m, so the search for u starts at guide_[⌊u m⌋] — one or two steps on average for m = n
+    // entries instead of log₂ n — and finds the same entry as a binary search (the inversion, and
+    // with it the stratification of u, is unchanged).
+    const size_t m = pdf_.size();
+    guide_.assign(m + 1, 0);
+    size_t i = 0;
+    for (size_t k = 0; k <= m; ++k) {
+      const double at = double(k) / double(m);
+      while (i < cdf_.size() && !(cdf_[i] > at)) ++i;
+      guide_[k] = uint32_t(i);
+    }
   }
 
   size_t size() const { return pdf_.size(); }
@@ -39,7 +52,11 @@ class Distribution1D {
   // The bin whose CDF interval holds u; `remapped` is u's position inside it, in [0, 1).
   size_t sample_discrete(float u, float* remapped = nullptr) const {
     const double uu = double(u);
-    size_t i = size_t(std::upper_bound(cdf_.begin(), cdf_.end(), uu) - cdf_.begin());
+    // The first entry greater than uu, as std::upper_bound finds it, from the guide's cell.
+    const size_t cell = std::min(size_t(std::max(0.0, uu) * double(guide_.size() - 1)), guide_.size() - 1);
+    size_t i = guide_.empty() ? cdf_.size() : guide_[cell];
+    while (i > 0 && cdf_[i - 1] > uu) --i;  // u may sit just under its cell's k/m by rounding
+    while (i < cdf_.size() && !(cdf_[i] > uu)) ++i;
     i = std::clamp<size_t>(i, 1, pdf_.size()) - 1;
     while (i + 1 < pdf_.size() && !(pdf_[i] > 0)) ++i;  // never a zero-weight bin
     while (i > 0 && !(pdf_[i] > 0)) --i;
@@ -59,6 +76,7 @@ class Distribution1D {
  private:
   std::vector<float> pdf_;   // normalised probabilities per bin
   std::vector<double> cdf_;  // n + 1 entries from 0 to 1
+  std::vector<uint32_t> guide_;  // m + 1 cells: the first CDF entry past k/m
   double total_ = 0;
 };
 

@@ -35,11 +35,15 @@ Rgb Environment::eval(Vec3 d) const {
       if (d.y >= 0) return mix(horizon, zenith, std::sqrt(d.y)) * strength;
       return mix(horizon, ground, std::min(1.0f, -8.0f * d.y)) * strength;
     case Kind::map:
-    default: {
-      const auto t = map->lookup(to_uv(d));
-      return Rgb(std::max(0.0f, t[0]), std::max(0.0f, t[1]), std::max(0.0f, t[2])) * strength;
-    }
+    default:
+      return eval_uv(to_uv(d));
   }
+}
+
+Rgb Environment::eval_uv(Vec2 uv) const {
+  if (kind != Kind::map) return eval(from_uv(uv));
+  const auto t = map->lookup(uv);
+  return Rgb(std::max(0.0f, t[0]), std::max(0.0f, t[1]), std::max(0.0f, t[2])) * strength;
 }
 
 Environment environment_from_map(Texture texture, const std::string& path, float rotation_deg, float strength) {

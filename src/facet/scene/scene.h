@@ -183,6 +183,9 @@ struct Environment {
   // u = ½ looks down −z, the default camera direction.
   Vec2 to_uv(Vec3 dir) const;
   Vec3 from_uv(Vec2 uv) const;
+  // A map's radiance at (u, v) itself, as eval(from_uv(uv)) gives it without the round trip
+  // through the direction (atan2 and acos): the light sampler draws (u, v) first.
+  Rgb eval_uv(Vec2 uv) const;
   bool black() const;
 };
 
