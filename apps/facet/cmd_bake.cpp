@@ -28,7 +28,9 @@ void add_bake_command(CLI::App& root, std::vector<Command>& commands) {
   sub->add_option("--samples", a->job.samples, "GGX samples per texel")->capture_default_str()->check(CLI::Range(1, 1 << 16));
   sub->add_flag("--irradiance-cube", a->job.irradiance_cube,
                 "also bake an irradiance cube (irradiance_<face>.exr, irradiance.ktx2); the shader's diffuse is the SH, always baked");
-  sub->add_option("--irradiance-size", a->job.irradiance_size, "face size of the irradiance cube (with --irradiance-cube)")->capture_default_str()->check(CLI::Range(1, 512));
+  CLI::Option* o_irr_size = sub->add_option("--irradiance-size", a->job.irradiance_size, "face size of the irradiance cube (with --irradiance-cube)")
+                                ->capture_default_str()
+                                ->check(CLI::Range(1, 512));
   sub->add_option("--lut-size", a->job.lut_size, "resolution of the DFG table (cos theta_v x roughness)")->capture_default_str()->check(CLI::Range(2, 1024));
   sub->add_option("--env-rotation", a->job.env_rotation, "environment rotation about +y, degrees (as render's)")->capture_default_str();
   sub->add_option("--env-strength", a->job.env_strength, "environment radiance scale")->capture_default_str()->check(CLI::Range(0.0f, 1e30f));
@@ -43,8 +45,10 @@ void add_bake_command(CLI::App& root, std::vector<Command>& commands) {
               "manifest.json (layout, roughness per level, SH coefficients), facet_ibl.glsl (the shader that shades the principled\n"
               "model from them); with --irradiance-cube irradiance.ktx2 and irradiance_<face>.exr.\n"
               "Example:\n  facet bake museum.exr --out museum-ibl --check");
-  commands.push_back({sub, [a] {
+  commands.push_back({sub, [a, o_irr_size] {
     BakeJob& job = a->job;
+    // A size for a cube that is not baked would be ignored without a word.
+    if (o_irr_size->count() && !job.irradiance_cube) throw InputError("--irradiance-size applies to --irradiance-cube (the shader's diffuse is the SH)");
     check_bake_job(job);
     std::string note;
     const Environment env = load_bake_environment(job, &note);

@@ -70,8 +70,10 @@ TEST(Bake, ConstantEnvironmentBakesToConstants) {
   const Environment env = map_env(64, [&](Vec3) { return c; });
   BakeJob job;
   job.size = 16, job.levels = 5, job.samples = 64, job.irradiance_size = 4, job.lut_size = 8, job.threads = 2;
+  job.irradiance_cube = true;
   const IblAssets a = bake_assets(job, env);
   ASSERT_EQ(a.specular.size(), 5u);
+  ASSERT_EQ(a.irradiance.size, 4);  // baked: the loop below checks something
   for (size_t l = 0; l < a.specular.size(); ++l)
     for (int f = 0; f < 6; ++f)
       for (const Rgb& p : a.specular[l].faces[f]) {

@@ -66,7 +66,7 @@ def main():
     env = os.path.join(tmp, "env.pfm")
     write_pfm(env, 64, 32, lambda x, y: (0.2 + y / 32.0, 0.5, 1.0 if x < 8 else 0.1))
     out = os.path.join(tmp, "ibl")
-    small = ["--size", "16", "--levels", "3", "--samples", "32", "--lut-size", "16", "--irradiance-size", "4", "-q"]
+    small = ["--size", "16", "--levels", "3", "--samples", "32", "--lut-size", "16", "-q"]
 
     r = run("bake", env, "--out", out, *small)
     check("bake exits 0", r.returncode == 0, r.stderr)
@@ -91,7 +91,10 @@ def main():
         check("KTX2: specular.ktx2 and dfg.ktx2 by the KTX 2.0 layout", False, repr(e))
     shader = open(os.path.join(out, m["shader"])).read()
     check("the shader is in the bake folder, as the repository's", shader == open(os.path.join(SOURCE, "shaders", "facet_ibl.glsl")).read())
-    r = run("bake", env, "--out", out + "-irr", *small, "--irradiance-cube")
+    r0 = run("bake", env, "--out", out + "-irr", *small, "--irradiance-size", "4")
+    check("--irradiance-size without --irradiance-cube is one line, exit 2, nothing written", r0.returncode == 2
+          and "--irradiance-size applies to --irradiance-cube" in r0.stderr and not os.path.exists(out + "-irr"), r0.stderr)
+    r = run("bake", env, "--out", out + "-irr", *small, "--irradiance-cube", "--irradiance-size", "4")
     with open(os.path.join(out + "-irr", "manifest.json")) as f:
         mi = json.load(f)
     check("--irradiance-cube bakes the cube (EXR faces and KTX2)", r.returncode == 0 and len(mi["irradiance"]["faces"]) == 6

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "facet/bsdf/conversions.h"
 #include "facet/bsdf/disney.h"
@@ -366,6 +367,8 @@ Rgb shade_split_sum(const IblAssets& ibl, const DisneyMaterial& m, Vec3 n, Vec3 
   const int l0 = std::min(int(level), levels - 1), l1 = std::min(l0 + 1, levels - 1);
   Rgb pre = ibl.specular[l0].lookup(refl);
   if (l1 != l0) pre = mix(pre, ibl.specular[l1].lookup(refl), level - float(l0));
+  if (!o.sh_irradiance && ibl.irradiance.size == 0)
+    throw std::invalid_argument("shade_split_sum: no irradiance cube was baked (BakeJob::irradiance_cube)");
   const Rgb irr = (o.sh_irradiance ? ibl.sh.irradiance(n) : ibl.irradiance.lookup(n)) * kInvPi;
   const Rgb c = m.base_color;
   const float lum = disney_luminance(c);
