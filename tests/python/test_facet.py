@@ -537,13 +537,13 @@ def test_render_takes_the_clis_options_and_writes_its_files(tmp_path, capfd):
 def test_keyboard_interrupt_stops_every_long_call():
     """Ctrl-C (SIGINT) stops a long call within a second and raises KeyboardInterrupt: a render,
     an albedo of 10^11 samples, a verify sweep, a fit (every batch goes through the same interruptible loop as albedo's rows).
-    The calls run at once,
+    One thread each (the suite runs beside them). The calls run at once,
     each in its own interpreter, interrupted after 1 s (each would run for minutes)."""
     calls = {
-        "render": "facet.render(builtin='default', spp=100000, width=200, height=120, threads=2)",
-        "albedo": "facet.albedo(facet.Material(roughness=0.5), [0.5], n=10**11)",
-        "verify": "facet.verify(samples=10**7, random_materials=200)",
-        "fit": "facet.fit(facet.Material(roughness=0.3, metallic=1), bins=100000, starts=200)",
+        "render": "facet.render(builtin='default', spp=100000, width=200, height=120, threads=1)",
+        "albedo": "facet.albedo(facet.Material(roughness=0.5), [0.5], n=10**11, threads=1)",
+        "verify": "facet.verify(samples=10**7, random_materials=200, threads=1)",
+        "fit": "facet.fit(facet.Material(roughness=0.3, metallic=1), bins=100000, starts=200, threads=1)",
     }
     procs = {}
     for name, call in calls.items():
