@@ -92,11 +92,10 @@ const BACKGROUND_FS = `#version 300 es
 precision highp float;
 in vec2 v_ndc;
 uniform samplerCube u_specular;
-uniform mat4 u_inverse_view_proj;
+uniform vec2 u_film;  // the film's half extent at distance 1: (aspect · tan(fov/2), tan(fov/2))
 out vec4 fragColor;
-void main() {
-  vec4 a = u_inverse_view_proj * vec4(v_ndc, -1.0, 1.0), b = u_inverse_view_proj * vec4(v_ndc, 1.0, 1.0);
-  fragColor = vec4(textureLod(u_specular, normalize(b.xyz / b.w - a.xyz / a.w), 0.0).rgb, 1.0);
+void main() {  // the camera looks down −z with y up: a pixel's ray is (ndc · film, −1), unrotated
+  fragColor = vec4(textureLod(u_specular, normalize(vec3(v_ndc * u_film, -1.0)), 0.0).rgb, 1.0);
 }`;
 const DISPLAY_FS = `#version 300 es
 precision highp float;
@@ -110,33 +109,13 @@ void main() {
 }`;
 
 // A perspective camera at (0, 0, 9) looking down −z, y up (facet's frame: the cube is sampled with
-// world directions as they are).
+// world directions as they are), FOV_DEG vertical.
+const FOV_DEG = 21;
 function viewProj(aspect) {
-  const f = 1 / Math.tan(0.5 * 21 * Math.PI / 180), near = 1, far = 30, eye = 9;
+  const f = 1 / Math.tan(0.5 * FOV_DEG * Math.PI / 180), near = 1, far = 30, eye = 9;
   const p = [f / aspect, 0, 0, 0, 0, f, 0, 0, 0, 0, (far + near) / (near - far), -1, 0, 0, 2 * far * near / (near - far), 0];
   p[14] += p[10] * -eye; p[15] += p[11] * -eye;  // × translate(0, 0, −eye), column-major
   return new Float32Array(p);
-}
-function invert(m) {  // a 4 × 4 inverse by cofactors (column-major)
-  const inv = new Float32Array(16), a = m;
-  inv[0] = a[5]*a[10]*a[15]-a[5]*a[11]*a[14]-a[9]*a[6]*a[15]+a[9]*a[7]*a[14]+a[13]*a[6]*a[11]-a[13]*a[7]*a[10];
-  inv[4] = -a[4]*a[10]*a[15]+a[4]*a[11]*a[14]+a[8]*a[6]*a[15]-a[8]*a[7]*a[14]-a[12]*a[6]*a[11]+a[12]*a[7]*a[10];
-  inv[8] = a[4]*a[9]*a[15]-a[4]*a[11]*a[13]-a[8]*a[5]*a[15]+a[8]*a[7]*a[13]+a[12]*a[5]*a[11]-a[12]*a[7]*a[9];
-  inv[12] = -a[4]*a[9]*a[14]+a[4]*a[10]*a[13]+a[8]*a[5]*a[14]-a[8]*a[6]*a[13]-a[12]*a[5]*a[10]+a[12]*a[6]*a[9];
-  inv[1] = -a[1]*a[10]*a[15]+a[1]*a[11]*a[14]+a[9]*a[2]*a[15]-a[9]*a[3]*a[14]-a[13]*a[2]*a[11]+a[13]*a[3]*a[10];
-  inv[5] = a[0]*a[10]*a[15]-a[0]*a[11]*a[14]-a[8]*a[2]*a[15]+a[8]*a[3]*a[14]+a[12]*a[2]*a[11]-a[12]*a[3]*a[10];
-  inv[9] = -a[0]*a[9]*a[15]+a[0]*a[11]*a[13]+a[8]*a[1]*a[15]-a[8]*a[3]*a[13]-a[12]*a[1]*a[11]+a[12]*a[3]*a[9];
-  inv[13] = a[0]*a[9]*a[14]-a[0]*a[10]*a[13]-a[8]*a[1]*a[14]+a[8]*a[2]*a[13]+a[12]*a[1]*a[10]-a[12]*a[2]*a[9];
-  inv[2] = a[1]*a[6]*a[15]-a[1]*a[7]*a[14]-a[5]*a[2]*a[15]+a[5]*a[3]*a[14]+a[13]*a[2]*a[7]-a[13]*a[3]*a[6];
-  inv[6] = -a[0]*a[6]*a[15]+a[0]*a[7]*a[14]+a[4]*a[2]*a[15]-a[4]*a[3]*a[14]-a[12]*a[2]*a[7]+a[12]*a[3]*a[6];
-  inv[10] = a[0]*a[5]*a[15]-a[0]*a[7]*a[13]-a[4]*a[1]*a[15]+a[4]*a[3]*a[13]+a[12]*a[1]*a[7]-a[12]*a[3]*a[5];
-  inv[14] = -a[0]*a[5]*a[14]+a[0]*a[6]*a[13]+a[4]*a[1]*a[14]-a[4]*a[2]*a[13]-a[12]*a[1]*a[6]+a[12]*a[2]*a[5];
-  inv[3] = -a[1]*a[6]*a[11]+a[1]*a[7]*a[10]+a[5]*a[2]*a[11]-a[5]*a[3]*a[10]-a[9]*a[2]*a[7]+a[9]*a[3]*a[6];
-  inv[7] = a[0]*a[6]*a[11]-a[0]*a[7]*a[10]-a[4]*a[2]*a[11]+a[4]*a[3]*a[10]+a[8]*a[2]*a[7]-a[8]*a[3]*a[6];
-  inv[11] = -a[0]*a[5]*a[11]+a[0]*a[7]*a[9]+a[4]*a[1]*a[11]-a[4]*a[3]*a[9]-a[8]*a[1]*a[7]+a[8]*a[3]*a[5];
-  inv[15] = a[0]*a[5]*a[10]-a[0]*a[6]*a[9]-a[4]*a[1]*a[10]+a[4]*a[2]*a[9]+a[8]*a[1]*a[6]-a[8]*a[2]*a[5];
-  const det = a[0] * inv[0] + a[1] * inv[4] + a[2] * inv[8] + a[3] * inv[12];
-  return inv.map(v => v / det);
 }
 
 const ROUGHNESS = [0, 0.25, 0.5, 0.75, 1], METALLIC = [0, 1];
@@ -194,7 +173,8 @@ async function main() {
   gl.activeTexture(gl.TEXTURE1); gl.bindTexture(gl.TEXTURE_2D, lut);
   gl.useProgram(backgroundProgram);
   gl.uniform1i(gl.getUniformLocation(backgroundProgram, 'u_specular'), 0);
-  gl.uniformMatrix4fv(gl.getUniformLocation(backgroundProgram, 'u_inverse_view_proj'), false, invert(vp));
+  const tanHalf = Math.tan(0.5 * FOV_DEG * Math.PI / 180);
+  gl.uniform2f(gl.getUniformLocation(backgroundProgram, 'u_film'), tanHalf * W / H, tanHalf);
   gl.disable(gl.DEPTH_TEST);
   gl.drawArrays(gl.TRIANGLES, 0, 3);
   const mesh = sphereMesh(48, 96);

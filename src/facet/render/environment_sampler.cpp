@@ -79,13 +79,16 @@ Vec3 EnvironmentSampler::sample(Vec2 u, Vec3 n, float* pdf, Rgb* radiance) const
   return env_->from_uv(uv);
 }
 
-float EnvironmentSampler::pdf(Vec3 dir, Vec3 n) const {
-  if (cosine_) return std::max(0.0f, dot(dir, n)) * kInvPi;
-  if (uniform_) return 0.25f * kInvPi;
-  const Vec2 uv = env_->to_uv(dir);
+float EnvironmentSampler::tabulated_pdf(Vec3 dir, Vec2 uv) const {
   const float s = std::sqrt(std::max(0.0f, 1.0f - dir.y * dir.y));
   if (!(s > 0)) return 0;
   return dist_.density(uv) / (2.0f * kPi * kPi * s);
+}
+
+float EnvironmentSampler::pdf(Vec3 dir, Vec3 n) const {
+  if (cosine_) return std::max(0.0f, dot(dir, n)) * kInvPi;
+  if (uniform_) return 0.25f * kInvPi;
+  return tabulated_pdf(dir, env_->to_uv(dir));
 }
 
 float EnvironmentSampler::pdf_and_radiance(Vec3 dir, Vec3 n, Rgb* radiance) const {
@@ -95,9 +98,7 @@ float EnvironmentSampler::pdf_and_radiance(Vec3 dir, Vec3 n, Rgb* radiance) cons
   }
   const Vec2 uv = env_->to_uv(dir);
   *radiance = env_->eval_uv(uv);
-  const float s = std::sqrt(std::max(0.0f, 1.0f - dir.y * dir.y));
-  if (!(s > 0)) return 0;
-  return dist_.density(uv) / (2.0f * kPi * kPi * s);
+  return tabulated_pdf(dir, uv);
 }
 
 }  // namespace facet

@@ -31,6 +31,8 @@ class EnvironmentSampler {
   bool cosine() const { return cosine_; }
 
  private:
+  // The tabulated distribution's density of dir, whose (u, v) is uv (p(u, v) / (2π² sin θ)).
+  float tabulated_pdf(Vec3 dir, Vec2 uv) const;
   const Environment* env_ = nullptr;
   bool uniform_ = true;
   bool cosine_ = false;

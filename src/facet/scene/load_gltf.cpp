@@ -93,6 +93,24 @@ struct GltfLoader {
 
   // A sparse accessor's substitutions (glTF 2.0 §3.6.2.3): `count` element indices, strictly
   // increasing and below the accessor's count, each with its value at values + k · element size.
+  // The byte size of an unsigned-integer component type (byte, short, int), 0 for any other, and
+  // one such integer read: indices and sparse indices.
+  static size_t unsigned_size(int type) {
+    return type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+         : type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
+  }
+  static uint32_t unsigned_at(const unsigned char* p, size_t size) {
+    if (size == 1) return p[0];
+    if (size == 2) {
+      uint16_t s;
+      std::memcpy(&s, p, 2);
+      return s;
+    }
+    uint32_t v;
+    std::memcpy(&v, p, 4);
+    return v;
+  }
+
   struct Sparse {
     std::vector<uint32_t> indices;
     const unsigned char* values = nullptr;
@@ -103,22 +121,12 @@ struct GltfLoader {
     if (a.sparse.count < 1 || size_t(a.sparse.count) > a.count)
       fail(at, fmt::format("sparse count {} is not in [1, {}]", a.sparse.count, a.count));
     const size_t n = size_t(a.sparse.count);
-    const int it = a.sparse.indices.componentType;
-    const size_t isize = it == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : it == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
-                       : it == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
+    const size_t isize = unsigned_size(a.sparse.indices.componentType);
     if (isize == 0) fail(at, "sparse indices must be unsigned byte, short or int");
     const unsigned char* ip = packed(a.sparse.indices.bufferView, size_t(a.sparse.indices.byteOffset), n, isize, at + ": sparse indices");
     sp.indices.resize(n);
     for (size_t k = 0; k < n; ++k) {
-      uint32_t v = 0;
-      if (isize == 1) v = ip[k];
-      else if (isize == 2) {
-        uint16_t s;
-        std::memcpy(&s, ip + 2 * k, 2);
-        v = s;
-      } else {
-        std::memcpy(&v, ip + 4 * k, 4);
-      }
+      const uint32_t v = unsigned_at(ip + isize * k, isize);
       if (v >= a.count) fail(at, fmt::format("sparse index {} is past the {} elements", v, a.count));
       if (k > 0 && v <= sp.indices[k - 1]) fail(at, fmt::format("sparse indices must increase strictly ({} after {})", v, sp.indices[k - 1]));
       sp.indices[k] = v;
@@ -183,30 +191,17 @@ struct GltfLoader {
     const std::string at = fmt::format("{} (accessor {})", where, index);
     if (a.type != TINYGLTF_TYPE_SCALAR) fail(at, "indices must be a scalar accessor");
     if (a.count > kMaxAccessorCount) fail(at, fmt::format("{} elements, more than the {} facet reads", a.count, kMaxAccessorCount));
-    const size_t size = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
-                      : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
+    const size_t size = unsigned_size(a.componentType);
     if (size == 0) fail(at, "indices must be unsigned byte, short or int");
-    const auto index_at = [&](const unsigned char* p) {
-      uint32_t v = 0;
-      if (size == 1) v = p[0];
-      else if (size == 2) {
-        uint16_t s;
-        std::memcpy(&s, p, 2);
-        v = s;
-      } else {
-        std::memcpy(&v, p, 4);
-      }
-      return v;
-    };
     std::vector<uint32_t> out(a.count, 0);  // without a buffer view: zeros, then the sparse values
     if (a.bufferView >= 0) {
       const auto [base, stride] = view(a, at);
-      for (size_t i = 0; i < a.count; ++i) out[i] = index_at(base + i * stride);
+      for (size_t i = 0; i < a.count; ++i) out[i] = unsigned_at(base + i * stride, size);
     } else if (!a.sparse.isSparse) {
       fail(at, "indices must have a buffer view or sparse values");
     }
     const Sparse sp = sparse(a, size, at);
-    for (size_t k = 0; k < sp.indices.size(); ++k) out[sp.indices[k]] = index_at(sp.values + k * size);
+    for (size_t k = 0; k < sp.indices.size(); ++k) out[sp.indices[k]] = unsigned_at(sp.values + k * size, size);
     for (uint32_t v : out)
       if (v >= vertex_count) fail(at, fmt::format("index {} is past the {} vertices", v, vertex_count));
     return out;
