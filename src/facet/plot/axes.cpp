@@ -5,12 +5,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include <fmt/format.h>
-
 namespace facet::plot {
-
-
-
 
 XYPlot::XYPlot(Canvas& canvas, double x, double y, double w, double h, Axis x_axis, Axis y_axis,
                std::string title)
