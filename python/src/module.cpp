@@ -564,7 +564,8 @@ py::dict material_row(const MaterialVerdict& v) {
 }
 
 py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t pairs, int random_materials,
-                uint64_t seed, int64_t furnace_samples, const py::object& measured, int threads) {
+                uint64_t seed, int64_t furnace_samples, const py::object& measured, int threads,
+                const std::vector<std::string>& only) {
   VerifyConfig cfg;
   const bool openpbr = model == "openpbr";
   if (openpbr && g_remap) throw py::value_error("g_remap is a Disney option; model='openpbr' has none");
@@ -576,6 +577,11 @@ py::dict verify(const std::string& model, bool g_remap, int64_t samples, int64_t
   check_threads(threads);
   cfg.samples = samples, cfg.pairs = pairs, cfg.random_materials = random_materials, cfg.seed = seed;
   cfg.furnace_samples = furnace_samples, cfg.threads = threads;
+  if (!only.empty()) {  // as `facet verify --only`
+    if (!measured.is_none()) throw py::value_error("only selects rows of the model sweep, not of measured");
+    if (openpbr) filter_rows_by_prefix(cfg, only);
+    else select_rows_by_prefix(cfg, only);
+  }
   VerifyReport report;
   if (!measured.is_none()) {
     if (!py::isinstance<PyMeasured>(measured)) throw py::type_error("measured: expected a facet.Measured");
@@ -995,9 +1001,10 @@ Row i uses the random stream albedo_row_seed(seed, i) — the rows of `facet brd
 
   m.def("verify", &verify, kw(), py::arg("model") = "principled", py::arg("g_remap") = false, py::arg("samples") = 100000,
         py::arg("pairs") = 10000, py::arg("random_materials") = 200, py::arg("seed") = 1, py::arg("furnace_samples") = 400000,
-        py::arg("measured") = py::none(), py::arg("threads") = 0, R"doc(
+        py::arg("measured") = py::none(), py::arg("threads") = 0, py::arg("only") = std::vector<std::string>{}, R"doc(
 `facet verify` as data: positivity, reciprocity, albedo, chi-square and pdf normalisation over the
-material sweep (or one Measured), and the white furnace table.
+material sweep (or one Measured), and the white furnace table. only: the sweep's rows and furnace
+rows whose names start with one of these prefixes (`facet verify --only`).
 
 Returns a dict: passed, model, gains, losses, chi2_tests, chi2_threshold; materials, a list of one
 dict per material (name, material, passed, negative, reciprocity, albedo_max, albedo_min, ...,

@@ -28,7 +28,7 @@ namespace {
 #if defined(__SANITIZE_ADDRESS__)
 constexpr int kMaterials = 2;  // under ASan each fit is ~5x slower; the release run does four
 #else
-constexpr int kMaterials = 4;  // the tolerances below hold with margin for the first ten of these seeds (measured); four keep the suite short
+constexpr int kMaterials = 3;  // the tolerances below hold with margin for the first ten of these seeds (measured); three keep the suite short
 #endif
 
 DisneyMaterial random_material(Pcg32& rng) {

@@ -428,15 +428,20 @@ def test_openpbr_material_matches_the_cli_and_reads_one_when_white():
 # ---- verify, fit, render -----------------------------------------------------------------------
 
 def test_verify_returns_its_table():
-    r = facet.verify(samples=2000, pairs=200, random_materials=2, furnace_samples=2000, model="disney2012")
+    # Rows selected as `--only` selects them (the whole sweep's χ² quadrature is seconds of work).
+    only = ["metallic=", "roughness=", "random", "metal"]
+    r = facet.verify(samples=2000, pairs=200, random_materials=2, furnace_samples=2000, model="disney2012", only=only)
     assert r["model"] == "disney2012" and r["passed"] is True
     names = [row["name"] for row in r["materials"]]
-    assert "metallic=1" in names and len(names) > 40
+    assert "metallic=1" in names and "random#1" in names and len(names) == 8, names
+    assert all(any(n.startswith(p) for p in only) for n in names + [f["name"] for f in r["furnace"]])
     row = r["materials"][names.index("metallic=1")]
     assert row["material"].metallic == 1 and row["negative"] == 0 and row["reciprocity"] < 1e-5
     assert len(r["furnace"]) > 10 and len(r["furnace"][0]["albedo"]) == len(r["furnace"][0]["cos_theta_o"])
+    with pytest.raises(ValueError, match="nothing"):
+        facet.verify(samples=2000, pairs=200, only=["nothing"])
     out = run_cli(["verify", "--model", "disney2012", "--samples", "2000", "--pairs", "200", "--random", "2", "--all",
-                   "--furnace-samples", "2000"])
+                   "--furnace-samples", "2000", "--only", ",".join(only)])
     assert f"{len(names)} materials" in out.splitlines()[0]
     # The CLI's table holds the same numbers: each row's largest albedo, to its 4 printed decimals.
     import re

@@ -2,7 +2,7 @@
 """The BRDF explorer (web/, docs/explorer.md) in a real browser: Debian's chromium, headless,
 driven over the DevTools protocol (python3-websocket).
 
-  test_explorer.py FACET SITE [--screenshots DIR]
+  test_explorer.py FACET SITE [--screenshots DIR] [--bench]
 
 FACET is the native CLI, SITE the folder scripts/web.sh builds (build/web/site). The page's own
 self test (explorer.js, `?selftest`) runs in the browser: every view drawn and not blank, a
@@ -12,7 +12,9 @@ WebGL2, the values compared with the native `facet brdf eval --brdf` to 1e-4 rel
 after a slider of its own moves; a GLSL error names the file's line). This script then checks that no console error
 or exception was reported and that the WebAssembly module's `brdf eval` values equal the native
 CLI's for the same CSV (to 1e-6 relative: they are the same code), prints the redraw time, and
-with --screenshots saves the page at 1280×800 and at a phone's 390×844.
+with --screenshots saves the page at 1280×800 and at a phone's 390×844. --bench adds the
+measurements of docs/explorer.md's Speed section (the sphere to 256 spp, the module's eval cost):
+numbers, not checks, so the CTest run leaves them out.
 
 Exit 77 (CTest: skipped) when the site has not been built or chromium is not installed.
 """
@@ -177,6 +179,8 @@ def main():
     ap.add_argument("facet")
     ap.add_argument("site")
     ap.add_argument("--screenshots", help="save the page's screenshots into this folder")
+    ap.add_argument("--bench", action="store_true",
+                    help="also measure: the sphere's time to 256 spp at 256² and the module's eval cost (docs/explorer.md, Speed)")
     args = ap.parse_args()
     if websocket is None:
         skip("python3-websocket is not installed (scripts/setup.sh web installs it)")
@@ -202,7 +206,7 @@ def main():
             cdp.call("Log.enable")
             cdp.call("Emulation.setDeviceMetricsOverride", width=1280, height=800, deviceScaleFactor=1, mobile=False)
             base = f"http://127.0.0.1:{httpd.server_address[1]}/index.html"
-            cdp.call("Page.navigate", url=base + "?selftest=1")
+            cdp.call("Page.navigate", url=base + "?selftest=1" + ("&bench=1" if args.bench else ""))
             result = None
             for _ in range(1800):
                 text = cdp.evaluate("(document.getElementById('selftest') || {}).textContent || null")
@@ -292,14 +296,16 @@ def main():
             print(f"lit sphere, 64x64, 4 passes of 16 samples under env/studio.hdr, {result['sphere']['workers']} workers: "
                   f"WebAssembly = native `facet plot sphere --passes 4` on {pixels} pixels "
                   f"(worst relative difference {worst:.1e}; {off} channels beyond 1e-5)")
-            print("lit sphere, 256x256 to 256 spp: "
-                  + ", ".join(f"{k[len('ms_256spp_'):]} {v / 1000:.2f} s" for k, v in result["sphere"].items() if k.startswith("ms_")))
+            if args.bench:
+                print("lit sphere, 256x256 to 256 spp: "
+                      + ", ".join(f"{k[len('ms_256spp_'):]} {v / 1000:.2f} s" for k, v in result["sphere"].items() if k.startswith("ms_")))
             print(f"redraw after a slider move (polar, 90x90 slice, albedo, terms; one material; the lobe follows "
                   f"in the next frame): "
                   f"{result['redraw_ms_median']:.1f} ms median of 12; the last, per view: "
                   + ", ".join(f"{k} {v:.1f} ms" for k, v in result["view_ms"].items()))
-            print("WebAssembly DisneyBrdf::eval, ns per call (bench_brdf's BM_eval inputs): "
-                  + ", ".join(f"{k} {v:.1f}" for k, v in result["eval_ns"].items()))
+            if args.bench:
+                print("WebAssembly DisneyBrdf::eval, ns per call (bench_brdf's BM_eval inputs): "
+                      + ", ".join(f"{k} {v:.1f}" for k, v in result["eval_ns"].items()))
             # The bake viewer (bake.html): a folder baked here, its own shader compiled by WebGL2, the
             # KTX2 cube with its mips and the DFG table uploaded; a broken shader is named.
             bake_dir = os.path.join(site, "bake-test")

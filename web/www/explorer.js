@@ -1006,10 +1006,12 @@ async function selftest() {
   times.sort((a, b) => a - b);
   out.redraw_ms_median = times[times.length >> 1];
   out.view_ms = Object.assign({}, viewMs);
-  // The module's eval cost per call, as bench/bench_brdf.cpp's BM_eval measures it natively.
+  // The module's eval cost per call, as bench/bench_brdf.cpp's BM_eval measures it natively, and
+  // the sphere's time to 256 spp: measurements, so only with ?bench (the test's --bench).
+  const bench = new URLSearchParams(location.search).has('bench');
   out.eval_ns = {};
   const all = 'metallic=0.3,subsurface=0.5,roughness=0.35,specularTint=0.4,anisotropic=0.6,sheen=0.8,clearcoat=1,clearcoatGloss=0.6';
-  for (const model of ['disney2012', 'principled'])
+  for (const model of bench ? ['disney2012', 'principled'] : [])
     for (const [label, text] of [['defaults', ''], ['all lobes', all]]) {
       check(api.setInline(7, `model=${model}` + (text ? ',' + text : '')));
       M._fx_bench_eval(7, 200000);  // warm up
@@ -1051,8 +1053,8 @@ async function selftest() {
     for (const env of ['light', 'studio']) {
       Object.assign(state.view, { sphereEnv: env, light: env === 'light' ? 3 : 0, spp: 256 });
       restartSphere(true);
-      await sphereReached(16);
-      out.sphere[`ms_256spp_${env}`] = sphere.ms;
+      await sphereReached(bench ? 16 : 1);
+      if (bench) out.sphere[`ms_256spp_${env}`] = sphere.ms;
     }
     drawSphere();
     out.nonblank.sphere = nonBlank('sphere');
