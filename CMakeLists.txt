@@ -162,6 +162,7 @@ add_library(facet
   src/facet/render/job.cpp
   src/facet/render/compare.cpp
   src/facet/render/integrator.cpp
+  src/facet/render/mnee.cpp
   src/facet/render/checkpoint.cpp
   src/facet/render/distributed.cpp
   src/facet/bake/ibl.cpp

@@ -38,7 +38,7 @@ extern "C" void on_signal(int sig) {
 void add_render_command(CLI::App& root, std::vector<Command>& commands) {
   struct Args {
     std::string scene, builtin = "default", out = "facet.png", model, tonemap = "neutral", filter = "box",
-                strategy = "mis", env_sampling = "importance", env;
+                strategy = "mis", env_sampling = "importance", env, shadow_caustics;
     std::vector<std::string> aovs;
     std::string checkpoint, resume;
     double checkpoint_every = 60;
@@ -66,6 +66,10 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
   sub->add_option("--light-sampling", a->strategy, "mis (light and BRDF sampling, power heuristic), light (next-event only) or brdf (BRDF only)")
       ->capture_default_str();
   sub->add_option("--env-sampling", a->env_sampling, "environment light sampling: importance (by luminance) or uniform")->capture_default_str();
+  sub->add_option("--shadow-caustics", a->shadow_caustics,
+                  "light through smooth glass spheres onto surfaces by manifold next-event estimation: delta (point, spot "
+                  "and directional lights), all (area lights too) or off (default: the scene's render.shadowCaustics, "
+                  "else delta; docs/renderer.md)");
   sub->add_option("--env", a->env, "replace the environment with this equirectangular map (.hdr, .exr, .pfm)");
   CLI::Option* o_envs = sub->add_option("--env-strength", a->env_strength, "environment radiance scale");
   CLI::Option* o_envr = sub->add_option("--env-rotation", a->env_rotation, "environment rotation about +y, degrees");
@@ -144,6 +148,11 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     if (a->env_sampling == "importance") st.env_importance = true;
     else if (a->env_sampling == "uniform") st.env_importance = false;
     else throw InputError(fmt::format("--env-sampling: '{}' is not importance or uniform", a->env_sampling));
+    if (!a->shadow_caustics.empty()) {
+      if (a->shadow_caustics != "off" && a->shadow_caustics != "delta" && a->shadow_caustics != "all")
+        throw InputError(fmt::format("--shadow-caustics: '{}' is not off, delta or all", a->shadow_caustics));
+      job.shadow_caustics = shadow_caustics_from_name(a->shadow_caustics);
+    }
     job.env_path = a->env;
     if (o_envs->count()) job.env_strength = a->env_strength;
     if (o_envr->count()) job.env_rotation = a->env_rotation;

@@ -55,6 +55,7 @@ std::string render_identity(const RenderIdentityInputs& in) {
   line("env-sampling", s.env_importance ? "importance" : "uniform");
   line("model", !s.model ? "the materials'" : *s.model == Model::disney2012 ? "disney2012" : "principled");
   line("glass-walk", s.glass_walk ? "yes" : "no");
+  line("shadow-caustics", shadow_caustics_name(s.shadow_caustics));
   line("aovs", in.aovs ? "yes" : "no");
   line("version", FACET_VERSION);
   return id;

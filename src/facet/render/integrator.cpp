@@ -20,6 +20,7 @@
 #include "facet/math/numeric.h"
 #include "facet/render/accel.h"
 #include "facet/render/lights.h"
+#include "facet/render/mnee.h"
 #include "facet/render/shading_normal.h"
 #include "facet/sampling/pcg32.h"
 #include "facet/sampling/sobol.h"
@@ -44,6 +45,9 @@ struct Context {
   const std::vector<DisneyBrdf>& brdfs;
   const std::vector<std::unique_ptr<TransmissiveBsdf>>& transmissive;  // null for opaque materials
   const RenderSettings& settings;
+  const std::vector<CausticSphere>& casters;  // the smooth glass spheres (shadow caustics)
+  const std::vector<int>& caster_of_sphere;   // per Scene::spheres entry: its caster, or −1
+  bool caustics = false;                      // casters and lights that shadow_caustics joins
 };
 
 // The BSDF (shading frame and BRDF) and the geometric normal at a hit seen from direction wo_world.
@@ -177,6 +181,102 @@ Rgb beer_lambert(Rgb sigma, float distance) {
 
 constexpr float kEnvNeeRoughness = 0.6f;
 
+// The two strategies for a caustic path from x0 to an area light: manifold next-event estimation,
+// which draws the light point (density pdf_A) and so d0 with density pdf_A/(G·|cos θ3|), and BSDF
+// sampling, which draws d0 with the receiver's density and refracts twice with probability
+// refraction_probability. Power heuristic: near a caustic's fold G grows without bound and the
+// light point's density in directions vanishes, so the BSDF-sampled paths take over there (the
+// estimate has no heavy tail); on a small light MNEE takes over.
+// (In double, and as a ratio: a density from G near a rim or a fold overflows a float's square.)
+float caustic_mis_weight(double pdf_a, double pdf_b) {
+  if (!(pdf_a > 0)) return 0.0f;
+  if (!(pdf_b > 0) || std::isinf(pdf_a)) return 1.0f;
+  const double r = pdf_b / pdf_a;
+  return float(1 / (1 + r * r));
+}
+
+// One solved path's contribution: f·|cos θ0|·T·Le·G (MIS-weighted for an area light), zero where
+// a segment is blocked.
+Rgb caustic_contribution(const Context& c, const Shading& sh, Vec3 wo, Vec3 x0, const CausticSphere& s, const LightPoint& lp,
+                         const CausticPath& p, int64_t* rays) {
+  const WorldEval e = sh.bsdf.eval_pdf(wo, p.d0);
+  if (!same_side(sh, p.d0, e.cos_i) || !(max_component(e.f) > 0)) return {};
+  Rgb Le = lp.emission;
+  float w = 1;
+  if (lp.kind == LightPoint::Kind::triangle) {
+    const float cos3 = std::abs(dot(lp.normal, p.d2));
+    Le = Le * cos3;  // dA⊥ = |cos θ3| dA
+    w = caustic_mis_weight(double(lp.pdf_area) / (p.geometry * double(cos3)), double(e.pdf) * p.refraction_probability);
+  } else {
+    Le = Le * lp.falloff(-p.d2);  // a delta light: BSDF sampling cannot reach it
+  }
+  if (!(max_component(Le) > 0) || !(w > 0)) return {};
+  // The three segments: to the sphere, through it (something inside blocks), to the light.
+  // Each stops a ray epsilon short of its end, measured from its offset start: the end's own
+  // surface must not block it.
+  *rays += 3;
+  const float e1 = ray_epsilon(p.x1), e2 = ray_epsilon(p.x2);
+  if (c.accel.occluded(x0, p.d0, 0.0f, length(p.x1 - x0) - e1)) return {};
+  const Vec3 n1 = normalize(p.x1 - s.center), n2 = normalize(p.x2 - s.center);
+  const float inside = length(p.x2 - p.x1) - 4 * std::max(e1, e2);
+  if (inside > 0 && c.accel.occluded(p.x1 - n1 * e1, p.d1, 0.0f, inside)) return {};
+  const Vec3 o2 = p.x2 + n2 * e2;
+  const float tmax = std::isinf(p.distance) ? p.distance : length(lp.position - o2) - ray_epsilon(lp.position);
+  if (c.accel.occluded(o2, p.d2, 0.0f, tmax)) return {};
+  return e.f * p.throughput * Le * (std::abs(e.cos_i) * float(p.geometry) * w);
+}
+
+// Shadow caustics at a receiver x0 (mnee.h): one light point, drawn as next-event estimation
+// draws it, joined to x0 through each caster sphere by every path that refracts into and out of
+// it. The environment is not joined this way (its light through glass stays with BSDF sampling).
+Rgb shadow_caustics(const Context& c, const Shading& sh, Vec3 wo, Vec3 x0, SobolSampler& rng, int64_t* rays) {
+  const float u_sel = rng.next_1d();
+  const Vec2 u_l = rng.next_2d();
+  LightPoint lp;
+  if (!c.lights.sample_point(u_sel, u_l, &lp) || lp.kind == LightPoint::Kind::environment) return {};
+  if (lp.kind == LightPoint::Kind::triangle && c.settings.shadow_caustics != ShadowCaustics::all) return {};
+  CausticTarget t;
+  t.directional = lp.kind == LightPoint::Kind::directional;
+  t.point = lp.position, t.towards = lp.towards;
+  Rgb sum;
+  for (const CausticSphere& s : c.casters) {
+    CausticPath paths[4];
+    const int n = caustic_paths(s, x0, t, paths, 4);
+    for (int k = 0; k < n; ++k) sum += caustic_contribution(c, sh, wo, x0, s, lp, paths[k], rays);
+  }
+  return sum;
+}
+
+// Where a path is in the chain that shadow_caustics counts: its ray left a receiver that joined
+// the lights through the casters (from_receiver), entered a caster by refraction (inside), left it
+// by refraction (left). Next-event estimation at the leaving vertex is that path again and counts
+// nothing; a light hit after it is weighted against shadow_caustics (caustic_mis_weight), or —
+// a delta light — never happens.
+enum class Chain { none, from_receiver, inside, left };
+
+// The BSDF strategy's weight for a caustic path that hit area light k at q: the path's exact
+// specular twin from x0 to q (the nearest to the sampled d0) gives MNEE's density.
+float bsdf_caustic_weight(const Context& c, const CausticSphere& s, Vec3 x0, Vec3 d0, float pdf_receiver, int k, Vec3 q, Vec3 nq) {
+  CausticTarget t;
+  t.point = q;
+  CausticPath paths[4];
+  const int n = caustic_paths(s, x0, t, paths, 4);
+  int best = -1;
+  // The sampled glass is a GGX lobe of α 0.001 about the specular path: its single-scattering
+  // refractions land within milliradians of their twin; a path through its energy-compensation
+  // lobe (diffuse-like) is not MNEE's and almost never lands this close.
+  float nearest = 4e-4f;
+  for (int i = 0; i < n; ++i) {
+    const float d = length_squared(paths[i].d0 - d0);
+    if (d < nearest) nearest = d, best = i;
+  }
+  if (best < 0) return 1;  // no specular twin: MNEE cannot draw this path
+  const CausticPath& p = paths[size_t(best)];
+  const double cos3 = std::abs(dot(nq, p.d2));
+  const double pdf_mnee = double(c.lights.pdf_triangle_area(k)) / (p.geometry * cos3);
+  return caustic_mis_weight(double(pdf_receiver) * p.refraction_probability, pdf_mnee);
+}
+
 // One camera path: L = Σ β Le w, with β the product of f cos / pdf and w the MIS weight.
 // What a denoiser wants of the camera ray's first hit (RenderSettings::aovs).
 struct FirstHit {
@@ -203,6 +303,12 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
   // produced `ray` sampled the environment as a light (its MIS weight needs the light's pdf).
   const bool constant_env = c.scene.environment.kind == Environment::Kind::uniform && strategy == LightStrategy::mis;
   bool env_nee = true;
+  const bool caustics = use_lights && c.caustics;
+  const bool caustic_area_lights = caustics && c.settings.shadow_caustics == ShadowCaustics::all;
+  Chain chain = Chain::none;
+  int chain_sphere = -1;
+  Vec3 receiver_p, receiver_d;  // the receiver of the chain, its sampled direction and density
+  float receiver_pdf = 0;
   for (int depth = 0; depth <= c.settings.max_depth; ++depth) {
     ++*rays;
     const Hit hit = c.accel.intersect(ray, 0.0f);  // origins are already offset off the surface
@@ -229,7 +335,13 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
     if (mat.emissive()) {
       float w = 1;
       const int k = c.lights.triangle_light(hit.instance, hit.prim);
-      if (brdf_pdf > 0 && use_lights && k >= 0) {
+      if (chain == Chain::left && caustic_area_lights && k >= 0) {
+        // A caustic path: against shadow_caustics, not against next-event estimation at the
+        // vertex it left the glass from (which skipped it).
+        w = strategy == LightStrategy::light ? 0.0f
+                                             : bsdf_caustic_weight(c, c.casters[size_t(c.caster_of_sphere[size_t(chain_sphere)])], receiver_p,
+                                                                   receiver_d, receiver_pdf, k, hit.p, hit.ng);
+      } else if (brdf_pdf > 0 && use_lights && k >= 0) {
         w = strategy == LightStrategy::light ? 0.0f : power_heuristic(brdf_pdf, c.lights.pdf_triangle(k, prev_p, hit.p, hit.ng));
       }
       if (w > 0) L += beta * surface_emission(c.scene, mat, hit.uv) * w;
@@ -250,11 +362,14 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
 
     // Next-event estimation: one light, one point or direction on it.
     env_nee = !(constant_env && sh.roughness < kEnvNeeRoughness);
+    // The vertex where a caustic chain leaves its sphere: its light samples are shadow_caustics'.
+    const bool chain_exit = chain == Chain::inside && hit.instance < 0 && hit.prim == chain_sphere;
     if (use_lights) {
       LightSample ls;
       const float u_sel = rng.next_1d();
       const Vec2 u_l = rng.next_2d();
       if (c.lights.sample(origin, sh.bsdf.normal(), u_sel, u_l, &ls) && (env_nee || !ls.environment) &&
+          (!chain_exit || ls.environment || (!ls.delta() && !caustic_area_lights)) &&
           (sh.transmissive || dot(ls.wi, sh.ng) > 0)) {
         const WorldEval e = sh.bsdf.eval_pdf(wo_world, ls.wi);
         const Rgb f = e.f;
@@ -276,6 +391,10 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
       }
     }
 
+    // Shadow caustics: at an opaque receiver, the lights joined through the glass spheres.
+    const bool receiver = caustics && !sh.transmissive && mat.receives_caustics;
+    if (receiver) L += beta * shadow_caustics(c, sh, wo_world, origin, rng, rays);
+
     // Continue the path by sampling the BRDF.
     const Vec2 u = rng.next_2d();
     const WorldSample s = sh.bsdf.sample(wo_world, u, rng.next_1d());
@@ -285,6 +404,13 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
     beta = beta * s.weight;
     brdf_pdf = s.pdf;
     const bool through = s.cos_i < 0;
+    if (caustics) {
+      const int caster = hit.instance < 0 ? c.caster_of_sphere[size_t(hit.prim)] : -1;
+      if (receiver) chain = Chain::from_receiver, receiver_p = origin, receiver_d = wi_world, receiver_pdf = s.pdf;
+      else if (chain == Chain::from_receiver && caster >= 0 && through && !sh.inside) chain = Chain::inside, chain_sphere = hit.prim;
+      else if (chain_exit && through && sh.inside) chain = Chain::left;
+      else chain = Chain::none;
+    }
     if (through && !mat.spec.material.thin) {
       medium = sh.inside ? Rgb() : mat.absorption;  // nested media: not tracked
       eta_scale *= sh.bsdf.flux_scale(wo_world, wi_world);
@@ -325,6 +451,14 @@ uint32_t pixel_key(uint64_t seed, uint64_t pixel) {
 
 }  // namespace
 
+const char* shadow_caustics_name(ShadowCaustics s) {
+  return s == ShadowCaustics::off ? "off" : s == ShadowCaustics::all ? "all" : "delta";
+}
+
+ShadowCaustics shadow_caustics_from_name(const std::string& name) {
+  return name == "off" ? ShadowCaustics::off : name == "all" ? ShadowCaustics::all : ShadowCaustics::delta;
+}
+
 // ---- units, the film, the pass loop ------------------------------------------------------------
 
 struct Renderer::Impl {
@@ -336,6 +470,8 @@ struct Renderer::Impl {
   std::optional<Accel> accel;
   std::optional<LightSampler> lights;
   std::optional<Context> ctx;
+  std::vector<CausticSphere> casters;
+  std::vector<int> caster_of_sphere;
   Camera::Basis camera;
   double setup_seconds = 0;
   int pass_spp = 1;
@@ -370,7 +506,27 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& st) : impl_(std::ma
   if (st.threads > 0) m.limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(st.threads));
   m.accel.emplace(scene);
   m.lights.emplace(scene, *m.accel, st.env_importance);
-  m.ctx.emplace(Context{scene, *m.accel, *m.lights, m.brdfs, m.transmissive, m.st});
+  // The caster spheres: smooth (roughness 0), solid, untextured glass that casts caustics.
+  m.caster_of_sphere.assign(scene.spheres.size(), -1);
+  for (size_t i = 0; i < scene.spheres.size(); ++i) {
+    const Sphere& sp = scene.spheres[i];
+    const Material& mat = scene.materials[size_t(sp.material)];
+    const TransmissiveBsdf* t = m.transmissive[size_t(sp.material)].get();
+    if (!t || !mat.casts_caustics || t->thin() || mat.textured() || mat.spec.material.roughness > 0 || !(t->glass_weight() > 0)) continue;
+    CausticSphere cs;
+    cs.center = sp.center, cs.radius = sp.radius, cs.sphere = int(i);
+    cs.eta = std::clamp(mat.spec.material.ior, kMinIor, kMaxIor);
+    cs.transmission = mat.spec.material.base_color * t->glass_weight();
+    cs.absorption = mat.absorption;
+    cs.glass_weight = t->glass_weight();
+    m.caster_of_sphere[i] = int(m.casters.size());
+    m.casters.push_back(cs);
+  }
+  // Joined lights: point, spot, directional, and with `all` the area lights.
+  const bool delta_lights = !scene.lights.empty(), area_lights = m.lights->triangle_count() > 0;
+  const bool caustics = !m.casters.empty() && st.shadow_caustics != ShadowCaustics::off &&
+                        (delta_lights || (area_lights && st.shadow_caustics == ShadowCaustics::all));
+  m.ctx.emplace(Context{scene, *m.accel, *m.lights, m.brdfs, m.transmissive, m.st, m.casters, m.caster_of_sphere, caustics});
   m.camera = scene.camera.basis(float(st.width) / float(st.height));
   // Passes of whole samples per pixel, at least 2^18 camera samples each so that small images
   // are not dominated by scheduling.

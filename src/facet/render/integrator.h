@@ -1,6 +1,7 @@
 // facet/render/integrator.h — unidirectional path tracing of the rendering equation (seed eq. 1)
 // with next-event estimation of every light (environment, emissive triangles, point, spot and
-// directional lights), multiple importance sampling (power heuristic) between light and BRDF
+// directional lights) — through smooth glass spheres too, by manifold next-event estimation
+// (mnee.h) —, multiple importance sampling (power heuristic) between light and BRDF
 // sampling, Russian roulette after a few bounces, and no clamping.
 //
 //   RenderSettings     size, samples per pixel, depth, seed, threads, model override, pixel
@@ -21,6 +22,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "facet/bsdf/disney.h"
@@ -34,6 +36,11 @@ enum class PixelFilter { box, gaussian };
 // estimation only (BRDF-sampled rays that hit a light count nothing); brdf: BRDF sampling only
 // (delta lights then contribute nothing). All three converge to the same image.
 enum class LightStrategy { mis, light, brdf };
+// Shadow caustics (render/mnee.h): which lights are joined to surfaces through smooth glass
+// spheres by manifold next-event estimation. delta: point, spot and directional lights, which no
+// sampled path can reach through glass (without it their caustics are missing); all: area lights
+// too (their BSDF-sampled caustic paths then count nothing: no path twice); off: none.
+enum class ShadowCaustics { off, delta, all };
 
 struct RenderSettings {
   int width = 800, height = 450;
@@ -51,10 +58,16 @@ struct RenderSettings {
   // specTrans 1) is sampled by the microfacet random walk (bsdf/random_walk.h) instead of the
   // energy-compensated model; needs strategy brdf (the walk is sample-only).
   bool glass_walk = false;
+  // Needs light sampling (mis or light); docs/renderer.md measures where `all` wins.
+  ShadowCaustics shadow_caustics = ShadowCaustics::delta;
   const std::atomic<bool>* cancel = nullptr;   // set it to stop after the current pass
   double time_limit_s = 0;  // > 0: stop after the pass that ends past this many seconds (a budget)
   std::atomic<int64_t>* progress = nullptr;    // camera samples done, for progress displays
 };
+
+// "off", "delta", "all", and back (a name that is none of them: delta).
+const char* shadow_caustics_name(ShadowCaustics s);
+ShadowCaustics shadow_caustics_from_name(const std::string& name);
 
 struct RenderStats {
   double seconds = 0;

@@ -83,6 +83,8 @@ PreparedRender prepare(const RenderJob& job) {
   st.height = job.height.value_or(hints.height > 0 ? hints.height : 450);
   st.spp = job.spp.value_or(hints.spp > 0 ? hints.spp : 64);
   st.max_depth = job.max_depth.value_or(hints.max_depth >= 0 ? hints.max_depth : 16);
+  if (job.shadow_caustics) st.shadow_caustics = *job.shadow_caustics;
+  else if (!hints.shadow_caustics.empty()) st.shadow_caustics = shadow_caustics_from_name(hints.shadow_caustics);
   if (job.filter) st.filter = *job.filter;
   else if (hints.filter == "gaussian") st.filter = PixelFilter::gaussian;
   if (st.width < 1 || st.height < 1 || st.width > 65536 || st.height > 65536)
@@ -181,6 +183,7 @@ RenderJobResult run_render_job(const RenderJob& job, const PreparedRender& p) {
                          {"facet:seed", std::to_string(st.seed)},  // 64 bits: text
                          {"facet:maxDepth", std::to_string(st.max_depth), T::int32},
                          {"facet:filter", st.filter == PixelFilter::gaussian ? "gaussian" : "box"},
+                         {"facet:shadowCaustics", shadow_caustics_name(st.shadow_caustics)},
                          {"facet:renderTimeSeconds", fmt::format("{:.3f}", r.stats.seconds), T::float32},
                          {"facet:interrupted", r.stats.cancelled ? "true" : "false"},
                          {"facet:timeLimitSeconds", fmt::format("{:g}", st.time_limit_s), T::float32},

@@ -17,6 +17,20 @@ Rgb surface_emission(const Scene& scene, const Material& m, const SurfaceUv& uv)
   return m.emission * Rgb(t[0], t[1], t[2]);
 }
 
+namespace {
+
+// KHR_lights_punctual's spot: a smooth ramp in cos between the outer and inner cone, squared,
+// for light leaving along dir (unit); 1 for the other lights.
+float spot_falloff(const Light& l, Vec3 dir) {
+  if (l.kind != Light::Kind::spot) return 1.0f;
+  const float cd = dot(normalize(l.direction), dir);
+  const float scale = 1.0f / std::max(0.001f, l.cos_inner - l.cos_outer);
+  const float a = std::clamp((cd - l.cos_outer) * scale, 0.0f, 1.0f);
+  return a * a;
+}
+
+}  // namespace
+
 LightSampler::LightSampler(const Scene& scene, const Accel& accel, bool env_importance) : scene_(scene) {
   scene_radius_ = accel.bounds_radius();
   std::vector<float> power;
@@ -138,16 +152,47 @@ bool LightSampler::sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* o
   if (!(d2 > 0)) return false;
   out->distance = std::sqrt(d2);
   out->wi = d / out->distance;
-  float falloff = 1;
-  if (l.kind == Light::Kind::spot) {
-    // KHR_lights_punctual: a smooth ramp in cos between the outer and inner cone, squared.
-    const float cd = dot(normalize(l.direction), -out->wi);
-    const float scale = 1.0f / std::max(0.001f, l.cos_inner - l.cos_outer);
-    const float a = std::clamp((cd - l.cos_outer) * scale, 0.0f, 1.0f);
-    falloff = a * a;
-    if (!(falloff > 0)) return false;
-  }
+  const float falloff = spot_falloff(l, -out->wi);
+  if (!(falloff > 0)) return false;
   out->L = l.intensity * (falloff / (d2 * sel));
+  return true;
+}
+
+float LightPoint::falloff(Vec3 dir) const { return light ? spot_falloff(*light, dir) : 1.0f; }
+
+bool LightSampler::sample_point(float u_select, Vec2 u, LightPoint* out) const {
+  if (select_.empty()) return false;
+  const int k = int(select_.sample_discrete(u_select));
+  const float sel = select_.probability(size_t(k));
+  if (!(sel > 0)) return false;
+  *out = {};
+  if (k == env_slot_) {
+    out->kind = LightPoint::Kind::environment;
+    return true;
+  }
+  if (k < punctual_begin_) {
+    const EmissiveTriangle& t = triangles_[size_t(k - tri_begin_)];
+    if (!(t.area > 0)) return false;
+    const float su = std::sqrt(u.x);  // as sample(): the square-root parameterisation
+    const float b1 = 1.0f - su, b2 = u.y * su, b0 = 1.0f - b1 - b2;
+    out->kind = LightPoint::Kind::triangle;
+    out->position = t.p0 + t.e1 * b1 + t.e2 * b2;
+    out->normal = t.n;
+    const Rgb Le = surface_emission(scene_, scene_.materials[size_t(t.material)], surface_uv(*t.mesh, t.i0, t.i1, t.i2, b0, b1, b2));
+    out->emission = Le * (t.area / sel);
+    out->pdf_area = sel / t.area;
+    return true;
+  }
+  const Light& l = scene_.lights[size_t(k - punctual_begin_)];
+  out->light = &l;
+  out->emission = l.intensity / sel;
+  if (l.kind == Light::Kind::directional) {
+    out->kind = LightPoint::Kind::directional;
+    out->towards = -normalize(l.direction);
+  } else {
+    out->kind = l.kind == Light::Kind::spot ? LightPoint::Kind::spot : LightPoint::Kind::point;
+    out->position = l.position;
+  }
   return true;
 }
 
@@ -162,6 +207,11 @@ float LightSampler::pdf_environment(Vec3 dir, Vec3 n, Rgb* radiance) const {
     return 0;
   }
   return select_.probability(size_t(env_slot_)) * env_.pdf_and_radiance(dir, n, radiance);
+}
+
+float LightSampler::pdf_triangle_area(int k) const {
+  const EmissiveTriangle& t = triangles_[size_t(k)];
+  return t.area > 0 ? select_.probability(size_t(tri_begin_ + k)) / t.area : 0.0f;
 }
 
 float LightSampler::pdf_triangle(int k, Vec3 p, Vec3 q, Vec3 n_q) const {

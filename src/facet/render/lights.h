@@ -8,6 +8,7 @@
 //     sample(p, n, u)    a LightSample seen from p with shading normal n: direction, distance,
 //                        incident radiance (for a delta light I/d² or E, divided by its
 //                        selection probability), density in solid angle (0 for delta lights)
+//     sample_point(u)    the light point itself (LightPoint), for connections through glass
 //     pdf_environment(ω, n), pdf_triangle(k, p, q, n_q)   the densities sample() would have had
 //   surface_emission(scene, material, uv)   emitted radiance of a material at a point
 #pragma once
@@ -42,16 +43,37 @@ struct LightSample {
 
 Rgb surface_emission(const Scene& scene, const Material& m, const SurfaceUv& uv);
 
+// A point (or a direction) on one light, for connections that do not go straight to it (the
+// caustic paths of mnee.h): what sample() draws, before it is seen from anywhere.
+struct LightPoint {
+  enum class Kind { environment, triangle, point, spot, directional } kind = Kind::environment;
+  Vec3 position;           // triangle, point, spot
+  Vec3 normal;             // triangle: unit (the emitter is two-sided)
+  Vec3 towards;            // directional: unit, towards the light
+  // triangle: radiance / pdf_A (area / selection); point, spot: intensity (W/sr) / selection;
+  // directional: irradiance / selection. Environment: nothing (not drawn as a point).
+  Rgb emission;
+  float pdf_area = 0;      // triangle: selection / area, the density of the point
+  const Light* light = nullptr;  // point, spot, directional
+  // The spot's cone falloff for light leaving towards `dir` (unit); 1 for the others.
+  float falloff(Vec3 dir) const;
+};
+
 class LightSampler {
  public:
   LightSampler(const Scene& scene, const Accel& accel, bool env_importance);
   bool empty() const { return select_.empty(); }  // no light, or none with power
   // Point p sees the light; u in [0, 1)³ (select, then two for the point). False: no sample.
   bool sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* out) const;
+  // The same choice of light from u_select and the same point for u as sample(): false where
+  // the light has no power.
+  bool sample_point(float u_select, Vec2 u, LightPoint* out) const;
   float pdf_environment(Vec3 dir, Vec3 n) const;
   // The same, and the environment's radiance from dir, with one (u, v) for both.
   float pdf_environment(Vec3 dir, Vec3 n, Rgb* radiance) const;
   float pdf_triangle(int k, Vec3 p, Vec3 q, Vec3 n_q) const;
+  // Area-light k's density per unit area of its points, selection included.
+  float pdf_triangle_area(int k) const;
   // The area-light index of a mesh triangle, or −1 if it is not sampled as a light.
   int triangle_light(int instance, int prim) const {
     if (instance < 0 || instance_offset_[size_t(instance)] < 0) return -1;

@@ -17,6 +17,7 @@
 //                             above or +x where the front sees the model edge-on
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@ namespace facet {
 struct RenderHints {
   int width = 0, height = 0, spp = 0, max_depth = -1;
   std::string filter;
+  std::string shadow_caustics;  // render.shadowCaustics: off, delta or all ("": not given)
 };
 
 struct LoadedScene {

@@ -208,6 +208,8 @@ struct Loader {
       else if (k == "emissionTexture") m.emission_texture.index = texture(c, true);
       else if (k == "attenuationColor") attenuation_colour = c.color();
       else if (k == "attenuationDistance") attenuation_distance = c.number(1e-6f, 1e30f);
+      else if (k == "castsCaustics") m.casts_caustics = c.boolean();
+      else if (k == "receivesCaustics") m.receives_caustics = c.boolean();
       else if (k == "measured") {
         const std::string path = resolve(c.string());
         if (is_rgl_path(path)) rgl = nested(c, [&] { return std::make_shared<const RglBrdf>(RglBrdf::load(path)); });
@@ -251,7 +253,7 @@ struct Loader {
           n.at(k).fail("a lambert material takes baseColor (and the scene's keys: textures, emission), not the Disney model's parameters");
     static const std::vector<std::string> kSceneKeys = {"emission", "emissionStrength", "baseColorTexture", "metallicRoughnessTexture", "normalTexture",
                                                         "normalScale", "emissionTexture", "attenuationColor", "attenuationDistance", "measured",
-                                                        "lookup", "brdf", "params"};
+                                                        "lookup", "brdf", "params", "castsCaustics", "receivesCaustics"};
     m.spec = parse_material_json(disney, fmt::format("{}: {}", file, n.ptr), {}, kSceneKeys);
     if (m.spec.openpbr) {
       if (m.spec.openpbr->material().emission_luminance > 0)
@@ -460,7 +462,12 @@ struct Loader {
   }
 
   void render(const Node& n, RenderHints& h) {
-    n.object({"width", "height", "spp", "maxDepth", "filter"});
+    n.object({"width", "height", "spp", "maxDepth", "filter", "shadowCaustics"});
+    if (n.has("shadowCaustics")) {
+      h.shadow_caustics = n.at("shadowCaustics").string();
+      if (h.shadow_caustics != "off" && h.shadow_caustics != "delta" && h.shadow_caustics != "all")
+        n.at("shadowCaustics").fail("expected off, delta or all");
+    }
     if (n.has("width")) h.width = n.at("width").integer(1, 16384);
     if (n.has("height")) h.height = n.at("height").integer(1, 16384);
     if (n.has("spp")) h.spp = n.at("spp").integer(1, 1 << 20);

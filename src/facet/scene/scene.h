@@ -122,6 +122,10 @@ struct Material {
   // KHR_materials_unlit: the surface shows its base colour (× texture × vertex colour) as
   // radiance and reflects nothing; it is not sampled as a light.
   bool unlit = false;
+  // Shadow caustics (render/mnee.h, Cycles' object flags): a smooth glass sphere of this material
+  // casts them, a surface of it receives them. JSON castsCaustics / receivesCaustics.
+  bool casts_caustics = true;
+  bool receives_caustics = true;
   std::shared_ptr<const MerlBrdf> measured;  // a measured BRDF replaces the Disney one
   Rgb emission{0.0f};     // emitted radiance (glTF emissiveFactor × emissive_strength)
   // Beer–Lambert absorption inside a solid transmissive object, per unit length:
