@@ -48,7 +48,13 @@ struct Context {
   const std::vector<CausticSphere>& casters;  // the smooth glass spheres (shadow caustics)
   const std::vector<int>& caster_of_sphere;   // per Scene::spheres entry: its caster, or −1
   bool caustics = false;                      // casters and lights that shadow_caustics joins
+  bool delta_lights = false;                  // the scene has point, spot or directional lights
 };
+
+// Area lights are joined through the glass at the path's first kAreaCausticDepth vertices only:
+// the caustics seen directly and in one bounce (deeper, BSDF sampling alone carries them, blurred
+// by the bounces; each receiver's choice is its own, so the estimate stays unbiased).
+constexpr int kAreaCausticDepth = 2;
 
 // The BSDF (shading frame and BRDF) and the geometric normal at a hit seen from direction wo_world.
 // A transmissive hit also knows the side it is seen from; a textured one owns its BSDF here.
@@ -229,12 +235,12 @@ Rgb caustic_contribution(const Context& c, const Shading& sh, Vec3 wo, Vec3 x0, 
 // Shadow caustics at a receiver x0 (mnee.h): one light point, drawn as next-event estimation
 // draws it, joined to x0 through each caster sphere by every path that refracts into and out of
 // it. The environment is not joined this way (its light through glass stays with BSDF sampling).
-Rgb shadow_caustics(const Context& c, const Shading& sh, Vec3 wo, Vec3 x0, SobolSampler& rng, int64_t* rays) {
+Rgb shadow_caustics(const Context& c, const Shading& sh, Vec3 wo, Vec3 x0, bool area_lights, SobolSampler& rng, int64_t* rays) {
   const float u_sel = rng.next_1d();
   const Vec2 u_l = rng.next_2d();
   LightPoint lp;
   if (!c.lights.sample_point(u_sel, u_l, &lp) || lp.kind == LightPoint::Kind::environment) return {};
-  if (lp.kind == LightPoint::Kind::triangle && c.settings.shadow_caustics != ShadowCaustics::all) return {};
+  if (lp.kind == LightPoint::Kind::triangle && !area_lights) return {};
   CausticTarget t;
   t.directional = lp.kind == LightPoint::Kind::directional;
   t.point = lp.position, t.towards = lp.towards;
@@ -309,6 +315,7 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
   int chain_sphere = -1;
   Vec3 receiver_p, receiver_d;  // the receiver of the chain, its sampled direction and density
   float receiver_pdf = 0;
+  bool chain_area = false;      // ... and whether it joined the area lights too
   for (int depth = 0; depth <= c.settings.max_depth; ++depth) {
     ++*rays;
     const Hit hit = c.accel.intersect(ray, 0.0f);  // origins are already offset off the surface
@@ -335,7 +342,7 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
     if (mat.emissive()) {
       float w = 1;
       const int k = c.lights.triangle_light(hit.instance, hit.prim);
-      if (chain == Chain::left && caustic_area_lights && k >= 0) {
+      if (chain == Chain::left && chain_area && k >= 0) {
         // A caustic path: against shadow_caustics, not against next-event estimation at the
         // vertex it left the glass from (which skipped it).
         w = strategy == LightStrategy::light ? 0.0f
@@ -369,7 +376,7 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
       const float u_sel = rng.next_1d();
       const Vec2 u_l = rng.next_2d();
       if (c.lights.sample(origin, sh.bsdf.normal(), u_sel, u_l, &ls) && (env_nee || !ls.environment) &&
-          (!chain_exit || ls.environment || (!ls.delta() && !caustic_area_lights)) &&
+          (!chain_exit || ls.environment || (!ls.delta() && !chain_area)) &&
           (sh.transmissive || dot(ls.wi, sh.ng) > 0)) {
         const WorldEval e = sh.bsdf.eval_pdf(wo_world, ls.wi);
         const Rgb f = e.f;
@@ -392,8 +399,9 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
     }
 
     // Shadow caustics: at an opaque receiver, the lights joined through the glass spheres.
-    const bool receiver = caustics && !sh.transmissive && mat.receives_caustics;
-    if (receiver) L += beta * shadow_caustics(c, sh, wo_world, origin, rng, rays);
+    const bool area_here = caustic_area_lights && depth < kAreaCausticDepth;
+    const bool receiver = caustics && !sh.transmissive && mat.receives_caustics && (c.delta_lights || area_here);
+    if (receiver) L += beta * shadow_caustics(c, sh, wo_world, origin, area_here, rng, rays);
 
     // Continue the path by sampling the BRDF.
     const Vec2 u = rng.next_2d();
@@ -406,7 +414,7 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
     const bool through = s.cos_i < 0;
     if (caustics) {
       const int caster = hit.instance < 0 ? c.caster_of_sphere[size_t(hit.prim)] : -1;
-      if (receiver) chain = Chain::from_receiver, receiver_p = origin, receiver_d = wi_world, receiver_pdf = s.pdf;
+      if (receiver) chain = Chain::from_receiver, receiver_p = origin, receiver_d = wi_world, receiver_pdf = s.pdf, chain_area = area_here;
       else if (chain == Chain::from_receiver && caster >= 0 && through && !sh.inside) chain = Chain::inside, chain_sphere = hit.prim;
       else if (chain_exit && through && sh.inside) chain = Chain::left;
       else chain = Chain::none;
@@ -526,7 +534,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& st) : impl_(std::ma
   const bool delta_lights = !scene.lights.empty(), area_lights = m.lights->triangle_count() > 0;
   const bool caustics = !m.casters.empty() && st.shadow_caustics != ShadowCaustics::off &&
                         (delta_lights || (area_lights && st.shadow_caustics == ShadowCaustics::all));
-  m.ctx.emplace(Context{scene, *m.accel, *m.lights, m.brdfs, m.transmissive, m.st, m.casters, m.caster_of_sphere, caustics});
+  m.ctx.emplace(Context{scene, *m.accel, *m.lights, m.brdfs, m.transmissive, m.st, m.casters, m.caster_of_sphere, caustics, delta_lights});
   m.camera = scene.camera.basis(float(st.width) / float(st.height));
   // Passes of whole samples per pixel, at least 2^18 camera samples each so that small images
   // are not dominated by scheduling.

@@ -278,7 +278,7 @@ struct RootSearch {
       const double d = f.ddelta(x) - f.dA(x);
       double nx = std::isfinite(d) && d != 0 ? x - fx / d : 0.5 * (lo + hi);
       if (!(nx > lo && nx < hi)) nx = 0.5 * (lo + hi);
-      if (std::abs(nx - x) < 1e-14 * f.R || hi - lo < 1e-14 * f.R) return nx;
+      if (std::abs(nx - x) < 1e-11 * f.R || hi - lo < 1e-11 * f.R) return nx;
       x = nx;
     }
     return x;
