@@ -22,6 +22,15 @@ if [ "${1:-}" = --renders ]; then
   "$facet" render scenes/cornell.json --quiet --out docs/images/cornell.png
   "$facet" render scenes/lights.json --quiet --out docs/images/lights.png
   "$facet" render scenes/openpbr.json --quiet --out docs/images/openpbr.png   # the OpenPBR material ball row
+  # Shadow caustics off and on (the default, delta), side by side.
+  "$facet" render scenes/caustics.json --shadow-caustics off --quiet --out docs/images/caustics-off.png
+  "$facet" render scenes/caustics.json --quiet --out docs/images/caustics-on.png
+  /usr/bin/python3 -c "
+from PIL import Image
+a, b = Image.open('docs/images/caustics-off.png'), Image.open('docs/images/caustics-on.png')
+c = Image.new('RGB', (2 * a.width + 8, a.height), (255, 255, 255)); c.paste(a, (0, 0)); c.paste(b, (a.width + 8, 0))
+c.save('docs/images/shadow-caustics.png')"
+  rm -f docs/images/caustics-off.* docs/images/caustics-on.*
   rm -f docs/images/facet.exr docs/images/cornell.exr docs/images/lights.exr docs/images/openpbr.exr
 fi
 if [ "${1:-}" = --readme ]; then

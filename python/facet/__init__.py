@@ -161,7 +161,7 @@ def material_array(n=None, **params):
 
 def render(scene=None, *, builtin="default", spp=None, width=None, height=None, max_depth=None, seed=1,
            threads=0, model=None, env=None, env_strength=None, env_rotation=None, time=None, aov=None, out=None,
-           exposure=0.0, quiet=False, aperture_radius=None, focus_distance=None):
+           exposure=0.0, quiet=False, aperture_radius=None, focus_distance=None, shadow_caustics=None):
     """Path-traces a scene and returns its linear radiance as a float32 array (height, width, 3).
 
     scene: a file (facet JSON, glTF .gltf/.glb, OBJ), a dict in facet's JSON scene form
@@ -178,6 +178,9 @@ def render(scene=None, *, builtin="default", spp=None, width=None, height=None, 
     aperture_radius, focus_distance: a thin-lens camera (`--aperture-radius`, `--focus-distance`):
     the lens's radius in scene units (0: a pinhole) and the distance to the plane in focus (None:
     the scene's camera's, else the distance to its lookAt).
+    shadow_caustics: "off", "delta" or "all" (`--shadow-caustics`: light through smooth glass spheres
+    by manifold next-event estimation for point, spot and directional lights, or area lights too;
+    None: the scene's render.shadowCaustics, else "delta").
     The image is bit-identical for any thread count, and the same as `facet render` writes to its
     EXR. Ctrl-C (KeyboardInterrupt) stops the render at the end of the pass in progress.
     """
@@ -190,7 +193,8 @@ def render(scene=None, *, builtin="default", spp=None, width=None, height=None, 
     aovs = [aov] if isinstance(aov, str) else list(aov or [])
     return _facet._render(path, text, builtin, spp, width, height, max_depth, seed, threads, model or "",
                           "" if env is None else _os.fspath(env), env_strength, env_rotation, time, aovs,
-                          "" if out is None else _os.fspath(out), float(exposure), bool(quiet), aperture_radius, focus_distance)
+                          "" if out is None else _os.fspath(out), float(exposure), bool(quiet), aperture_radius, focus_distance,
+                          shadow_caustics or "")
 
 
 __all__ = [

@@ -732,8 +732,14 @@ py::object render_scene(const py::object& scene, const std::string& scene_text, 
                         std::optional<int> max_depth, uint64_t seed, int threads, const std::string& model,
                         const std::string& env, std::optional<float> env_strength, std::optional<float> env_rotation,
                         std::optional<double> time, const std::vector<std::string>& aovs, const std::string& out_path,
-                        float exposure, bool quiet, std::optional<float> aperture_radius, std::optional<float> focus_distance) {
+                        float exposure, bool quiet, std::optional<float> aperture_radius, std::optional<float> focus_distance,
+                        const std::string& shadow_caustics) {
   RenderJob job;
+  if (!shadow_caustics.empty()) {
+    if (shadow_caustics != "off" && shadow_caustics != "delta" && shadow_caustics != "all")
+      throw py::value_error(fmt::format("shadow_caustics = '{}' is not off, delta or all", shadow_caustics));
+    job.shadow_caustics = shadow_caustics_from_name(shadow_caustics);
+  }
   if (!scene.is_none()) job.scene_path = py::str(scene);
   job.scene_text = scene_text;
   job.builtin = builtin;
@@ -1028,7 +1034,7 @@ fix: {"parameter": value} held fixed. Returns (Material, rms_log_error).
   m.def("_render", &render_scene, py::arg("scene"), py::arg("scene_text"), py::arg("builtin"), py::arg("spp"), py::arg("width"),
         py::arg("height"), py::arg("max_depth"), py::arg("seed"), py::arg("threads"), py::arg("model"), py::arg("env"),
         py::arg("env_strength"), py::arg("env_rotation"), py::arg("time"), py::arg("aovs"), py::arg("out"), py::arg("exposure"),
-        py::arg("quiet"), py::arg("aperture_radius"), py::arg("focus_distance"));
+        py::arg("quiet"), py::arg("aperture_radius"), py::arg("focus_distance"), py::arg("shadow_caustics"));
 
   // The seed's terms, vectorised over numpy arrays (broadcasting): each a scalar function of
   // angles' cosines, built from the library's own functions.

@@ -112,6 +112,34 @@ check("--aperture-radius -1 is one line, exit 2", r.returncode == 2 and one_line
       and not os.path.exists(out("bad.png")), r.stderr)
 r = run("render", "--focus-distance", "0", "--out", out("bad.png"))
 check("--focus-distance 0 is one line, exit 2", r.returncode == 2 and "--focus-distance" in r.stderr, r.stderr)
+# Shadow caustics: the scene's render.shadowCaustics and --shadow-caustics are one setting (bit for
+# bit), in the EXR's metadata; off leaves a point light's caustic out; bad values are one line.
+caustics = _json.load(open(os.path.join(SOURCE, "scenes", "caustics.json")))
+caustics["render"]["shadowCaustics"] = "off"
+open(out("caustics-off.json"), "w").write(_json.dumps(caustics))
+a = run("render", out("caustics-off.json"), *small, "--out", out("c-off.exr"))
+b = run("render", os.path.join(SOURCE, "scenes", "caustics.json"), *small, "--shadow-caustics", "off", "--out", out("c-off-cli.exr"))
+c = run("render", os.path.join(SOURCE, "scenes", "caustics.json"), *small, "--out", out("c-delta.pfm"))
+d = run("render", out("caustics-off.json"), *small, "--out", out("c-off.pfm"))
+check("shadow caustics: render.shadowCaustics off = --shadow-caustics off (metadata off), and the default delta adds the caustic",
+      a.returncode == 0 and b.returncode == 0 and c.returncode == 0 and d.returncode == 0
+      and exr_attributes(out("c-off.exr")).get("facet:shadowCaustics") == "off"
+      and exr_attributes(out("c-off-cli.exr")).get("facet:shadowCaustics") == "off"
+      and sum(read_pfm(out("c-delta.pfm"))[2]) > sum(read_pfm(out("c-off.pfm"))[2]), a.stderr + b.stderr + c.stderr)
+r = run("render", "--shadow-caustics", "on", "--out", out("bad.png"))
+check("--shadow-caustics on is one line, exit 2", r.returncode == 2 and one_line_error(r) and "off, delta or all" in r.stderr
+      and not os.path.exists(out("bad.png")), r.stderr)
+caustics["render"]["shadowCaustics"] = True
+open(out("caustics-bad.json"), "w").write(_json.dumps(caustics))
+r = run("render", out("caustics-bad.json"), "--out", out("bad.png"))
+check("render.shadowCaustics true is one line naming the file and the key", r.returncode == 2 and one_line_error(r)
+      and "caustics-bad.json" in r.stderr and "/render/shadowCaustics" in r.stderr, r.stderr)
+caustics["render"]["shadowCaustics"] = "all"
+caustics["materials"]["floor"]["receivesCaustics"] = "yes"
+open(out("caustics-bad.json"), "w").write(_json.dumps(caustics))
+r = run("render", out("caustics-bad.json"), "--out", out("bad.png"))
+check("a material's receivesCaustics \"yes\" is one line naming the key", r.returncode == 2 and one_line_error(r)
+      and "receivesCaustics" in r.stderr and "true or false" in r.stderr, r.stderr)
 r = run("render", "--width", "16", "--height", "16", "--spp", "1", "--filter", "gaussian", "--out", out("g.exr"))
 check("--filter gaussian and .exr output", r.returncode == 0 and exr_attributes(out("g.exr")).get("facet:filter") == "gaussian", r.stderr)
 for strategy in ("mis", "light", "brdf"):

@@ -506,7 +506,8 @@ HALL = os.path.join(ROOT, "..", "shared", "data", "env", "hall_1024x512.hdr")
 
 
 def test_render_takes_the_clis_options_and_writes_its_files(tmp_path, capfd):
-    """env_rotation, time, aov and out are `facet render`'s --env-rotation, --time, --aov and --out:
+    """env_rotation, time, aov, out and shadow_caustics are `facet render`'s --env-rotation, --time, --aov, --out and
+    --shadow-caustics:
     the same image as the CLI's file, the AOV layers returned, the files written."""
     small = dict(builtin="default", spp=2, width=48, height=27)
     img, layers = facet.render(**small, aov=["albedo", "depth"], out=tmp_path / "r.png")
@@ -529,6 +530,15 @@ def test_render_takes_the_clis_options_and_writes_its_files(tmp_path, capfd):
              "--quiet", "--out", str(tmp_path / "lens.pfm")])
     np.testing.assert_array_equal(lens, read_pfm(tmp_path / "lens.pfm"))
     assert not np.array_equal(lens, facet.render(cornell, spp=2, width=32, height=32))
+    # shadow_caustics is --shadow-caustics: the point light's caustic under the glass balls.
+    caustics = os.path.join(ROOT, "scenes", "caustics.json")
+    plain = facet.render(caustics, spp=2, width=32, height=18, shadow_caustics="off")
+    run_cli(["render", caustics, "--spp", "2", "--width", "32", "--height", "18", "--shadow-caustics", "off", "--quiet",
+             "--out", str(tmp_path / "plain.pfm")])
+    np.testing.assert_array_equal(plain, read_pfm(tmp_path / "plain.pfm"))
+    assert facet.render(caustics, spp=2, width=32, height=18).sum() > plain.sum()  # delta, the default, adds the caustic
+    with pytest.raises(ValueError, match="shadow_caustics = 'on' is not off, delta or all"):
+        facet.render(caustics, spp=1, width=8, height=8, shadow_caustics="on")
     budget = facet.render(builtin="default", width=32, height=18, time=0.3)
     assert budget.shape == (18, 32, 3) and np.isfinite(budget).all()
     with pytest.raises(ValueError, match="time = 0 is not a positive number of seconds"):
