@@ -92,10 +92,11 @@ Traced trace(const CausticSphere& s, D3 x0, D3 d0) {
 
 }  // namespace
 
-bool trace_caustic_path(const CausticSphere& s, Vec3 x0, Vec3 d0, CausticPath* out) {
-  const Traced p = trace(s, d3(x0), unit(d3(d0)));
-  if (!p.valid) return false;
-  out->d0 = normalize(d0);
+namespace {
+
+// A traced path's fields: the vertices in float, the Fresnel transmittances, the absorption.
+void fill_path(const CausticSphere& s, const Traced& p, Vec3 d0, CausticPath* out) {
+  out->d0 = d0;
   out->x1 = f3(p.x1), out->x2 = f3(p.x2), out->d1 = f3(p.d1), out->d2 = f3(p.d2);
   const float f_in = F_dielectric(float(p.cos_entry), s.eta), f_out = F_dielectric(float(p.cos_exit), s.eta);
   const Rgb t_in = s.transmission * (1 - f_in), t_out = s.transmission * (1 - f_out);
@@ -103,6 +104,14 @@ bool trace_caustic_path(const CausticSphere& s, Vec3 x0, Vec3 d0, CausticPath* o
   const float inside = float(norm(p.x2 - p.x1));
   const Rgb a = s.absorption;
   out->throughput = t_in * t_out * Rgb(std::exp(-a.r * inside), std::exp(-a.g * inside), std::exp(-a.b * inside));
+}
+
+}  // namespace
+
+bool trace_caustic_path(const CausticSphere& s, Vec3 x0, Vec3 d0, CausticPath* out) {
+  const Traced p = trace(s, d3(x0), unit(d3(d0)));
+  if (!p.valid) return false;
+  fill_path(s, p, normalize(d0), out);
   return true;
 }
 
@@ -268,8 +277,9 @@ struct RootSearch {
 
   // The root of the monotone h − target between lo and hi (a sign change): Newton, kept inside
   // the bracket by bisection.
-  double refine(double lo, double hi, double flo) const {
-    double x = 0.5 * (lo + hi);
+  double refine(double lo, double hi, double flo, double fhi) const {
+    double x = lo - flo * (hi - lo) / (fhi - flo);  // the secant through the bracket first
+    if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
     for (int it = 0; it < 60; ++it) {
       const double fx = f.h(x) - target;
       if (fx == 0) return x;
@@ -278,7 +288,7 @@ struct RootSearch {
       const double d = f.ddelta(x) - f.dA(x);
       double nx = std::isfinite(d) && d != 0 ? x - fx / d : 0.5 * (lo + hi);
       if (!(nx > lo && nx < hi)) nx = 0.5 * (lo + hi);
-      if (std::abs(nx - x) < 1e-11 * f.R || hi - lo < 1e-11 * f.R) return nx;
+      if (std::abs(nx - x) < 1e-10 * f.R || hi - lo < 1e-10 * f.R) return nx;
       x = nx;
     }
     return x;
@@ -292,7 +302,7 @@ struct RootSearch {
     if (monotone || depth >= 16) {
       const double flo = lo.h() - target, fhi = hi.h() - target;
       if (flo == 0) roots[count++] = lo.L;
-      else if ((flo < 0) != (fhi < 0)) roots[count++] = refine(lo.L, hi.L, flo);
+      else if ((flo < 0) != (fhi < 0)) roots[count++] = refine(lo.L, hi.L, flo, fhi);
       return;  // (at the depth limit: a pair of roots closer than R/2^16 is a fold, measure zero)
     }
     const TurnAt mid = at(0.5 * (lo.L + hi.L));
@@ -325,7 +335,7 @@ int caustic_paths(const CausticSphere& s, Vec3 x0, const CausticTarget& t, Caust
   const TurnFunction f{double(s.radius), std::max(1.0, double(s.eta)), norm(centre - c.x0), D3dist};
   // The whole range first, without the search: h ∈ [−A(R), δ(R)] on [0, R].
   const double R = f.R * (1 - 1e-12);
-  const TurnAt zero{0, 0, 0, f.ddelta(0), f.dA(0)}, rim{R, f.delta(R), f.A(R), f.ddelta(R), f.dA(R)};
+  const TurnAt zero{0, 0, 0, 2 * (1 - 1 / f.eta) / f.R, f.dA(0)}, rim{R, f.delta(R), f.A(R), f.ddelta(R), f.dA(R)};
   if (theta > rim.d && theta > rim.a) return 0;  // neither Θ ≤ δ(R) nor −Θ ≥ −A(R)
   double roots[8];
   int count = 0;
@@ -346,7 +356,7 @@ int caustic_paths(const CausticSphere& s, Vec3 x0, const CausticTarget& t, Caust
     const D3 want = t.directional ? w : unit(d3(t.point) - e.x2);
     if (!(dot(e.d2, want) > 0) || norm(cross(e.d2, want)) > 1e-6) continue;  // the tracer confirms the root
     CausticPath& p = out[found];
-    if (!trace_caustic_path(s, x0, f3(d0), &p)) continue;
+    fill_path(s, e, f3(d0), &p);
     // The geometry term from the path's symmetry about the axis x0 → c: per (L, φ), φ the turn
     // about that axis, dω0 = |L| dL dφ/(D0 √(D0² − L²)); the exit direction ψ(L) turns by
     // ψ' = δ'(|L|) − 1/√(D0² − L²) in the plane and the target moves by D3 sin Θ dφ across it, so
