@@ -22,3 +22,6 @@ target_link_libraries(bench_film PRIVATE facet benchmark::benchmark)
 # The environment's importance sampling: the guide table's CDF inversion against a binary search.
 add_executable(bench_env bench_env.cpp)
 target_link_libraries(bench_env PRIVATE facet benchmark::benchmark)
+# Shadow caustics' search (render/mnee.h): caustic_paths per receiver, near a ball and across a floor.
+add_executable(bench_mnee bench_mnee.cpp)
+target_link_libraries(bench_mnee PRIVATE facet benchmark::benchmark)
