@@ -8,7 +8,11 @@ caustic only where next-event estimation at the glass's α 0.001 lobe meets the 
 enormous samples), the same balls under a 0.4-wide square light of the same power, and the
 built-in default scene.
 
-  /usr/bin/python3 bench/caustics_bench.py [--facet build/release/facet] [--spp 64] [--repeats 1]
+  /usr/bin/python3 bench/caustics_bench.py [--facet build/release/facet] [--spp 64] [--repeats 1] [--cycles]
+
+--cycles adds Blender 3.4 Cycles' shadow caustics (MNEE) off and on for the default scene at
+256 x 144 (bench/default_cycles.py --area-light: Cycles joins light objects only, so the panel is
+an Area light there, in both runs), beside facet's off and all at the same size.
 """
 import argparse
 import json
@@ -48,6 +52,8 @@ def main():
     ap.add_argument("--facet", default=os.path.join(ROOT, "build", "release", "facet"))
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--cycles", action="store_true", help="also Blender Cycles' shadow caustics on the default scene")
+    ap.add_argument("--blender", default="blender")
     args = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="facet-caustics-")
     point = os.path.join(ROOT, "scenes", "caustics.json")
@@ -71,6 +77,31 @@ def main():
             res[m] = (float(((a - b) ** 2).mean() / 2), 0.5 * (ta + tb))
         (v0, t0), (v1, t1) = res["off"], res[mode]
         print("| %s | %s | %.4g | %.4g | %.2f s | %.2f s | %.2fx |" % (name, mode, v0, v1, t0, t1, (v0 * t0) / (v1 * t1)))
+    if args.cycles:
+        small = ["--builtin", "default", "--width", "256", "--height", "144"]
+        res = {}
+        for m in ("off", "all"):
+            a, ta = render(args, small, m, 1, os.path.join(tmp, "a.pfm"))
+            b, tb = render(args, small, m, 2, os.path.join(tmp, "b.pfm"))
+            res[m] = (float(((a - b) ** 2).mean() / 2), 0.5 * (ta + tb))
+        (v0, t0), (v1, t1) = res["off"], res["all"]
+        print("| default scene, 256 x 144: facet | all | %.4g | %.4g | %.2f s | %.2f s | %.2fx |" % (v0, v1, t0, t1, (v0 * t0) / (v1 * t1)))
+        cres = {}
+        for on in (False, True):
+            imgs, times = [], []
+            for seed in (1, 2):
+                out = os.path.join(tmp, "cycles-%d.pfm" % seed)
+                cmd = [args.blender, "-b", "--factory-startup", "-noaudio", "--python-exit-code", "1", "-P",
+                       os.path.join(ROOT, "bench", "default_cycles.py"), "--", "--width", "256", "--height", "144", "--spp", str(args.spp),
+                       "--seed", str(seed), "--distribution", "GGX", "--area-light", "--out", out] + (["--shadow-caustics"] if on else [])
+                t0 = time.perf_counter()
+                subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                times.append(time.perf_counter() - t0)
+                imgs.append(read_pfm(out))
+            cres[on] = (float(((imgs[0] - imgs[1]) ** 2).mean() / 2), sum(times) / 2)
+        (v0, t0), (v1, t1) = cres[False], cres[True]
+        print("| default scene, 256 x 144: Cycles (panel as an area light; time includes Blender's start) | shadow caustics on | "
+              "%.4g | %.4g | %.2f s | %.2f s | %.2fx |" % (v0, v1, t0, t1, (v0 * t0) / (v1 * t1)))
     return 0
 
 

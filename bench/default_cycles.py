@@ -37,7 +37,18 @@ ap.add_argument("--threads", type=int, default=0)
 ap.add_argument("--seed", type=int, default=1)
 ap.add_argument("--distribution", default="MULTI_GGX", choices=["GGX", "MULTI_GGX"])
 ap.add_argument("--out", required=True)
+# Cycles' shadow caustics (MNEE) need a light object: --area-light makes the panel a one-sided Area
+# light of the same radiance (its upper side lit nothing seen); --shadow-caustics then marks it and
+# the two smooth glass spheres (casters; facet joins no rough glass) and every other object
+# (receivers), as facet's --shadow-caustics all does.
+ap.add_argument("--area-light", action="store_true")
+ap.add_argument("--shadow-caustics", action="store_true")
+# Measured: at 1.21 π·A·L the panel lights the floor as the emissive quad does (128 x 72, 32 spp,
+# the sky's part separated by a second render at twice the power).
+ap.add_argument("--area-light-scale", type=float, default=1.21, help="calibration: the area light's power over π·A·L")
 args = ap.parse_args(argv)
+if args.shadow_caustics and not args.area_light:
+    ap.error("--shadow-caustics needs --area-light (Cycles joins light objects only)")
 
 for obj in list(bpy.data.objects):
     bpy.data.objects.remove(obj, do_unlink=True)
@@ -57,11 +68,13 @@ def principled(name, **inputs):
     return mat
 
 
-def sphere(center, radius, mat):
+def sphere(center, radius, mat, caster=False):
     bpy.ops.mesh.primitive_uv_sphere_add(segments=128, ring_count=64, radius=radius, location=to_blender(center))
     obj = bpy.context.active_object
     bpy.ops.object.shade_smooth()
     obj.data.materials.append(mat)
+    obj.cycles.is_caustics_caster = args.shadow_caustics and caster
+    obj.cycles.is_caustics_receiver = args.shadow_caustics and not caster
 
 
 def quad(name, corners, mat):
@@ -70,6 +83,7 @@ def quad(name, corners, mat):
     obj = bpy.data.objects.new(name, mesh)
     scene.collection.objects.link(obj)
     obj.data.materials.append(mat)
+    obj.cycles.is_caustics_receiver = args.shadow_caustics
 
 
 gold, red = (1.0, 0.71, 0.29), (0.65, 0.05, 0.04)
@@ -90,7 +104,7 @@ for c, inputs in enumerate(row2):
     sphere(((c - 2.5) * 1.05, 0.45, 0.0), 0.45, principled("row2_%d" % c, **inputs))
 
 glass = {"Base Color": (1.0, 1.0, 1.0), "Transmission": 1.0, "IOR": 1.5, "Roughness": 0.0}
-sphere((-2.1, 0.4, 1.7), 0.4, principled("clear glass", **glass))
+sphere((-2.1, 0.4, 1.7), 0.4, principled("clear glass", **glass), caster=True)
 sphere((0.0, 0.4, 1.7), 0.4, principled("frosted glass", **{**glass, "Roughness": 0.35}))
 amber = principled("amber glass", **glass)
 sigma = [-math.log(c) / 0.4 for c in (0.85, 0.45, 0.12)]
@@ -99,7 +113,7 @@ absorb = amber.node_tree.nodes.new("ShaderNodeVolumeAbsorption")
 absorb.inputs["Color"].default_value = (1 - sigma[0] / density, 1 - sigma[1] / density, 1 - sigma[2] / density, 1.0)
 absorb.inputs["Density"].default_value = density
 amber.node_tree.links.new(absorb.outputs["Volume"], amber.node_tree.nodes["Material Output"].inputs["Volume"])
-sphere((2.1, 0.4, 1.7), 0.4, amber)
+sphere((2.1, 0.4, 1.7), 0.4, amber, caster=True)
 
 g = 40.0
 quad("floor", [(-g, 0, -g), (-g, 0, g), (g, 0, g), (g, 0, -g)], principled("floor", **{"Base Color": (0.35, 0.35, 0.35), "Roughness": 0.7}))
@@ -113,7 +127,20 @@ em = nt.nodes.new("ShaderNodeEmission")
 em.inputs["Color"].default_value = (16.0, 14.4, 12.3, 1.0)
 em.inputs["Strength"].default_value = 1.0
 nt.links.new(em.outputs["Emission"], nt.nodes["Material Output"].inputs["Surface"])
-quad("area light", [(-1.5, 6.0, 2.25), (1.5, 6.0, 2.25), (1.5, 6.0, 3.75), (-1.5, 6.0, 3.75)], light)
+if args.area_light:
+    # Radiance (16, 14.4, 12.3) from a 3 x 1.5 rectangle facing down (Blender's area lights emit
+    # along their local -z, facet's -y): power π·A·L, times the calibration.
+    lamp = bpy.data.lights.new("area light", type="AREA")
+    lamp.shape = "RECTANGLE"
+    lamp.size, lamp.size_y = 3.0, 1.5
+    lamp.color = (1.0, 14.4 / 16, 12.3 / 16)
+    lamp.energy = math.pi * 4.5 * 16.0 * args.area_light_scale
+    lamp.cycles.is_caustics_light = args.shadow_caustics
+    obj = bpy.data.objects.new("area light", lamp)
+    obj.location = to_blender((0.0, 6.0, 3.0))
+    scene.collection.objects.link(obj)
+else:
+    quad("area light", [(-1.5, 6.0, 2.25), (1.5, 6.0, 2.25), (1.5, 6.0, 3.75), (-1.5, 6.0, 3.75)], light)
 
 # The sky, on the world's ray direction (Generated coordinates: Blender's z is facet's y).
 world = bpy.data.worlds.new("sky")
