@@ -69,7 +69,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
   sub->add_option("--shadow-caustics", a->shadow_caustics,
                   "light through smooth glass spheres onto surfaces by manifold next-event estimation: delta (point, spot "
                   "and directional lights), all (area lights too) or off (default: the scene's render.shadowCaustics, "
-                  "else delta; docs/renderer.md)");
+                  "else all; docs/renderer.md)");
   sub->add_option("--env", a->env, "replace the environment with this equirectangular map (.hdr, .exr, .pfm)");
   CLI::Option* o_envs = sub->add_option("--env-strength", a->env_strength, "environment radiance scale");
   CLI::Option* o_envr = sub->add_option("--env-rotation", a->env_rotation, "environment rotation about +y, degrees");

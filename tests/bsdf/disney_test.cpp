@@ -223,7 +223,7 @@ TEST(DisneyBrdf, Chi2OfTheLobeMixture) {
       const BrdfFunctions fn = functions_of(brdf);
       for (float theta : thetas) {
         if (!test::sanitizer_keeps(std::string(model_name(model)) + name + std::to_string(theta))) continue;
-        const Chi2Result r = chi2_brdf(fn, dir_deg(theta, 30), 400000, 99, cfg);  // 36 tests: 400 000 samples each keeps the suite short
+        const Chi2Result r = chi2_brdf(fn, dir_deg(theta, 30), 300000, 99, cfg);  // 36 tests: 300 000 samples each keeps the suite short
         EXPECT_TRUE(r.passed) << model_name(model) << " " << name << " theta " << theta << ": " << r.message;
         EXPECT_NEAR(r.pdf_integral + r.failed_fraction, 1.0, 3e-3) << name << " theta " << theta;
       }

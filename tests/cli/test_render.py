@@ -121,7 +121,7 @@ a = run("render", out("caustics-off.json"), *small, "--out", out("c-off.exr"))
 b = run("render", os.path.join(SOURCE, "scenes", "caustics.json"), *small, "--shadow-caustics", "off", "--out", out("c-off-cli.exr"))
 c = run("render", os.path.join(SOURCE, "scenes", "caustics.json"), *small, "--out", out("c-delta.pfm"))
 d = run("render", out("caustics-off.json"), *small, "--out", out("c-off.pfm"))
-check("shadow caustics: render.shadowCaustics off = --shadow-caustics off (metadata off), and the default delta adds the caustic",
+check("shadow caustics: render.shadowCaustics off = --shadow-caustics off (metadata off), and the default (all) adds the caustic",
       a.returncode == 0 and b.returncode == 0 and c.returncode == 0 and d.returncode == 0
       and exr_attributes(out("c-off.exr")).get("facet:shadowCaustics") == "off"
       and exr_attributes(out("c-off-cli.exr")).get("facet:shadowCaustics") == "off"

@@ -536,7 +536,7 @@ def test_render_takes_the_clis_options_and_writes_its_files(tmp_path, capfd):
     run_cli(["render", caustics, "--spp", "2", "--width", "32", "--height", "18", "--shadow-caustics", "off", "--quiet",
              "--out", str(tmp_path / "plain.pfm")])
     np.testing.assert_array_equal(plain, read_pfm(tmp_path / "plain.pfm"))
-    assert facet.render(caustics, spp=2, width=32, height=18).sum() > plain.sum()  # delta, the default, adds the caustic
+    assert facet.render(caustics, spp=2, width=32, height=18).sum() > plain.sum()  # all, the default, adds the caustic
     with pytest.raises(ValueError, match="shadow_caustics = 'on' is not off, delta or all"):
         facet.render(caustics, spp=1, width=8, height=8, shadow_caustics="on")
     budget = facet.render(builtin="default", width=32, height=18, time=0.3)

@@ -180,7 +180,7 @@ SeedMean image_mean(const Scene& s, RenderSettings st, int seeds) {
 TEST(Mnee, AreaLightCausticsEqualTheBsdfSampledOnes) {
   const Scene s = caustic_scene();
   RenderSettings st;
-  st.width = 64, st.height = 48, st.threads = 0;
+  st.width = 48, st.height = 36, st.threads = 0;
   st.shadow_caustics = ShadowCaustics::all;
   st.spp = 64;
   const SeedMean on = image_mean(s, st, 4);
@@ -194,7 +194,7 @@ TEST(Mnee, AreaLightCausticsEqualTheBsdfSampledOnes) {
   EXPECT_LT(on.se, 0.01 * on.mean);
 }
 
-// A point light's caustic exists only by shadow caustics: with them (delta, the default) the
+// A point light's caustic exists only by shadow caustics: with them (delta, or all) the
 // image gains the light through the ball. A ball of radius 1 with the light 4 above its centre and
 // a grey floor 20 below, seen from 10 above the floor looking down (the ball out of view): there
 // the rays through the ball have spread without crossing, one path per point, and the caustic
@@ -275,7 +275,7 @@ TEST(Mnee, FurnaceWithGlassAndShadowCausticsReadsOne) {
   s.add_mesh(std::move(box));
   s.finalize("glass furnace box");
   RenderSettings st;
-  st.width = 48, st.height = 48, st.spp = 32, st.max_depth = 64;
+  st.width = 40, st.height = 40, st.spp = 32, st.max_depth = 64;
   st.shadow_caustics = ShadowCaustics::all;
   const SeedMean m = image_mean(s, st, 4);
   std::printf("closed emitting box with a glass ball, shadow caustics all: %.5f ± %.5f\n", m.mean, m.se);

@@ -55,6 +55,14 @@ struct Context {
 // the caustics seen directly and in one bounce (deeper, BSDF sampling alone carries them, blurred
 // by the bounces; each receiver's choice is its own, so the estimate stays unbiased).
 constexpr int kAreaCausticDepth = 2;
+// ... and only from receivers within kAreaCausticReach radii of the caster's centre, where its
+// caustic is concentrated; farther, the caustic light is spread (G small) and BSDF sampling alone
+// carries it well. Both strategies' weights apply the same rule (caustic_area_reach), so the MIS
+// stays a partition of one. Delta lights have no other strategy and are joined from everywhere.
+constexpr float kAreaCausticReach = 2.5f;
+bool caustic_area_reach(const CausticSphere& s, Vec3 x0) {
+  return length_squared(x0 - s.center) < sqr(kAreaCausticReach * s.radius);
+}
 
 // The BSDF (shading frame and BRDF) and the geometric normal at a hit seen from direction wo_world.
 // A transmissive hit also knows the side it is seen from; a textured one owns its BSDF here.
@@ -246,6 +254,7 @@ Rgb shadow_caustics(const Context& c, const Shading& sh, Vec3 wo, Vec3 x0, bool 
   t.point = lp.position, t.towards = lp.towards;
   Rgb sum;
   for (const CausticSphere& s : c.casters) {
+    if (lp.kind == LightPoint::Kind::triangle && !caustic_area_reach(s, x0)) continue;
     CausticPath paths[4];
     const int n = caustic_paths(s, x0, t, paths, 4);
     for (int k = 0; k < n; ++k) sum += caustic_contribution(c, sh, wo, x0, s, lp, paths[k], rays);
@@ -263,6 +272,7 @@ enum class Chain { none, from_receiver, inside, left };
 // The BSDF strategy's weight for a caustic path that hit area light k at q: the path's exact
 // specular twin from x0 to q (the nearest to the sampled d0) gives MNEE's density.
 float bsdf_caustic_weight(const Context& c, const CausticSphere& s, Vec3 x0, Vec3 d0, float pdf_receiver, int k, Vec3 q, Vec3 nq) {
+  if (!caustic_area_reach(s, x0)) return 1;  // MNEE does not join this receiver to area lights
   CausticTarget t;
   t.point = q;
   CausticPath paths[4];
@@ -464,7 +474,7 @@ const char* shadow_caustics_name(ShadowCaustics s) {
 }
 
 ShadowCaustics shadow_caustics_from_name(const std::string& name) {
-  return name == "off" ? ShadowCaustics::off : name == "all" ? ShadowCaustics::all : ShadowCaustics::delta;
+  return name == "off" ? ShadowCaustics::off : name == "delta" ? ShadowCaustics::delta : ShadowCaustics::all;
 }
 
 // ---- units, the film, the pass loop ------------------------------------------------------------

@@ -38,8 +38,8 @@ enum class PixelFilter { box, gaussian };
 enum class LightStrategy { mis, light, brdf };
 // Shadow caustics (render/mnee.h): which lights are joined to surfaces through smooth glass
 // spheres by manifold next-event estimation. delta: point, spot and directional lights, which no
-// sampled path can reach through glass (without it their caustics are missing); all: area lights
-// too (their BSDF-sampled caustic paths then count nothing: no path twice); off: none.
+// BSDF-sampled path reaches (without it their caustics are rare enormous samples); all (the
+// default): area lights too, weighted against their BSDF-sampled caustic paths by MIS; off: none.
 enum class ShadowCaustics { off, delta, all };
 
 struct RenderSettings {
@@ -59,13 +59,13 @@ struct RenderSettings {
   // energy-compensated model; needs strategy brdf (the walk is sample-only).
   bool glass_walk = false;
   // Needs light sampling (mis or light); docs/renderer.md measures where `all` wins.
-  ShadowCaustics shadow_caustics = ShadowCaustics::delta;
+  ShadowCaustics shadow_caustics = ShadowCaustics::all;
   const std::atomic<bool>* cancel = nullptr;   // set it to stop after the current pass
   double time_limit_s = 0;  // > 0: stop after the pass that ends past this many seconds (a budget)
   std::atomic<int64_t>* progress = nullptr;    // camera samples done, for progress displays
 };
 
-// "off", "delta", "all", and back (a name that is none of them: delta).
+// "off", "delta", "all", and back (a name that is none of them: all, the default).
 const char* shadow_caustics_name(ShadowCaustics s);
 ShadowCaustics shadow_caustics_from_name(const std::string& name);
 

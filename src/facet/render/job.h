@@ -35,7 +35,7 @@ struct RenderJob {
   bool write = true;                 // false: nothing written, the image kept in the result (Python)
   std::optional<int> width, height, spp, max_depth;
   std::optional<PixelFilter> filter;
-  std::optional<ShadowCaustics> shadow_caustics;  // replaces the scene's render.shadowCaustics (default delta)
+  std::optional<ShadowCaustics> shadow_caustics;  // replaces the scene's render.shadowCaustics (default all)
   RenderSettings settings;           // seed, threads, model, strategy, environment sampling
   std::string env_path;              // replaces the scene's environment with this map
   std::optional<float> env_strength, env_rotation;
