@@ -220,7 +220,10 @@ Rgb caustic_contribution(const Context& c, const Shading& sh, Vec3 wo, Vec3 x0, 
   if (lp.kind == LightPoint::Kind::triangle) {
     const float cos3 = std::abs(dot(lp.normal, p.d2));
     Le = Le * cos3;  // dA⊥ = |cos θ3| dA
-    w = caustic_mis_weight(double(lp.pdf_area) / (p.geometry * double(cos3)), double(e.pdf) * p.refraction_probability);
+    // With next-event estimation alone (--light-sampling light) BSDF-sampled hits count nothing:
+    // MNEE takes every caustic path.
+    if (c.settings.strategy != LightStrategy::light)
+      w = caustic_mis_weight(double(lp.pdf_area) / (p.geometry * double(cos3)), double(e.pdf) * p.refraction_probability);
   } else {
     Le = Le * lp.falloff(-p.d2);  // a delta light: BSDF sampling cannot reach it
   }
