@@ -300,7 +300,7 @@ int fit_many(const FitArgs& a) {
   std::vector<std::string> texts = {mine};  // every rank's rows, on rank 0
   if (mpi) {
     const std::string first = mpi_first_error(*mpi, error);
-    if (first == "-") return 2;
+    if (first == "-") return kMpiQuietStatus;  // rank 0 reports the error, and its status is the job's
     if (!first.empty()) throw InputError(first);
     texts = mpi_gather_text(*mpi, mine);
     if (rank != 0) return 0;

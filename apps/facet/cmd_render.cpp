@@ -201,7 +201,7 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
         error = e.what();
       }
       const std::string first = mpi_first_error(*mpi, error);
-      if (first == "-") return 2;
+      if (first == "-") return kMpiQuietStatus;  // rank 0 reports the error, and its status is the job's
       if (!first.empty()) throw InputError(first);
     } else {
       p = prepare(job);

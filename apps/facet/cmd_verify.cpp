@@ -128,7 +128,7 @@ void add_verify_command(CLI::App& root, std::vector<Command>& commands) {
         error = e.what();
       }
       const std::string first = mpi_first_error(mpi, error);
-      if (first == "-") return 2;
+      if (first == "-") return kMpiQuietStatus;  // rank 0 reports the error, and its status is the job's
       if (!first.empty()) throw InputError(first);
       const std::vector<std::string> shards = mpi_gather_text(mpi, bytes);
       if (mpi.rank() != 0) return 0;

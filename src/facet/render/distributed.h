@@ -55,15 +55,20 @@ class MpiSession {
 // Collective, at a step every rank takes (loading the scene, the set-up): each passes its error
 // ("" for none). Returns "" when no rank has one; otherwise, on rank 0, the lowest failing rank's
 // message ("rank R: …", rank 0's own as it is), so that rank 0 prints one line for the job, and
-// on the other ranks "-" (they end quietly: MpiQuietExit).
+// on the other ranks "-" (they end quietly, with status 0: MpiQuietExit, kMpiQuietStatus).
 std::string mpi_first_error(const MpiSession& mpi, const std::string& error);
 
 // Collective: every rank's text, in rank order, on rank 0 (the others get an empty list).
 std::vector<std::string> mpi_gather_text(const MpiSession& mpi, const std::string& mine);
 
+// The status of a rank other than 0 that ends quietly while rank 0 reports the job's error: 0, so
+// that rank 0's status is the job's. A non-zero one would make mpirun tear the job down as soon as
+// that rank exits — before rank 0 has printed its line, when rank 0 is the slower (seen under ASan).
+inline constexpr int kMpiQuietStatus = 0;
+
 // Thrown on ranks other than 0 to end without a message when rank 0 reports the job's error.
 struct MpiQuietExit {
-  int code = 2;
+  int code = kMpiQuietStatus;
 };
 
 // The merge rank 0 does, apart from MPI (and tested on its own): units numbered id = pass · bands
