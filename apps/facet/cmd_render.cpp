@@ -149,9 +149,8 @@ void add_render_command(CLI::App& root, std::vector<Command>& commands) {
     else if (a->env_sampling == "uniform") st.env_importance = false;
     else throw InputError(fmt::format("--env-sampling: '{}' is not importance or uniform", a->env_sampling));
     if (!a->shadow_caustics.empty()) {
-      if (a->shadow_caustics != "off" && a->shadow_caustics != "delta" && a->shadow_caustics != "all")
-        throw InputError(fmt::format("--shadow-caustics: '{}' is not off, delta or all", a->shadow_caustics));
       job.shadow_caustics = shadow_caustics_from_name(a->shadow_caustics);
+      if (!job.shadow_caustics) throw InputError(fmt::format("--shadow-caustics: '{}' is not off, delta or all", a->shadow_caustics));
     }
     job.env_path = a->env;
     if (o_envs->count()) job.env_strength = a->env_strength;

@@ -180,7 +180,7 @@ def render(scene=None, *, builtin="default", spp=None, width=None, height=None, 
     the scene's camera's, else the distance to its lookAt).
     shadow_caustics: "off", "delta" or "all" (`--shadow-caustics`: light through smooth glass spheres
     by manifold next-event estimation for point, spot and directional lights, or area lights too;
-    None: the scene's render.shadowCaustics, else "delta").
+    None: the scene's render.shadowCaustics, else "all").
     The image is bit-identical for any thread count, and the same as `facet render` writes to its
     EXR. Ctrl-C (KeyboardInterrupt) stops the render at the end of the pass in progress.
     """

@@ -736,9 +736,8 @@ py::object render_scene(const py::object& scene, const std::string& scene_text, 
                         const std::string& shadow_caustics) {
   RenderJob job;
   if (!shadow_caustics.empty()) {
-    if (shadow_caustics != "off" && shadow_caustics != "delta" && shadow_caustics != "all")
-      throw py::value_error(fmt::format("shadow_caustics = '{}' is not off, delta or all", shadow_caustics));
     job.shadow_caustics = shadow_caustics_from_name(shadow_caustics);
+    if (!job.shadow_caustics) throw py::value_error(fmt::format("shadow_caustics = '{}' is not off, delta or all", shadow_caustics));
   }
   if (!scene.is_none()) job.scene_path = py::str(scene);
   job.scene_text = scene_text;

@@ -123,29 +123,36 @@ TEST(Mnee, EveryPathIsFound) {
   EXPECT_LT(worst, 1e-4);
 }
 
-// A glass ball on a grey floor under a small square light, no environment. With shadow caustics
-// for area lights the caustic comes from manifold next-event estimation and the BSDF-sampled
-// caustic paths, weighted against each other (power heuristic); without, from those paths alone.
-// The image means agree (4 seeds each: the standard errors from their spread).
-Scene caustic_scene() {
+// A clear glass ball (ior 1.5, white) and a grey Lambertian floor at height y of half-width
+// `half`, in an unlit scene (black environment): the two caustic scenes below add their light.
+Scene ball_over_floor(Vec3 centre, float radius, float y, float half) {
   Scene s;
   s.environment.kind = Environment::Kind::uniform;
   s.environment.color = Rgb(0.0f);
-  s.camera.position = {0, 3.2f, 4.2f};
-  s.camera.look_at = {-0.4f, 0.3f, 0};
-  s.camera.fov_deg = 40;
   DisneyMaterial glass;
   glass.base_color = Rgb(1.0f), glass.spec_trans = 1, glass.roughness = 0, glass.ior = 1.5f;
-  s.spheres.push_back({{0, 0.6f, 0}, 0.5f, s.add_material("glass", glass)});
+  s.spheres.push_back({centre, radius, s.add_material("glass", glass)});
   DisneyMaterial grey;
   grey.base_color = Rgb(0.8f);
   const int floor = s.add_material("floor", grey);
   s.materials[size_t(floor)].lambert = true;
   Mesh f;
-  f.positions = {{-5, 0, -5}, {5, 0, -5}, {5, 0, 5}, {-5, 0, 5}};
+  f.positions = {{-half, y, -half}, {half, y, -half}, {half, y, half}, {-half, y, half}};
   f.indices = {0, 2, 1, 0, 3, 2};
   f.material = floor;
   s.add_mesh(std::move(f));
+  return s;
+}
+
+// A glass ball on a grey floor under a small square light, no environment. With shadow caustics
+// for area lights the caustic comes from manifold next-event estimation and the BSDF-sampled
+// caustic paths, weighted against each other (power heuristic); without, from those paths alone.
+// The image means agree (4 seeds each: the standard errors from their spread).
+Scene caustic_scene() {
+  Scene s = ball_over_floor({0, 0.6f, 0}, 0.5f, 0, 5);
+  s.camera.position = {0, 3.2f, 4.2f};
+  s.camera.look_at = {-0.4f, 0.3f, 0};
+  s.camera.fov_deg = 40;
   Mesh q;
   const float h = 0.2f;
   q.positions = {{1.5f - h, 3, -h}, {1.5f + h, 3, -h}, {1.5f + h, 3, h}, {1.5f - h, 3, h}};
@@ -201,25 +208,11 @@ TEST(Mnee, AreaLightCausticsEqualTheBsdfSampledOnes) {
 // is smooth. At depth 1 the image's gain is ρ/π · I · Σ T·G·cos θ0 at each pixel's floor point,
 // which this test computes on an 8 × 8 grid per pixel; sums over the image are compared.
 TEST(Mnee, PointLightCausticIsTheIrradianceOfItsPaths) {
-  Scene s;
-  s.environment.kind = Environment::Kind::uniform;
-  s.environment.color = Rgb(0.0f);
+  Scene s = ball_over_floor({0, 0, 0}, 1, -20, 100);
   s.camera.position = {0, -10, 0};
   s.camera.look_at = {0, -20, 0};
   s.camera.up = {0, 0, 1};
   s.camera.fov_deg = 100;
-  DisneyMaterial glass;
-  glass.base_color = Rgb(1.0f), glass.spec_trans = 1, glass.roughness = 0, glass.ior = 1.5f;
-  s.spheres.push_back({{0, 0, 0}, 1, s.add_material("glass", glass)});
-  DisneyMaterial grey;
-  grey.base_color = Rgb(0.8f);
-  const int floor = s.add_material("floor", grey);
-  s.materials[size_t(floor)].lambert = true;
-  Mesh f;
-  f.positions = {{-100, -20, -100}, {100, -20, -100}, {100, -20, 100}, {-100, -20, 100}};
-  f.indices = {0, 2, 1, 0, 3, 2};
-  f.material = floor;
-  s.add_mesh(std::move(f));
   Light l;
   l.position = {0, 4, 0}, l.intensity = Rgb(400.0f);
   s.lights.push_back(l);

@@ -325,7 +325,7 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
   const bool caustics = use_lights && c.caustics;
   const bool caustic_area_lights = caustics && c.settings.shadow_caustics == ShadowCaustics::all;
   Chain chain = Chain::none;
-  int chain_sphere = -1;
+  const CausticSphere* chain_caster = nullptr;  // the sphere the chain is in (inside) or left (left)
   Vec3 receiver_p, receiver_d;  // the receiver of the chain, its sampled direction and density
   float receiver_pdf = 0;
   bool chain_area = false;      // ... and whether it joined the area lights too
@@ -359,8 +359,7 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
         // A caustic path: against shadow_caustics, not against next-event estimation at the
         // vertex it left the glass from (which skipped it).
         w = strategy == LightStrategy::light ? 0.0f
-                                             : bsdf_caustic_weight(c, c.casters[size_t(c.caster_of_sphere[size_t(chain_sphere)])], receiver_p,
-                                                                   receiver_d, receiver_pdf, k, hit.p, hit.ng);
+                                             : bsdf_caustic_weight(c, *chain_caster, receiver_p, receiver_d, receiver_pdf, k, hit.p, hit.ng);
       } else if (brdf_pdf > 0 && use_lights && k >= 0) {
         w = strategy == LightStrategy::light ? 0.0f : power_heuristic(brdf_pdf, c.lights.pdf_triangle(k, prev_p, hit.p, hit.ng));
       }
@@ -383,7 +382,7 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
     // Next-event estimation: one light, one point or direction on it.
     env_nee = !(constant_env && sh.roughness < kEnvNeeRoughness);
     // The vertex where a caustic chain leaves its sphere: its light samples are shadow_caustics'.
-    const bool chain_exit = chain == Chain::inside && hit.instance < 0 && hit.prim == chain_sphere;
+    const bool chain_exit = chain == Chain::inside && hit.instance < 0 && hit.prim == chain_caster->sphere;
     if (use_lights) {
       LightSample ls;
       const float u_sel = rng.next_1d();
@@ -428,7 +427,7 @@ Rgb radiance(const Context& c, Ray ray, SobolSampler& rng, int64_t* rays, FirstH
     if (caustics) {
       const int caster = hit.instance < 0 ? c.caster_of_sphere[size_t(hit.prim)] : -1;
       if (receiver) chain = Chain::from_receiver, receiver_p = origin, receiver_d = wi_world, receiver_pdf = s.pdf, chain_area = area_here;
-      else if (chain == Chain::from_receiver && caster >= 0 && through && !sh.inside) chain = Chain::inside, chain_sphere = hit.prim;
+      else if (chain == Chain::from_receiver && caster >= 0 && through && !sh.inside) chain = Chain::inside, chain_caster = &c.casters[size_t(caster)];
       else if (chain_exit && through && sh.inside) chain = Chain::left;
       else chain = Chain::none;
     }
@@ -476,8 +475,11 @@ const char* shadow_caustics_name(ShadowCaustics s) {
   return s == ShadowCaustics::off ? "off" : s == ShadowCaustics::all ? "all" : "delta";
 }
 
-ShadowCaustics shadow_caustics_from_name(const std::string& name) {
-  return name == "off" ? ShadowCaustics::off : name == "delta" ? ShadowCaustics::delta : ShadowCaustics::all;
+std::optional<ShadowCaustics> shadow_caustics_from_name(const std::string& name) {
+  if (name == "off") return ShadowCaustics::off;
+  if (name == "delta") return ShadowCaustics::delta;
+  if (name == "all") return ShadowCaustics::all;
+  return std::nullopt;
 }
 
 // ---- units, the film, the pass loop ------------------------------------------------------------

@@ -65,9 +65,9 @@ struct RenderSettings {
   std::atomic<int64_t>* progress = nullptr;    // camera samples done, for progress displays
 };
 
-// "off", "delta", "all", and back (a name that is none of them: all, the default).
+// "off", "delta", "all", and back (nullopt for any other name).
 const char* shadow_caustics_name(ShadowCaustics s);
-ShadowCaustics shadow_caustics_from_name(const std::string& name);
+std::optional<ShadowCaustics> shadow_caustics_from_name(const std::string& name);
 
 struct RenderStats {
   double seconds = 0;

@@ -84,7 +84,7 @@ PreparedRender prepare(const RenderJob& job) {
   st.spp = job.spp.value_or(hints.spp > 0 ? hints.spp : 64);
   st.max_depth = job.max_depth.value_or(hints.max_depth >= 0 ? hints.max_depth : 16);
   if (job.shadow_caustics) st.shadow_caustics = *job.shadow_caustics;
-  else if (!hints.shadow_caustics.empty()) st.shadow_caustics = shadow_caustics_from_name(hints.shadow_caustics);
+  else if (const auto named = shadow_caustics_from_name(hints.shadow_caustics)) st.shadow_caustics = *named;  // checked by the loader
   if (job.filter) st.filter = *job.filter;
   else if (hints.filter == "gaussian") st.filter = PixelFilter::gaussian;
   if (st.width < 1 || st.height < 1 || st.width > 65536 || st.height > 65536)

@@ -29,6 +29,15 @@ float spot_falloff(const Light& l, Vec3 dir) {
   return a * a;
 }
 
+// A point of the triangle uniform in area for u (the square-root parameterisation) and the
+// radiance it emits (its emission texture at the point's UVs).
+Vec3 triangle_point(const Scene& scene, const EmissiveTriangle& t, Vec2 u, Rgb* emitted) {
+  const float su = std::sqrt(u.x);
+  const float b1 = 1.0f - su, b2 = u.y * su, b0 = 1.0f - b1 - b2;
+  *emitted = surface_emission(scene, scene.materials[size_t(t.material)], surface_uv(*t.mesh, t.i0, t.i1, t.i2, b0, b1, b2));
+  return t.p0 + t.e1 * b1 + t.e2 * b2;
+}
+
 }  // namespace
 
 LightSampler::LightSampler(const Scene& scene, const Accel& accel, bool env_importance) : scene_(scene) {
@@ -123,10 +132,8 @@ bool LightSampler::sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* o
   }
   if (k < punctual_begin_) {
     const EmissiveTriangle& t = triangles_[size_t(k - tri_begin_)];
-    // Uniform on the triangle: the square-root parameterisation.
-    const float su = std::sqrt(u.x);
-    const float b1 = 1.0f - su, b2 = u.y * su, b0 = 1.0f - b1 - b2;
-    const Vec3 q = t.p0 + t.e1 * b1 + t.e2 * b2;
+    Rgb emitted;
+    const Vec3 q = triangle_point(scene_, t, u, &emitted);
     const Vec3 d = q - p;
     const float d2 = length_squared(d);
     if (!(d2 > 0)) return false;
@@ -136,7 +143,7 @@ bool LightSampler::sample(Vec3 p, Vec3 n, float u_select, Vec2 u, LightSample* o
     if (!(cos_l > 0) || !(t.area > 0)) return false;
     out->distance = dist;
     out->pdf = sel * d2 / (cos_l * t.area);
-    out->L = surface_emission(scene_, scene_.materials[size_t(t.material)], surface_uv(*t.mesh, t.i0, t.i1, t.i2, b0, b1, b2));
+    out->L = emitted;
     return std::isfinite(out->pdf);
   }
   const Light& l = scene_.lights[size_t(k - punctual_begin_)];
@@ -173,12 +180,10 @@ bool LightSampler::sample_point(float u_select, Vec2 u, LightPoint* out) const {
   if (k < punctual_begin_) {
     const EmissiveTriangle& t = triangles_[size_t(k - tri_begin_)];
     if (!(t.area > 0)) return false;
-    const float su = std::sqrt(u.x);  // as sample(): the square-root parameterisation
-    const float b1 = 1.0f - su, b2 = u.y * su, b0 = 1.0f - b1 - b2;
+    Rgb Le;
     out->kind = LightPoint::Kind::triangle;
-    out->position = t.p0 + t.e1 * b1 + t.e2 * b2;
+    out->position = triangle_point(scene_, t, u, &Le);
     out->normal = t.n;
-    const Rgb Le = surface_emission(scene_, scene_.materials[size_t(t.material)], surface_uv(*t.mesh, t.i0, t.i1, t.i2, b0, b1, b2));
     out->emission = Le * (t.area / sel);
     out->pdf_area = sel / t.area;
     return true;

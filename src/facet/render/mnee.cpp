@@ -30,7 +30,6 @@ D3 unit(D3 a) { return a * (1.0 / norm(a)); }
 // The cone around x0 → centre and its gnomonic frame.
 struct Cone {
   D3 x0, a, t1, t2;
-  double cos_max = 1;  // half-angle of the cone of directions that meet the sphere
   bool valid = false;
 };
 
@@ -45,7 +44,6 @@ Cone cone_of(const CausticSphere& s, Vec3 x0) {
   const D3 helper = std::abs(c.a.x) < 0.9 ? D3{1, 0, 0} : D3{0, 1, 0};
   c.t1 = unit(cross(c.a, helper));
   c.t2 = cross(c.a, c.t1);
-  c.cos_max = std::sqrt(std::max(0.0, 1.0 - (r / d) * (r / d)));
   c.valid = true;
   return c;
 }
@@ -89,11 +87,6 @@ Traced trace(const CausticSphere& s, D3 x0, D3 d0) {
   return t;
 }
 
-
-}  // namespace
-
-namespace {
-
 // A traced path's fields: the vertices in float, the Fresnel transmittances, the absorption.
 void fill_path(const CausticSphere& s, const Traced& p, Vec3 d0, CausticPath* out) {
   out->d0 = d0;
@@ -104,6 +97,17 @@ void fill_path(const CausticSphere& s, const Traced& p, Vec3 d0, CausticPath* ou
   const float inside = float(norm(p.x2 - p.x1));
   const Rgb a = s.absorption;
   out->throughput = t_in * t_out * Rgb(std::exp(-a.r * inside), std::exp(-a.g * inside), std::exp(-a.b * inside));
+}
+
+// The unit direction from the traced path's exit towards the target.
+D3 towards_target(const CausticTarget& t, const Traced& e) {
+  return t.directional ? unit(d3(t.towards)) : unit(d3(t.point) - e.x2);
+}
+
+// A solver's answer checked by the tracer: the path leaves towards the target, to 1e-6.
+bool leaves_towards(const CausticTarget& t, const Traced& e) {
+  const D3 want = towards_target(t, e);
+  return dot(e.d2, want) > 0 && !(norm(cross(e.d2, want)) > 1e-6);
 }
 
 }  // namespace
@@ -122,9 +126,12 @@ namespace {
 // signed impact parameter b (its distance from the centre, the same at entry and exit).
 struct PathPlane {
   Cone cone;
+  D3 w;         // unit, from the centre towards the target (a directional light: its direction)
   D3 in_plane;  // unit, ⊥ the axis, in the plane: d0(b) = cos γ·a + sin γ·in_plane, sin γ = b/|c − x0|
   D3 normal;    // the plane's normal: the residual is the exit direction's turn about it
-  double dist = 0;
+  double dist = 0;                                           // |c − x0|
+  double target_dist = std::numeric_limits<double>::infinity();  // |x3 − c|; infinity for a direction
+  double sin_theta = 0;                                      // of the angle Θ from the axis a to w
   bool valid = false;
 };
 
@@ -132,11 +139,18 @@ PathPlane plane_of(const CausticSphere& s, Vec3 x0, const CausticTarget& t) {
   PathPlane p;
   p.cone = cone_of(s, x0);
   if (!p.cone.valid) return p;
-  const D3 w = t.directional ? d3(t.towards) : unit(d3(t.point) - d3(s.center));
-  const D3 n = cross(p.cone.a, w);
-  const double len = norm(n);
-  if (!(len > 1e-9)) return p;  // x0, centre and target in a line: a ring of paths (a caustic point)
-  p.normal = n * (1 / len);
+  if (t.directional) {
+    p.w = unit(d3(t.towards));
+  } else {
+    const D3 q = d3(t.point) - d3(s.center);
+    p.target_dist = norm(q);
+    if (!(p.target_dist > double(s.radius))) return p;  // a light inside the glass: not this chain
+    p.w = q * (1 / p.target_dist);
+  }
+  const D3 n = cross(p.cone.a, p.w);
+  p.sin_theta = norm(n);
+  if (!(p.sin_theta > 1e-9)) return p;  // x0, centre and target in a line: a ring of paths (a caustic point)
+  p.normal = n * (1 / p.sin_theta);
   p.in_plane = cross(p.normal, p.cone.a);
   p.dist = norm(d3(s.center) - p.cone.x0);
   p.valid = true;
@@ -152,7 +166,7 @@ D3 direction_at(const PathPlane& p, double b) {
 bool turn(const CausticSphere& s, const PathPlane& p, const CausticTarget& t, double b, double* f, Traced* out = nullptr) {
   const Traced e = trace(s, p.cone.x0, direction_at(p, b));
   if (!e.valid) return false;
-  const D3 want = t.directional ? d3(t.towards) : unit(d3(t.point) - e.x2);
+  const D3 want = towards_target(t, e);
   *f = dot(cross(e.d2, want), p.normal);
   if (out) *out = e;
   return dot(e.d2, want) > 0 || out == nullptr;
@@ -199,14 +213,11 @@ bool finish_caustic_path(const CausticSphere& s, Vec3 x0, const CausticTarget& t
   const D3 d0 = unit(d3(d0_in));
   const Traced e = trace(s, c.x0, d0);
   if (!e.valid) return false;
-  // The path must leave towards the target: the solution of a solver is checked by the tracer.
-  const D3 want = t.directional ? unit(d3(t.towards)) : unit(d3(t.point) - e.x2);
-  if (!(dot(e.d2, want) > 0) || norm(cross(e.d2, want)) > 1e-6) return false;
-  if (!trace_caustic_path(s, x0, f3(d0), out)) return false;
+  if (!leaves_towards(t, e)) return false;
+  fill_path(s, e, f3(d0), out);
   // The generalised geometry term over the whole (two-dimensional) neighbourhood of the path:
   // central differences of the traced map in the cone's gnomonic coordinates (u, v).
   const double ca = dot(d0, c.a), u = dot(d0, c.t1) / ca, v = dot(d0, c.t2) / ca;
-  out->uv = {float(u), float(v)};
   const double h = 1e-5 * std::max(1.0, std::hypot(u, v));
   const double gnomonic = std::pow(1 + u * u + v * v, -1.5);  // dω0 / (du dv)
   D3 pu, mu, pv, mv;
@@ -314,28 +325,13 @@ struct RootSearch {
 }  // namespace
 
 int caustic_paths(const CausticSphere& s, Vec3 x0, const CausticTarget& t, CausticPath* out, int max_paths) {
-  const Cone c = cone_of(s, x0);
-  if (!c.valid || max_paths <= 0) return 0;
-  const D3 centre = d3(s.center);
-  D3 w;
-  double D3dist = std::numeric_limits<double>::infinity();
-  if (t.directional) {
-    w = unit(d3(t.towards));
-  } else {
-    const D3 q = d3(t.point) - centre;
-    D3dist = norm(q);
-    if (!(D3dist > double(s.radius))) return 0;
-    w = q * (1 / D3dist);
-  }
-  const D3 cr = cross(c.a, w);
-  const double sin_theta = norm(cr);
-  if (!(sin_theta > 1e-9)) return 0;  // x0, centre and light in a line: a ring of paths (a caustic point)
-  const D3 n = cr * (1 / sin_theta);
-  const double theta = std::atan2(sin_theta, dot(c.a, w));
-  const TurnFunction f{double(s.radius), std::max(1.0, double(s.eta)), norm(centre - c.x0), D3dist};
+  const PathPlane pl = plane_of(s, x0, t);
+  if (!pl.valid || max_paths <= 0) return 0;
+  const double theta = std::atan2(pl.sin_theta, dot(pl.cone.a, pl.w));
+  const TurnFunction f{double(s.radius), std::max(1.0, double(s.eta)), pl.dist, pl.target_dist};
   // The whole range first, without the search: h ∈ [−A(R), δ(R)] on [0, R].
   const double R = f.R * (1 - 1e-12);
-  const TurnAt zero{0, 0, 0, 2 * (1 - 1 / f.eta) / f.R, f.dA(0)}, rim{R, f.delta(R), f.A(R), f.ddelta(R), f.dA(R)};
+  const TurnAt zero{0, 0, 0, f.ddelta(0), f.dA(0)}, rim{R, f.delta(R), f.A(R), f.ddelta(R), f.dA(R)};
   if (theta > rim.d && theta > rim.a) return 0;  // neither Θ ≤ δ(R) nor −Θ ≥ −A(R)
   double roots[8];
   int count = 0;
@@ -344,17 +340,14 @@ int caustic_paths(const CausticSphere& s, Vec3 x0, const CausticTarget& t, Caust
     rs.search(zero, rim, 0);
     for (int k = 0; k < rs.count; ++k) roots[count + k] *= target > 0 ? 1 : -1;
     count += rs.count;
-    if (theta == 0) break;
   }
   int found = 0;
-  const D3 in_plane = cross(n, c.a);  // angles about n, from a towards n × a
   for (int k = 0; k < count && found < max_paths; ++k) {
-    const double L = roots[k], sin_g = L / f.D0, cos_g = std::sqrt(std::max(0.0, 1 - sin_g * sin_g));
-    const D3 d0 = c.a * cos_g - in_plane * sin_g;
-    const Traced e = trace(s, c.x0, d0);
-    if (!e.valid) continue;
-    const D3 want = t.directional ? w : unit(d3(t.point) - e.x2);
-    if (!(dot(e.d2, want) > 0) || norm(cross(e.d2, want)) > 1e-6) continue;  // the tracer confirms the root
+    // A root L is the path leaving x0 at −asin(L/D0) from the axis: b = −L in the plane's terms.
+    const double L = roots[k];
+    const D3 d0 = direction_at(pl, -L);
+    const Traced e = trace(s, pl.cone.x0, d0);
+    if (!e.valid || !leaves_towards(t, e)) continue;  // the tracer confirms the root
     CausticPath& p = out[found];
     fill_path(s, e, f3(d0), &p);
     // The geometry term from the path's symmetry about the axis x0 → c: per (L, φ), φ the turn
@@ -368,16 +361,14 @@ int caustic_paths(const CausticSphere& s, Vec3 x0, const CausticTarget& t, Caust
     double dtarget;
     if (t.directional) {
       p.distance = std::numeric_limits<float>::infinity();
-      dtarget = std::abs(psi) * sin_theta;
+      dtarget = std::abs(psi) * pl.sin_theta;
     } else {
       p.distance = float(norm(d3(t.point) - e.x2));
       const double cos_b = std::sqrt(std::max(0.0, 1 - (L / f.D3) * (L / f.D3)));
-      dtarget = std::abs(f.D3 * cos_b * psi - 1) * f.D3 * sin_theta;
+      dtarget = std::abs(f.D3 * cos_b * psi - 1) * f.D3 * pl.sin_theta;
     }
     if (!(dtarget > 0)) continue;  // on the caustic itself
     p.geometry = domega0 / dtarget;
-    const double ca = dot(d0, c.a);
-    p.uv = {float(dot(d0, c.t1) / ca), float(dot(d0, c.t2) / ca)};
     if (std::isfinite(p.geometry)) ++found;
   }
   return found;

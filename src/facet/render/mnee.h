@@ -83,7 +83,6 @@ struct CausticPath {
   // The probability that BSDF sampling refracts at both vertices, Π glass_weight·(1 − F): with
   // its density at x0, the BSDF strategy's density for this path (multiple importance sampling).
   float refraction_probability = 0;
-  Vec2 uv;                 // the solution's gnomonic coordinates in the cone
 };
 
 // The path from x0 along d0 through the sphere, both refractions exact: false where d0 misses
